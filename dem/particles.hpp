@@ -1,0 +1,64 @@
+#pragma once
+/// @file particles.hpp
+/// @brief Particle state as structure of arrays.
+///
+/// Indices [0, n_local) are the particles this process owns; [n_local, size) are ghost images
+/// (periodic images now, MPI halo copies later). A ghost carries the id of its owner, so that a
+/// pair is identified by ids and each pair is computed once (see NeighborList).
+///
+/// Later physics adds fields without changing the layout: `temperature` (empty in a scene without
+/// heat) and `body` (the rigid clump a sub-sphere belongs to; empty while all are free spheres).
+
+#include "base/vec3.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace pulvis::dem {
+
+struct ParticleStore {
+  // Per-particle fields, one contiguous array each.
+  std::vector<Vec3>          x;        ///< position [m]
+  std::vector<Vec3>          v;        ///< velocity [m/s]
+  std::vector<Vec3>          omega;    ///< angular velocity [rad/s]
+  std::vector<Vec3>          force;    ///< force [N]
+  std::vector<Vec3>          torque;   ///< torque [N m]
+  std::vector<double>        radius;   ///< [m]
+  std::vector<double>        inv_mass; ///< 1/m [1/kg]
+  std::vector<double>        inv_inertia; ///< 1/I, I = (2/5) m r^2 for a sphere [1/(kg m^2)]
+  std::vector<std::uint32_t> id;       ///< global id, stable over the run
+  std::vector<std::uint16_t> material; ///< index into the material table
+  std::vector<double>        temperature; ///< [K]; empty when the scene has no heat
+
+  std::size_t n_local = 0; ///< owned particles come first
+
+  /// Ghost bookkeeping: ghost g = n_local + k is an image of owner[k], shifted by shift[k].
+  std::vector<std::uint32_t> ghost_owner;
+  std::vector<Vec3>          ghost_shift;
+
+  [[nodiscard]] std::size_t size() const { return x.size(); }
+  [[nodiscard]] std::size_t n_ghost() const { return x.size() - n_local; }
+
+  /// Appends an owned particle (only while there are no ghosts).
+  void add(const Vec3& pos, const Vec3& vel, double r, double density, std::uint16_t mat,
+           std::uint32_t pid);
+  /// Drops all ghosts.
+  void clear_ghosts();
+  /// Appends a ghost image of owned particle `owner`, shifted by `shift`.
+  void add_ghost(std::uint32_t owner, const Vec3& shift);
+  /// Copies owner state into the ghosts (positions shifted).
+  void update_ghosts();
+  /// Adds ghost forces and torques to their owners.
+  void fold_ghost_forces();
+  /// Reorders owned particles: new index k holds old index order[k]. Requires no ghosts.
+  void permute(const std::vector<std::uint32_t>& order);
+  /// Removes owned particles flagged in `remove` (size n_local). Requires no ghosts.
+  void remove_if(const std::vector<char>& remove);
+
+  [[nodiscard]] double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
+  [[nodiscard]] bool   has_heat() const { return !temperature.empty(); }
+  /// Bytes held per owned particle (capacity included).
+  [[nodiscard]] std::size_t bytes() const;
+};
+
+} // namespace pulvis::dem

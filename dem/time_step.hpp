@@ -1,0 +1,25 @@
+#pragma once
+/// @file time_step.hpp
+/// @brief Critical time scales of a DEM contact.
+///
+/// - Rayleigh time of the smallest particle (LIGGGHTS fix check/timestep/gran):
+///     dt_R = pi R sqrt(rho/G) / (0.1631 nu + 0.8766),  G = E / (2 (1 + nu))
+/// - Hertz contact duration at impact speed v (elastic, Johnson 1985):
+///     t_H = 2.87 (m*^2 / (R* E*^2 v))^(1/5)
+/// - Linear spring-dashpot contact duration: t_c = pi sqrt(m*/k_n) (undamped).
+/// The engine steps with a fraction of the Rayleigh time and at least kMinStepsPerContact steps
+/// per contact at the largest expected speed; a user step above kMaxRayleighFraction dt_R or
+/// below kMinStepsPerContactUser steps per contact is refused.
+
+namespace pulvis::dem {
+
+inline constexpr double kDefaultRayleighFraction = 0.15;
+inline constexpr double kMaxRayleighFraction     = 0.3;
+inline constexpr double kMinStepsPerContact      = 50;
+inline constexpr double kMinStepsPerContactUser  = 25;
+
+[[nodiscard]] double rayleigh_time(double radius, double density, double youngs, double poisson);
+[[nodiscard]] double hertz_contact_time(double m_star, double r_star, double e_star, double v);
+[[nodiscard]] double linear_contact_time(double m_star, double k_n);
+
+} // namespace pulvis::dem
