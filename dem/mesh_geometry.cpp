@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace pulvis::dem {
 
@@ -31,6 +32,36 @@ Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
+
+/// A triangle within reach of the sphere, with its closest point q at squared distance dist2.
+struct Candidate {
+  std::uint32_t tri;
+  Vec3          q;
+  double        dist2;
+};
+
+/// The candidates of one query: a local array, moved to the heap only when a query finds more
+/// touching triangles than it holds (a large sphere on a finely meshed region).
+class CandidateList {
+public:
+  void push(const Candidate& c) {
+    if (!heap_.empty() || size_ == local_.size()) {
+      if (heap_.empty()) heap_.assign(local_.begin(), local_.end());
+      heap_.push_back(c);
+    } else {
+      local_[size_] = c;
+    }
+    ++size_;
+  }
+  [[nodiscard]] std::span<Candidate> items() {
+    return heap_.empty() ? std::span<Candidate>(local_.data(), size_) : std::span<Candidate>(heap_);
+  }
+
+private:
+  std::array<Candidate, 32> local_;
+  std::vector<Candidate>    heap_;
+  std::size_t               size_ = 0;
+};
 } // namespace
 
 MeshGeometry::MeshGeometry(std::vector<Vec3> vertices,
@@ -47,33 +78,113 @@ MeshGeometry::MeshGeometry(std::vector<Vec3> vertices,
     for (auto idx : t)
       PULVIS_CHECK(idx < vertices_.size(), "mesh triangle refers to vertex {} of {}", idx,
                    vertices_.size());
+  build_grid();
+}
+
+std::array<int, 3> MeshGeometry::cell_of(const Vec3& p) const {
+  std::array<int, 3> cell{};
+  for (int k = 0; k < 3; ++k) {
+    const double s = std::floor((p[k] - lower_[k]) / grid_h_[k]);
+    cell[k]        = int(std::clamp(s, 0.0, double(grid_n_[k] - 1)));
+  }
+  return cell;
+}
+
+void MeshGeometry::build_grid() {
+  // Cell size: the mean of the triangles' largest bounding-box extents, enlarged until the grid
+  // has at most max(64, 4 n) cells (a few huge triangles among many tiny ones, or a flat mesh).
+  const std::size_t n_tri = triangles_.size();
+  double            size  = 0;
+  for (const auto& t : triangles_) {
+    double ext = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double a = vertices_[t[0]][k], b = vertices_[t[1]][k], c = vertices_[t[2]][k];
+      ext            = std::max(ext, std::max({a, b, c}) - std::min({a, b, c}));
+    }
+    size += ext;
+  }
+  const Vec3   extent = upper_ - lower_;
+  const double span   = std::max({extent.x, extent.y, extent.z});
+  double       h      = size / double(n_tri);
+  if (!(h > 0)) h = span > 0 ? span : 1.0;
+  const double max_cells = std::max(64.0, 4.0 * double(n_tri));
+  std::array<double, 3> n{1, 1, 1};
+  for (;;) {
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) {
+      n[k] = extent[k] > 0 ? std::max(1.0, std::ceil(extent[k] / h)) : 1.0;
+      cells *= n[k];
+    }
+    if (cells <= max_cells) break;
+    h *= 1.25;
+  }
+  for (int k = 0; k < 3; ++k) {
+    grid_n_[k] = int(n[k]);
+    grid_h_[k] = extent[k] > 0 ? extent[k] / n[k] : 1.0;
+  }
+  const std::size_t n_cells = std::size_t(grid_n_[0]) * grid_n_[1] * grid_n_[2];
+
+  // Counting sort of (cell, triangle) pairs: count, prefix sum, fill.
+  auto for_cells = [&](const std::array<std::uint32_t, 3>& t, auto&& f) {
+    Vec3 lo = vertices_[t[0]], hi = lo;
+    for (int v = 1; v < 3; ++v)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], vertices_[t[v]][k]);
+        hi[k] = std::max(hi[k], vertices_[t[v]][k]);
+      }
+    const auto a = cell_of(lo), b = cell_of(hi);
+    for (int z = a[2]; z <= b[2]; ++z)
+      for (int y = a[1]; y <= b[1]; ++y)
+        for (int x = a[0]; x <= b[0]; ++x)
+          f((std::size_t(z) * grid_n_[1] + y) * grid_n_[0] + x);
+  };
+  cell_start_.assign(n_cells + 1, 0);
+  for (const auto& t : triangles_) for_cells(t, [&](std::size_t cell) { ++cell_start_[cell + 1]; });
+  for (std::size_t k = 0; k < n_cells; ++k) cell_start_[k + 1] += cell_start_[k];
+  cell_tris_.assign(cell_start_[n_cells], 0);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::uint32_t t = 0; t < n_tri; ++t)
+    for_cells(triangles_[t], [&](std::size_t cell) { cell_tris_[fill[cell]++] = t; });
 }
 
 int MeshGeometry::contacts(const Vec3& c, double r, WallContact* out, int max_out) const {
+  if (triangles_.empty() || max_out <= 0) return 0;
   for (int k = 0; k < 3; ++k)
     if (c[k] + r < lower_[k] || c[k] - r > upper_[k]) return 0;
-  struct Candidate {
-    std::uint32_t tri;
-    Vec3          q;
-    double        dist2;
-  };
-  Candidate cand[64];
-  int       n_cand = 0;
-  for (std::uint32_t t = 0; t < triangles_.size() && n_cand < 64; ++t) {
-    const auto& tr = triangles_[t];
-    const Vec3& a = vertices_[tr[0]], &b = vertices_[tr[1]], &d = vertices_[tr[2]];
-    bool        away = false;
-    for (int k = 0; k < 3 && !away; ++k)
-      away = c[k] + r < std::min({a[k], b[k], d[k]}) || c[k] - r > std::max({a[k], b[k], d[k]});
-    if (away) continue;
-    const Vec3   q  = closest_on_triangle(c, a, b, d);
-    const double d2 = norm2(c - q);
-    if (d2 < r * r) cand[n_cand++] = {t, q, d2};
-  }
-  const double eps  = 1e-9 * r;
-  int          n_out = 0;
-  std::sort(cand, cand + n_cand,
-            [](const Candidate& x, const Candidate& y) { return x.dist2 < y.dist2; });
+  const Vec3          reach{r, r, r};
+  const auto          lo = cell_of(c - reach), hi = cell_of(c + reach);
+  CandidateList       list;
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const std::size_t cell = (std::size_t(z) * grid_n_[1] + y) * grid_n_[0] + x;
+        for (std::uint32_t s = cell_start_[cell]; s < cell_start_[cell + 1]; ++s) {
+          const std::uint32_t t  = cell_tris_[s];
+          const auto&         tr = triangles_[t];
+          const Vec3&         a = vertices_[tr[0]], &b = vertices_[tr[1]], &d = vertices_[tr[2]];
+          const Vec3 t_lo{std::min({a.x, b.x, d.x}), std::min({a.y, b.y, d.y}),
+                          std::min({a.z, b.z, d.z})};
+          const Vec3 t_hi{std::max({a.x, b.x, d.x}), std::max({a.y, b.y, d.y}),
+                          std::max({a.z, b.z, d.z})};
+          bool away = false;
+          for (int k = 0; k < 3 && !away; ++k) away = c[k] + r < t_lo[k] || c[k] - r > t_hi[k];
+          if (away) continue;
+          // A triangle listed in several visited cells is handled in the first of them only.
+          const auto first = cell_of(t_lo);
+          if (x != std::max(lo[0], first[0]) || y != std::max(lo[1], first[1]) ||
+              z != std::max(lo[2], first[2]))
+            continue;
+          const Vec3   q  = closest_on_triangle(c, a, b, d);
+          const double d2 = norm2(c - q);
+          if (d2 < r * r) list.push({t, q, d2});
+        }
+      }
+  const std::span<Candidate> cand = list.items();
+  const int    n_cand = int(cand.size());
+  const double eps    = 1e-9 * r;
+  int          n_out  = 0;
+  std::sort(cand.begin(), cand.end(),
+            [](const Candidate& p, const Candidate& q) { return p.dist2 < q.dist2; });
   for (int k = 0; k < n_cand && n_out < max_out; ++k) {
     // A contact point is a local minimum of the distance over the mesh only if every triangle
     // containing it has it as its own closest point; a nearer point on such a triangle means
@@ -87,7 +198,8 @@ int MeshGeometry::contacts(const Vec3& c, double r, WallContact* out, int max_ou
       shadowed       = norm2(on - cand[k].q) < eps * eps;
     }
     // The same point reached through several triangles (a shared edge or vertex) counts once.
-    for (int o = 0; o < n_out && !shadowed; ++o) shadowed = norm2(out[o].point - cand[k].q) < eps * eps;
+    for (int o = 0; o < n_out && !shadowed; ++o)
+      shadowed = norm2(out[o].point - cand[k].q) < eps * eps;
     if (shadowed) continue;
     const double dist = std::sqrt(cand[k].dist2);
     Vec3         n;

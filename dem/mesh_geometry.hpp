@@ -9,6 +9,26 @@
 /// edge or a vertex) are reported once, and an edge or vertex contact is dropped when a face
 /// contact of an adjacent triangle with the same closest point exists (no double counting on
 /// shared edges). The result equals the analytic plane for any flat triangulation.
+///
+/// Precisely: a candidate closest point q (of a triangle within r of the centre) is kept only if
+/// no other candidate triangle that contains q is strictly nearer to the centre. Since the
+/// distance restricted to one triangle is convex, the kept points are the local minima of the
+/// distance over the mesh: one contact on a flat or convex surface, one per face in a concave
+/// crease. The test is geometric (containment within a tolerance of 1e-9 r), so it needs no
+/// adjacency and also holds for meshes whose coincident vertices were not merged.
+///
+/// The mesh is a surface, not a solid: a centre that crossed it is pushed to the side it is on.
+///
+/// Triangles are found through a uniform grid over the mesh's bounding box, built once: the cell
+/// size is about the mean triangle extent (enlarged so that there are at most a few cells per
+/// triangle), and every triangle is listed in each cell its bounding box overlaps. A query visits
+/// the cells overlapping the sphere's bounding box, and handles a triangle listed in several of
+/// them only in the first one (the cell at the larger of the two boxes' lower corners).
+///
+/// STL input (from_stl): binary when the size is 84 + 50 n for the n triangles its header
+/// declares (a binary header may begin with "solid" too), else ASCII. Corners closer than 1e-8
+/// of the bounding-box diagonal (in every coordinate) become one vertex, triangles whose area is
+/// below 1e-10 of their longest edge squared after merging are dropped, unused vertices removed.
 
 #include "base/vec3.hpp"
 
@@ -47,7 +67,14 @@ private:
   std::vector<Vec3>                         vertices_;
   std::vector<std::array<std::uint32_t, 3>> triangles_;
   Vec3                                      lower_, upper_;
-  // Acceleration structure over triangles (uniform grid in the body frame), built once.
+  /// Builds the grid below (constructor).
+  void build_grid();
+  /// Grid cell containing point p, clamped to the grid.
+  [[nodiscard]] std::array<int, 3> cell_of(const Vec3& p) const;
+
+  // Acceleration structure over triangles (uniform grid in the body frame), built once: the
+  // triangles listed in cell k are cell_tris_[cell_start_[k] .. cell_start_[k + 1]), cells
+  // numbered x fastest.
   std::array<int, 3>                        grid_n_{1, 1, 1};
   Vec3                                      grid_h_{1, 1, 1};
   std::vector<std::uint32_t>                cell_start_, cell_tris_;

@@ -20,17 +20,26 @@ double effective_shear(const Material& a, const Material& b) {
 }
 
 namespace {
-/// A of one material from its own damping spec (reference pair: two equal spheres).
-double material_a(const Material& m) {
-  if (m.damping.constant_a >= 0) return m.damping.constant_a;
-  if (m.damping.restitution <= 0) return 0;
-  const double d = m.damping.reference_diameter;
-  PULVIS_CHECK(d > 0, "material '{}': a restitution target for hertz_viscoelastic needs a "
-                      "reference diameter", m.name);
-  const double r_star = d / 4;  // two spheres of radius d/2
-  const double mass   = m.density * std::numbers::pi * d * d * d / 6;
-  return viscoelastic_constant_for(m.damping.restitution, m.damping.reference_speed,
-                                   effective_youngs(m, m), r_star, mass / 2);
+/// Viscoelastic A of a pair of materials. Given directly: the mean of the given constants.
+/// Else from the pair's target restitution (mean of the two targets) at the mean reference speed,
+/// for two spheres of the larger reference diameter made of the lighter material, colliding with
+/// the pair's E*: A is then a property of the pair, and every other size and speed follows from
+/// the physics (physics.md 1.3). A sphere hitting a wall of the same pair dissipates less (its
+/// reduced radius and mass are larger): its restitution is ~ that of beta / 2^(1/5).
+double pair_a(const Material& a, const Material& b) {
+  const bool given_a = a.damping.constant_a >= 0, given_b = b.damping.constant_a >= 0;
+  if (given_a && given_b) return 0.5 * (a.damping.constant_a + b.damping.constant_a);
+  if (given_a || given_b) return given_a ? a.damping.constant_a : b.damping.constant_a;
+  if (a.damping.restitution <= 0 && b.damping.restitution <= 0) return 0;
+  const double e = 0.5 * ((a.damping.restitution > 0 ? a.damping.restitution : 1.0) +
+                          (b.damping.restitution > 0 ? b.damping.restitution : 1.0));
+  const double d = std::max(a.damping.reference_diameter, b.damping.reference_diameter);
+  PULVIS_CHECK(d > 0, "materials '{}', '{}': a restitution target for hertz_viscoelastic needs a "
+                      "reference diameter", a.name, b.name);
+  const double v      = 0.5 * (a.damping.reference_speed + b.damping.reference_speed);
+  const double rho    = std::min(a.density, b.density);
+  const double mass   = rho * std::numbers::pi * d * d * d / 6;
+  return viscoelastic_constant_for(e, v, effective_youngs(a, b), d / 4, mass / 2);
 }
 double restitution_of(const Material& m) {
   return m.damping.restitution > 0 ? m.damping.restitution : 1.0;
@@ -45,7 +54,7 @@ PairParams mix(const Material& a, const Material& b, NormalLaw law) {
   p.mu_roll     = 0.5 * (a.rolling_friction + b.rolling_friction);
   p.restitution = 0.5 * (restitution_of(a) + restitution_of(b));
   switch (law) {
-  case NormalLaw::hertz_viscoelastic: p.a_visc = 0.5 * (material_a(a) + material_a(b)); break;
+  case NormalLaw::hertz_viscoelastic: p.a_visc = pair_a(a, b); break;
   case NormalLaw::hertz_restitution:
     // F_d = eta_T sqrt(m* k_eff) xi_dot with k_eff = (3/2) k xi^(1/2); the dimensionless damping of
     // restitution.hpp is eta_T sqrt(3/2).

@@ -5,8 +5,9 @@
 /// Mixing rules (Johnson, Contact Mechanics, 1985):
 ///   1/E* = (1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2,
 ///   1/G* = 2(2 - nu_1)(1 + nu_1)/E_1 + 2(2 - nu_2)(1 + nu_2)/E_2,
-/// friction, rolling friction and the viscoelastic constant A as arithmetic means, the linear
-/// stiffness in series. The restitution of a pair of materials is the mean of their targets.
+/// friction and rolling friction as arithmetic means, the linear stiffness in series. The
+/// restitution target of a pair is the mean of the two materials' targets; the viscoelastic A of a
+/// pair is derived from it (see pair_a in pair_params.cpp).
 
 #include "dem/material.hpp"
 
@@ -32,9 +33,7 @@ struct PairParams {
   double restitution = 1; ///< target restitution, for reports
 };
 
-/// Mixes the parameters of two materials for the chosen law. A viscoelastic A derived from a target
-/// restitution is computed per material for two equal spheres of its reference diameter (A is a
-/// material constant; the restitution of other sizes and speeds then follows from the physics).
+/// Mixes the parameters of two materials for the chosen law.
 [[nodiscard]] PairParams mix(const Material& a, const Material& b, NormalLaw law);
 
 /// Table of mixed parameters for every pair of materials, indexed [i * n + j].

@@ -15,8 +15,8 @@ namespace pulvis::dem {
 
 inline constexpr double kDefaultRayleighFraction = 0.15;
 inline constexpr double kMaxRayleighFraction     = 0.3;
-inline constexpr double kMinStepsPerContact      = 50;
-inline constexpr double kMinStepsPerContactUser  = 25;
+inline constexpr double kMinStepsPerContact      = 30;
+inline constexpr double kMinStepsPerContactUser  = 10;
 
 [[nodiscard]] double rayleigh_time(double radius, double density, double youngs, double poisson);
 [[nodiscard]] double hertz_contact_time(double m_star, double r_star, double e_star, double v);

@@ -1,0 +1,139 @@
+#include "coupling/check.hpp"
+
+#include "dem/restitution.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <numbers>
+
+namespace pulvis::coupling {
+
+namespace {
+using Json = nlohmann::ordered_json;
+
+const char* wall_type(const dem::Wall& w) {
+  switch (w.geometry().index()) {
+  case 0: return "plane";
+  case 1: return "box";
+  case 2: return "cylinder";
+  default: return "mesh";
+  }
+}
+
+Json build(const Scene& scene) {
+  const auto& ds = scene.dem;
+  const auto& st = ds.settings;
+  Json        j;
+  j["scene"] = scene.file;
+  j["title"] = ds.title;
+  j["domain"] = {{"lower", {st.domain.lower.x, st.domain.lower.y, st.domain.lower.z}},
+                 {"upper", {st.domain.upper.x, st.domain.upper.y, st.domain.upper.z}},
+                 {"periodic", {st.domain.periodic[0], st.domain.periodic[1], st.domain.periodic[2]}}};
+  j["contact_law"] = {{"normal", dem::to_string(st.normal)}, {"rolling", dem::to_string(st.rolling)}};
+  const dem::PairTable pairs(st.materials, st.normal);
+  Json                 jp = Json::array();
+  const double         d_ref = std::sqrt(ds.time_step.smallest_diameter * ds.time_step.largest_diameter);
+  for (std::size_t a = 0; a < st.materials.size(); ++a)
+    for (std::size_t b = a; b < st.materials.size(); ++b) {
+      const auto& p = pairs(a, b);
+      Json        e{{"pair", st.materials[a].name + "-" + st.materials[b].name},
+                    {"effective_youngs_Pa", p.e_star},
+                    {"effective_shear_Pa", p.g_star},
+                    {"friction", p.mu},
+                    {"rolling_friction", p.mu_roll}};
+      if (st.normal == dem::NormalLaw::hertz_viscoelastic) {
+        e["damping_constant_s"] = p.a_visc;
+        // Restitution of two particles of the geometric-mean diameter at 0.1 m/s, for orientation.
+        const double r = 0.5 * d_ref, m = st.materials[a].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        if (r > 0)
+          e["restitution_at_0.1_m_per_s_mean_size"] =
+              dem::viscoelastic_restitution(p.a_visc, p.e_star, 0.5 * r, 0.5 * m, 0.1);
+      } else {
+        e["restitution"]   = p.restitution;
+        e["damping_ratio"] = p.eta;
+      }
+      jp.push_back(e);
+    }
+  j["material_pairs"] = jp;
+  Json ins            = Json::array();
+  for (const auto& r : ds.insertions)
+    ins.push_back({{"name", r.name}, {"material", r.material}, {"estimated_count", std::round(r.estimated_count)},
+                   {"bulk_volume_m3", r.volume}});
+  j["particles"] = {{"estimated_count", std::round(ds.estimated_particles)},
+                    {"smallest_diameter_m", ds.time_step.smallest_diameter},
+                    {"largest_diameter_m", ds.time_step.largest_diameter},
+                    {"insertions", ins}};
+  const auto& ts = ds.time_step;
+  j["time_step"] = {{"rayleigh_time_s", ts.rayleigh},
+                    {"hertz_contact_time_s", ts.contact_time},
+                    {"max_speed_m_per_s", ts.max_speed},
+                    {"critical_step_s", ts.bound},
+                    {"chosen_step_s", ts.chosen},
+                    {"automatic", ts.automatic},
+                    {"steps_per_contact", ts.contact_time / ts.chosen}};
+  j["end_time_s"]   = ds.t_end;
+  j["steps_to_run"] = std::ceil(ds.t_end / ts.chosen);
+  j["neighbor_skin_m"] = st.skin;
+  const double mem  = dem::estimate_memory(ds, ds.estimated_particles);
+  j["memory_estimate_bytes"] = std::round(mem);
+  j["memory_per_particle_bytes"] = ds.estimated_particles > 0 ? mem / ds.estimated_particles : 0.0;
+  Json walls = Json::array();
+  for (const auto& w : ds.walls)
+    walls.push_back({{"name", w.name()}, {"type", wall_type(w)}, {"material", st.materials[w.material()].name},
+                     {"moves", w.motion().moves()}, {"motion_ends_s", w.motion().end_time()}});
+  j["walls"]  = walls;
+  j["phases"] = {{"settle_max_time_s", ds.phases.settle_max_time},
+                 {"settle_kinetic_energy_per_particle_J", ds.phases.settle_ke},
+                 {"stop_when_static", ds.phases.stop_when_static},
+                 {"static_kinetic_energy_per_particle_J", ds.phases.static_ke}};
+  j["output"] = {{"interval_s", ds.output.interval}, {"vtk_interval_s", ds.output.vtk_interval}};
+  return j;
+}
+} // namespace
+
+std::string check_report_json(const Scene& scene) { return build(scene).dump(2) + "\n"; }
+
+std::string check_report(const Scene& scene) {
+  const Json  j  = build(scene);
+  const auto& ts = j["time_step"];
+  std::string s;
+  s += fmt::format("scene            {}{}\n", scene.file,
+                   scene.dem.title.empty() ? "" : "  (" + scene.dem.title + ")");
+  s += fmt::format("contact law      {}, rolling resistance {}\n", j["contact_law"]["normal"].get<std::string>(),
+                   j["contact_law"]["rolling"].get<std::string>());
+  for (const auto& p : j["material_pairs"]) {
+    s += fmt::format("  pair {:<18} E* = {:.4g} Pa, G* = {:.4g} Pa, mu = {:g}, mu_r = {:g}",
+                     p["pair"].get<std::string>(), p["effective_youngs_Pa"].get<double>(),
+                     p["effective_shear_Pa"].get<double>(), p["friction"].get<double>(),
+                     p["rolling_friction"].get<double>());
+    if (p.contains("damping_constant_s"))
+      s += fmt::format(", A = {:.4g} s", p["damping_constant_s"].get<double>());
+    if (p.contains("restitution")) s += fmt::format(", e = {:g}", p["restitution"].get<double>());
+    s += "\n";
+  }
+  s += fmt::format("particles        about {:.0f} (diameters {:.3g} .. {:.3g} m)\n",
+                   j["particles"]["estimated_count"].get<double>(),
+                   j["particles"]["smallest_diameter_m"].get<double>(),
+                   j["particles"]["largest_diameter_m"].get<double>());
+  for (const auto& r : j["particles"]["insertions"])
+    s += fmt::format("  {:<16} {:.0f} particles of {}, bulk volume {:.4g} m^3\n", r["name"].get<std::string>(),
+                     r["estimated_count"].get<double>(), r["material"].get<std::string>(),
+                     r["bulk_volume_m3"].get<double>());
+  s += fmt::format("Rayleigh time    {:.4g} s (smallest particle)\n", ts["rayleigh_time_s"].get<double>());
+  s += fmt::format("Hertz contact    {:.4g} s at the largest expected speed {:.3g} m/s\n",
+                   ts["hertz_contact_time_s"].get<double>(), ts["max_speed_m_per_s"].get<double>());
+  s += fmt::format("time step        {:.4g} s ({}), critical bound {:.4g} s, {:.0f} steps per contact\n",
+                   ts["chosen_step_s"].get<double>(), ts["automatic"].get<bool>() ? "automatic" : "from the scene",
+                   ts["critical_step_s"].get<double>(), ts["steps_per_contact"].get<double>());
+  s += fmt::format("steps to run     {:.0f} (to t = {:g} s)\n", j["steps_to_run"].get<double>(),
+                   j["end_time_s"].get<double>());
+  s += fmt::format("memory estimate  {:.1f} MB ({:.0f} bytes per particle)\n",
+                   j["memory_estimate_bytes"].get<double>() / 1e6, j["memory_per_particle_bytes"].get<double>());
+  for (const auto& w : j["walls"])
+    s += fmt::format("wall             {} ({}, {}{})\n", w["name"].get<std::string>(), w["type"].get<std::string>(),
+                     w["material"].get<std::string>(), w["moves"].get<bool>() ? ", moving" : "");
+  return s;
+}
+
+} // namespace pulvis::coupling

@@ -1,0 +1,75 @@
+// pulvis: the command-line program.
+//
+//   pulvis run SCENE.yaml [--out DIR] [--set key.path=value ...] [--no-vtk] [--quiet]
+//   pulvis check SCENE.yaml [--json] [--set key.path=value ...]
+//
+// Exit codes: 0 ok, 2 bad input (scene or command line), 1 failure during the run.
+
+#include "coupling/check.hpp"
+#include "coupling/run.hpp"
+#include "coupling/scene.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+
+int main(int argc, char** argv) {
+  using namespace pulvis;
+  CLI::App app{"Pulvis: DEM simulation of powder spreading for powder bed fusion"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pulvis 0.1.0");
+
+  std::string              scene_file;
+  std::vector<std::string> overrides;
+  std::string              out_dir;
+  bool                     no_vtk = false, quiet = false, json = false;
+
+  auto* run = app.add_subcommand("run", "Run a scene");
+  run->add_option("scene", scene_file, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  run->add_option("--out,-o", out_dir, "Output directory (default: out/<scene name>)");
+  run->add_option("--set,-s", overrides, "Override a scene key: key.path=value (repeatable)");
+  run->add_flag("--no-vtk", no_vtk, "Write no ParaView files");
+  run->add_flag("--quiet,-q", quiet, "No progress or log lines");
+
+  auto* check = app.add_subcommand("check", "Validate a scene and report what it implies");
+  check->add_option("scene", scene_file, "Scene file (YAML)")->required()->check(CLI::ExistingFile);
+  check->add_option("--set,-s", overrides, "Override a scene key: key.path=value (repeatable)");
+  check->add_flag("--json", json, "Print the report as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    if (quiet) set_log_level(LogLevel::quiet);
+    if (*check) {
+      const auto scene = coupling::load_scene(scene_file, overrides, false);
+      std::cout << (json ? coupling::check_report_json(scene) : coupling::check_report(scene));
+      return 0;
+    }
+    auto scene = coupling::load_scene(scene_file, overrides, true);
+    coupling::RunOptions opt;
+    opt.out_dir = out_dir.empty()
+                      ? std::filesystem::path("out") / std::filesystem::path(scene_file).parent_path().filename()
+                      : std::filesystem::path(out_dir);
+    opt.vtk     = !no_vtk;
+    coupling::run_scene(scene, opt);
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const Error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,218 @@
+#include "coupling/run.hpp"
+
+#include "coupling/series.hpp"
+
+#include "dem/insertion.hpp"
+#include "dem/vtk_output.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+
+namespace pulvis::coupling {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+enum class Phase { settle, spread };
+
+struct Monitor {
+  double ke_per_particle = 0;
+};
+
+std::vector<std::string> series_columns(const dem::Solver& s) {
+  std::vector<std::string> c{"time",           "step",          "phase",
+                             "particles",      "contacts",      "ke_translational",
+                             "ke_rotational",  "ke_per_particle", "max_overlap_fraction",
+                             "removed"};
+  for (const auto& w : s.walls())
+    for (const char* k : {"fx", "fy", "fz"}) c.push_back(w.name() + "_" + k);
+  return c;
+}
+
+std::vector<double> series_row(const dem::Solver& s, Phase phase) {
+  const auto   e = s.energies();
+  const double n = double(s.particles().n_local);
+  std::vector<double> r{s.time(),
+                        double(s.steps()),
+                        phase == Phase::settle ? 0.0 : 1.0,
+                        n,
+                        double(s.n_contacts()),
+                        e.translational,
+                        e.rotational,
+                        n > 0 ? e.kinetic() / n : 0.0,
+                        s.max_overlap_fraction(),
+                        double(s.n_removed())};
+  for (const auto& w : s.walls()) {
+    r.push_back(w.force.x);
+    r.push_back(w.force.y);
+    r.push_back(w.force.z);
+  }
+  return r;
+}
+
+double kinetic_per_particle(const dem::Solver& s) {
+  const auto& p = s.particles();
+  double      k = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    k += 0.5 * p.mass(i) * norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * norm2(p.omega[i]);
+  return p.n_local ? k / double(p.n_local) : 0.0;
+}
+
+Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+
+} // namespace
+
+void run_scene(Scene& scene, const RunOptions& opt) {
+  namespace fs = std::filesystem;
+  fs::create_directories(opt.out_dir);
+  auto& ds = scene.dem;
+
+  const auto   wall_start = std::chrono::steady_clock::now();
+  dem::Solver  solver(ds.settings, std::move(ds.particles), std::move(ds.walls));
+  const double dt = solver.dt();
+  log_info("pulvis: {} particles, {} walls, dt = {:.4g} s, {} steps to t = {:g} s", solver.particles().n_local,
+           solver.walls().size(), dt, long(std::ceil(ds.t_end / dt)), ds.t_end);
+
+  SeriesWriter series((opt.out_dir / "series.csv").string(), series_columns(solver));
+  std::unique_ptr<dem::VtkSeries>              vtk_particles;
+  std::vector<std::unique_ptr<dem::VtkSeries>> vtk_walls;
+  const bool vtk = opt.vtk && ds.output.vtk_interval > 0;
+  if (vtk) {
+    vtk_particles = std::make_unique<dem::VtkSeries>(opt.out_dir, "particles");
+    std::vector<std::string> names;
+    for (const auto& w : solver.walls()) {
+      names.push_back("wall_" + w.name());
+      vtk_walls.push_back(std::make_unique<dem::VtkSeries>(opt.out_dir, names.back()));
+    }
+    dem::write_paraview_script(opt.out_dir, "particles", names);
+  }
+  auto snapshot = [&] {
+    if (!vtk) return;
+    dem::write_particles(*vtk_particles, solver.time(), solver.particles());
+    for (std::size_t k = 0; k < vtk_walls.size(); ++k)
+      dem::write_wall(*vtk_walls[k], solver.time(), solver.walls()[k]);
+  };
+
+  Phase  phase       = ds.phases.settle_max_time > 0 ? Phase::settle : Phase::spread;
+  double settle_end  = 0;
+  if (phase == Phase::spread) solver.start_motion();
+  double motion_end = 0;
+  for (const auto& w : solver.walls()) motion_end = std::max(motion_end, w.motion().end_time());
+
+  const long   check_every = std::max(1L, long(ds.output.interval / dt / 10));
+  double       next_row    = 0, next_vtk = 0;
+  bool         moved       = false;
+  std::string  stop_reason = "end time reached";
+  Progress     progress(ds.t_end);
+  const std::size_t n_start = solver.particles().n_local;
+  long         steps_run = 0;
+  double       particle_steps = 0;
+
+  auto write_summary = [&](const std::string& status, const std::string& diagnosis) {
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    Json j;
+    j["pulvis_version"] = "0.1.0";
+    j["scene"]          = scene.file;
+    j["title"]          = ds.title;
+    j["status"]         = status;
+    if (!diagnosis.empty()) j["diagnosis"] = diagnosis;
+    j["stop_reason"]        = stop_reason;
+    j["simulated_time"]     = solver.time();
+    j["steps"]              = solver.steps();
+    j["wall_time_s"]        = wall_s;
+    j["particle_steps_per_s"] = wall_s > 0 ? particle_steps / wall_s : 0.0;
+    j["time_step"] = {{"chosen_s", dt},
+                      {"automatic", ds.time_step.automatic},
+                      {"rayleigh_time_s", ds.time_step.rayleigh},
+                      {"contact_time_s", ds.time_step.contact_time},
+                      {"max_speed_m_per_s", ds.time_step.max_speed},
+                      {"bound_s", ds.time_step.bound}};
+    j["contact_law"] = {{"normal", dem::to_string(ds.settings.normal)},
+                        {"rolling", dem::to_string(ds.settings.rolling)}};
+    j["settle_end_time"]  = settle_end;
+    j["particles_initial"] = n_start;
+    j["particles_final"]   = solver.particles().n_local;
+    j["particles_removed"] = solver.n_removed();
+    const auto e           = solver.energies();
+    j["final"] = {{"ke_translational", e.translational},
+                  {"ke_rotational", e.rotational},
+                  {"contacts", solver.n_contacts()},
+                  {"max_overlap_fraction", solver.max_overlap_fraction()}};
+    Json walls = Json::array();
+    for (const auto& w : solver.walls())
+      walls.push_back({{"name", w.name()}, {"force", vec_json(w.force)}, {"torque", vec_json(w.torque)},
+                       {"position", vec_json(w.pose().translation)}});
+    j["walls"]        = walls;
+    j["memory_bytes"] = solver.bytes();
+    std::ofstream out(opt.out_dir / "summary.json");
+    out << j.dump(2) << '\n';
+  };
+
+  try {
+    for (;;) {
+      if (solver.time() >= next_row - 0.5 * dt) {
+        series.row(series_row(solver, phase));
+        next_row += ds.output.interval;
+      }
+      if (vtk && solver.time() >= next_vtk - 0.5 * dt) {
+        snapshot();
+        next_vtk += ds.output.vtk_interval;
+      }
+      if (solver.time() >= ds.t_end - 0.5 * dt) break;
+      solver.step();
+      ++steps_run;
+      particle_steps += double(solver.particles().n_local);
+      if (steps_run % check_every == 0) {
+        const double ke = kinetic_per_particle(solver);
+        if (phase == Phase::settle) {
+          moved = moved || ke > ds.phases.settle_ke;
+          if ((moved && ke < ds.phases.settle_ke) || solver.time() >= ds.phases.settle_max_time) {
+            phase      = Phase::spread;
+            settle_end = solver.time();
+            solver.start_motion();
+            log_info("settled at t = {:.4g} s (kinetic energy per particle {:.3g} J); spreading starts",
+                     solver.time(), ke);
+          }
+        } else if (ds.phases.stop_when_static && solver.motion_time() >= motion_end &&
+                   ke < ds.phases.static_ke && solver.particles().n_local > 0) {
+          stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J", ke,
+                                    ds.phases.static_ke);
+          series.row(series_row(solver, phase));
+          snapshot();
+          break;
+        }
+        progress.update(solver.time(), solver.steps(),
+                        fmt::format("{} particles, {} contacts", solver.particles().n_local,
+                                    solver.n_contacts()));
+      }
+    }
+  } catch (const Error& e) {
+    progress.finish(solver.time(), solver.steps());
+    stop_reason = "failed";
+    try {
+      series.row(series_row(solver, phase));
+      snapshot();
+    } catch (...) {
+    }
+    const auto checkpoint = (opt.out_dir / "checkpoint_particles.csv").string();
+    dem::write_particle_file(solver.particles(), checkpoint);
+    write_summary("failed", e.what());
+    throw RunError(fmt::format("{}\noutput so far is in {}; particle checkpoint: {}", e.what(),
+                               opt.out_dir.string(), checkpoint));
+  }
+  progress.finish(solver.time(), solver.steps());
+  dem::write_particle_file(solver.particles(), (opt.out_dir / "final_particles.csv").string());
+  write_summary("ok", "");
+  log_info("done: {} (t = {:.4g} s, {} steps); output in {}", stop_reason, solver.time(),
+           solver.steps(), opt.out_dir.string());
+}
+
+} // namespace pulvis::coupling

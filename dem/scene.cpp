@@ -1,0 +1,506 @@
+#include "dem/scene.hpp"
+
+#include "dem/time_step.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+namespace pulvis::dem {
+
+const char* to_string(NormalLaw law) {
+  switch (law) {
+  case NormalLaw::hertz_viscoelastic: return "hertz_viscoelastic";
+  case NormalLaw::hertz_restitution: return "hertz_restitution";
+  case NormalLaw::linear: return "linear";
+  }
+  return "?";
+}
+
+const char* to_string(RollingLaw law) {
+  switch (law) {
+  case RollingLaw::none: return "none";
+  case RollingLaw::constant_torque: return "constant_torque";
+  case RollingLaw::elastic_plastic: return "elastic_plastic";
+  }
+  return "?";
+}
+
+namespace {
+
+using MaterialIndex = std::map<std::string, std::uint16_t>;
+
+Domain read_domain(const SceneNode& n) {
+  Domain d;
+  d.lower = n.vector("lower");
+  d.upper = n.vector("upper");
+  for (int k = 0; k < 3; ++k)
+    if (!(d.upper[k] > d.lower[k]))
+      n.fail("upper", fmt::format("must exceed lower in every direction (axis {}: {:g} <= {:g})",
+                                  "xyz"[k], d.upper[k], d.lower[k]));
+  if (n.has("periodic")) {
+    const auto p = n.child("periodic").items();
+    if (p.size() != 3) n.fail("periodic", "expected three booleans [x, y, z]");
+    for (int k = 0; k < 3; ++k) {
+      const std::string s = p[k].as_text();
+      if (s != "true" && s != "false") p[k].fail("", "expected true or false");
+      d.periodic[k] = s == "true";
+    }
+  }
+  n.finish();
+  return d;
+}
+
+Material read_material(const SceneNode& n, const std::string& name, NormalLaw law) {
+  Material m;
+  m.name             = name;
+  m.density          = n.number("density", Range::positive());
+  m.youngs_modulus   = n.number("youngs_modulus", Range::positive());
+  m.poisson_ratio    = n.number("poisson_ratio", 0.3, Range{-1.0, 0.5, true, true});
+  m.friction         = n.number("friction", 0.5, Range::non_negative());
+  m.rolling_friction = n.number("rolling_friction", 0.0, Range::non_negative());
+  m.normal_stiffness = n.number("normal_stiffness", 0.0, Range::non_negative());
+  m.tangential_stiffness_ratio = n.number("tangential_stiffness_ratio", 2.0 / 7.0, Range::positive());
+  if (n.has("restitution") && n.has("damping_constant"))
+    n.fail("damping_constant", "give either restitution or damping_constant, not both");
+  m.damping.restitution = n.number("restitution", -1.0, Range{0.0, 1.0, true, false});
+  m.damping.constant_a  = n.number("damping_constant", -1.0, Range::non_negative());
+  m.damping.reference_speed    = n.number("restitution_speed", 0.1, Range::positive());
+  m.damping.reference_diameter = n.number("restitution_diameter", 0.0, Range::non_negative());
+  if (law == NormalLaw::hertz_viscoelastic && m.damping.restitution > 0 &&
+      m.damping.reference_diameter <= 0)
+    n.fail("restitution", "hertz_viscoelastic derives A from the restitution at a reference "
+                          "pair: also give restitution_diameter [m] (and restitution_speed [m/s])");
+  if (law != NormalLaw::hertz_viscoelastic && m.damping.constant_a >= 0)
+    n.fail("damping_constant", "only the hertz_viscoelastic law takes a damping constant A; "
+                               "give restitution instead");
+  if (law == NormalLaw::linear && m.normal_stiffness <= 0)
+    n.fail("normal_stiffness", "the linear law needs normal_stiffness [N/m] > 0");
+  n.finish();
+  return m;
+}
+
+std::vector<MotionComponent> read_motion(const SceneNode& wall) {
+  std::vector<MotionComponent> parts;
+  if (!wall.has("motion")) return parts;
+  for (const auto& m : wall.list("motion")) {
+    const std::string type =
+        m.choice("type", {"linear", "rotation", "vibration", "lowering"});
+    const double start = m.number("start", 0.0, Range::non_negative());
+    const double stop  = m.number("stop", kForever, Range::non_negative());
+    if (m.has("stop") && !(stop > start)) m.fail("stop", "must be later than start");
+    if (type == "linear") {
+      parts.push_back(LinearMotion{m.vector("velocity"), start, stop});
+    } else if (type == "rotation") {
+      const Vec3 axis = m.vector("axis");
+      if (norm(axis) == 0) m.fail("axis", "must not be the zero vector");
+      parts.push_back(RotationMotion{normalized(axis), m.vector("center"),
+                                     m.number("angular_velocity"), start, stop});
+    } else if (type == "vibration") {
+      const Vec3 dir = m.vector("direction");
+      if (norm(dir) == 0) m.fail("direction", "must not be the zero vector");
+      parts.push_back(VibrationMotion{normalized(dir), m.number("amplitude", Range::positive()),
+                                      m.number("frequency", Range::positive()), start, stop});
+    } else {
+      parts.push_back(LoweringMotion{m.number("depth", Range::positive()), start,
+                                     m.number("duration", Range::positive())});
+    }
+    m.finish();
+  }
+  return parts;
+}
+
+std::uint16_t material_of(const SceneNode& n, const MaterialIndex& mats) {
+  const std::string name = n.text("material");
+  auto              it   = mats.find(name);
+  if (it == mats.end()) {
+    std::set<std::string> known;
+    for (const auto& [k, v] : mats) known.insert(k);
+    const std::string guess = did_you_mean(name, known);
+    std::string       list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    n.fail("material", fmt::format("unknown material; defined: {}{}", list,
+                                   guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
+  }
+  return it->second;
+}
+
+PlaneGeometry plane_display(PlaneGeometry g, const Domain& d) {
+  const Vec3 mid = (d.lower + d.upper) * 0.5, len = d.length();
+  g.display_center = mid - g.normal * dot(mid - g.point, g.normal);
+  int axis = -1;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(std::abs(g.normal[k]) - 1) < 1e-12) axis = k;
+  if (axis >= 0) {
+    Vec3 u, v;
+    u[(axis + 1) % 3] = 0.5 * len[(axis + 1) % 3];
+    v[(axis + 2) % 3] = 0.5 * len[(axis + 2) % 3];
+    g.display_u = u;
+    g.display_v = v;
+  } else {
+    const Vec3 t = std::abs(g.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const double h = 0.5 * norm(len);
+    g.display_u    = normalized(cross(g.normal, t)) * h;
+    g.display_v    = normalized(cross(g.normal, g.display_u)) * h;
+  }
+  return g;
+}
+
+Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats, const Domain& d) {
+  const std::string name = n.text("name", fmt::format("wall{}", index));
+  const std::string type = n.choice("type", {"plane", "box", "cylinder", "mesh"});
+  const auto        mat  = material_of(n, mats);
+  WallGeometry      geom;
+  if (type == "plane") {
+    PlaneGeometry g;
+    g.point             = n.vector("point");
+    const Vec3 normal   = n.vector("normal");
+    if (norm(normal) == 0) n.fail("normal", "must not be the zero vector");
+    g.normal = normalized(normal);
+    geom     = plane_display(g, d);
+  } else if (type == "box") {
+    BoxGeometry g{n.vector("lower"), n.vector("upper")};
+    for (int k = 0; k < 3; ++k)
+      if (!(g.upper[k] > g.lower[k]))
+        n.fail("upper", fmt::format("must exceed lower along {} (box would be empty)", "xyz"[k]));
+    geom = g;
+  } else if (type == "cylinder") {
+    CylinderGeometry g;
+    g.base          = n.vector("base");
+    const Vec3 axis = n.vector("axis");
+    if (norm(axis) == 0) n.fail("axis", "must not be the zero vector");
+    g.axis   = normalized(axis);
+    g.radius = n.number("radius", Range::positive());
+    g.length = n.number("length", Range::positive());
+    geom     = g;
+  } else {
+    const std::string file   = n.file_path("file");
+    const double      scale  = n.number("scale", 1.0, Range::positive());
+    const Vec3        offset = n.vector("offset", Vec3{});
+    geom                     = MeshGeometry::from_stl(file, scale, offset);
+  }
+  WallMotion motion;
+  try {
+    motion = WallMotion(read_motion(n));
+  } catch (const Error& e) {
+    n.fail("motion", e.what());
+  }
+  n.finish();
+  return Wall(name, std::move(geom), mat, std::move(motion));
+}
+
+/// Axis-aligned bounds of a wall at rest (body frame = world frame at t = 0).
+void wall_bounds(const Wall& w, Vec3& lo, Vec3& hi) {
+  std::vector<Vec3>                         pts;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  wall_surface(w.geometry(), pts, tris);
+  lo = hi = pts.at(0);
+  for (const auto& p : pts)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+}
+
+bool boxes_overlap(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
+  for (int k = 0; k < 3; ++k)
+    if (a1[k] <= b0[k] || b1[k] <= a0[k]) return false;
+  return true;
+}
+
+SizeDistribution read_distribution(const SceneNode& n) {
+  SizeDistribution  s;
+  const std::string kind =
+      n.choice("distribution", {"constant", "normal", "lognormal", "table"});
+  using K = SizeDistribution::Kind;
+  if (kind == "constant") {
+    s.kind     = K::constant;
+    s.diameter = n.number("value", Range::positive());
+  } else if (kind == "normal") {
+    s.kind    = K::normal;
+    s.mean    = n.number("mean", Range::positive());
+    s.std_dev = n.number("std", Range::non_negative());
+  } else if (kind == "lognormal") {
+    s.kind   = K::lognormal;
+    s.median = n.number("median", Range::positive());
+    s.sigma  = n.number("sigma", Range::non_negative());
+  } else {
+    s.kind            = K::table;
+    s.table_by_volume = n.choice("basis", {"volume", "number"}, "volume") == "volume";
+    const std::string unit = n.choice("unit", {"m", "um"}, "m");
+    read_size_table(n.file_path("file"), s, unit == "um");
+  }
+  s.min = n.number("min", 0.0, Range::non_negative());
+  s.max = n.number("max", std::numeric_limits<double>::infinity(), Range::positive());
+  n.finish();
+  return s;
+}
+
+/// Chooses or checks the time step from the stiffest contact the scene can have: the smallest
+/// particles, at the largest expected speed (time_step.hpp).
+void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<bool>& particle_mat,
+                      double d_min, double d_max, double v_insert) {
+  auto&       st = scene.settings;
+  auto&       ts = scene.time_step;
+  ts.smallest_diameter = d_min;
+  ts.largest_diameter  = d_max;
+  // Largest expected impact speed: walls, free fall across the domain, insertion velocity.
+  double v = std::sqrt(2 * norm(st.gravity) * st.domain.length().z);
+  v        = std::max(v, v_insert);
+  for (const auto& w : scene.walls) {
+    Vec3 centre;
+    for (const auto& part : w.motion().parts())
+      if (const auto* r = std::get_if<RotationMotion>(&part)) centre = r->center;
+    v = std::max(v, w.motion().max_speed(wall_reach(w.geometry(), centre)));
+  }
+  v            = std::max(v, 1e-3);
+  ts.max_speed = time.number("max_speed", v, Range::positive());
+
+  const double r      = 0.5 * d_min;
+  double       t_r    = INFINITY, t_c = INFINITY;
+  for (std::size_t a = 0; a < st.materials.size(); ++a) {
+    if (!particle_mat[a]) continue;
+    const Material& ma   = st.materials[a];
+    const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    if (st.normal != NormalLaw::linear)
+      t_r = std::min(t_r, rayleigh_time(r, ma.density, ma.youngs_modulus, ma.poisson_ratio));
+    auto contact = [&](const Material& mb, double m_star, double r_star) {
+      if (st.normal == NormalLaw::linear)
+        return linear_contact_time(m_star, 1.0 / (1.0 / ma.normal_stiffness + 1.0 / mb.normal_stiffness));
+      return hertz_contact_time(m_star, r_star, effective_youngs(ma, mb), ts.max_speed);
+    };
+    for (std::size_t b = 0; b < st.materials.size(); ++b)
+      if (particle_mat[b]) {
+        const Material& mb = st.materials[b];
+        const double mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        t_c = std::min(t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r));
+      }
+    for (const auto& w : scene.walls) t_c = std::min(t_c, contact(st.materials[w.material()], mass, r));
+  }
+  ts.rayleigh     = std::isfinite(t_r) ? t_r : 0;
+  ts.contact_time = t_c;
+  const double fraction =
+      time.number("rayleigh_fraction", kDefaultRayleighFraction, Range{0.0, kMaxRayleighFraction, true, false});
+  const double auto_dt = std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / kMinStepsPerContact);
+  ts.bound = std::min(std::isfinite(t_r) ? kMaxRayleighFraction * t_r : INFINITY,
+                      t_c / kMinStepsPerContactUser);
+  ts.automatic = !time.has("step") || time.text("step") == "auto";
+  if (ts.automatic) {
+    ts.chosen = auto_dt;
+  } else {
+    ts.chosen = time.number("step", Range::positive());
+    if (ts.chosen > ts.bound)
+      time.fail("step", fmt::format(
+          "above the stable bound {:.4g} s (= min({:g} x Rayleigh time {:.4g} s, Hertz contact "
+          "time {:.4g} s at {:.3g} m/s / {:g}) for the smallest particle, d = {:.3g} m); "
+          "use a step <= {:.4g} s or 'auto' ({:.4g} s)",
+          ts.bound, kMaxRayleighFraction, t_r, t_c, ts.max_speed, kMinStepsPerContactUser, d_min,
+          ts.bound, auto_dt));
+  }
+  st.dt = ts.chosen;
+}
+
+} // namespace
+
+DemScene read_dem_scene(const SceneNode& root, bool insert) {
+  DemScene scene;
+  scene.title = root.text("title", "");
+  auto& st    = scene.settings;
+
+  // Contact laws first: materials are validated against them.
+  if (auto c = root.optional_child("contact")) {
+    const std::string normal = c->choice(
+        "normal", {"hertz_viscoelastic", "hertz_restitution", "linear"}, "hertz_viscoelastic");
+    st.normal  = normal == "hertz_viscoelastic" ? NormalLaw::hertz_viscoelastic
+                 : normal == "hertz_restitution" ? NormalLaw::hertz_restitution
+                                                 : NormalLaw::linear;
+    const std::string rolling =
+        c->choice("rolling", {"none", "constant_torque", "elastic_plastic"}, "none");
+    st.rolling = rolling == "none"              ? RollingLaw::none
+                 : rolling == "constant_torque" ? RollingLaw::constant_torque
+                                                : RollingLaw::elastic_plastic;
+    st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range{0.0, 1.0, true, false});
+    c->finish();
+  }
+
+  MaterialIndex mats;
+  const auto    mat_node = root.child("materials");
+  for (const auto& name : mat_node.keys()) {
+    const auto node = mat_node.entry(name);
+    if (!node.is_map()) mat_node.fail(name, "a material is a map of properties");
+    mats[name] = std::uint16_t(st.materials.size());
+    st.materials.push_back(read_material(node, name, st.normal));
+  }
+  if (st.materials.empty()) root.fail("materials", "define at least one material");
+
+  st.domain  = read_domain(root.child("domain"));
+  st.gravity = root.vector("gravity", Vec3{0, 0, -9.81});
+
+  // Walls.
+  if (root.has("walls")) {
+    const auto list = root.list("walls");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      scene.walls.push_back(read_wall(list[k], k, mats, st.domain));
+      for (std::size_t o = 0; o + 1 < scene.walls.size(); ++o)
+        if (scene.walls[o].name() == scene.walls.back().name())
+          list[k].fail("name", "another wall has this name");
+    }
+  }
+
+  // Particles: region fills and files.
+  std::uint32_t next_id = 0;
+  double        d_min = INFINITY, d_max = 0, v_insert = 0;
+  std::vector<std::pair<Vec3, Vec3>> regions;
+  std::vector<bool>                  particle_mat(st.materials.size(), false);
+  const auto    plist = root.list("particles");
+  for (std::size_t k = 0; k < plist.size(); ++k) {
+    const auto&   n   = plist[k];
+    const auto    mat = material_of(n, mats);
+    const double  rho = st.materials[mat].density;
+    particle_mat[mat] = true;
+    InsertionReport rep;
+    rep.name     = n.text("name", fmt::format("particles[{}]", k));
+    rep.material = st.materials[mat].name;
+    if (n.has("file")) {
+      const std::string file = n.file_path("file");
+      n.finish();
+      ParticleStore tmp;
+      std::uint32_t tmp_id = 0;
+      read_particle_file(tmp, file, mat, rho, tmp_id);
+      for (std::size_t i = 0; i < tmp.n_local; ++i) {
+        d_min = std::min(d_min, 2 * tmp.radius[i]);
+        d_max = std::max(d_max, 2 * tmp.radius[i]);
+        v_insert = std::max(v_insert, norm(tmp.v[i]));
+        if (insert) scene.particles.add(tmp.x[i], tmp.v[i], tmp.radius[i], rho, mat, next_id++);
+        rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
+      }
+      rep.estimated_count = double(tmp.n_local);
+      rep.result.placed   = insert ? tmp.n_local : 0;
+      scene.insertions.push_back(rep);
+      continue;
+    }
+    RegionFill fill;
+    fill.name     = rep.name;
+    fill.material = mat;
+    fill.density  = rho;
+    const auto region = n.child("region");
+    fill.lower        = region.vector("lower");
+    fill.upper        = region.vector("upper");
+    for (int d = 0; d < 3; ++d)
+      if (!(fill.upper[d] > fill.lower[d]))
+        region.fail("upper", fmt::format("must exceed lower along {} (the region is empty)", "xyz"[d]));
+    for (int d = 0; d < 3; ++d)
+      if (!st.domain.periodic[d] &&
+          (fill.lower[d] < st.domain.lower[d] || fill.upper[d] > st.domain.upper[d]))
+        region.fail("lower", fmt::format("the region must lie inside the domain along {}", "xyz"[d]));
+    region.finish();
+    for (const auto& [lo, hi] : regions)
+      if (boxes_overlap(lo, hi, fill.lower, fill.upper))
+        n.fail("region", "overlaps the region of an earlier particles entry");
+    regions.emplace_back(fill.lower, fill.upper);
+    for (const auto& w : scene.walls) {
+      Vec3 lo, hi;
+      wall_bounds(w, lo, hi);
+      const bool is_plane = std::holds_alternative<PlaneGeometry>(w.geometry());
+      if (is_plane) {
+        const auto& g = std::get<PlaneGeometry>(w.geometry());
+        for (int c = 0; c < 8; ++c) {
+          const Vec3 corner{c & 1 ? fill.upper.x : fill.lower.x, c & 2 ? fill.upper.y : fill.lower.y,
+                            c & 4 ? fill.upper.z : fill.lower.z};
+          if (dot(corner - g.point, g.normal) < 0)
+            n.fail("region", fmt::format("reaches behind the plane wall '{}'", w.name()));
+        }
+      } else if (!std::holds_alternative<MeshGeometry>(w.geometry()) &&
+                 boxes_overlap(lo, hi, fill.lower, fill.upper)) {
+        n.fail("region", fmt::format("overlaps wall '{}'", w.name()));
+      }
+    }
+    if (n.has("count") == n.has("bulk_volume"))
+      n.fail("count", "give exactly one of count and bulk_volume");
+    fill.count       = n.integer("count", -1, 1, 100000000);
+    fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
+    fill.velocity    = n.vector("velocity", Vec3{});
+    fill.seed        = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
+    fill.attempts    = int(n.integer("attempts", 5000, 1, 10000000));
+    const auto dist_node = n.child("diameter");
+    std::optional<DiameterSampler> sampler;
+    try {
+      sampler.emplace(read_distribution(dist_node));
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find(':') != std::string::npos &&
+          std::string(e.what()).rfind(dist_node.file(), 0) == 0)
+        throw;
+      dist_node.fail("distribution", e.what());
+    }
+    n.finish();
+    d_min    = std::min(d_min, sampler->smallest());
+    d_max    = std::max(d_max, sampler->largest());
+    v_insert = std::max(v_insert, norm(fill.velocity));
+    const double mean_v = sampler->mean_volume();
+    rep.estimated_count = fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v;
+    rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
+    if (insert) {
+      rep.result = fill_region(scene.particles, fill, *sampler, next_id, scene.walls, st.domain);
+      rep.volume = rep.result.volume;
+    }
+    scene.insertions.push_back(rep);
+  }
+  for (const auto& r : scene.insertions) scene.estimated_particles += r.estimated_count;
+  scene.inserted = insert;
+
+  // Time: end, step and the checks on it.
+  const auto time = root.child("time");
+  scene.t_end     = time.number("end", Range::positive());
+  choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
+  time.finish();
+
+  // Neighbour list skin.
+  st.skin = 0.25 * d_min;
+  if (auto nb = root.optional_child("neighbor")) {
+    st.skin = nb->number("skin", st.skin, Range::positive());
+    nb->finish();
+  }
+
+  if (auto ph = root.optional_child("phases")) {
+    if (auto s = ph->optional_child("settle")) {
+      scene.phases.settle_max_time = s->number("max_time", Range::non_negative());
+      scene.phases.settle_ke = s->number("kinetic_energy_per_particle", 1e-15, Range::positive());
+      s->finish();
+    }
+    if (auto s = ph->optional_child("static")) {
+      scene.phases.stop_when_static = s->boolean("stop", true);
+      scene.phases.static_ke = s->number("kinetic_energy_per_particle", 1e-15, Range::positive());
+      s->finish();
+    }
+    ph->finish();
+  }
+  if (auto out = root.optional_child("output")) {
+    scene.output.interval = out->number("interval", std::min(1e-3, scene.t_end / 100), Range::positive());
+    scene.output.vtk_interval = out->number("vtk_interval", scene.t_end / 50, Range::non_negative());
+    out->finish();
+  } else {
+    scene.output.interval     = std::min(1e-3, scene.t_end / 100);
+    scene.output.vtk_interval = scene.t_end / 50;
+  }
+  return scene;
+}
+
+} // namespace pulvis::dem
+
+namespace pulvis::dem {
+
+double estimate_memory(const DemScene& scene, double n) {
+  // Per owned particle: the SoA fields, the position at the last list build, about 8 listed
+  // pairs (index + history), the cell scratch, per-wall history, ~15 % ghosts in thin periodic
+  // layers; measured sizes, see docs/performance.md.
+  const double fields = ParticleStore{}.bytes() + sizeof(Vec3);
+  const double pairs  = 8.0 * (sizeof(std::uint32_t) + sizeof(ContactHistory));
+  const double cells  = 3.0 * sizeof(std::uint32_t);
+  double       walls  = 0;
+  for (const auto& w : scene.walls) walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
+  return n * (1.15 * fields + pairs + cells + walls);
+}
+
+} // namespace pulvis::dem
