@@ -145,6 +145,9 @@ void run_scene(Scene& scene, const RunOptions& opt) {
     j["final"] = {{"ke_translational", e.translational},
                   {"ke_rotational", e.rotational},
                   {"contacts", solver.n_contacts()},
+                  {"listed_pairs", solver.neighbors().n_pairs()},
+                  {"list_builds", solver.neighbors().n_builds()},
+                  {"ghosts", solver.particles().n_ghost()},
                   {"max_overlap_fraction", solver.max_overlap_fraction()}};
     Json walls = Json::array();
     for (const auto& w : solver.walls())

@@ -3,8 +3,8 @@
 # A strip of the powder bed 0.75 mm wide (periodic in y) and 5 mm long. Powder with a bulk particle
 # volume of 0.7 mm^3 is inserted in front of the blade, settles under gravity, and is then spread by
 # the blade moving at v = 50 mm/s with a gap of 100 um over the plate. Variants, one flag each:
-#   --set walls.1.motion.0.velocity=[0.01,0,0] --set walls.1.motion.0.stop=0.58    (10 mm/s)
-#   --set walls.1.motion.0.velocity=[0.25,0,0] --set walls.1.motion.0.stop=0.0232  (250 mm/s)
+#   --set walls.1.motion.0.velocity=[0.01,0,0] --set walls.1.motion.0.stop=0.55    (10 mm/s)
+#   --set walls.1.motion.0.velocity=[0.25,0,0] --set walls.1.motion.0.stop=0.022   (250 mm/s)
 #   or the ready-made files scene_v10.yaml, scene_v250.yaml, scene_E1e6.yaml beside this one.
 # All values SI. Material parameters other than E0* are representative, not from the chapter.
 pulvis: 1

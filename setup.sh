@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Pulvis setup: installs the Debian packages the project needs (skipping what is present),
+# configures and builds (Release), then optionally runs the default scene or the test suite.
+#
+#   ./setup.sh            install + build
+#   ./setup.sh --run      install + build + run the default scene (output in out/)
+#   ./setup.sh --test     install + build + run the tests (ctest)
+#
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores).
+set -euo pipefail
+cd "$(dirname "$0")"
+
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+DEFAULT_SCENE=cases/blade_spreading/scene.yaml
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libvtk9-dev libeigen3-dev libhdf5-openmpi-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-matplotlib
+  liggghts
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present"
+fi
+
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$BUILD_DIR" -j "$JOBS"
+
+case "${1:-}" in
+  --run)
+    shift
+    exec "$BUILD_DIR/pulvis" run "$DEFAULT_SCENE" --out out/blade_spreading "$@"
+    ;;
+  --test)
+    cd "$BUILD_DIR"
+    exec ctest --output-on-failure -j "$JOBS" -LE benchmark
+    ;;
+  "") ;;
+  *) echo "setup: unknown option $1 (use --run or --test)" >&2; exit 2 ;;
+esac

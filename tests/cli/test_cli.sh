@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The program's contract: --help works, bad input exits 2 with file:line, a good check exits 0.
+set -u
+pulvis=$1
+src=$2
+tmp=$(mktemp -d)
+fail=0
+expect() { # expect CODE description command...
+  local code=$1 what=$2; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"; local got=$?
+  if [ "$got" != "$code" ]; then echo "FAIL: $what: exit $got, expected $code"; cat "$tmp/err"; fail=1; else echo "ok: $what"; fi
+}
+expect 0 "--help" "$pulvis" --help
+expect 0 "check of the default scene" "$pulvis" check "$src/cases/blade_spreading/scene.yaml"
+expect 0 "check --json" "$pulvis" check --json "$src/cases/blade_spreading/scene.yaml"
+grep -q '"chosen_step_s"' "$tmp/out" || { echo "FAIL: json lacks chosen_step_s"; fail=1; }
+sed 's/poisson_ratio: 0.4/poisson_ration: 0.4/' "$src/cases/blade_spreading/scene.yaml" > "$tmp/bad.yaml"
+cp "$src/cases/blade_spreading/pa12_psd.csv" "$tmp/"
+expect 2 "unknown key" "$pulvis" check "$tmp/bad.yaml"
+grep -q "bad.yaml:[0-9]*:[0-9]*: unknown key 'materials.pa12.poisson_ration' (did you mean 'poisson_ratio'?)" "$tmp/err" \
+  || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+expect 2 "time step above the bound" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set time.step=1e-3
+expect 2 "unknown subcommand" "$pulvis" frobnicate
+expect 2 "missing file" "$pulvis" check "$tmp/none.yaml"
+rm -rf "$tmp"
+exit $fail

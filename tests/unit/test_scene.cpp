@@ -1,0 +1,124 @@
+// Scene validation: every bad input stops before the run with file:line, key, value and what is
+// allowed (InputError, exit code 2 in the program).
+#include "coupling/scene.hpp"
+
+#include "base/error.hpp"
+#include "base/scene_node.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace pulvis;
+
+namespace {
+const char* kGood = R"(pulvis: 1
+domain:
+  lower: [0, 0, 0]
+  upper: [1.0e-3, 1.0e-3, 2.0e-3]
+  periodic: [true, true, false]
+materials:
+  powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, restitution: 0.5, restitution_diameter: 50e-6}
+particles:
+  - material: powder
+    region: {lower: [0, 0, 0.1e-3], upper: [1.0e-3, 1.0e-3, 1.9e-3]}
+    count: 50
+    diameter: {distribution: constant, value: 50e-6}
+walls:
+  - {name: floor, type: plane, point: [0, 0, 0], normal: [0, 0, 1], material: powder}
+time:
+  end: 0.01
+)";
+
+std::string write_scene(const std::string& text, const std::string& name = "scene.yaml") {
+  const auto dir = std::filesystem::temp_directory_path() / "pulvis_test_scene";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+/// The message of the InputError thrown when loading `text` with `overrides`.
+std::string error_of(const std::string& text, std::vector<std::string> overrides = {}) {
+  try {
+    (void)coupling::load_scene(write_scene(text), overrides, false);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+} // namespace
+
+TEST(Scene, GoodSceneLoadsAndInserts) {
+  const auto scene = coupling::load_scene(write_scene(kGood), {}, true);
+  EXPECT_EQ(scene.dem.particles.n_local, 50u);
+  EXPECT_GT(scene.dem.settings.dt, 0);
+  EXPECT_LE(scene.dem.settings.dt, scene.dem.time_step.bound);
+}
+
+TEST(Scene, UnknownKeyNamesLineAndSuggestion) {
+  const auto msg = error_of(replace(kGood, "poisson_ratio: 0.3", "poison_ratio: 0.3"));
+  EXPECT_NE(msg.find("scene.yaml:7:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("materials.powder.poison_ratio"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'poisson_ratio'"), std::string::npos) << msg;
+}
+
+TEST(Scene, WrongTypeAndRange) {
+  auto msg = error_of(replace(kGood, "density: 1000", "density: heavy"));
+  EXPECT_NE(msg.find("materials.powder.density = heavy"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected a number"), std::string::npos) << msg;
+  msg = error_of(replace(kGood, "density: 1000", "density: -5"));
+  EXPECT_NE(msg.find("must be a number > 0"), std::string::npos) << msg;
+  msg = error_of(replace(kGood, "value: 50e-6", "value: 0"));
+  EXPECT_NE(msg.find("value = 0"), std::string::npos) << msg;
+}
+
+TEST(Scene, EmptyAndOverlappingRegions) {
+  auto msg = error_of(replace(kGood, "upper: [1.0e-3, 1.0e-3, 1.9e-3]", "upper: [1.0e-3, 1.0e-3, 0.1e-3]"));
+  EXPECT_NE(msg.find("region is empty"), std::string::npos) << msg;
+  const std::string two = replace(kGood, "walls:", R"(  - material: powder
+    region: {lower: [0, 0, 1.0e-3], upper: [1.0e-3, 1.0e-3, 1.5e-3]}
+    count: 5
+    diameter: {distribution: constant, value: 50e-6}
+walls:)");
+  msg = error_of(two);
+  EXPECT_NE(msg.find("overlaps the region of an earlier"), std::string::npos) << msg;
+  msg = error_of(replace(kGood, "point: [0, 0, 0]", "point: [0, 0, 0.5e-3]"));
+  EXPECT_NE(msg.find("behind the plane wall 'floor'"), std::string::npos) << msg;
+}
+
+TEST(Scene, TimeStepAboveBoundIsRefusedWithTheBound) {
+  const auto scene = coupling::load_scene(write_scene(kGood), {}, false);
+  const double bound = scene.dem.time_step.bound;
+  const auto   msg   = error_of(kGood, {fmt::format("time.step={:g}", 1.5 * bound)});
+  EXPECT_NE(msg.find("above the stable bound"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(set on the command line)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(fmt::format("{:.4g}", bound)), std::string::npos) << msg;
+  EXPECT_NO_THROW((void)coupling::load_scene(write_scene(kGood), {fmt::format("time.step={:g}", 0.5 * bound)}, false));
+}
+
+TEST(Scene, UnknownMaterialAndChoice) {
+  auto msg = error_of(replace(kGood, "- material: powder", "- material: powdr"));
+  EXPECT_NE(msg.find("did you mean 'powder'"), std::string::npos) << msg;
+  msg = error_of(replace(kGood, "type: plane", "type: plain"));
+  EXPECT_NE(msg.find("must be one of plane, box, cylinder, mesh (did you mean 'plane'?)"), std::string::npos) << msg;
+}
+
+TEST(Scene, OverrideOfMissingPathAndBadSyntax) {
+  auto msg = error_of(kGood, {"time.ends=3"});
+  EXPECT_NE(msg.find("unknown key 'time.ends'"), std::string::npos) << msg;
+  msg = error_of(kGood, {"noequals"});
+  EXPECT_NE(msg.find("expected key.path=value"), std::string::npos) << msg;
+}
+
+TEST(Scene, DidYouMean) {
+  EXPECT_EQ(did_you_mean("frction", {"friction", "density"}), "friction");
+  EXPECT_EQ(did_you_mean("zzzzzz", {"friction", "density"}), "");
+}
