@@ -10,12 +10,20 @@
 /// contact of an adjacent triangle with the same closest point exists (no double counting on
 /// shared edges). The result equals the analytic plane for any flat triangulation.
 ///
-/// Precisely: a candidate closest point q (of a triangle within r of the centre) is kept only if
-/// no other candidate triangle that contains q is strictly nearer to the centre. Since the
-/// distance restricted to one triangle is convex, the kept points are the local minima of the
-/// distance over the mesh: one contact on a flat or convex surface, one per face in a concave
-/// crease. The test is geometric (containment within a tolerance of 1e-9 r), so it needs no
-/// adjacency and also holds for meshes whose coincident vertices were not merged.
+/// Precisely: the closest points of the triangles within r of the centre are taken nearest
+/// first and grouped, a point within 1e-5 r of a group's first point joining that group (the
+/// same contact reached through several triangles, or found again after round-off). A group is a
+/// contact unless its point lies on another touching triangle whose own closest point is
+/// elsewhere: that triangle is then nearer (its closest point is unique), and the group's point
+/// is the shadow of its contact. Since the distance restricted to one triangle is convex, the
+/// contacts are the local minima of the distance over the mesh: one on a flat or convex surface,
+/// one per face in a concave crease. A group with a point in a face interior takes the face's
+/// plane as the contact plane, exactly as PlaneGeometry does (a point found on an edge or vertex
+/// would tilt the normal by its round-off divided by the distance). The test is geometric, so it
+/// needs no adjacency and also holds for meshes whose coincident vertices were not merged. With
+/// the 1e-5 r tolerance a shadow is at least 5e-11 r nearer, far above round-off even for
+/// triangles 1e5 r large; two true contacts closer than that only occur in a concave crease that
+/// is flat to within 1e-5 rad, which then acts as flat.
 ///
 /// The mesh is a surface, not a solid: a centre that crossed it is pushed to the side it is on.
 ///
