@@ -16,7 +16,8 @@
 /// Tangential (Cundall-Strack spring with history, Mindlin stiffness k_t = 8 G* a for Hertz):
 /// the stored spring is rotated into the current tangent plane keeping its length (Luding, Granul.
 /// Matter 10, 235 (2008), eq. 17), incremented by v_t dt, F_t = -k_t s - gamma_t v_t, and limited
-/// to mu F_n (Coulomb); when sliding the spring is reset to s = -(F_t + gamma_t v_t)/k_t.
+/// to mu F_n (Coulomb); when sliding the spring is reset to s = -F_t/k_t (elastic part only, so
+/// that the next trial force still opposes the slip when k_t and gamma_t change with the overlap).
 /// gamma_t = A k_t (viscoelastic) or eta sqrt(m* k_t) (the others).
 ///
 /// Rolling resistance (torque about the tangent axes, omega_r = tangential part of w_i - w_j):
@@ -133,7 +134,13 @@ struct CoulombSpring {
     const double fmax = p.mu * nf.force;
     if (f2 > fmax * fmax) {
       f_t = f2 > 0 ? f_t * (fmax / std::sqrt(f2)) : Vec3{};
-      spring = nf.k_t > 0 ? -(f_t + nf.gamma_t * v_t) / nf.k_t : Vec3{};
+      // Fix (verification, tests/verification/test_oblique.cpp): the spring keeps only the elastic
+      // part of the limited force, s = -F_t/k_t (as LIGGGHTS does). Resetting it to
+      // -(F_t + gamma_t v_t)/k_t made s point along the slip when gamma_t |v_t| > mu F_n (start of
+      // a fast sliding contact); with k_t = 8 G* a and gamma_t growing as the overlap grows, the
+      // next trial force -k_t s - gamma_t v_t then pointed along the slip, so friction pushed the
+      // sphere forward (tangential impulse 6-12 % below mu J_n in gross sliding with damping).
+      spring = nf.k_t > 0 ? -f_t / nf.k_t : Vec3{};
     }
     return f_t;
   }

@@ -61,6 +61,17 @@ void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells,
 bool is_zero(const ContactHistory& h) {
   return norm2(h.spring) == 0 && norm2(h.rolling) == 0;
 }
+
+/// Fix (verification, tests/verification/test_periodic.cpp): a pair's history is stored as seen
+/// from the pair's first particle i (spring = displacement of i relative to j, rolling = torque on
+/// i); seen from j both change sign. A pair is listed as (lower index, higher index) for owned
+/// partners but as (lower id, ghost of higher id) across a periodic face, and the cell sort
+/// reorders particles at every build, so the same pair can be listed the other way round after a
+/// rebuild. The saved history is therefore kept in a canonical orientation (that of the lower id)
+/// and turned back to the orientation of the new list on restore.
+ContactHistory oriented(const ContactHistory& h, std::uint32_t id_first, std::uint32_t id_second) {
+  return id_first < id_second ? h : ContactHistory{-h.spring, -h.rolling};
+}
 } // namespace
 
 void NeighborList::save_history(const ParticleStore& p) {
@@ -68,7 +79,9 @@ void NeighborList::save_history(const ParticleStore& p) {
   if (offsets_.size() != p.n_local + 1) return;
   for (std::size_t i = 0; i < p.n_local; ++i)
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
-      if (!is_zero(history_[k])) saved_.push_back({pair_key(p.id[i], p.id[partner_[k]]), history_[k]});
+      if (!is_zero(history_[k]))
+        saved_.push_back({pair_key(p.id[i], p.id[partner_[k]]),
+                          oriented(history_[k], p.id[i], p.id[partner_[k]])});
   std::sort(saved_.begin(), saved_.end(),
             [](const Saved& a, const Saved& b) { return a.key < b.key; });
 }
@@ -157,7 +170,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
         const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
         auto it = std::lower_bound(saved_.begin(), saved_.end(), key,
                                    [](const Saved& s, std::uint64_t v) { return s.key < v; });
-        if (it != saved_.end() && it->key == key) history_[k] = it->h;
+        if (it != saved_.end() && it->key == key)
+          history_[k] = oriented(it->h, p.id[i], p.id[partner_[k]]);
       }
 
   x_at_build_.assign(p.x.begin(), p.x.begin() + long(n));

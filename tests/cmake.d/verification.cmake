@@ -1,0 +1,9 @@
+# Verification tests: physics against analytic solutions, conservation laws and published values.
+foreach(topic energy oblique incline periodic)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_${topic}.cpp)
+    pulvis_add_test(NAME verification_${topic}
+                    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_${topic}.cpp
+                    LIBS pulvis::dem LABELS verification TIMEOUT 120)
+    target_include_directories(verification_${topic} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/verification)
+  endif()
+endforeach()
