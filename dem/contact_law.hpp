@@ -25,7 +25,8 @@
 /// - ConstantTorqueRolling: M = -mu_r R* F_n omega_r/|omega_r| (model A of Ai et al., Powder
 ///   Technol. 206, 269 (2011)), capped so that it cannot reverse omega_r within one step.
 /// - ElasticPlasticRolling (EPSD, model C of Ai et al. 2011): M <- M - k_r omega_r dt,
-///   k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n.
+///   k_r = 2.25 k_n mu_r^2 R*^2, |M| <= mu_r R* F_n, plus viscous damping 2 zeta sqrt(I_r k_r)
+///   (zeta = 0.3) while the spring is below its limit.
 
 #include "dem/pair_params.hpp"
 
@@ -170,6 +171,9 @@ struct ConstantTorqueRolling {
 
 struct ElasticPlasticRolling {
   static constexpr RollingLaw law = RollingLaw::elastic_plastic;
+  /// Critical damping ratio of the rolling spring while it is elastic (Ai et al. 2011 use 0.3);
+  /// without it the elastic rolling mode of a resting sphere never decays.
+  static constexpr double kDampingRatio = 0.3;
   [[nodiscard]] static Vec3 torque(const PairParams& p, const ContactState& c,
                                    const NormalForce& nf, Vec3& m_r, double dt) {
     const Vec3 w_r = c.omega_rel - c.n * dot(c.omega_rel, c.n);
@@ -183,8 +187,16 @@ struct ElasticPlasticRolling {
     m_r -= w_r * (k_r * dt);
     const double mmax = p.mu_roll * c.r_star * nf.force;
     const double m2   = norm2(m_r);
-    if (m2 > mmax * mmax) m_r *= mmax / std::sqrt(m2);
-    return m_r;
+    if (m2 > mmax * mmax) {
+      m_r *= mmax / std::sqrt(m2);
+      return m_r;  // fully mobilised: no viscous part (model C of Ai et al.)
+    }
+    // Viscous part C_r = 2 zeta sqrt(I_r k_r), with I_r = 1/(1/I_i + 1/I_j), capped so that it
+    // cannot reverse omega_r within one step.
+    if (c.inv_inertia_sum <= 0) return m_r;
+    double c_r = 2 * kDampingRatio * std::sqrt(k_r / c.inv_inertia_sum);
+    c_r        = std::min(c_r, 1.0 / (dt * c.inv_inertia_sum));
+    return m_r - w_r * c_r;
   }
 };
 

@@ -79,7 +79,7 @@ void NeighborList::save_history(const ParticleStore& p) {
   if (offsets_.size() != p.n_local + 1) return;
   for (std::size_t i = 0; i < p.n_local; ++i)
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
-      if (!is_zero(history_[k]))
+      if (touching_[k] && !is_zero(history_[k]))
         saved_.push_back({pair_key(p.id[i], p.id[partner_[k]]),
                           oriented(history_[k], p.id[i], p.id[partner_[k]])});
   std::sort(saved_.begin(), saved_.end(),
@@ -164,14 +164,17 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
 
   // 4. Carry contact history over by pair id.
   history_.assign(partner_.size(), ContactHistory{});
+  touching_.assign(partner_.size(), 0);
   if (!saved_.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
         const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
         auto it = std::lower_bound(saved_.begin(), saved_.end(), key,
                                    [](const Saved& s, std::uint64_t v) { return s.key < v; });
-        if (it != saved_.end() && it->key == key)
-          history_[k] = oriented(it->h, p.id[i], p.id[partner_[k]]);
+        if (it != saved_.end() && it->key == key) {
+          history_[k]  = oriented(it->h, p.id[i], p.id[partner_[k]]);
+          touching_[k] = 1;
+        }
       }
 
   x_at_build_.assign(p.x.begin(), p.x.begin() + long(n));
@@ -188,7 +191,7 @@ bool NeighborList::needs_rebuild(const ParticleStore& p) const {
 }
 
 std::size_t NeighborList::bytes() const {
-  return offsets_.capacity() * sizeof(std::uint32_t) + partner_.capacity() * sizeof(std::uint32_t) +
+  return touching_.capacity() + offsets_.capacity() * sizeof(std::uint32_t) + partner_.capacity() * sizeof(std::uint32_t) +
          history_.capacity() * sizeof(ContactHistory) + x_at_build_.capacity() * sizeof(Vec3) +
          saved_.capacity() * sizeof(Saved) +
          (cell_start_.capacity() + cell_items_.capacity() + cell_of_.capacity()) *

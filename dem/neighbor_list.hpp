@@ -43,6 +43,8 @@ public:
   [[nodiscard]] std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
   [[nodiscard]] std::uint32_t partner(std::size_t k) const { return partner_[k]; }
   [[nodiscard]] ContactHistory&       history(std::size_t k) { return history_[k]; }
+  /// 1 while pair k is in contact (its history is live), 0 otherwise; the force loop keeps it.
+  [[nodiscard]] std::uint8_t&         touching(std::size_t k) { return touching_[k]; }
   [[nodiscard]] const ContactHistory& history(std::size_t k) const { return history_[k]; }
 
   [[nodiscard]] const std::vector<std::uint32_t>& partners() const { return partner_; }
@@ -62,6 +64,7 @@ private:
   std::vector<std::uint32_t>  offsets_;
   std::vector<std::uint32_t>  partner_;
   std::vector<ContactHistory> history_;
+  std::vector<std::uint8_t>   touching_;
   std::vector<Vec3>           x_at_build_;
   std::vector<Saved>          saved_;
   // Cell scratch, kept between builds to avoid reallocations.

@@ -141,11 +141,16 @@ template <class Law> void Solver::pair_forces() {
       const double        rj   = p.radius[j];
       const double        rsum = ri + rj;
       const double        d2   = norm2(d);
-      ContactHistory&     h    = neighbors_.history(k);
+      std::uint8_t&       touch = neighbors_.touching(k);
       if (d2 >= rsum * rsum) {
-        h = ContactHistory{};
+        if (touch) {  // the contact just ended: forget its history
+          neighbors_.history(k) = ContactHistory{};
+          touch                 = 0;
+        }
         continue;
       }
+      touch              = 1;
+      ContactHistory& h  = neighbors_.history(k);
       const double dist = std::sqrt(d2);
       ContactState c;
       c.n       = dist > 0 ? d / dist : Vec3{0, 0, 1};
@@ -201,6 +206,7 @@ template <class Law, class Geometry> void Solver::wall_forces(Wall& w, const Geo
     }
     WallSlots* slots = w.multi() ? &w.slots(i) : nullptr;
     WallSlots  next;
+    unsigned   taken = 0;
     for (int q = 0; q < nc; ++q) {
       const WallContact& wc = buf[q];
       ContactState       c;
@@ -217,11 +223,17 @@ template <class Law, class Geometry> void Solver::wall_forces(Wall& w, const Geo
       ContactHistory* h = nullptr;
       if (slots) {
         // Carry the history of the previous contact whose normal is closest (within ~25 deg).
+        // Each previous slot is carried to at most one current contact.
         ContactHistory carried{};
         double         best = 0.9;
+        int            from = -1;
         for (int s = 0; s < slots->count; ++s) {
           const double a = dot(slots->normal[s], c.n);
-          if (a > best) best = a, carried = slots->history[s];
+          if (!(taken & (1u << s)) && a > best) best = a, from = s;
+        }
+        if (from >= 0) {
+          carried = slots->history[from];
+          taken |= 1u << from;
         }
         next.normal[q]  = c.n;
         next.history[q] = carried;

@@ -156,7 +156,9 @@ TEST(Oblique, SlidingStickingTransitionAtTheoreticalIncidence) {
       EXPECT_LT(fs, 1.0) << law << ", e " << c.restitution << " psi/psi_c " << factor;
       // Nearly rigid tangential contact: the rigid-body (Coulomb) result, rolling at separation,
       // J_t = mu J_n psi/psi_c, within the residual compliance (k_n/k_t)^(1/2) ~ 3 % of it.
-      if (c.linear) EXPECT_NEAR(fs, factor, 0.03 * factor) << "e " << c.restitution;
+      if (c.linear) {
+        EXPECT_NEAR(fs, factor, 0.03 * factor) << "e " << c.restitution;
+      }
       std::printf("%s, e %.1f, psi/psi_c %.2f: sticks, impulse / (mu J_n) %.4f (rigid %.4f)\n",
                   law, c.restitution, factor, fs, factor);
     }
