@@ -21,7 +21,8 @@ struct Vec3 {
   constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
   constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
   constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
-  constexpr Vec3& operator/=(double s) { x /= s; y /= s; z /= s; return *this; }
+  /// Division by a scalar multiplies by its reciprocal: one division instead of three.
+  constexpr Vec3& operator/=(double s) { return *this *= 1.0 / s; }
   constexpr bool  operator==(const Vec3&) const = default;
 };
 

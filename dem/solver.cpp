@@ -151,14 +151,15 @@ template <class Law> void Solver::pair_forces() {
       }
       touch              = 1;
       ContactHistory& h  = neighbors_.history(k);
-      const double dist = std::sqrt(d2);
+      const double dist     = std::sqrt(d2);
+      const double inv_rsum = 1.0 / rsum;
       ContactState c;
-      c.n       = dist > 0 ? d / dist : Vec3{0, 0, 1};
+      c.n       = dist > 0 ? d * (1.0 / dist) : Vec3{0, 0, 1};
       c.overlap = rsum - dist;
-      c.r_star  = ri * rj / rsum;
+      c.r_star  = ri * rj * inv_rsum;
       c.m_star  = 1.0 / (mi + p.inv_mass[j]);
-      c.arm_i   = ri - c.overlap * ri / rsum;
-      c.arm_j   = rj - c.overlap * rj / rsum;
+      c.arm_i   = ri * (1 - c.overlap * inv_rsum);
+      c.arm_j   = rj * (1 - c.overlap * inv_rsum);
       c.v_rel   = vi - p.v[j] - cross(wi * c.arm_i + p.omega[j] * c.arm_j, c.n);
       c.omega_rel       = wi - p.omega[j];
       c.inv_inertia_sum = ii + p.inv_inertia[j];

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Dense-bed benchmark, Pulvis against LIGGGHTS, in one command:
+#   tests/bench/run_dense_bed.sh [bench_dense_bed options, e.g. --n 20000 --steps 4000]
+# Builds the target bench_dense_bed (Release) in build-bench (override: PULVIS_BENCH_BUILD), then
+# runs it with its work files (packing cache, LIGGGHTS data/deck/logs) in <build>/bench/dense_bed.
+# The packing is settled once per (n, seed, material) and reused by later runs.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${PULVIS_BENCH_BUILD:-$root/build-bench}"
+
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+ninja -C "$build" -j"${JOBS:-2}" bench_dense_bed >/dev/null
+
+work="$build/bench/dense_bed"
+mkdir -p "$work"
+extra=()
+if ! command -v "${LIGGGHTS:-liggghts}" >/dev/null 2>&1; then
+  echo "note: liggghts not found, timing Pulvis only" >&2
+  extra=(--liggghts none)
+else
+  extra=(--liggghts "$(command -v "${LIGGGHTS:-liggghts}")")
+fi
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //')"
+exec "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" "$@"
