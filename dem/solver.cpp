@@ -112,7 +112,7 @@ void Solver::compute_forces() {
   auto& p = particles_;
   std::fill(p.force.begin(), p.force.end(), Vec3{});
   std::fill(p.torque.begin(), p.torque.end(), Vec3{});
-  for (std::size_t i = 0; i < p.n_local; ++i) p.force[i] = settings_.gravity / p.inv_mass[i];
+  for (std::size_t i = 0; i < p.n_local; ++i) p.force[i] = settings_.gravity * p.mass(i);
   max_overlap_ = 0;
   n_contacts_  = 0;
   std::visit(
@@ -201,9 +201,16 @@ template <class Law, class Geometry> void Solver::wall_forces(Wall& w, const Geo
     const double ri = p.radius[i];
     const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
     const int    nc = contacts(g, xb, ri, buf);
-    if (!w.multi() && nc == 0) {
-      w.single(i) = ContactHistory{};
-      continue;
+    if (!w.multi()) {
+      std::uint8_t& touch = w.touching(i);
+      if (nc == 0) {
+        if (touch) {  // the contact just ended: forget its history
+          w.single(i) = ContactHistory{};
+          touch       = 0;
+        }
+        continue;
+      }
+      touch = 1;
     }
     WallSlots* slots = w.multi() ? &w.slots(i) : nullptr;
     WallSlots  next;

@@ -19,8 +19,10 @@ void Wall::set_time(double t, bool started) {
 void Wall::resize(std::size_t n) {
   if (multi_)
     slots_.resize(n);
-  else
+  else {
     single_.resize(n);
+    touching_.resize(n);
+  }
 }
 
 namespace {
@@ -32,14 +34,16 @@ template <class T> void apply(std::vector<T>& a, const std::vector<std::uint32_t
 } // namespace
 
 void Wall::reorder(const std::vector<std::uint32_t>& order) {
-  if (multi_)
+  if (multi_) {
     apply(slots_, order);
-  else
+  } else {
     apply(single_, order);
+    apply(touching_, order);
+  }
 }
 
 std::size_t Wall::bytes() const {
-  return single_.capacity() * sizeof(ContactHistory) + slots_.capacity() * sizeof(WallSlots);
+  return single_.capacity() * sizeof(ContactHistory) + touching_.capacity() + slots_.capacity() * sizeof(WallSlots);
 }
 
 } // namespace pulvis::dem

@@ -42,6 +42,8 @@ public:
 
   // Contact history of owned particle i (resized/permuted with the particles).
   [[nodiscard]] ContactHistory& single(std::size_t i) { return single_[i]; }
+  /// 1 while owned particle i touches this (single-contact) wall.
+  [[nodiscard]] std::uint8_t&   touching(std::size_t i) { return touching_[i]; }
   [[nodiscard]] WallSlots&      slots(std::size_t i) { return slots_[i]; }
   void resize(std::size_t n);
   /// New index k holds old index order[k].
@@ -56,6 +58,7 @@ private:
   WallPose                    pose_;
   bool                        multi_;
   std::vector<ContactHistory> single_;
+  std::vector<std::uint8_t>   touching_;
   std::vector<WallSlots>      slots_;
 };
 

@@ -11,7 +11,9 @@
 
 #include "base/vec3.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <variant>
 #include <vector>
@@ -54,9 +56,7 @@ inline constexpr int kMaxWallContacts = 4;
 /// Contacts of the sphere (centre c, radius r; body frame) with the wall; returns how many were
 /// written to `out` (at most kMaxWallContacts). One overload per shape, so that a loop over
 /// particles can be instantiated per shape; wall_contacts() dispatches at run time.
-int contacts(const PlaneGeometry& g, const Vec3& c, double r, WallContact* out);
-int contacts(const BoxGeometry& g, const Vec3& c, double r, WallContact* out);
-int contacts(const CylinderGeometry& g, const Vec3& c, double r, WallContact* out);
+/// (The primitives are defined inline below: they run for every particle and wall every step.)
 int contacts(const MeshGeometry& g, const Vec3& c, double r, WallContact* out);
 int wall_contacts(const WallGeometry& g, const Vec3& c, double r, WallContact* out);
 
@@ -69,5 +69,63 @@ void wall_surface(const WallGeometry& g, std::vector<Vec3>& points,
 
 /// True for shapes that can touch one sphere at several places (meshes).
 [[nodiscard]] bool multi_contact(const WallGeometry& g);
+
+/// Contact from the closest point q of a solid to a centre c outside it.
+inline int outside_contact(const Vec3& c, const Vec3& q, double r, WallContact* out) {
+  const Vec3   d    = c - q;
+  const double dist2 = norm2(d);
+  if (dist2 >= r * r) return 0;
+  const double dist = std::sqrt(dist2);
+  *out              = {q, d / dist, r - dist};
+  return 1;
+}
+
+inline int contacts(const PlaneGeometry& g, const Vec3& c, double r, WallContact* out) {
+  const double s = dot(c - g.point, g.normal);
+  if (s >= r) return 0;
+  *out = {c - g.normal * s, g.normal, r - s};
+  return 1;
+}
+
+inline int contacts(const BoxGeometry& g, const Vec3& c, double r, WallContact* out) {
+  const Vec3 q{std::clamp(c.x, g.lower.x, g.upper.x), std::clamp(c.y, g.lower.y, g.upper.y),
+               std::clamp(c.z, g.lower.z, g.upper.z)};
+  if (!(q == c)) return outside_contact(c, q, r, out);
+  // Centre inside the solid: push out through the nearest face.
+  double best = INFINITY;
+  int    axis = 0, side = 0;
+  for (int k = 0; k < 3; ++k) {
+    if (c[k] - g.lower[k] < best) best = c[k] - g.lower[k], axis = k, side = -1;
+    if (g.upper[k] - c[k] < best) best = g.upper[k] - c[k], axis = k, side = +1;
+  }
+  Vec3 n, p = c;
+  n[axis] = side;
+  p[axis] = side > 0 ? g.upper[axis] : g.lower[axis];
+  *out    = {p, n, r + best};
+  return 1;
+}
+
+inline int contacts(const CylinderGeometry& g, const Vec3& c, double r, WallContact* out) {
+  const Vec3   rel   = c - g.base;
+  const double s     = dot(rel, g.axis);
+  const Vec3   rho   = rel - g.axis * s;
+  const double rho_l = norm(rho);
+  const bool   in_axial = s >= 0 && s <= g.length, in_radial = rho_l <= g.radius;
+  if (!(in_axial && in_radial)) {
+    const double sc  = std::clamp(s, 0.0, g.length);
+    const Vec3   rc  = in_radial ? rho : rho * (g.radius / rho_l);
+    return outside_contact(c, g.base + g.axis * sc + rc, r, out);
+  }
+  const double d_side = g.radius - rho_l, d_low = s, d_high = g.length - s;
+  if (d_side <= d_low && d_side <= d_high && rho_l > 0) {
+    const Vec3 n = rho / rho_l;
+    *out         = {g.base + g.axis * s + n * g.radius, n, r + d_side};
+  } else if (d_low <= d_high) {
+    *out = {c - g.axis * s, -g.axis, r + d_low};
+  } else {
+    *out = {c + g.axis * d_high, g.axis, r + d_high};
+  }
+  return 1;
+}
 
 } // namespace pulvis::dem
