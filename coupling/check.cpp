@@ -72,6 +72,18 @@ Json build(const Scene& scene) {
                     {"chosen_step_s", ts.chosen},
                     {"automatic", ts.automatic},
                     {"steps_per_contact", ts.contact_time / ts.chosen}};
+  if (ds.settings.heat.enabled) {
+    const auto& tt  = ds.thermal_times;
+    auto        fin = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+    j["heat"] = {{"contact_time_constant_s", fin(tt.contact)},
+                 {"wall_time_constant_s", fin(tt.wall)},
+                 {"convection_time_constant_s", fin(tt.convection)},
+                 {"radiation_time_constant_s", fin(tt.radiation)},
+                 {"shortest_time_constant_s", fin(tt.shortest())},
+                 {"steps_per_shortest_time_constant", fin(tt.shortest() / ts.chosen)},
+                 {"softening", ds.settings.heat.softening},
+                 {"softening_floor_temperature_K", fin(ds.settings.heat.floor_temperature())}};
+  }
   j["end_time_s"]   = ds.t_end;
   j["steps_to_run"] = std::ceil(ds.t_end / ts.chosen);
   j["neighbor_skin_m"] = st.skin;
@@ -126,6 +138,19 @@ std::string check_report(const Scene& scene) {
   s += fmt::format("time step        {:.4g} s ({}), critical bound {:.4g} s, {:.0f} steps per contact\n",
                    ts["chosen_step_s"].get<double>(), ts["automatic"].get<bool>() ? "automatic" : "from the scene",
                    ts["critical_step_s"].get<double>(), ts["steps_per_contact"].get<double>());
+  if (j.contains("heat")) {
+    const auto& h   = j["heat"];
+    auto        val = [&](const char* k) { return h[k].is_null() ? std::string("-") : fmt::format("{:.4g} s", h[k].get<double>()); };
+    s += fmt::format("thermal          time constants of the smallest particle: contacts {}, wall {}, "
+                     "convection {}, radiation {}; shortest = {} mechanical steps\n",
+                     val("contact_time_constant_s"), val("wall_time_constant_s"),
+                     val("convection_time_constant_s"), val("radiation_time_constant_s"),
+                     h["steps_per_shortest_time_constant"].is_null() ? std::string("-")
+                         : fmt::format("{:.3g}", h["steps_per_shortest_time_constant"].get<double>()));
+    if (h["softening"].get<bool>() && !h["softening_floor_temperature_K"].is_null())
+      s += fmt::format("softening        E*(T) reaches its floor above {:.2f} K\n",
+                       h["softening_floor_temperature_K"].get<double>());
+  }
   s += fmt::format("steps to run     {:.0f} (to t = {:g} s)\n", j["steps_to_run"].get<double>(),
                    j["end_time_s"].get<double>());
   s += fmt::format("memory estimate  {:.1f} MB ({:.0f} bytes per particle)\n",

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <memory>
 
@@ -33,6 +34,13 @@ std::vector<std::string> series_columns(const dem::Solver& s) {
                              "removed"};
   for (const auto& w : s.walls())
     for (const char* k : {"fx", "fy", "fz"}) c.push_back(w.name() + "_" + k);
+  if (s.has_heat()) {
+    for (const char* k : {"temperature_mean", "temperature_min", "temperature_max"}) c.push_back(k);
+    for (const auto& w : s.walls()) c.push_back("heat_from_" + w.name());
+    for (const char* k : {"heat_convection", "heat_radiation", "heat_removed", "thermal_energy",
+                          "energy_imbalance"})
+      c.push_back(k);
+  }
   return c;
 }
 
@@ -54,14 +62,37 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
     r.push_back(w.force.y);
     r.push_back(w.force.z);
   }
+  if (s.has_heat()) {
+    const auto& p = s.particles();
+    double      lo = INFINITY, hi = -INFINITY, sum = 0;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      lo = std::min(lo, p.temperature[i]);
+      hi = std::max(hi, p.temperature[i]);
+      sum += p.temperature[i];
+    }
+    const bool any = p.n_local > 0;
+    r.push_back(any ? sum / double(p.n_local) : 0.0);
+    r.push_back(any ? lo : 0.0);
+    r.push_back(any ? hi : 0.0);
+    const auto& ledger = s.heat_ledger();
+    for (std::size_t k = 0; k < s.walls().size(); ++k)
+      r.push_back(k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0);
+    r.push_back(ledger.convection_in);
+    r.push_back(ledger.radiation_in);
+    r.push_back(ledger.removed_out);
+    r.push_back(ledger.stored(p) - ledger.stored_initial);
+    r.push_back(ledger.imbalance(p));
+  }
   return r;
 }
 
+/// Translational kinetic energy per particle: what "settled" and "static" are judged by. Spin is
+/// left out on purpose: a sphere resting on a plate may keep spinning about the contact normal,
+/// which no sliding or rolling friction resists, while the bed does not move.
 double kinetic_per_particle(const dem::Solver& s) {
   const auto& p = s.particles();
   double      k = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    k += 0.5 * p.mass(i) * norm2(p.v[i]) + 0.5 / p.inv_inertia[i] * norm2(p.omega[i]);
+  for (std::size_t i = 0; i < p.n_local; ++i) k += 0.5 * p.mass(i) * norm2(p.v[i]);
   return p.n_local ? k / double(p.n_local) : 0.0;
 }
 
@@ -154,6 +185,28 @@ void run_scene(Scene& scene, const RunOptions& opt) {
       walls.push_back({{"name", w.name()}, {"force", vec_json(w.force)}, {"torque", vec_json(w.torque)},
                        {"position", vec_json(w.pose().translation)}});
     j["walls"]        = walls;
+    if (solver.has_heat()) {
+      const auto& p      = solver.particles();
+      const auto& ledger = solver.heat_ledger();
+      double      lo = INFINITY, hi = -INFINITY, sum = 0;
+      for (std::size_t i = 0; i < p.n_local; ++i) {
+        lo = std::min(lo, p.temperature[i]);
+        hi = std::max(hi, p.temperature[i]);
+        sum += p.temperature[i];
+      }
+      Json heat_walls = Json::object();
+      for (std::size_t k = 0; k < solver.walls().size(); ++k)
+        heat_walls[solver.walls()[k].name()] = k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0;
+      j["heat"] = {{"temperature_mean_K", p.n_local ? sum / double(p.n_local) : 0.0},
+                   {"temperature_min_K", p.n_local ? lo : 0.0},
+                   {"temperature_max_K", p.n_local ? hi : 0.0},
+                   {"heat_into_powder_J", heat_walls},
+                   {"convection_J", ledger.convection_in},
+                   {"radiation_J", ledger.radiation_in},
+                   {"removed_with_particles_J", ledger.removed_out},
+                   {"energy_imbalance", ledger.imbalance(p)},
+                   {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
+    }
     j["memory_bytes"] = solver.bytes();
     std::ofstream out(opt.out_dir / "summary.json");
     out << j.dump(2) << '\n';

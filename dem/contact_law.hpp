@@ -62,6 +62,7 @@ struct ContactResult {
   Vec3   torque_i;   ///< on i [N m]
   Vec3   torque_j;   ///< on j [N m]
   double normal = 0; ///< |F_n| >= 0 [N]
+  double radius = 0; ///< contact radius a = sqrt(R* xi) [m], for conduction
 };
 
 /// Normal force and the stiffness and damping the tangential role derives from it.
@@ -70,6 +71,7 @@ struct NormalForce {
   double stiffness = 0; ///< tangent stiffness dF_el/dxi [N/m]
   double k_t       = 0; ///< tangential stiffness [N/m]
   double gamma_t   = 0; ///< tangential damping [N s/m]
+  double radius    = 0; ///< contact radius a = sqrt(R* xi) [m]
 };
 
 struct HertzViscoelastic {
@@ -80,7 +82,7 @@ struct HertzViscoelastic {
     const double fe = 4.0 / 3.0 * p.e_star * a * xi;
     const double k  = 2 * p.e_star * a;
     const double kt = 8 * p.g_star * a;
-    return {std::max(0.0, fe + p.a_visc * k * xi_dot), k, kt, p.a_visc * kt};
+    return {std::max(0.0, fe + p.a_visc * k * xi_dot), k, kt, p.a_visc * kt, a};
   }
   /// Elastic energy stored at overlap xi: (8/15) E* sqrt(R*) xi^(5/2).
   [[nodiscard]] static double energy(const PairParams& p, double xi, double r_star) {
@@ -97,7 +99,7 @@ struct HertzRestitution {
     const double k  = 2 * p.e_star * a;
     const double kt = 8 * p.g_star * a;
     return {std::max(0.0, fe + p.eta * std::sqrt(m_star * k) * xi_dot), k, kt,
-            p.eta * std::sqrt(m_star * kt)};
+            p.eta * std::sqrt(m_star * kt), a};
   }
   [[nodiscard]] static double energy(const PairParams& p, double xi, double r_star) {
     return HertzViscoelastic::energy(p, xi, r_star);
@@ -107,10 +109,11 @@ struct HertzRestitution {
 struct LinearSpringDashpot {
   static constexpr NormalLaw law = NormalLaw::linear;
   [[nodiscard]] static NormalForce normal(const PairParams& p, double xi, double xi_dot,
-                                          double /*r_star*/, double m_star) {
+                                          double r_star, double m_star) {
     const double c = p.eta * std::sqrt(m_star * p.k_n);
+    // The contact radius of a linear spring is taken as the geometric Hertz value sqrt(R* xi).
     return {std::max(0.0, p.k_n * xi + c * xi_dot), p.k_n, p.k_t,
-            p.eta * std::sqrt(m_star * p.k_t)};
+            p.eta * std::sqrt(m_star * p.k_t), std::sqrt(r_star * xi)};
   }
   [[nodiscard]] static double energy(const PairParams& p, double xi, double /*r_star*/) {
     return 0.5 * p.k_n * xi * xi;
@@ -218,6 +221,7 @@ template <class Normal, class Rolling, class Tangential = CoulombSpring> struct 
     r.torque_i = -c.arm_i * nxf + m_roll;
     r.torque_j = -c.arm_j * nxf - m_roll;
     r.normal   = nf.force;
+    r.radius   = nf.radius;
     return r;
   }
 };

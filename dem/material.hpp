@@ -29,6 +29,11 @@ struct Material {
   double      normal_stiffness = 0;   ///< k_n [N/m], linear spring-dashpot model only
   double      tangential_stiffness_ratio = 2.0 / 7.0; ///< k_t/k_n, linear model only
   DampingSpec damping;
+  // Thermal properties (used when the scene has heat).
+  double heat_capacity        = 0;   ///< specific heat c [J/(kg K)]
+  double thermal_conductivity = 0;   ///< k [W/(m K)]
+  double emissivity           = 0;   ///< [-], for radiation
+  double real_youngs_modulus  = 0;   ///< [Pa]; > 0: contact radii for conduction use it
 };
 
 } // namespace pulvis::dem

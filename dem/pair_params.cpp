@@ -46,7 +46,7 @@ double restitution_of(const Material& m) {
 }
 } // namespace
 
-PairParams mix(const Material& a, const Material& b, NormalLaw law) {
+PairParams mix(const Material& a, const Material& b, NormalLaw law, const ConductionOptions& heat) {
   PairParams p;
   p.e_star      = effective_youngs(a, b);
   p.g_star      = effective_shear(a, b);
@@ -69,14 +69,25 @@ PairParams mix(const Material& a, const Material& b, NormalLaw law) {
     p.eta = damping_ratio_for(ElasticExponent::linear, p.restitution);
     break;
   }
+  if (a.thermal_conductivity > 0 && b.thermal_conductivity > 0) {
+    // a_real/a_sim = (E*_real/E*_sim)^(-x), E*_real from the real moduli where given.
+    Material ra = a, rb = b;
+    if (a.real_youngs_modulus > 0) ra.youngs_modulus = a.real_youngs_modulus;
+    if (b.real_youngs_modulus > 0) rb.youngs_modulus = b.real_youngs_modulus;
+    const double factor =
+        std::pow(effective_youngs(ra, rb) / p.e_star, -heat.radius_exponent);
+    p.conduction = 4 * a.thermal_conductivity * b.thermal_conductivity /
+                   (a.thermal_conductivity + b.thermal_conductivity) * factor;
+  }
   return p;
 }
 
-PairTable::PairTable(const std::vector<Material>& materials, NormalLaw law)
+PairTable::PairTable(const std::vector<Material>& materials, NormalLaw law,
+                     const ConductionOptions& heat)
     : n_(materials.size()), table_(n_ * n_) {
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t j = i; j < n_; ++j)
-      table_[i * n_ + j] = table_[j * n_ + i] = mix(materials[i], materials[j], law);
+      table_[i * n_ + j] = table_[j * n_ + i] = mix(materials[i], materials[j], law, heat);
 }
 
 } // namespace pulvis::dem

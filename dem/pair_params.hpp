@@ -31,16 +31,26 @@ struct PairParams {
   double k_n     = 0; ///< normal stiffness [N/m] (linear)
   double k_t     = 0; ///< tangential stiffness [N/m] (linear)
   double restitution = 1; ///< target restitution, for reports
+  /// Conduction: H = conduction * a, conduction = 4 k_eff (a_real/a_sim) [W/(m K)].
+  double conduction = 0;
+};
+
+/// Exponent of the contact-radius correction for softened particles (heat.hpp); set before
+/// building a PairTable for a scene with heat.
+struct ConductionOptions {
+  double radius_exponent = 1.0 / 3.0;
 };
 
 /// Mixes the parameters of two materials for the chosen law.
-[[nodiscard]] PairParams mix(const Material& a, const Material& b, NormalLaw law);
+[[nodiscard]] PairParams mix(const Material& a, const Material& b, NormalLaw law,
+                             const ConductionOptions& heat = {});
 
 /// Table of mixed parameters for every pair of materials, indexed [i * n + j].
 class PairTable {
 public:
   PairTable() = default;
-  PairTable(const std::vector<Material>& materials, NormalLaw law);
+  PairTable(const std::vector<Material>& materials, NormalLaw law,
+            const ConductionOptions& heat = {});
   [[nodiscard]] const PairParams& operator()(std::size_t i, std::size_t j) const {
     return table_[i * n_ + j];
   }

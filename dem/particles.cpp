@@ -23,6 +23,14 @@ void ParticleStore::add(const Vec3& pos, const Vec3& vel, double r, double densi
   ++n_local;
 }
 
+void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
+                                const std::vector<double>& specific_heat) {
+  PULVIS_ASSERT(n_ghost() == 0 && initial_temperature.size() == n_local, "enable_heat sizes");
+  temperature = initial_temperature;
+  heat_capacity.resize(n_local);
+  for (std::size_t i = 0; i < n_local; ++i) heat_capacity[i] = mass(i) * specific_heat[material[i]];
+}
+
 void ParticleStore::clear_ghosts() {
   const std::size_t n = n_local;
   for (auto* a : {&x, &v, &omega, &force, &torque}) a->resize(n);
@@ -107,6 +115,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply_order(id, order);
   apply_order(material, order);
   apply_order(temperature, order);
+  apply_order(heat_capacity, order);
 }
 
 void ParticleStore::remove_if(const std::vector<char>& remove) {
@@ -122,12 +131,13 @@ void ParticleStore::remove_if(const std::vector<char>& remove) {
   apply_keep(id, remove);
   apply_keep(material, remove);
   apply_keep(temperature, remove);
+  apply_keep(heat_capacity, remove);
   n_local = x.size();
 }
 
 std::size_t ParticleStore::bytes() const {
   const std::size_t per = 5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) +
-                          sizeof(std::uint16_t) + (has_heat() ? sizeof(double) : 0);
+                          sizeof(std::uint16_t) + (has_heat() ? 2 * sizeof(double) : 0);
   return per;
 }
 

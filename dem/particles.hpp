@@ -29,6 +29,7 @@ struct ParticleStore {
   std::vector<std::uint32_t> id;       ///< global id, stable over the run
   std::vector<std::uint16_t> material; ///< index into the material table
   std::vector<double>        temperature; ///< [K]; empty when the scene has no heat
+  std::vector<double>        heat_capacity; ///< C = m c [J/K] of owned particles; empty without heat
 
   std::size_t n_local = 0; ///< owned particles come first
 
@@ -57,6 +58,14 @@ struct ParticleStore {
 
   [[nodiscard]] double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
   [[nodiscard]] bool   has_heat() const { return !temperature.empty(); }
+  /// Gives every owned particle a temperature and heat capacity m c (c from `specific_heat`,
+  /// indexed by material); called once before the run for a scene with heat.
+  void enable_heat(const std::vector<double>& initial_temperature,
+                   const std::vector<double>& specific_heat);
+  /// Index of the owned particle that b is (b itself if owned, else its ghost's owner).
+  [[nodiscard]] std::uint32_t owner(std::uint32_t b) const {
+    return b < n_local ? b : ghost_owner[b - n_local];
+  }
   /// Bytes held per owned particle (capacity included).
   [[nodiscard]] std::size_t bytes() const;
 };

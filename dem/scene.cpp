@@ -1,5 +1,6 @@
 #include "dem/scene.hpp"
 
+#include "dem/heat.hpp"
 #include "dem/time_step.hpp"
 
 #include "base/error.hpp"
@@ -56,7 +57,7 @@ Domain read_domain(const SceneNode& n) {
   return d;
 }
 
-Material read_material(const SceneNode& n, const std::string& name, NormalLaw law) {
+Material read_material(const SceneNode& n, const std::string& name, NormalLaw law, bool heat) {
   Material m;
   m.name             = name;
   m.density          = n.number("density", Range::positive());
@@ -72,6 +73,13 @@ Material read_material(const SceneNode& n, const std::string& name, NormalLaw la
   m.damping.constant_a  = n.number("damping_constant", -1.0, Range::non_negative());
   m.damping.reference_speed    = n.number("restitution_speed", 0.1, Range::positive());
   m.damping.reference_diameter = n.number("restitution_diameter", 0.0, Range::non_negative());
+  m.heat_capacity        = n.number("heat_capacity", 0.0, Range::positive());
+  m.thermal_conductivity = n.number("thermal_conductivity", 0.0, Range::positive());
+  m.emissivity           = n.number("emissivity", 0.0, Range::unit_closed());
+  m.real_youngs_modulus  = n.number("real_youngs_modulus", 0.0, Range::positive());
+  if (!heat)
+    for (const char* key : {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
+      if (n.has(key)) n.fail(key, "a thermal property needs a `heat` section in the scene");
   if (law == NormalLaw::hertz_viscoelastic && m.damping.restitution > 0 &&
       m.damping.reference_diameter <= 0)
     n.fail("restitution", "hertz_viscoelastic derives A from the restitution at a reference "
@@ -151,7 +159,8 @@ PlaneGeometry plane_display(PlaneGeometry g, const Domain& d) {
   return g;
 }
 
-Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats, const Domain& d) {
+Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats, const Domain& d,
+               bool heat) {
   const std::string name = n.text("name", fmt::format("wall{}", index));
   const std::string type = n.choice("type", {"plane", "box", "cylinder", "mesh"});
   const auto        mat  = material_of(n, mats);
@@ -190,8 +199,31 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
   } catch (const Error& e) {
     n.fail("motion", e.what());
   }
+  WallThermal thermal;
+  if (n.has("temperature")) {
+    if (!heat) n.fail("temperature", "a wall temperature needs a `heat` section in the scene");
+    const auto t = n.entry("temperature");
+    if (t.is_map()) {
+      thermal.mode = WallThermal::Mode::schedule;
+      for (const auto& row : t.list("schedule")) {
+        const auto v = row.items();
+        if (v.size() != 2) row.fail("", "expected [time, temperature]");
+        thermal.schedule.emplace_back(v[0].as_number(Range::non_negative()), v[1].as_number(Range::positive()));
+        if (thermal.schedule.size() > 1 &&
+            !(thermal.schedule.back().first > thermal.schedule[thermal.schedule.size() - 2].first))
+          row.fail("", "schedule times must increase");
+      }
+      if (thermal.schedule.empty()) t.fail("schedule", "needs at least one [time, temperature] row");
+      t.finish();
+    } else {
+      thermal.mode        = WallThermal::Mode::fixed;
+      thermal.temperature = n.number("temperature", Range::positive());
+    }
+  }
   n.finish();
-  return Wall(name, std::move(geom), mat, std::move(motion));
+  Wall w(name, std::move(geom), mat, std::move(motion));
+  w.thermal = std::move(thermal);
+  return w;
 }
 
 /// Axis-aligned bounds of a wall at rest (body frame = world frame at t = 0).
@@ -260,16 +292,17 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
 
   const double r      = 0.5 * d_min;
   double       t_r    = INFINITY, t_c = INFINITY;
+  const double f_e    = st.heat.max_softening_factor();  // the stiffest state reachable
   for (std::size_t a = 0; a < st.materials.size(); ++a) {
     if (!particle_mat[a]) continue;
     const Material& ma   = st.materials[a];
     const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     if (st.normal != NormalLaw::linear)
-      t_r = std::min(t_r, rayleigh_time(r, ma.density, ma.youngs_modulus, ma.poisson_ratio));
+      t_r = std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
     auto contact = [&](const Material& mb, double m_star, double r_star) {
       if (st.normal == NormalLaw::linear)
-        return linear_contact_time(m_star, 1.0 / (1.0 / ma.normal_stiffness + 1.0 / mb.normal_stiffness));
-      return hertz_contact_time(m_star, r_star, effective_youngs(ma, mb), ts.max_speed);
+        return linear_contact_time(m_star, f_e / (1.0 / ma.normal_stiffness + 1.0 / mb.normal_stiffness));
+      return hertz_contact_time(m_star, r_star, f_e * effective_youngs(ma, mb), ts.max_speed);
     };
     for (std::size_t b = 0; b < st.materials.size(); ++b)
       if (particle_mat[b]) {
@@ -302,6 +335,87 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
   st.dt = ts.chosen;
 }
 
+/// Thermal time constants of the smallest particle: one contact of an impact at max_speed
+/// (a = sqrt(R* delta_max), delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5)), six such contacts
+/// for particle-particle conduction.
+void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_mat) {
+  const auto&      st = scene.settings;
+  const PairTable  pairs(st.materials, st.normal, ConductionOptions{st.heat.radius_exponent});
+  const double     r = 0.5 * scene.time_step.smallest_diameter, v = scene.time_step.max_speed;
+  const double     area = 4 * std::numbers::pi * r * r;
+  ThermalTimes     tt{INFINITY, INFINITY, INFINITY, INFINITY};
+  auto radius = [&](double e_star, double m_star, double r_star) {
+    const double delta = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
+    return std::sqrt(r_star * delta);
+  };
+  for (std::size_t a = 0; a < st.materials.size(); ++a) {
+    if (!particle_mat[a]) continue;
+    const Material& m    = st.materials[a];
+    const double    mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double    cap  = mass * m.heat_capacity;
+    const auto&     pp   = pairs(a, a);
+    if (pp.conduction > 0)
+      tt.contact = std::min(tt.contact, cap / (6 * pp.conduction * radius(pp.e_star, mass / 2, r / 2)));
+    for (const auto& w : scene.walls) {
+      const auto& pw = pairs(a, w.material());
+      if (w.thermal.conducts() && pw.conduction > 0)
+        tt.wall = std::min(tt.wall, cap / (pw.conduction * radius(pw.e_star, mass, r)));
+    }
+    if (st.heat.convection) {
+      const double h = st.heat.ranz_marshall
+                           ? ranz_marshall_h(2 * r, st.heat.gas_conductivity, st.heat.gas_density,
+                                             st.heat.gas_viscosity, st.heat.gas_heat_capacity, 0.0)
+                           : st.heat.h;
+      if (h > 0) tt.convection = std::min(tt.convection, cap / (h * area));
+    }
+    if (st.heat.radiation && m.emissivity > 0) {
+      const double t = st.heat.background_temperature;
+      tt.radiation = std::min(tt.radiation, cap / (4 * m.emissivity * kStefanBoltzmann * area * t * t * t));
+    }
+  }
+  scene.thermal_times = tt;
+}
+
+HeatSettings read_heat(const SceneNode& n) {
+  HeatSettings h;
+  h.enabled = true;
+  if (auto gas = n.optional_child("gas")) {
+    h.convection      = true;
+    h.gas_temperature = gas->number("temperature", Range::positive());
+    h.gas_velocity    = gas->vector("velocity", Vec3{});
+    if (gas->has("h") == gas->has("ranz_marshall"))
+      gas->fail("h", "give either h [W/(m^2 K)] or ranz_marshall (gas properties)");
+    if (gas->has("h")) {
+      h.h = gas->number("h", Range::non_negative());
+    } else {
+      const auto rm          = gas->child("ranz_marshall");
+      h.ranz_marshall        = true;
+      h.gas_conductivity     = rm.number("conductivity", Range::positive());
+      h.gas_density          = rm.number("density", Range::positive());
+      h.gas_viscosity        = rm.number("viscosity", Range::positive());
+      h.gas_heat_capacity    = rm.number("heat_capacity", Range::positive());
+      rm.finish();
+    }
+    gas->finish();
+  }
+  if (auto rad = n.optional_child("radiation")) {
+    h.radiation              = true;
+    h.background_temperature = rad->number("background_temperature", Range::positive());
+    rad->finish();
+  }
+  h.radius_exponent = n.number("contact_radius_exponent", 1.0 / 3.0, Range{0.0, 1.0});
+  if (auto soft = n.optional_child("softening")) {
+    h.softening        = true;
+    h.alpha            = soft->number("alpha", Range::positive());
+    h.melt_temperature = soft->number("melting_temperature", 451.0, Range::positive());
+    h.melt_width       = soft->number("width", 20.0, Range::positive());
+    h.minimum_fraction = soft->number("minimum_fraction", 0.01, Range{0.0, 1.0, true, false});
+    soft->finish();
+  }
+  n.finish();
+  return h;
+}
+
 } // namespace
 
 DemScene read_dem_scene(const SceneNode& root, bool insert) {
@@ -325,13 +439,15 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     c->finish();
   }
 
+  if (auto heat = root.optional_child("heat")) st.heat = read_heat(*heat);
+
   MaterialIndex mats;
   const auto    mat_node = root.child("materials");
   for (const auto& name : mat_node.keys()) {
     const auto node = mat_node.entry(name);
     if (!node.is_map()) mat_node.fail(name, "a material is a map of properties");
     mats[name] = std::uint16_t(st.materials.size());
-    st.materials.push_back(read_material(node, name, st.normal));
+    st.materials.push_back(read_material(node, name, st.normal, st.heat.enabled));
   }
   if (st.materials.empty()) root.fail("materials", "define at least one material");
 
@@ -342,7 +458,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
   if (root.has("walls")) {
     const auto list = root.list("walls");
     for (std::size_t k = 0; k < list.size(); ++k) {
-      scene.walls.push_back(read_wall(list[k], k, mats, st.domain));
+      scene.walls.push_back(read_wall(list[k], k, mats, st.domain, st.heat.enabled));
       for (std::size_t o = 0; o + 1 < scene.walls.size(); ++o)
         if (scene.walls[o].name() == scene.walls.back().name())
           list[k].fail("name", "another wall has this name");
@@ -354,6 +470,14 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
   double        d_min = INFINITY, d_max = 0, v_insert = 0;
   std::vector<std::pair<Vec3, Vec3>> regions;
   std::vector<bool>                  particle_mat(st.materials.size(), false);
+  std::vector<double>                initial_temperature;
+  auto read_temperature = [&](const SceneNode& n) {
+    if (!st.heat.enabled) {
+      if (n.has("temperature")) n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
+      return 0.0;
+    }
+    return n.number("temperature", Range::positive());
+  };
   const auto    plist = root.list("particles");
   for (std::size_t k = 0; k < plist.size(); ++k) {
     const auto&   n   = plist[k];
@@ -365,6 +489,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     rep.material = st.materials[mat].name;
     if (n.has("file")) {
       const std::string file = n.file_path("file");
+      const double      temp = read_temperature(n);
       n.finish();
       ParticleStore tmp;
       std::uint32_t tmp_id = 0;
@@ -373,7 +498,10 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
         d_min = std::min(d_min, 2 * tmp.radius[i]);
         d_max = std::max(d_max, 2 * tmp.radius[i]);
         v_insert = std::max(v_insert, norm(tmp.v[i]));
-        if (insert) scene.particles.add(tmp.x[i], tmp.v[i], tmp.radius[i], rho, mat, next_id++);
+        if (insert) {
+          scene.particles.add(tmp.x[i], tmp.v[i], tmp.radius[i], rho, mat, next_id++);
+          initial_temperature.push_back(temp);
+        }
         rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
       }
       rep.estimated_count = double(tmp.n_local);
@@ -423,6 +551,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
     fill.velocity    = n.vector("velocity", Vec3{});
     fill.seed        = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
+    const double temp = read_temperature(n);
     fill.attempts    = int(n.integer("attempts", 5000, 1, 10000000));
     const auto dist_node = n.child("diameter");
     std::optional<DiameterSampler> sampler;
@@ -443,11 +572,34 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
     if (insert) {
       rep.result = fill_region(scene.particles, fill, *sampler, next_id, scene.walls, st.domain);
+      initial_temperature.resize(scene.particles.n_local, temp);
       rep.volume = rep.result.volume;
     }
     scene.insertions.push_back(rep);
   }
   for (const auto& r : scene.insertions) scene.estimated_particles += r.estimated_count;
+  if (st.heat.enabled) {
+    st.heat.emissivity_by_material.assign(st.materials.size(), 0.0);
+    std::vector<double> specific(st.materials.size(), 0.0);
+    for (std::size_t m = 0; m < st.materials.size(); ++m) {
+      const auto& mat = st.materials[m];
+      st.heat.emissivity_by_material[m] = mat.emissivity;
+      specific[m]                       = mat.heat_capacity;
+      const auto node = mat_node.entry(mat.name);
+      if (particle_mat[m]) {
+        if (mat.heat_capacity <= 0) node.fail("heat_capacity", "required for particles in a scene with heat [J/(kg K)]");
+        if (mat.thermal_conductivity <= 0)
+          node.fail("thermal_conductivity", "required for particles in a scene with heat [W/(m K)]");
+        if (st.heat.radiation && mat.emissivity <= 0)
+          node.fail("emissivity", "required for particles when heat.radiation is on");
+      }
+    }
+    for (const auto& w : scene.walls)
+      if (w.thermal.conducts() && st.materials[w.material()].thermal_conductivity <= 0)
+        mat_node.entry(st.materials[w.material()].name)
+            .fail("thermal_conductivity", fmt::format("required: wall '{}' has a temperature", w.name()));
+    if (insert) scene.particles.enable_heat(initial_temperature, specific);
+  }
   scene.inserted = insert;
 
   // Time: end, step and the checks on it.
@@ -455,6 +607,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
   scene.t_end     = time.number("end", Range::positive());
   choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
   time.finish();
+  if (st.heat.enabled) estimate_thermal_times(scene, particle_mat);
 
   // Neighbour list skin.
   st.skin = 0.25 * d_min;
@@ -491,6 +644,8 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
 
 namespace pulvis::dem {
 
+double ThermalTimes::shortest() const { return std::min({contact, wall, convection, radiation}); }
+
 double estimate_memory(const DemScene& scene, double n) {
   // Per owned particle: the SoA fields, the position at the last list build, about 8 listed
   // pairs (index + history), the cell scratch, per-wall history, ~15 % ghosts in thin periodic
@@ -500,7 +655,9 @@ double estimate_memory(const DemScene& scene, double n) {
   const double cells  = 3.0 * sizeof(std::uint32_t);
   double       walls  = 0;
   for (const auto& w : scene.walls) walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
-  return n * (1.15 * fields + pairs + cells + walls);
+  // Heat: temperature and capacity per particle, a thermal link per contact (~2 per particle).
+  const double heat = scene.settings.heat.enabled ? 2 * sizeof(double) + 2.0 * sizeof(ThermalLink) : 0.0;
+  return n * (1.15 * fields + pairs + cells + walls + heat);
 }
 
 } // namespace pulvis::dem

@@ -51,6 +51,15 @@ struct InsertionReport {
   FillResult  result;              ///< after insertion
 };
 
+/// Thermal time scales of the smallest particle (scene with heat), next to the mechanical step.
+struct ThermalTimes {
+  double contact    = 0; ///< C / (6 H) with H at the Hertz contact radius of an impact at max_speed [s]
+  double wall       = 0; ///< C / H of one such contact with the most conductive heated wall [s]
+  double convection = 0; ///< C / (h A) [s]
+  double radiation  = 0; ///< C / (4 eps sigma A T^3) [s]
+  [[nodiscard]] double shortest() const;
+};
+
 struct DemScene {
   std::string                  title;
   SolverSettings               settings;
@@ -62,6 +71,7 @@ struct DemScene {
   TimeStepReport               time_step;
   std::vector<InsertionReport> insertions;
   double                       estimated_particles = 0;
+  ThermalTimes                 thermal_times;
   bool                         inserted            = false;
 };
 

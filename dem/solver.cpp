@@ -1,6 +1,7 @@
 #include "dem/solver.hpp"
 
 #include "base/error.hpp"
+#include "base/log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,7 +27,8 @@ AnyContactLaw make_contact_law(NormalLaw normal, RollingLaw rolling) {
 
 Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls)
     : settings_(std::move(settings)), particles_(std::move(particles)), walls_(std::move(walls)),
-      pairs_(settings_.materials, settings_.normal),
+      pairs_(settings_.materials, settings_.normal,
+             ConductionOptions{settings_.heat.radius_exponent}),
       law_(make_contact_law(settings_.normal, settings_.rolling)) {
   PULVIS_CHECK(settings_.dt > 0, "time step must be positive, got {}", settings_.dt);
   PULVIS_CHECK(settings_.skin > 0, "Verlet skin must be positive, got {}", settings_.skin);
@@ -39,8 +41,32 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
                  w.name());
     w.resize(particles_.n_local);
   }
+  if (settings_.heat.enabled) {
+    PULVIS_CHECK(particles_.has_heat() && particles_.heat_capacity.size() == particles_.n_local,
+                 "a scene with heat needs a temperature and heat capacity for every particle");
+    double sum = 0;
+    for (double t : particles_.temperature) sum += t;
+    ledger_.reference_temperature = particles_.n_local ? sum / double(particles_.n_local) : 0;
+    ledger_.stored_initial        = ledger_.stored(particles_);
+    ledger_.wall_in.assign(walls_.size(), 0.0);
+  }
   rebuild();
   compute_forces();
+}
+
+PairParams Solver::softened(const PairParams& p, double t_mean) {
+  bool         floored = false;
+  const double f       = settings_.heat.stiffness_factor(t_mean, floored);
+  if (floored && !floored_) {
+    floored_    = true;
+    floored_at_ = t_mean;
+  }
+  PairParams q = p;
+  q.e_star *= f;
+  q.g_star *= f;
+  q.k_n *= f;
+  q.k_t *= f;
+  return q;
 }
 
 void Solver::start_motion() {
@@ -59,6 +85,10 @@ void Solver::rebuild() {
       remove[i] = 1;
       ++n_out;
     }
+  if (settings_.heat.enabled && n_out > 0)
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (remove[i])
+        ledger_.removed_out += p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
   const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
   for (auto& w : walls_) w.reorder(order);
   n_removed_ += n_out;
@@ -85,6 +115,16 @@ void Solver::step() {
   for (std::size_t i = 0; i < p.n_local; ++i) {
     p.v[i] += p.force[i] * (half * p.inv_mass[i]);
     p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
+  }
+  if (settings_.heat.enabled) {
+    heat_.advance(p, walls_, settings_.heat, dt, ledger_);
+    if (floored_ && !floor_warned_) {
+      floor_warned_ = true;
+      log_warn("E*(T) reached its floor of {:g} E0* at a contact temperature of {:.2f} K (t = {:.4e} "
+               "s): the softening law would give a non-positive modulus above {:.2f} K; contacts "
+               "use the floor from here on",
+               settings_.heat.minimum_fraction, floored_at_, t_, settings_.heat.floor_temperature());
+    }
   }
   if (max_overlap_ > settings_.max_overlap_fraction)
     throw RunError(fmt::format(
@@ -115,16 +155,24 @@ void Solver::compute_forces() {
   for (std::size_t i = 0; i < p.n_local; ++i) p.force[i] = settings_.gravity * p.mass(i);
   max_overlap_ = 0;
   n_contacts_  = 0;
+  heat_.links.clear();
+  heat_.wall_links.clear();
   std::visit(
       [&]<class Law>(const Law&) {
-        pair_forces<Law>();
-        p.fold_ghost_forces();
-        wall_forces<Law>();
+        if (settings_.heat.enabled) {
+          pair_forces<Law, true>();
+          p.fold_ghost_forces();
+          wall_forces<Law, true>();
+        } else {
+          pair_forces<Law, false>();
+          p.fold_ghost_forces();
+          wall_forces<Law, false>();
+        }
       },
       law_);
 }
 
-template <class Law> void Solver::pair_forces() {
+template <class Law, bool Heat> void Solver::pair_forces() {
   auto&             p  = particles_;
   const double      dt = settings_.dt;
   const std::size_t n  = p.n_local;
@@ -163,7 +211,18 @@ template <class Law> void Solver::pair_forces() {
       c.v_rel   = vi - p.v[j] - cross(wi * c.arm_i + p.omega[j] * c.arm_j, c.n);
       c.omega_rel       = wi - p.omega[j];
       c.inv_inertia_sum = ii + p.inv_inertia[j];
-      const ContactResult r = Law::evaluate(pairs_(mat_i, p.material[j]), c, h, dt);
+      const PairParams& pp = pairs_(mat_i, p.material[j]);
+      ContactResult     r;
+      if constexpr (Heat) {
+        const double tj = p.temperature[j];
+        r = settings_.heat.softening
+                ? Law::evaluate(softened(pp, 0.5 * (p.temperature[i] + tj)), c, h, dt)
+                : Law::evaluate(pp, c, h, dt);
+        if (pp.conduction > 0)
+          heat_.links.push_back({std::uint32_t(i), p.owner(j), pp.conduction * r.radius});
+      } else {
+        r = Law::evaluate(pp, c, h, dt);
+      }
       fi += r.force;
       ti += r.torque_i;
       p.force[j] -= r.force;
@@ -178,15 +237,17 @@ template <class Law> void Solver::pair_forces() {
   n_contacts_ += n_touch;
 }
 
-template <class Law> void Solver::wall_forces() {
-  for (auto& w : walls_) {
+template <class Law, bool Heat> void Solver::wall_forces() {
+  for (std::uint32_t k = 0; k < walls_.size(); ++k) {
+    Wall& w  = walls_[k];
     w.force  = {};
     w.torque = {};
-    std::visit([&](const auto& g) { wall_forces<Law>(w, g); }, w.geometry());
+    std::visit([&](const auto& g) { wall_forces<Law, Heat>(w, k, g); }, w.geometry());
   }
 }
 
-template <class Law, class Geometry> void Solver::wall_forces(Wall& w, const Geometry& g) {
+template <class Law, bool Heat, class Geometry>
+void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   auto&          p      = particles_;
   const double   dt     = settings_.dt;
   const WallPose pose   = w.pose();
@@ -249,7 +310,20 @@ template <class Law, class Geometry> void Solver::wall_forces(Wall& w, const Geo
       } else {
         h = &w.single(i);
       }
-      const ContactResult r = Law::evaluate(pairs_(p.material[i], mat_w), c, *h, dt);
+      const PairParams& pp = pairs_(p.material[i], mat_w);
+      ContactResult     r;
+      if constexpr (Heat) {
+        const bool   conducts = w.thermal.conducts() && pp.conduction > 0;
+        const double t_wall   = conducts ? w.thermal.temperature_at(t_, point) : p.temperature[i];
+        r = settings_.heat.softening
+                ? Law::evaluate(softened(pp, 0.5 * (p.temperature[i] + t_wall)), c, *h, dt)
+                : Law::evaluate(pp, c, *h, dt);
+        if (conducts)
+          heat_.wall_links.push_back(
+              {std::uint32_t(i), index, pp.conduction * r.radius, t_wall, point});
+      } else {
+        r = Law::evaluate(pp, c, *h, dt);
+      }
       p.force[i] += r.force;
       p.torque[i] += r.torque_i;
       w.force -= r.force;

@@ -16,6 +16,8 @@
 
 #include "dem/contact_law.hpp"
 #include "dem/domain.hpp"
+#include "dem/heat.hpp"
+#include "dem/heat_integrator.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/pair_params.hpp"
 #include "dem/particles.hpp"
@@ -36,6 +38,8 @@ struct SolverSettings {
   std::vector<Material> materials;            ///< particles' and walls' materials
   /// A contact deeper than this fraction of the smaller radius stops the run (instability).
   double max_overlap_fraction = 0.5;
+  /// Heat transfer; disabled: no thermal arrays, no thermal work.
+  HeatSettings heat;
 };
 
 struct Energies {
@@ -92,12 +96,21 @@ public:
   /// Memory held by particles, lists and histories [bytes].
   [[nodiscard]] std::size_t bytes() const;
 
+  [[nodiscard]] bool                  has_heat() const { return settings_.heat.enabled; }
+  [[nodiscard]] const HeatLedger&     heat_ledger() const { return ledger_; }
+  [[nodiscard]] const HeatIntegrator& heat() const { return heat_; }
+  /// Walls, for the coupling (temperature callbacks, draining deposits).
+  [[nodiscard]] std::vector<Wall>& walls_mutable() { return walls_; }
+
 private:
   void rebuild();
   void compute_forces();
-  template <class Law> void pair_forces();
-  template <class Law> void wall_forces();
-  template <class Law, class Geometry> void wall_forces(Wall& w, const Geometry& g);
+  template <class Law, bool Heat> void pair_forces();
+  template <class Law, bool Heat> void wall_forces();
+  template <class Law, bool Heat, class Geometry>
+  void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
+  /// Pair parameters with E*(T) applied (heat with softening).
+  [[nodiscard]] PairParams softened(const PairParams& p, double t_mean);
   void check_state() const;
 
   SolverSettings    settings_;
@@ -113,6 +126,10 @@ private:
   std::size_t       n_contacts_     = 0;
   std::size_t       n_removed_      = 0;
   double            max_overlap_    = 0;
+  HeatIntegrator    heat_;
+  HeatLedger        ledger_;
+  bool              floored_ = false, floor_warned_ = false;
+  double            floored_at_ = 0;
 };
 
 } // namespace pulvis::dem

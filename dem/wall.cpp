@@ -1,5 +1,8 @@
 #include "dem/wall.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace pulvis::dem {
 
 Wall::Wall(std::string name, WallGeometry geometry, std::uint16_t material, WallMotion motion)
@@ -16,7 +19,35 @@ void Wall::set_time(double t, bool started) {
   }
 }
 
+double WallThermal::temperature_at(double t, const Vec3& p) const {
+  switch (mode) {
+  case Mode::adiabatic: return 0;
+  case Mode::fixed: return temperature;
+  case Mode::callback: return at_point(p);
+  case Mode::schedule: {
+    if (t <= schedule.front().first) return schedule.front().second;
+    if (t >= schedule.back().first) return schedule.back().second;
+    auto it = std::upper_bound(schedule.begin(), schedule.end(), t,
+                               [](double v, const auto& e) { return v < e.first; });
+    const auto& [t1, v1] = *it;
+    const auto& [t0, v0] = *(it - 1);
+    return v0 + (v1 - v0) * (t - t0) / (t1 - t0);
+  }
+  }
+  return 0;
+}
+
+void Wall::deposit(std::size_t i, const Vec3& p, double q) {
+  heat_into_powder += q;
+  if (deposits.empty()) return;
+  HeatDeposit& d = deposits[i];
+  d.energy += q;
+  d.weight += std::abs(q);
+  d.point += p * std::abs(q);
+}
+
 void Wall::resize(std::size_t n) {
+  if (thermal.mode == WallThermal::Mode::callback) deposits.resize(n);
   if (multi_)
     slots_.resize(n);
   else {
@@ -34,6 +65,14 @@ template <class T> void apply(std::vector<T>& a, const std::vector<std::uint32_t
 } // namespace
 
 void Wall::reorder(const std::vector<std::uint32_t>& order) {
+  if (!deposits.empty()) {
+    // Deposits of particles that left the run are kept, so that no joule is lost.
+    std::vector<char> kept(deposits.size(), 0);
+    for (auto o : order) kept[o] = 1;
+    for (std::size_t k = 0; k < deposits.size(); ++k)
+      if (!kept[k] && deposits[k].weight > 0) orphan_deposits.push_back(deposits[k]);
+    apply(deposits, order);
+  }
   if (multi_) {
     apply(slots_, order);
   } else {

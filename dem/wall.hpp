@@ -7,7 +7,9 @@
 #include "dem/wall_geometry.hpp"
 #include "dem/wall_motion.hpp"
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pulvis::dem {
@@ -17,6 +19,29 @@ struct WallSlots {
   std::array<Vec3, kMaxWallContacts>           normal{};
   std::array<ContactHistory, kMaxWallContacts> history{};
   std::uint8_t                                 count = 0;
+};
+
+/// Thermal side of a wall. Adiabatic walls exchange no heat; the others conduct through each
+/// contact with the wall-side spreading resistance of the wall material's conductivity.
+struct WallThermal {
+  enum class Mode { adiabatic, fixed, schedule, callback };
+  Mode   mode        = Mode::adiabatic;
+  double temperature = 0; ///< fixed [K]
+  /// (time [s], temperature [K]) pairs, piecewise linear, held constant outside; absolute time.
+  std::vector<std::pair<double, double>> schedule;
+  /// Temperature at a contact point (world frame); supplied by the coupling.
+  std::function<double(const Vec3&)> at_point;
+
+  /// Wall temperature at time t and world point p.
+  [[nodiscard]] double temperature_at(double t, const Vec3& p) const;
+  [[nodiscard]] bool   conducts() const { return mode != Mode::adiabatic; }
+};
+
+/// Heat that crossed a callback wall at one particle's contact, accumulated since the last drain.
+struct HeatDeposit {
+  double energy = 0; ///< [J], > 0 into the powder
+  double weight = 0; ///< sum of |Q dt|, for the mean point
+  Vec3   point;      ///< sum of |Q dt| x contact point
 };
 
 class Wall {
@@ -49,6 +74,16 @@ public:
   /// New index k holds old index order[k].
   void reorder(const std::vector<std::uint32_t>& order);
   [[nodiscard]] std::size_t bytes() const;
+
+  // Heat.
+  WallThermal thermal;
+  double      heat_into_powder = 0; ///< cumulative [J]
+  /// Per owned particle, for callback walls (empty otherwise; permuted with the particles).
+  std::vector<HeatDeposit> deposits;
+  /// Deposits of particles removed from the run since the last drain.
+  std::vector<HeatDeposit> orphan_deposits;
+  /// Records heat q [J] that crossed at world point p into owned particle i.
+  void deposit(std::size_t i, const Vec3& p, double q);
 
 private:
   std::string                 name_;

@@ -1,0 +1,114 @@
+# Heated blade spreading: the thermal variant of scene.yaml (the chapter's thermal setup with
+# spheres). Particles start at 393 K, the plate is held at 430 K, E*(T) softens with alpha = 2.
+# Study variants: --set heat.softening.alpha=20 (or 50), --set materials.pa12.youngs_modulus=1.68e6
+# (E0* = 1e6 Pa), --set walls.1.motion.0.velocity=[0.25,0,0] --set walls.1.motion.0.stop=0.022.
+#
+# Blade spreading of PA12-like spheres over a flat build plate (the chapter's setup with spheres).
+#
+# A strip of the powder bed 0.75 mm wide (periodic in y) and 5 mm long. Powder with a bulk particle
+# volume of 0.7 mm^3 is inserted in front of the blade, settles under gravity, and is then spread by
+# the blade moving at v = 50 mm/s with a gap of 100 um over the plate. Variants, one flag each:
+#   --set walls.1.motion.0.velocity=[0.01,0,0] --set walls.1.motion.0.stop=0.55    (10 mm/s)
+#   --set walls.1.motion.0.velocity=[0.25,0,0] --set walls.1.motion.0.stop=0.022   (250 mm/s)
+#   or the ready-made files scene_v10.yaml, scene_v250.yaml, scene_E1e6.yaml beside this one.
+# All values SI. Material parameters other than E0* are representative, not from the chapter.
+pulvis: 1
+title: "Heated blade spreading, PA12 spheres at 393 K over a plate at 430 K, alpha = 2, E0* = 1e4 Pa, v = 50 mm/s"
+
+domain:
+  lower: [-0.5e-3, 0.0, -0.1e-3]
+  upper: [6.5e-3, 0.75e-3, 2.4e-3]
+  periodic: [false, true, false]
+
+gravity: [0, 0, -9.81]
+
+heat:
+  gas:                           # nitrogen in the build chamber, at the powder temperature
+    temperature: 393
+    ranz_marshall: {conductivity: 0.032, density: 0.87, viscosity: 2.2e-5, heat_capacity: 1045}
+  radiation:
+    background_temperature: 393
+  contact_radius_exponent: 0.3333 # quasi-static contacts: a_real = a_sim (E_real/E_sim)^(-1/3)
+  softening:                     # E*(T) of Luding et al. as in the chapter
+    alpha: 2
+    melting_temperature: 451
+    width: 20
+
+contact:
+  normal: hertz_viscoelastic     # Brilliantov/Müller viscoelastic Hertz, as in the chapter
+  rolling: elastic_plastic
+
+materials:
+  pa12:
+    density: 1010                # kg/m^3
+    youngs_modulus: 1.68e4       # E* = E / (2 (1 - nu^2)) = 1.0e4 Pa for a PA12 pair (chapter's E0*)
+    poisson_ratio: 0.4
+    friction: 0.5
+    rolling_friction: 0.1
+    restitution: 0.5             # at 0.1 m/s for two 56 um particles; A follows from it
+    restitution_speed: 0.1
+    restitution_diameter: 56e-6
+    heat_capacity: 1200          # J/(kg K), PA12 below its melting range
+    thermal_conductivity: 0.24   # W/(m K)
+    emissivity: 0.9
+    real_youngs_modulus: 1.7e9   # conduction uses the contact radius of the real modulus
+  steel:
+    density: 7850
+    youngs_modulus: 2.0e11
+    poisson_ratio: 0.3
+    friction: 0.5
+    rolling_friction: 0.1
+    restitution: 0.5
+    restitution_speed: 0.1
+    restitution_diameter: 56e-6
+    heat_capacity: 500
+    thermal_conductivity: 16     # stainless steel plate
+
+particles:
+  - name: powder
+    material: pa12
+    region:                      # in front of the blade
+      lower: [0.02e-3, 0.0, 0.0]
+      upper: [2.6e-3, 0.75e-3, 1.8e-3]
+    bulk_volume: 0.7e-9          # m^3 = 0.7 mm^3
+    diameter:
+      distribution: table
+      file: pa12_psd.csv
+      unit: um
+      basis: volume
+      min: 25e-6
+    seed: 1
+    temperature: 393
+
+walls:
+  - name: plate
+    type: plane
+    point: [0, 0, 0]
+    normal: [0, 0, 1]
+    material: steel
+    temperature: 430             # held by the heater
+  - name: blade
+    type: box
+    lower: [-0.3e-3, -0.1e-3, 0.1e-3]   # bottom edge 100 um above the plate: the gap
+    upper: [0.0, 0.85e-3, 2.3e-3]
+    material: steel
+    motion:
+      - type: linear
+        velocity: [0.05, 0, 0]           # 50 mm/s
+        start: 0
+        stop: 0.11                       # 5.5 mm of travel
+
+time:
+  end: 1.0                        # t_max of the chapter; the run stops earlier once static
+  step: auto
+
+phases:
+  settle:
+    max_time: 0.08
+    kinetic_energy_per_particle: 1e-16
+  static:
+    kinetic_energy_per_particle: 1e-16
+
+output:
+  interval: 1e-3
+  vtk_interval: 5e-3
