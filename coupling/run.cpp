@@ -64,16 +64,10 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
   }
   if (s.has_heat()) {
     const auto& p = s.particles();
-    double      lo = INFINITY, hi = -INFINITY, sum = 0;
-    for (std::size_t i = 0; i < p.n_local; ++i) {
-      lo = std::min(lo, p.temperature[i]);
-      hi = std::max(hi, p.temperature[i]);
-      sum += p.temperature[i];
-    }
-    const bool any = p.n_local > 0;
-    r.push_back(any ? sum / double(p.n_local) : 0.0);
-    r.push_back(any ? lo : 0.0);
-    r.push_back(any ? hi : 0.0);
+    const auto  t = temperature_stats(p);
+    r.push_back(t.mean);
+    r.push_back(t.min);
+    r.push_back(t.max);
     const auto& ledger = s.heat_ledger();
     for (std::size_t k = 0; k < s.walls().size(); ++k)
       r.push_back(k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0);
@@ -94,6 +88,21 @@ double kinetic_per_particle(const dem::Solver& s) {
   double      k = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) k += 0.5 * p.mass(i) * norm2(p.v[i]);
   return p.n_local ? k / double(p.n_local) : 0.0;
+}
+
+struct TemperatureStats {
+  double mean = 0, min = 0, max = 0;
+};
+TemperatureStats temperature_stats(const dem::ParticleStore& p) {
+  if (p.n_local == 0) return {};
+  TemperatureStats t{0, INFINITY, -INFINITY};
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    t.min = std::min(t.min, p.temperature[i]);
+    t.max = std::max(t.max, p.temperature[i]);
+    t.mean += p.temperature[i];
+  }
+  t.mean /= double(p.n_local);
+  return t;
 }
 
 Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
@@ -188,18 +197,13 @@ void run_scene(Scene& scene, const RunOptions& opt) {
     if (solver.has_heat()) {
       const auto& p      = solver.particles();
       const auto& ledger = solver.heat_ledger();
-      double      lo = INFINITY, hi = -INFINITY, sum = 0;
-      for (std::size_t i = 0; i < p.n_local; ++i) {
-        lo = std::min(lo, p.temperature[i]);
-        hi = std::max(hi, p.temperature[i]);
-        sum += p.temperature[i];
-      }
+      const auto  t      = temperature_stats(p);
       Json heat_walls = Json::object();
       for (std::size_t k = 0; k < solver.walls().size(); ++k)
         heat_walls[solver.walls()[k].name()] = k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0;
-      j["heat"] = {{"temperature_mean_K", p.n_local ? sum / double(p.n_local) : 0.0},
-                   {"temperature_min_K", p.n_local ? lo : 0.0},
-                   {"temperature_max_K", p.n_local ? hi : 0.0},
+      j["heat"] = {{"temperature_mean_K", t.mean},
+                   {"temperature_min_K", t.min},
+                   {"temperature_max_K", t.max},
                    {"heat_into_powder_J", heat_walls},
                    {"convection_J", ledger.convection_in},
                    {"radiation_J", ledger.radiation_in},
