@@ -23,6 +23,22 @@ using Json = nlohmann::ordered_json;
 
 enum class Phase { settle, spread };
 
+struct TemperatureStats {
+  double mean = 0, min = 0, max = 0;
+};
+TemperatureStats temperature_stats(const dem::ParticleStore& p) {
+  if (p.n_local == 0) return {};
+  TemperatureStats t{0, INFINITY, -INFINITY};
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    t.min = std::min(t.min, p.temperature[i]);
+    t.max = std::max(t.max, p.temperature[i]);
+    t.mean += p.temperature[i];
+  }
+  t.mean /= double(p.n_local);
+  return t;
+}
+
+
 struct Monitor {
   double ke_per_particle = 0;
 };
@@ -88,21 +104,6 @@ double kinetic_per_particle(const dem::Solver& s) {
   double      k = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) k += 0.5 * p.mass(i) * norm2(p.v[i]);
   return p.n_local ? k / double(p.n_local) : 0.0;
-}
-
-struct TemperatureStats {
-  double mean = 0, min = 0, max = 0;
-};
-TemperatureStats temperature_stats(const dem::ParticleStore& p) {
-  if (p.n_local == 0) return {};
-  TemperatureStats t{0, INFINITY, -INFINITY};
-  for (std::size_t i = 0; i < p.n_local; ++i) {
-    t.min = std::min(t.min, p.temperature[i]);
-    t.max = std::max(t.max, p.temperature[i]);
-    t.mean += p.temperature[i];
-  }
-  t.mean /= double(p.n_local);
-  return t;
 }
 
 Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
