@@ -122,7 +122,7 @@ struct LinearSpringDashpot {
 
 /// Coulomb-limited tangential spring with history.
 struct CoulombSpring {
-  [[nodiscard]] static Vec3 force(const PairParams& p, const ContactState& c, const NormalForce& nf,
+  [[nodiscard, gnu::always_inline]] static Vec3 force(const PairParams& p, const ContactState& c, const NormalForce& nf,
                                   Vec3& spring, double dt) {
     const Vec3 v_t = c.v_rel - c.n * dot(c.v_rel, c.n);
     // Rotate the spring into the current tangent plane, keeping its length.
@@ -209,7 +209,7 @@ template <class Normal, class Rolling, class Tangential = CoulombSpring> struct 
   using rolling_type = Rolling;
 
   /// Force and torques of one contact; updates its history.
-  [[nodiscard]] static ContactResult evaluate(const PairParams& p, const ContactState& c,
+  [[nodiscard, gnu::always_inline]] static ContactResult evaluate(const PairParams& p, const ContactState& c,
                                               ContactHistory& h, double dt) {
     const double      xi_dot = -dot(c.v_rel, c.n);
     const NormalForce nf     = Normal::normal(p, c.overlap, xi_dot, c.r_star, c.m_star);

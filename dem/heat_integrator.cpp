@@ -26,16 +26,7 @@ double HeatLedger::imbalance(const ParticleStore& p) const {
 void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s,
                              double dt, HeatLedger& ledger) {
   const std::size_t n = p.n_local;
-  q_.assign(n, 0.0);
-  g_.assign(n, 0.0);
   if (ledger.wall_in.size() != walls.size()) ledger.wall_in.assign(walls.size(), 0.0);
-
-  // Conductance sums (linearised convection and radiation included) -> stable sub-step.
-  for (const auto& l : links) {
-    g_[l.i] += l.h;
-    g_[l.j] += l.h;
-  }
-  for (const auto& l : wall_links) g_[l.i] += l.h;
   auto h_conv = [&](std::size_t i) {
     return s.ranz_marshall ? ranz_marshall_h(2 * p.radius[i], s.gas_conductivity, s.gas_density,
                                              s.gas_viscosity, s.gas_heat_capacity,
@@ -43,57 +34,85 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
                            : s.h;
   };
   auto emissivity = [&](std::size_t i) { return s.emissivity_by_material[p.material[i]]; };
-  tau_min_ = INFINITY;
-  for (std::size_t i = 0; i < n; ++i) {
-    double g = g_[i];
-    if (s.convection || s.radiation) {
-      const double area = exposed_area(p, i);
-      if (s.convection) g += h_conv(i) * area;
-      if (s.radiation) {
-        // Linearised: d/dT of eps sigma A T^4 at the larger of the two temperatures.
-        const double t = std::max(p.temperature[i], s.background_temperature);
-        g += 4 * emissivity(i) * kStefanBoltzmann * area * t * t * t;
-      }
-    }
-    if (g > 0) tau_min_ = std::min(tau_min_, p.heat_capacity[i] / g);
-  }
-  substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(dt / tau_min_))) : 1;
-  const double ds = dt / substeps_;
 
-  for (int sub = 0; sub < substeps_; ++sub) {
+  // Heat rates [W] into every particle from the current temperatures, and (first pass only) the
+  // conductance sums g_i that bound the stable step. Ledger entries are rates too, applied with
+  // the step that uses them.
+  struct Rates {
+    double convection = 0, radiation = 0, turnover = 0;
+  };
+  auto fluxes = [&](bool conductances) {
+    Rates r;
     std::fill(q_.begin(), q_.end(), 0.0);
+    if (conductances) std::fill(g_.begin(), g_.end(), 0.0);
     for (const auto& l : links) {
-      const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]) * ds;
+      const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
       q_[l.i] += q;
       q_[l.j] -= q;
-      ledger.turnover += std::abs(q);
+      r.turnover += std::abs(q);
+      if (conductances) {
+        g_[l.i] += l.h;
+        g_[l.j] += l.h;
+      }
     }
     for (const auto& l : wall_links) {
-      const double q = l.h * (l.t_wall - p.temperature[l.i]) * ds;
-      q_[l.i] += q;
-      walls[l.wall].deposit(l.i, l.point, q);
-      ledger.wall_in[l.wall] += q;
-      ledger.turnover += std::abs(q);
+      q_[l.i] += l.h * (l.t_wall - p.temperature[l.i]);
+      if (conductances) g_[l.i] += l.h;
     }
     if (s.convection || s.radiation)
       for (std::size_t i = 0; i < n; ++i) {
         const double area = exposed_area(p, i);
         if (s.convection) {
-          const double q = h_conv(i) * area * (s.gas_temperature - p.temperature[i]) * ds;
+          const double h = h_conv(i) * area;
+          const double q = h * (s.gas_temperature - p.temperature[i]);
           q_[i] += q;
-          ledger.convection_in += q;
-          ledger.turnover += std::abs(q);
+          r.convection += q;
+          r.turnover += std::abs(q);
+          if (conductances) g_[i] += h;
         }
         if (s.radiation) {
-          const double q = radiation_power(emissivity(i), area,
-                                           p.temperature[i], s.background_temperature) * ds;
+          const double q = radiation_power(emissivity(i), area, p.temperature[i], s.background_temperature);
           q_[i] += q;
-          ledger.radiation_in += q;
-          ledger.turnover += std::abs(q);
+          r.radiation += q;
+          r.turnover += std::abs(q);
+          if (conductances) {
+            // Linearised: d/dT of eps sigma A T^4 at the larger of the two temperatures.
+            const double t = std::max(p.temperature[i], s.background_temperature);
+            g_[i] += 4 * emissivity(i) * kStefanBoltzmann * area * t * t * t;
+          }
         }
       }
-    for (std::size_t i = 0; i < n; ++i) p.temperature[i] += q_[i] / p.heat_capacity[i];
-  }
+    return r;
+  };
+  // Applies the rates over ds: temperatures, wall deposits and the ledger.
+  auto apply = [&](const Rates& r, double ds) {
+    for (const auto& l : wall_links) {
+      const double q = l.h * (l.t_wall - p.temperature[l.i]) * ds;
+      walls[l.wall].deposit(l.i, l.point, q);
+      ledger.wall_in[l.wall] += q;
+      ledger.turnover += std::abs(q);
+    }
+    ledger.convection_in += r.convection * ds;
+    ledger.radiation_in += r.radiation * ds;
+    ledger.turnover += r.turnover * ds;
+    for (std::size_t i = 0; i < n; ++i) p.temperature[i] += q_[i] * ds / p.heat_capacity[i];
+  };
+
+  q_.resize(n);
+  g_.resize(n);
+  const Rates first = fluxes(true);
+  // Sub-steps of at most tau_min / 2, tau_i = C_i / g_i: Gershgorin bounds the eigenvalues of
+  // C^-1 L by 2 / tau_min, so ds <= tau_min / 2 keeps every Euler factor 1 - ds lambda in [0, 1]
+  // (monotone decay, no overshoot). ds <= tau_min would only keep it in [-1, 1]: two equal spheres
+  // would swap temperatures. The usual case, dt far below, costs one comparison per particle.
+  double c_min = 1, g_min = 0;  // tau_min = c_min / g_min, compared without dividing
+  for (std::size_t i = 0; i < n; ++i)
+    if (g_[i] * c_min > g_min * p.heat_capacity[i]) c_min = p.heat_capacity[i], g_min = g_[i];
+  tau_min_ = g_min > 0 ? c_min / g_min : INFINITY;
+  substeps_ = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
+  const double ds = dt / substeps_;
+  apply(first, ds);
+  for (int sub = 1; sub < substeps_; ++sub) apply(fluxes(false), ds);
 }
 
 } // namespace pulvis::dem

@@ -7,10 +7,12 @@
 ///   C_i dT_i/dt = sum_links H (T_other - T_i) + h A (T_gas - T_i) + eps sigma A (T_bg^4 - T_i^4)
 /// explicitly over the step. Each link moves the same joules out of one body and into the other,
 /// so particle-particle exchange conserves energy exactly (to round-off). Stability for any
-/// mechanical step: the step is split into n sub-steps of at most the shortest time constant
-/// tau = min_i C_i / (sum H + h A + 4 eps sigma A T^3), which satisfies the Gershgorin bound of
-/// forward Euler (dt <= 2 tau) with a margin of two; in practice tau (ms to s) is orders of
-/// magnitude above the mechanical step (ns to us), so n = 1.
+/// mechanical step: the step is split into n sub-steps of at most half the shortest time constant
+/// tau = min_i C_i / (sum H + h A + 4 eps sigma A T^3). Gershgorin bounds the eigenvalues of the
+/// network by 2 / tau, so a sub-step <= tau / 2 keeps every forward-Euler factor in [0, 1]: each
+/// mode decays monotonically, with no overshoot past the common temperature (<= tau would only
+/// keep it bounded: two equal spheres would swap temperatures). In practice tau (ms to s) is
+/// orders of magnitude above the mechanical step (ns to us), so n = 1.
 
 #include "dem/heat.hpp"
 #include "dem/particles.hpp"

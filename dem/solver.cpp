@@ -214,10 +214,13 @@ template <class Law, bool Heat> void Solver::pair_forces() {
       const PairParams& pp = pairs_(mat_i, p.material[j]);
       ContactResult     r;
       if constexpr (Heat) {
-        const double tj = p.temperature[j];
-        r = settings_.heat.softening
-                ? Law::evaluate(softened(pp, 0.5 * (p.temperature[i] + tj)), c, h, dt)
-                : Law::evaluate(pp, c, h, dt);
+        // One call site of the law (a second one would double the inlined kernel).
+        PairParams        soft;
+        const PairParams& used =
+            settings_.heat.softening
+                ? (soft = softened(pp, 0.5 * (p.temperature[i] + p.temperature[j])))
+                : pp;
+        r = Law::evaluate(used, c, h, dt);
         if (pp.conduction > 0)
           heat_.links.push_back({std::uint32_t(i), p.owner(j), pp.conduction * r.radius});
       } else {
@@ -315,9 +318,11 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
       if constexpr (Heat) {
         const bool   conducts = w.thermal.conducts() && pp.conduction > 0;
         const double t_wall   = conducts ? w.thermal.temperature_at(t_, point) : p.temperature[i];
-        r = settings_.heat.softening
-                ? Law::evaluate(softened(pp, 0.5 * (p.temperature[i] + t_wall)), c, *h, dt)
-                : Law::evaluate(pp, c, *h, dt);
+        PairParams        soft;
+        const PairParams& used = settings_.heat.softening
+                                     ? (soft = softened(pp, 0.5 * (p.temperature[i] + t_wall)))
+                                     : pp;
+        r = Law::evaluate(used, c, *h, dt);
         if (conducts)
           heat_.wall_links.push_back(
               {std::uint32_t(i), index, pp.conduction * r.radius, t_wall, point});

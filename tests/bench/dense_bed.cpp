@@ -11,8 +11,11 @@
 //
 // Usage: bench_dense_bed [--n N] [--steps S] [--repeats R] [--v0 V] [--seed K] [--packing FILE]
 //                        [--workdir DIR] [--liggghts EXE|none] [--youngs E] [--skin-frac F]
-//                        [--rayleigh-fraction F] [--settle-only]
+//                        [--rayleigh-fraction F] [--settle-only] [--heat]
 // The last line printed is `ratio: X` (Pulvis particle-steps/s over LIGGGHTS's).
+// --heat also times Pulvis with heat transfer on (conduction only: particles at 300 K, the floor
+// held at 350 K, specific heat 840 J/(kg K), k = 1 W/(m K)), alternating with the runs without
+// heat, and prints `heat cost: +X %` (the extra time per step with heat, best run against best).
 #include "dem/pair_params.hpp"
 #include "dem/solver.hpp"
 #include "dem/time_step.hpp"
@@ -49,6 +52,7 @@ struct Options {
   double      skin_frac = 0.25;  ///< skin as a fraction of the small radius
   double      rayleigh_fraction = 0.15;
   bool        settle_only = false;
+  bool        heat        = false;  ///< also time Pulvis with heat on
 };
 
 // The scene's fixed physics.
@@ -105,21 +109,41 @@ SolverSettings settings(const Options& o, const Bed& bed, double g, double resti
   return s;
 }
 
-std::vector<Wall> floor_wall() {
+std::vector<Wall> floor_wall(double temperature = 0) {
   PlaneGeometry g;
   g.point  = {0, 0, 0};
   g.normal = {0, 0, 1};
   std::vector<Wall> w;
   w.emplace_back("floor", g, std::uint16_t(0));
+  if (temperature > 0) {
+    w.back().thermal.mode        = WallThermal::Mode::fixed;
+    w.back().thermal.temperature = temperature;
+  }
   return w;
 }
 
-ParticleStore store_of(const Bed& bed) {
+// Heat for --heat: conduction only (no gas, no radiation, no softening).
+constexpr double kHeatCapacity = 840;  // [J/(kg K)]
+constexpr double kConductivity = 1;    // [W/(m K)]
+constexpr double kBedTemperature = 300, kFloorTemperature = 350;  // [K]
+
+SolverSettings with_heat(SolverSettings s) {
+  s.heat.enabled = true;
+  for (auto& m : s.materials) {
+    m.heat_capacity        = kHeatCapacity;
+    m.thermal_conductivity = kConductivity;
+  }
+  s.heat.emissivity_by_material.assign(s.materials.size(), 0.0);
+  return s;
+}
+
+ParticleStore store_of(const Bed& bed, bool heat = false) {
   ParticleStore p;
   for (const auto& q : bed.grains) {
     p.add(q.x, q.v, q.r, kDensity, 0, q.id);
     p.omega.back() = q.w;
   }
+  if (heat) p.enable_heat(std::vector<double>(p.n_local, kBedTemperature), {kHeatCapacity});
   return p;
 }
 
@@ -436,10 +460,11 @@ Options parse(int argc, char** argv) {
     else if (a == "--skin-frac") o.skin_frac = std::stod(next());
     else if (a == "--rayleigh-fraction") o.rayleigh_fraction = std::stod(next());
     else if (a == "--settle-only") o.settle_only = true;
+    else if (a == "--heat") o.heat = true;
     else if (a == "--help" || a == "-h") {
       std::puts("bench_dense_bed [--n N] [--steps S] [--repeats R] [--v0 V] [--seed K] "
                 "[--packing FILE] [--workdir DIR] [--liggghts EXE|none] [--youngs E] "
-                "[--skin-frac F] [--rayleigh-fraction F] [--settle-only]");
+                "[--skin-frac F] [--rayleigh-fraction F] [--settle-only] [--heat]");
       std::exit(0);
     } else
       throw std::runtime_error("unknown option " + a);
@@ -497,7 +522,9 @@ int main(int argc, char** argv) try {
   const bool        with_liggghts = o.liggghts != "none";
   const std::string dir           = std::filesystem::absolute(o.workdir).string();
   if (with_liggghts) write_liggghts(dir, o, bed, e_l);
-  double      best_pulvis = 1e300, best_lig = 1e300;
+  double      best_pulvis = 1e300, best_lig = 1e300, best_heat = 1e300;
+  const SolverSettings ss_heat = with_heat(ss);
+  long                 heat_links = 0;
   Figures     pf;
   double      pulvis_bytes = 0, pulvis_contacts = 0;
   long        pulvis_builds = 0;
@@ -535,6 +562,20 @@ int main(int argc, char** argv) try {
         pulvis_mem_split = b;
       }
     }
+    if (o.heat) {
+      Solver     s(ss_heat, store_of(bed, true), floor_wall(kFloorTemperature));
+      const auto t0 = std::chrono::steady_clock::now();
+      s.run_steps(o.steps);
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      best_heat = std::min(best_heat, secs);
+      heat_links = long(s.heat().links.size() + s.heat().wall_links.size());
+      std::printf("pulvis+heat run %d: %.3f s, %.4g particle-steps/s (%ld thermal links, "
+                  "%d sub-step)\n",
+                  k + 1, secs, double(o.n) * double(o.steps) / secs, heat_links,
+                  s.heat().substeps());
+      std::fflush(stdout);
+    }
     if (!with_liggghts) continue;
     lr = run_liggghts(o, dir, k + 1);
     if (!lr.problems.empty()) {
@@ -551,6 +592,12 @@ int main(int argc, char** argv) try {
     std::fflush(stdout);
   }
   const double pulvis_rate = double(o.n) * double(o.steps) / best_pulvis;
+  auto report_heat = [&] {
+    if (!o.heat) return;
+    std::printf("pulvis particle-steps/s with heat: %.4g (without: %.4g)\n",
+                double(o.n) * double(o.steps) / best_heat, pulvis_rate);
+    std::printf("heat cost: %+.1f %%\n", 100 * (best_heat / best_pulvis - 1));
+  };
 
   if (!with_liggghts) {
     std::printf("pulvis particle-steps/s: %.4g\n", pulvis_rate);
@@ -559,6 +606,7 @@ int main(int argc, char** argv) try {
     std::printf("pulvis contacts per particle: %.3f (pair contacts once + floor), coordination "
                 "%.3f, %ld list builds\n",
                 pulvis_contacts, pf.coordination, pulvis_builds);
+    report_heat();
     return 0;
   }
   if (lr.steps != o.steps || lr.atoms != o.n || lr.end.atoms != pf.atoms) {
@@ -593,6 +641,7 @@ int main(int argc, char** argv) try {
   std::printf("contacts per particle: %.3f (Pulvis, pair contacts counted once + floor "
               "contacts); coordination %.3f\n",
               pulvis_contacts, pf.coordination);
+  report_heat();
   if (!ok) std::printf("WARNING: the LIGGGHTS run had problems (see above)\n");
   std::printf("ratio: %.3f\n", pulvis_rate / lig_rate);
   return ok ? 0 : 1;
