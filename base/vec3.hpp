@@ -47,6 +47,11 @@ struct Vec3 {
   return n > 0 ? a / n : Vec3{};
 }
 
+/// Componentwise c ? a : b (a select, not a branch: both are evaluated).
+[[nodiscard]] constexpr Vec3 select(bool c, Vec3 a, Vec3 b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
+
 /// Rotation of v about the unit axis by angle [rad] (Rodrigues' formula).
 [[nodiscard]] inline Vec3 rotate(const Vec3& v, const Vec3& unit_axis, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);

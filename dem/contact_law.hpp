@@ -72,6 +72,19 @@ struct NormalForce {
   double gamma_t   = 0; ///< tangential damping [N s/m]
 };
 
+/// h rotated into the plane normal to the unit n, keeping its length (zero stays zero). Branch
+/// free: if h or its projection is zero the projection is returned unscaled.
+[[nodiscard]] inline Vec3 rotate_into_plane(const Vec3& h, const Vec3& n) {
+  const double len2 = norm2(h);
+  const Vec3   t    = h - n * dot(h, n);
+  const double now2 = norm2(t);
+  const bool   keep = (len2 > 0) & (now2 > 0);
+  return select(len2 > 0, t, h) * (keep ? std::sqrt(len2 / (now2 > 0 ? now2 : 1.0)) : 1.0);
+}
+
+/// max(0, x) as std::max(0.0, x) gives it (NaN gives 0), as a select.
+[[nodiscard]] inline double clip_at_zero(double x) { return 0.0 < x ? x : 0.0; }
+
 struct HertzViscoelastic {
   static constexpr NormalLaw law = NormalLaw::hertz_viscoelastic;
   [[nodiscard]] static NormalForce normal(const PairParams& p, double xi, double xi_dot,
@@ -80,7 +93,7 @@ struct HertzViscoelastic {
     const double fe = 4.0 / 3.0 * p.e_star * a * xi;
     const double k  = 2 * p.e_star * a;
     const double kt = 8 * p.g_star * a;
-    return {std::max(0.0, fe + p.a_visc * k * xi_dot), k, kt, p.a_visc * kt};
+    return {clip_at_zero(fe + p.a_visc * k * xi_dot), k, kt, p.a_visc * kt};
   }
   /// Elastic energy stored at overlap xi: (8/15) E* sqrt(R*) xi^(5/2).
   [[nodiscard]] static double energy(const PairParams& p, double xi, double r_star) {
@@ -96,7 +109,7 @@ struct HertzRestitution {
     const double fe = 4.0 / 3.0 * p.e_star * a * xi;
     const double k  = 2 * p.e_star * a;
     const double kt = 8 * p.g_star * a;
-    return {std::max(0.0, fe + p.eta * std::sqrt(m_star * k) * xi_dot), k, kt,
+    return {clip_at_zero(fe + p.eta * std::sqrt(m_star * k) * xi_dot), k, kt,
             p.eta * std::sqrt(m_star * kt)};
   }
   [[nodiscard]] static double energy(const PairParams& p, double xi, double r_star) {
@@ -109,7 +122,7 @@ struct LinearSpringDashpot {
   [[nodiscard]] static NormalForce normal(const PairParams& p, double xi, double xi_dot,
                                           double /*r_star*/, double m_star) {
     const double c = p.eta * std::sqrt(m_star * p.k_n);
-    return {std::max(0.0, p.k_n * xi + c * xi_dot), p.k_n, p.k_t,
+    return {clip_at_zero(p.k_n * xi + c * xi_dot), p.k_n, p.k_t,
             p.eta * std::sqrt(m_star * p.k_t)};
   }
   [[nodiscard]] static double energy(const PairParams& p, double xi, double /*r_star*/) {
@@ -118,37 +131,41 @@ struct LinearSpringDashpot {
 };
 
 /// Coulomb-limited tangential spring with history.
+///
+/// Written without branches (every quantity is computed, the cases are selects), so that the pair
+/// kernel (pair_kernel.hpp) can evaluate it on several contacts at once in SIMD lanes. The selects
+/// give exactly what the branches gave; the guarded denominators only matter in the lanes whose
+/// result is discarded.
 struct CoulombSpring {
   [[nodiscard]] static Vec3 force(const PairParams& p, const ContactState& c, const NormalForce& nf,
                                   Vec3& spring, double dt) {
     const Vec3 v_t = c.v_rel - c.n * dot(c.v_rel, c.n);
     // Rotate the spring into the current tangent plane, keeping its length.
-    const double len2 = norm2(spring);
-    if (len2 > 0) {
-      spring -= c.n * dot(spring, c.n);
-      const double now2 = norm2(spring);
-      if (now2 > 0) spring *= std::sqrt(len2 / now2);
-    }
+    spring = rotate_into_plane(spring, c.n);
     spring += v_t * dt;
     Vec3         f_t  = -nf.k_t * spring - nf.gamma_t * v_t;
     const double f2   = norm2(f_t);
     const double fmax = p.mu * nf.force;
-    if (f2 > fmax * fmax) {
-      f_t = f2 > 0 ? f_t * (fmax / std::sqrt(f2)) : Vec3{};
-      // Fix (verification, tests/verification/test_oblique.cpp): the spring keeps only the elastic
-      // part of the limited force, s = -F_t/k_t (as LIGGGHTS does). Resetting it to
-      // -(F_t + gamma_t v_t)/k_t made s point along the slip when gamma_t |v_t| > mu F_n (start of
-      // a fast sliding contact); with k_t = 8 G* a and gamma_t growing as the overlap grows, the
-      // next trial force -k_t s - gamma_t v_t then pointed along the slip, so friction pushed the
-      // sphere forward (tangential impulse 6-12 % below mu J_n in gross sliding with damping).
-      spring = nf.k_t > 0 ? -f_t / nf.k_t : Vec3{};
-    }
+    // Sliding (f2 > fmax^2 >= 0, so f2 > 0): scale F_t back to the Coulomb limit.
+    const bool slide = f2 > fmax * fmax;
+    f_t              = select(slide, f_t * (fmax / std::sqrt(f2 > 0 ? f2 : 1.0)), f_t);
+    // Fix (verification, tests/verification/test_oblique.cpp): the spring keeps only the elastic
+    // part of the limited force, s = -F_t/k_t (as LIGGGHTS does). Resetting it to
+    // -(F_t + gamma_t v_t)/k_t made s point along the slip when gamma_t |v_t| > mu F_n (start of
+    // a fast sliding contact); with k_t = 8 G* a and gamma_t growing as the overlap grows, the
+    // next trial force -k_t s - gamma_t v_t then pointed along the slip, so friction pushed the
+    // sphere forward (tangential impulse 6-12 % below mu J_n in gross sliding with damping).
+    const Vec3 elastic = select(nf.k_t > 0, -f_t * (1.0 / (nf.k_t > 0 ? nf.k_t : 1.0)), Vec3{});
+    spring             = select(slide, elastic, spring);
     return f_t;
   }
 };
 
+// The rolling laws are branch free too (see CoulombSpring). kHistory: the law keeps a rolling
+// torque in ContactHistory::rolling (the others leave it zero).
 struct NoRolling {
-  static constexpr RollingLaw law = RollingLaw::none;
+  static constexpr RollingLaw law      = RollingLaw::none;
+  static constexpr bool       kHistory = false;
   [[nodiscard]] static Vec3 torque(const PairParams&, const ContactState&, const NormalForce&,
                                    Vec3& /*history*/, double /*dt*/) {
     return {};
@@ -156,47 +173,46 @@ struct NoRolling {
 };
 
 struct ConstantTorqueRolling {
-  static constexpr RollingLaw law = RollingLaw::constant_torque;
+  static constexpr RollingLaw law      = RollingLaw::constant_torque;
+  static constexpr bool       kHistory = false;
   [[nodiscard]] static Vec3 torque(const PairParams& p, const ContactState& c,
                                    const NormalForce& nf, Vec3& /*history*/, double dt) {
     const Vec3   w_r = c.omega_rel - c.n * dot(c.omega_rel, c.n);
     const double w   = norm(w_r);
-    if (w == 0) return {};
-    double m = p.mu_roll * c.r_star * nf.force;
+    double       m   = p.mu_roll * c.r_star * nf.force;
     // Never more than what stops the relative rolling in this step (no chatter).
-    if (c.inv_inertia_sum > 0) m = std::min(m, w / (dt * c.inv_inertia_sum));
-    return w_r * (-m / w);
+    const bool   free_j = c.inv_inertia_sum > 0;
+    const double stop   = w / (dt * (free_j ? c.inv_inertia_sum : 1.0));
+    m                   = free_j && stop < m ? stop : m;
+    return select(w == 0, Vec3{}, w_r * (-m / (w != 0 ? w : 1.0)));
   }
 };
 
 struct ElasticPlasticRolling {
-  static constexpr RollingLaw law = RollingLaw::elastic_plastic;
+  static constexpr RollingLaw law      = RollingLaw::elastic_plastic;
+  static constexpr bool       kHistory = true;
   /// Critical damping ratio of the rolling spring while it is elastic (Ai et al. 2011 use 0.3);
   /// without it the elastic rolling mode of a resting sphere never decays.
   static constexpr double kDampingRatio = 0.3;
   [[nodiscard]] static Vec3 torque(const PairParams& p, const ContactState& c,
                                    const NormalForce& nf, Vec3& m_r, double dt) {
     const Vec3 w_r = c.omega_rel - c.n * dot(c.omega_rel, c.n);
-    const double len2 = norm2(m_r);
-    if (len2 > 0) {
-      m_r -= c.n * dot(m_r, c.n);
-      const double now2 = norm2(m_r);
-      if (now2 > 0) m_r *= std::sqrt(len2 / now2);
-    }
+    m_r            = rotate_into_plane(m_r, c.n);
     const double k_r = 2.25 * nf.stiffness * p.mu_roll * p.mu_roll * c.r_star * c.r_star;
     m_r -= w_r * (k_r * dt);
     const double mmax = p.mu_roll * c.r_star * nf.force;
     const double m2   = norm2(m_r);
-    if (m2 > mmax * mmax) {
-      m_r *= mmax / std::sqrt(m2);
-      return m_r;  // fully mobilised: no viscous part (model C of Ai et al.)
-    }
+    // Fully mobilised: the spring is held at its limit, and no viscous part (model C of Ai et al.).
+    const bool full = m2 > mmax * mmax;
+    m_r             = select(full, m_r * (mmax / std::sqrt(m2 > 0 ? m2 : 1.0)), m_r);
     // Viscous part C_r = 2 zeta sqrt(I_r k_r), with I_r = 1/(1/I_i + 1/I_j), capped so that it
-    // cannot reverse omega_r within one step.
-    if (c.inv_inertia_sum <= 0) return m_r;
-    double c_r = 2 * kDampingRatio * std::sqrt(k_r / c.inv_inertia_sum);
-    c_r        = std::min(c_r, 1.0 / (dt * c.inv_inertia_sum));
-    return m_r - w_r * c_r;
+    // cannot reverse omega_r within one step; none against a wall that cannot turn.
+    const bool   free_j = !(c.inv_inertia_sum <= 0);
+    const double iis    = free_j ? c.inv_inertia_sum : 1.0;
+    double       c_r    = 2 * kDampingRatio * std::sqrt(k_r / iis);
+    const double stop   = 1.0 / (dt * iis);
+    c_r                 = stop < c_r ? stop : c_r;
+    return select(full | !free_j, m_r, m_r - w_r * c_r);
   }
 };
 
