@@ -49,6 +49,7 @@ public:
 
   [[nodiscard]] const std::vector<std::uint32_t>& partners() const { return partner_; }
   [[nodiscard]] std::vector<ContactHistory>&      histories() { return history_; }
+  [[nodiscard]] std::vector<std::uint8_t>&        touching_flags() { return touching_; }
   [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
 
   /// Bytes held (capacity), for memory reports.

@@ -1,6 +1,7 @@
 #include "dem/solver.hpp"
 
 #include "base/error.hpp"
+#include "dem/pair_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -125,57 +126,9 @@ void Solver::compute_forces() {
 }
 
 template <class Law> void Solver::pair_forces() {
-  auto&             p  = particles_;
-  const double      dt = settings_.dt;
-  const std::size_t n  = p.n_local;
-  double            max_ov   = 0;
-  std::size_t       n_touch  = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3   xi = p.x[i], vi = p.v[i], wi = p.omega[i];
-    const double ri = p.radius[i], mi = p.inv_mass[i], ii = p.inv_inertia[i];
-    const auto   mat_i = p.material[i];
-    Vec3         fi, ti;
-    for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
-      const std::uint32_t j    = neighbors_.partner(k);
-      const Vec3          d    = xi - p.x[j];
-      const double        rj   = p.radius[j];
-      const double        rsum = ri + rj;
-      const double        d2   = norm2(d);
-      std::uint8_t&       touch = neighbors_.touching(k);
-      if (d2 >= rsum * rsum) {
-        if (touch) {  // the contact just ended: forget its history
-          neighbors_.history(k) = ContactHistory{};
-          touch                 = 0;
-        }
-        continue;
-      }
-      touch              = 1;
-      ContactHistory& h  = neighbors_.history(k);
-      const double dist     = std::sqrt(d2);
-      const double inv_rsum = 1.0 / rsum;
-      ContactState c;
-      c.n       = dist > 0 ? d * (1.0 / dist) : Vec3{0, 0, 1};
-      c.overlap = rsum - dist;
-      c.r_star  = ri * rj * inv_rsum;
-      c.m_star  = 1.0 / (mi + p.inv_mass[j]);
-      c.arm_i   = ri * (1 - c.overlap * inv_rsum);
-      c.arm_j   = rj * (1 - c.overlap * inv_rsum);
-      c.v_rel   = vi - p.v[j] - cross(wi * c.arm_i + p.omega[j] * c.arm_j, c.n);
-      c.omega_rel       = wi - p.omega[j];
-      c.inv_inertia_sum = ii + p.inv_inertia[j];
-      const ContactResult r = Law::evaluate(pairs_(mat_i, p.material[j]), c, h, dt);
-      fi += r.force;
-      ti += r.torque_i;
-      p.force[j] -= r.force;
-      p.torque[j] += r.torque_j;
-      max_ov = std::max(max_ov, c.overlap / std::min(ri, rj));
-      ++n_touch;
-    }
-    p.force[i] += fi;
-    p.torque[i] += ti;
-  }
-  max_overlap_ = std::max(max_overlap_, max_ov);
-  n_contacts_ += n_touch;
+  const PairStats s = dem::pair_forces<Law>(particles_, neighbors_, pairs_, settings_.dt);
+  max_overlap_      = std::max(max_overlap_, s.max_overlap);
+  n_contacts_ += s.n_contacts;
 }
 
 template <class Law> void Solver::wall_forces() {
