@@ -22,9 +22,10 @@ namespace pulvis::dem {
 namespace {
 
 // evaluate_block is compiled three times on x86-64 (AVX-512, AVX2, generic) and the loader picks
-// the best the CPU has. A build that already targets AVX2 (PULVIS_NATIVE) needs no clones.
+// the best the CPU has. A build that already targets AVX2 (PULVIS_NATIVE) needs no clones;
+// -DPULVIS_NO_SIMD_CLONES keeps only the build's own target (to test the SSE2 path).
 // flatten: the law must be inlined whole into the loop, or the loop cannot be vectorised.
-#if defined(__x86_64__) && !defined(__AVX2__)
+#if defined(__x86_64__) && !defined(__AVX2__) && !defined(PULVIS_NO_SIMD_CLONES)
 #define PULVIS_SIMD_CLONES __attribute__((flatten, target_clones("avx512f", "avx2", "default")))
 #else
 #define PULVIS_SIMD_CLONES __attribute__((flatten))
