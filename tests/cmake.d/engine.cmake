@@ -4,3 +4,7 @@ pulvis_add_test(NAME unit_wall_motion SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/t
                 LIBS pulvis::dem LABELS unit)
 pulvis_add_test(NAME unit_pair_kernel SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cpp
                 LIBS pulvis::dem LABELS unit)
+# The reference loop must round like the kernel, which is built without FMA contraction (matters
+# with PULVIS_NATIVE, where GCC would otherwise fuse multiply-adds in the reference only).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off")
