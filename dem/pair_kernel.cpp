@@ -31,7 +31,7 @@ namespace {
 #define PULVIS_SIMD_CLONES __attribute__((flatten))
 #endif
 
-/// A block of touching contacts, structure of arrays (about 28 KB: stays in L1).
+/// A block of touching contacts, structure of arrays (about 24 KB, on the stack: stays in L1).
 struct ContactBlock {
   static constexpr std::size_t kSize = 64;
   /// Pass 1 appends without a branch: it always writes slot n, then counts it if it touches.
