@@ -31,6 +31,17 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_subdirectory(base)
 add_subdirectory(dem)
+
+# The substrate heat model needs deal.II (Debian: libdeal.ii-dev) with PETSc, p4est and MPI.
+find_package(deal.II 9.4 QUIET HINTS /usr/share/cmake/deal.II /usr/share/deal.II/cmake ${DEAL_II_DIR})
+if(deal.II_FOUND AND DEAL_II_WITH_PETSC AND DEAL_II_WITH_P4EST AND DEAL_II_WITH_MPI)
+  set(PULVIS_HAVE_DEALII ON)
+  message(STATUS "Pulvis: deal.II ${DEAL_II_PACKAGE_VERSION} found, building the substrate model (fem/)")
+  add_subdirectory(fem)
+else()
+  set(PULVIS_HAVE_DEALII OFF)
+  message(STATUS "Pulvis: deal.II >= 9.4 with PETSc, p4est and MPI not found; fem/ is not built")
+endif()
 add_subdirectory(coupling)
 
 if(PULVIS_BUILD_TESTS)

@@ -21,6 +21,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   liggghts
+  libdeal.ii-dev openmpi-bin
 )
 
 missing=()

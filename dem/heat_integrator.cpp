@@ -44,15 +44,22 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
   auto fluxes = [&](bool conductances) {
     Rates r;
     std::fill(q_.begin(), q_.end(), 0.0);
-    if (conductances) std::fill(g_.begin(), g_.end(), 0.0);
-    for (const auto& l : links) {
-      const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
-      q_[l.i] += q;
-      q_[l.j] -= q;
-      r.turnover += std::abs(q);
-      if (conductances) {
+    if (conductances) {
+      std::fill(g_.begin(), g_.end(), 0.0);
+      for (const auto& l : links) {
+        const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
+        q_[l.i] += q;
+        q_[l.j] -= q;
         g_[l.i] += l.h;
         g_[l.j] += l.h;
+        r.turnover += std::abs(q);
+      }
+    } else {
+      for (const auto& l : links) {
+        const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
+        q_[l.i] += q;
+        q_[l.j] -= q;
+        r.turnover += std::abs(q);
       }
     }
     for (const auto& l : wall_links) {
@@ -95,7 +102,7 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
     ledger.convection_in += r.convection * ds;
     ledger.radiation_in += r.radiation * ds;
     ledger.turnover += r.turnover * ds;
-    for (std::size_t i = 0; i < n; ++i) p.temperature[i] += q_[i] * ds / p.heat_capacity[i];
+    for (std::size_t i = 0; i < n; ++i) p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
   };
 
   q_.resize(n);

@@ -28,7 +28,11 @@ void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
   PULVIS_ASSERT(n_ghost() == 0 && initial_temperature.size() == n_local, "enable_heat sizes");
   temperature = initial_temperature;
   heat_capacity.resize(n_local);
-  for (std::size_t i = 0; i < n_local; ++i) heat_capacity[i] = mass(i) * specific_heat[material[i]];
+  inv_heat_capacity.resize(n_local);
+  for (std::size_t i = 0; i < n_local; ++i) {
+    heat_capacity[i]     = mass(i) * specific_heat[material[i]];
+    inv_heat_capacity[i] = 1.0 / heat_capacity[i];
+  }
 }
 
 void ParticleStore::clear_ghosts() {
@@ -116,6 +120,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply_order(material, order);
   apply_order(temperature, order);
   apply_order(heat_capacity, order);
+  apply_order(inv_heat_capacity, order);
 }
 
 void ParticleStore::remove_if(const std::vector<char>& remove) {
@@ -132,12 +137,13 @@ void ParticleStore::remove_if(const std::vector<char>& remove) {
   apply_keep(material, remove);
   apply_keep(temperature, remove);
   apply_keep(heat_capacity, remove);
+  apply_keep(inv_heat_capacity, remove);
   n_local = x.size();
 }
 
 std::size_t ParticleStore::bytes() const {
   const std::size_t per = 5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) +
-                          sizeof(std::uint16_t) + (has_heat() ? 2 * sizeof(double) : 0);
+                          sizeof(std::uint16_t) + (has_heat() ? 3 * sizeof(double) : 0);
   return per;
 }
 

@@ -30,6 +30,7 @@ struct ParticleStore {
   std::vector<std::uint16_t> material; ///< index into the material table
   std::vector<double>        temperature; ///< [K]; empty when the scene has no heat
   std::vector<double>        heat_capacity; ///< C = m c [J/K] of owned particles; empty without heat
+  std::vector<double>        inv_heat_capacity; ///< 1/C [K/J], kept with heat_capacity
 
   std::size_t n_local = 0; ///< owned particles come first
 

@@ -2,6 +2,7 @@
 
 #include "base/error.hpp"
 #include "base/log.hpp"
+#include "dem/pair_kernel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,13 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
   if (settings_.heat.enabled) {
     PULVIS_CHECK(particles_.has_heat() && particles_.heat_capacity.size() == particles_.n_local,
                  "a scene with heat needs a temperature and heat capacity for every particle");
+    // 1/C kept beside C for the update; recomputed here in case C was set directly.
+    auto& p = particles_;
+    p.inv_heat_capacity.resize(p.n_local);
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      PULVIS_CHECK(p.heat_capacity[i] > 0, "particle {} has heat capacity {}", p.id[i], p.heat_capacity[i]);
+      p.inv_heat_capacity[i] = 1.0 / p.heat_capacity[i];
+    }
     double sum = 0;
     for (double t : particles_.temperature) sum += t;
     ledger_.reference_temperature = particles_.n_local ? sum / double(particles_.n_local) : 0;
@@ -157,6 +165,7 @@ void Solver::compute_forces() {
   n_contacts_  = 0;
   heat_.links.clear();
   heat_.wall_links.clear();
+  if (settings_.heat.enabled) heat_.links.reserve(neighbors_.n_pairs());
   std::visit(
       [&]<class Law>(const Law&) {
         if (settings_.heat.enabled) {
@@ -173,71 +182,15 @@ void Solver::compute_forces() {
 }
 
 template <class Law, bool Heat> void Solver::pair_forces() {
-  auto&             p  = particles_;
-  const double      dt = settings_.dt;
-  const std::size_t n  = p.n_local;
-  double            max_ov   = 0;
-  std::size_t       n_touch  = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3   xi = p.x[i], vi = p.v[i], wi = p.omega[i];
-    const double ri = p.radius[i], mi = p.inv_mass[i], ii = p.inv_inertia[i];
-    const auto   mat_i = p.material[i];
-    Vec3         fi, ti;
-    for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
-      const std::uint32_t j    = neighbors_.partner(k);
-      const Vec3          d    = xi - p.x[j];
-      const double        rj   = p.radius[j];
-      const double        rsum = ri + rj;
-      const double        d2   = norm2(d);
-      std::uint8_t&       touch = neighbors_.touching(k);
-      if (d2 >= rsum * rsum) {
-        if (touch) {  // the contact just ended: forget its history
-          neighbors_.history(k) = ContactHistory{};
-          touch                 = 0;
-        }
-        continue;
-      }
-      touch              = 1;
-      ContactHistory& h  = neighbors_.history(k);
-      const double dist     = std::sqrt(d2);
-      const double inv_rsum = 1.0 / rsum;
-      ContactState c;
-      c.n       = dist > 0 ? d * (1.0 / dist) : Vec3{0, 0, 1};
-      c.overlap = rsum - dist;
-      c.r_star  = ri * rj * inv_rsum;
-      c.m_star  = 1.0 / (mi + p.inv_mass[j]);
-      c.arm_i   = ri * (1 - c.overlap * inv_rsum);
-      c.arm_j   = rj * (1 - c.overlap * inv_rsum);
-      c.v_rel   = vi - p.v[j] - cross(wi * c.arm_i + p.omega[j] * c.arm_j, c.n);
-      c.omega_rel       = wi - p.omega[j];
-      c.inv_inertia_sum = ii + p.inv_inertia[j];
-      const PairParams& pp = pairs_(mat_i, p.material[j]);
-      ContactResult     r;
-      if constexpr (Heat) {
-        // One call site of the law (a second one would double the inlined kernel).
-        PairParams        soft;
-        const PairParams& used =
-            settings_.heat.softening
-                ? (soft = softened(pp, 0.5 * (p.temperature[i] + p.temperature[j])))
-                : pp;
-        r = Law::evaluate(used, c, h, dt);
-        if (pp.conduction > 0)
-          heat_.links.push_back({std::uint32_t(i), p.owner(j), pp.conduction * r.radius});
-      } else {
-        r = Law::evaluate(pp, c, h, dt);
-      }
-      fi += r.force;
-      ti += r.torque_i;
-      p.force[j] -= r.force;
-      p.torque[j] += r.torque_j;
-      max_ov = std::max(max_ov, c.overlap / std::min(ri, rj));
-      ++n_touch;
-    }
-    p.force[i] += fi;
-    p.torque[i] += ti;
+  PairHeat        heat{&settings_.heat, &heat_.links};
+  const PairStats s = dem::pair_forces<Law>(particles_, neighbors_, pairs_, settings_.dt,
+                                            Heat ? &heat : nullptr);
+  max_overlap_      = std::max(max_overlap_, s.max_overlap);
+  n_contacts_ += s.n_contacts;
+  if (heat.floored && !floored_) {
+    floored_    = true;
+    floored_at_ = heat.floored_at;
   }
-  max_overlap_ = std::max(max_overlap_, max_ov);
-  n_contacts_ += n_touch;
 }
 
 template <class Law, bool Heat> void Solver::wall_forces() {

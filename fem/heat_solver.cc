@@ -1,0 +1,894 @@
+// The substrate heat solver (model and discretisation: heat_solver.hpp). One translation unit
+// with the explicit instantiations for dim = 2 and 3, since deal.II headers compile slowly.
+
+#include "fem/heat_solver.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+namespace pulvis::fem {
+
+using namespace dealii;
+
+namespace internal::HeatSolverImplementation {
+
+/// T_D(t) of a scheduled Dirichlet part (constant in space).
+template <int dim> class ScheduledValue : public Function<dim> {
+public:
+  explicit ScheduledValue(Schedule s) : Function<dim>(1), schedule_(std::move(s)) {}
+  double value(const Point<dim>&, const unsigned int) const override {
+    return schedule_.at(this->get_time());
+  }
+
+private:
+  Schedule schedule_;
+};
+
+/// The heat flux density −k∇T [W/m²], k of the cell's material.
+template <int dim> class HeatFlux : public DataPostprocessorVector<dim> {
+public:
+  explicit HeatFlux(std::vector<double> k)
+      : DataPostprocessorVector<dim>("heat_flux", update_gradients), k_(std::move(k)) {}
+  void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<dim>& inputs,
+                             std::vector<Vector<double>>&                computed) const override {
+    const auto   cell = inputs.template get_cell<dim>();
+    const double k    = k_[cell->material_id()];
+    for (std::size_t q = 0; q < computed.size(); ++q)
+      for (unsigned d = 0; d < dim; ++d)
+        computed[q](d) = -k * inputs.solution_gradients[q][d];
+  }
+
+private:
+  std::vector<double> k_;
+};
+
+/// Boundary id of a named face of a colourised box (GridGenerator numbering).
+template <int dim> unsigned face_id(const std::string& name) {
+  if (name == "bottom")
+    return 2 * dim - 2;
+  if (name == "top")
+    return 2 * dim - 1;
+  static const char* kNames[] = {"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"};
+  for (unsigned i = 0; i < 2 * dim; ++i)
+    if (name == kNames[i])
+      return i;
+  throw InputError(fmt::format("substrate: face '{}' does not exist in {}D", name, dim));
+}
+
+template <int dim> Point<dim> to_point(const Vec3& v) {
+  Point<dim> p;
+  for (unsigned d = 0; d < dim; ++d)
+    p[d] = v[static_cast<int>(d)];
+  return p;
+}
+
+template <int dim> bool inside(const Point<dim>& p, const Vec3& lo, const Vec3& hi) {
+  for (unsigned d = 0; d < dim; ++d)
+    if (p[d] < lo[static_cast<int>(d)] || p[d] > hi[static_cast<int>(d)])
+      return false;
+  return true;
+}
+
+double radiation_flux(const BoundaryCondition& bc, double t) {
+  const double tb = bc.background_temperature;
+  return bc.emissivity * kStefanBoltzmann * (tb * tb * tb * tb - t * t * t * t);
+}
+
+} // namespace internal::HeatSolverImplementation
+
+namespace impl = internal::HeatSolverImplementation;
+
+// ------------------------------------------------------------------------------------------------
+// Construction: mesh, dofs, initial field.
+
+template <int dim>
+HeatSolver<dim>::HeatSolver(const SubstrateSettings& settings, MPI_Comm comm)
+    : settings_(settings), mpi_communicator_(comm), triangulation_(comm), fe_(settings.degree),
+      dof_handler_(triangulation_), theta_(settings.theta) {
+  PULVIS_INPUT_CHECK(!settings_.materials.empty(), "substrate: no material given");
+  PULVIS_INPUT_CHECK(settings_.degree == 1 || settings_.degree == 2,
+                     "substrate: degree = {}: 1 (Q1) or 2 (Q2)", settings_.degree);
+  PULVIS_INPUT_CHECK(theta_ >= 0.5 && theta_ <= 1.0, "substrate: theta = {}: in [0.5, 1]", theta_);
+  for (const auto& m : settings_.materials) {
+    conductivity_.push_back(m.conductivity);
+    heat_capacity_.push_back(m.volumetric_heat_capacity());
+  }
+  for (const auto& bc : settings_.boundaries) {
+    std::vector<unsigned> ids = bc.ids;
+    for (const auto& f : bc.faces)
+      ids.push_back(impl::face_id<dim>(f));
+    for (unsigned id : ids) {
+      PULVIS_INPUT_CHECK(!dirichlet_.count(id) && !natural_.count(id),
+                         "substrate: boundary id {} is given two conditions", id);
+      if (bc.dirichlet)
+        dirichlet_[id] = std::make_shared<impl::ScheduledValue<dim>>(bc.temperature);
+      else if (bc.flux != 0 || bc.convection_h > 0 || bc.emissivity > 0 || bc.coupled)
+        natural_[id] = bc;
+      has_radiation_ = has_radiation_ || (!bc.dirichlet && bc.emissivity > 0);
+    }
+  }
+  make_grid();
+  setup_system();
+  interpolate_material_initial_temperature();
+}
+
+template <int dim> HeatSolver<dim>::~HeatSolver() {
+  // The preconditioner refers to the matrix; release it first.
+  preconditioner_.reset();
+  dof_handler_.clear();
+}
+
+template <int dim> void HeatSolver<dim>::make_grid() {
+  const MeshSettings& m = settings_.mesh;
+  if (m.source == MeshSource::boxes) {
+    std::vector<unsigned> reps(dim);
+    for (unsigned d = 0; d < dim; ++d)
+      reps[d] = m.cells[d];
+    GridGenerator::subdivided_hyper_rectangle(triangulation_, reps, impl::to_point<dim>(m.lower),
+                                              impl::to_point<dim>(m.upper), true);
+    const unsigned base = settings_.material_index(m.material);
+    for (const auto& cell : triangulation_.cell_iterators_on_level(0)) {
+      unsigned id = base;
+      for (const auto& b : m.blocks)
+        if (impl::inside<dim>(cell->center(), b.lower, b.upper))
+          id = settings_.material_index(b.material);
+      cell->set_material_id(static_cast<types::material_id>(id));
+    }
+  } else {
+    GridIn<dim> grid_in;
+    grid_in.attach_triangulation(triangulation_);
+    std::ifstream file(m.gmsh_file);
+    PULVIS_INPUT_CHECK(file.good(), "substrate: cannot read the Gmsh file {}",
+                       m.gmsh_file.string());
+    grid_in.read_msh(file);
+    for (const auto& cell : triangulation_.cell_iterators_on_level(0)) {
+      const auto it = m.gmsh_materials.find(static_cast<int>(cell->material_id()));
+      PULVIS_INPUT_CHECK(it != m.gmsh_materials.end(),
+                         "substrate: {} has cells with physical tag {}, which names no material",
+                         m.gmsh_file.string(), static_cast<int>(cell->material_id()));
+      cell->set_material_id(static_cast<types::material_id>(settings_.material_index(it->second)));
+    }
+  }
+  if (m.global_refinements > 0)
+    triangulation_.refine_global(m.global_refinements);
+
+  // Refinement towards the top: the top is the largest last coordinate of any vertex.
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& v : triangulation_.get_vertices())
+    top = std::max(top, v[dim - 1]);
+  for (unsigned level = 1; level <= m.top_refinement_levels; ++level) {
+    const double depth = m.top_refinement_depth * std::pow(0.5, static_cast<double>(level - 1));
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      if (cell->is_locally_owned() && top - cell->center()[dim - 1] < depth)
+        cell->set_refine_flag();
+    triangulation_.execute_coarsening_and_refinement();
+  }
+  cache_ = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
+}
+
+template <int dim> void HeatSolver<dim>::setup_system() {
+  dof_handler_.distribute_dofs(fe_);
+  locally_owned_dofs_ = dof_handler_.locally_owned_dofs();
+  DoFTools::extract_locally_relevant_dofs(dof_handler_, locally_relevant_dofs_);
+
+  hanging_constraints_.clear();
+  hanging_constraints_.reinit(locally_relevant_dofs_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, hanging_constraints_);
+  hanging_constraints_.close();
+
+  homogeneous_constraints_.clear();
+  homogeneous_constraints_.reinit(locally_relevant_dofs_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, homogeneous_constraints_);
+  for (const auto& [id, g] : dirichlet_)
+    VectorTools::interpolate_boundary_values(
+        mapping_, dof_handler_, static_cast<types::boundary_id>(id), Functions::ZeroFunction<dim>(),
+        homogeneous_constraints_);
+  homogeneous_constraints_.close();
+
+  DynamicSparsityPattern dsp(locally_relevant_dofs_);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, homogeneous_constraints_, false);
+  SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_dofs_, mpi_communicator_,
+                                             locally_relevant_dofs_);
+  system_matrix_.reinit(locally_owned_dofs_, locally_owned_dofs_, dsp, mpi_communicator_);
+
+  solution_.reinit(locally_owned_dofs_, locally_relevant_dofs_, mpi_communicator_);
+  old_solution_.reinit(locally_owned_dofs_, locally_relevant_dofs_, mpi_communicator_);
+  iterate_.reinit(locally_owned_dofs_, locally_relevant_dofs_, mpi_communicator_);
+  system_rhs_.reinit(locally_owned_dofs_, mpi_communicator_);
+  deposits_raw_.reinit(locally_owned_dofs_, mpi_communicator_);
+  deposits_condensed_.reinit(locally_owned_dofs_, mpi_communicator_);
+  linearisation_.reinit(locally_owned_dofs_, mpi_communicator_);
+  preconditioner_.reset();
+  matrix_dt_ = matrix_theta_ = -1;
+}
+
+template <int dim> void HeatSolver<dim>::interpolate_material_initial_temperature() {
+  // A dof on an interface between materials of different initial temperature gets the mean
+  // over the cells that share it.
+  PETScWrappers::MPI::Vector           sum(locally_owned_dofs_, mpi_communicator_);
+  PETScWrappers::MPI::Vector           count(locally_owned_dofs_, mpi_communicator_);
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  std::vector<double>                  values(fe_.n_dofs_per_cell());
+  const std::vector<double>            ones(fe_.n_dofs_per_cell(), 1.0);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    const Material& mat = settings_.materials[cell->material_id()];
+    const double    t0  = std::isnan(mat.initial_temperature) ? settings_.initial_temperature
+                                                              : mat.initial_temperature;
+    cell->get_dof_indices(dofs);
+    std::fill(values.begin(), values.end(), t0);
+    sum.add(dofs, values);
+    count.add(dofs, ones);
+  }
+  sum.compress(VectorOperation::add);
+  count.compress(VectorOperation::add);
+  PETScWrappers::MPI::Vector owned(locally_owned_dofs_, mpi_communicator_);
+  for (const auto i : locally_owned_dofs_)
+    owned(i) = count(i) > 0 ? sum(i) / count(i) : 0.0;
+  owned.compress(VectorOperation::insert);
+  hanging_constraints_.distribute(owned);
+  solution_              = owned;
+  account_               = EnergyAccount{};
+  account_.stored_energy = stored_energy();
+}
+
+template <int dim> void HeatSolver<dim>::set_initial_temperature(const Function<dim>& initial) {
+  PETScWrappers::MPI::Vector owned(locally_owned_dofs_, mpi_communicator_);
+  VectorTools::interpolate(mapping_, dof_handler_, initial, owned);
+  hanging_constraints_.distribute(owned);
+  solution_              = owned;
+  account_               = EnergyAccount{};
+  account_.stored_energy = stored_energy();
+}
+
+template <int dim> void HeatSolver<dim>::set_source(std::shared_ptr<Function<dim>> source) {
+  source_ = std::move(source);
+}
+
+template <int dim>
+void HeatSolver<dim>::set_dirichlet_function(unsigned                       boundary_id,
+                                             std::shared_ptr<Function<dim>> g) {
+  const bool is_new = !dirichlet_.count(boundary_id);
+  natural_.erase(boundary_id);
+  dirichlet_[boundary_id] = std::move(g);
+  if (is_new) {
+    // The constrained set changes: rebuild the constraints, the pattern and the vectors.
+    PETScWrappers::MPI::Vector owned(locally_owned_dofs_, mpi_communicator_);
+    owned = solution_;
+    setup_system();
+    solution_ = owned;
+  }
+}
+
+template <int dim> void HeatSolver<dim>::set_theta(double theta) {
+  PULVIS_CHECK(theta >= 0.5 && theta <= 1.0, "theta = {}: in [0.5, 1]", theta);
+  theta_ = theta;
+}
+
+template <int dim> void HeatSolver<dim>::make_constraints(double t) {
+  constraints_.clear();
+  constraints_.reinit(locally_relevant_dofs_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
+  for (const auto& [id, g] : dirichlet_) {
+    g->set_time(t);
+    VectorTools::interpolate_boundary_values(mapping_, dof_handler_,
+                                             static_cast<types::boundary_id>(id), *g, constraints_);
+  }
+  constraints_.close();
+}
+
+// ------------------------------------------------------------------------------------------------
+// Assembly of the Newton system J δ = −R(T*), see the header for R.
+
+template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
+  if (assemble_matrix)
+    system_matrix_ = 0;
+  system_rhs_ = 0;
+
+  const QGauss<dim>        quadrature(fe_.degree + 1);
+  const QGauss<dim - 1>    face_quadrature(fe_.degree + 1);
+  FEValues<dim>            fe_values(mapping_, fe_, quadrature,
+                                     update_values | update_gradients | update_JxW_values |
+                                         update_quadrature_points);
+  FEFaceValues<dim>        fe_face_values(mapping_, fe_, face_quadrature,
+                                          update_values | update_JxW_values);
+  const bool               lumped = settings_.lumped_mass;
+  const QGaussLobatto<dim> mass_quadrature(fe_.degree + 1);
+  FEValues<dim> fe_mass_values(mapping_, fe_, mass_quadrature, update_values | update_JxW_values);
+
+  const unsigned      n_dofs = fe_.n_dofs_per_cell();
+  const unsigned      n_q    = quadrature.size();
+  const unsigned      n_qf   = face_quadrature.size();
+  std::vector<double> tm_new(mass_quadrature.size()), tm_old(mass_quadrature.size());
+  FullMatrix<double>  cell_matrix(n_dofs, n_dofs);
+  Vector<double>      cell_rhs(n_dofs);
+  std::vector<types::global_dof_index> dofs(n_dofs);
+  std::vector<double>         t_new(n_q), t_old(n_q), source_new(n_q, 0.0), source_old(n_q, 0.0);
+  std::vector<Tensor<1, dim>> grad_new(n_q), grad_old(n_q);
+  std::vector<double>         tf_new(n_qf), tf_old(n_qf);
+
+  const double dt = time_step_, theta = theta_;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    cell_matrix        = 0;
+    cell_rhs           = 0;
+    const double rho_c = heat_capacity_[cell->material_id()];
+    const double k     = conductivity_[cell->material_id()];
+    fe_values.get_function_values(iterate_, t_new);
+    fe_values.get_function_values(old_solution_, t_old);
+    fe_values.get_function_gradients(iterate_, grad_new);
+    fe_values.get_function_gradients(old_solution_, grad_old);
+    if (source_) {
+      source_->set_time(time_ + dt);
+      source_->value_list(fe_values.get_quadrature_points(), source_new);
+      source_->set_time(time_);
+      source_->value_list(fe_values.get_quadrature_points(), source_old);
+    }
+    const double mass = lumped ? 0.0 : 1.0; // consistent mass in the Gauss loop
+    for (unsigned q = 0; q < n_q; ++q) {
+      const double         jxw    = fe_values.JxW(q);
+      const Tensor<1, dim> grad_t = theta * grad_new[q] + (1 - theta) * grad_old[q];
+      const double         src    = theta * source_new[q] + (1 - theta) * source_old[q];
+      for (unsigned i = 0; i < n_dofs; ++i) {
+        const double phi_i = fe_values.shape_value(i, q);
+        cell_rhs(i) -= (mass * rho_c * (t_new[q] - t_old[q]) * phi_i +
+                        dt * k * (grad_t * fe_values.shape_grad(i, q)) - dt * src * phi_i) *
+                       jxw;
+        if (assemble_matrix)
+          for (unsigned j = 0; j < n_dofs; ++j)
+            cell_matrix(i, j) +=
+                (mass * rho_c * phi_i * fe_values.shape_value(j, q) +
+                 theta * dt * k * (fe_values.shape_grad(i, q) * fe_values.shape_grad(j, q))) *
+                jxw;
+      }
+    }
+    if (lumped) {
+      // Gauss–Lobatto points are the support points: the mass matrix becomes diagonal with the
+      // row sums of the consistent one (exact ∫φ_i for Q1 and Q2).
+      fe_mass_values.reinit(cell);
+      fe_mass_values.get_function_values(iterate_, tm_new);
+      fe_mass_values.get_function_values(old_solution_, tm_old);
+      for (unsigned q = 0; q < mass_quadrature.size(); ++q)
+        for (unsigned i = 0; i < n_dofs; ++i) {
+          const double phi_i = fe_mass_values.shape_value(i, q) * fe_mass_values.JxW(q);
+          cell_rhs(i) -= rho_c * (tm_new[q] - tm_old[q]) * phi_i;
+          if (assemble_matrix)
+            for (unsigned j = 0; j < n_dofs; ++j)
+              cell_matrix(i, j) += rho_c * phi_i * fe_mass_values.shape_value(j, q);
+        }
+    }
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary())
+        continue;
+      const auto it = natural_.find(cell->face(f)->boundary_id());
+      if (it == natural_.end())
+        continue;
+      const BoundaryCondition& bc = it->second;
+      fe_face_values.reinit(cell, f);
+      fe_face_values.get_function_values(iterate_, tf_new);
+      fe_face_values.get_function_values(old_solution_, tf_old);
+      for (unsigned q = 0; q < n_qf; ++q) {
+        const double jxw     = fe_face_values.JxW(q);
+        const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
+        const double flux    = bc.flux + bc.convection_h * (bc.gas_temperature - t_theta) +
+                            theta * impl::radiation_flux(bc, tf_new[q]) +
+                            (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
+        // d(flux)/dT_new: −θ h − θ 4 ε σ T*³.
+        const double dflux = theta * (bc.convection_h + 4 * bc.emissivity * kStefanBoltzmann *
+                                                            tf_new[q] * tf_new[q] * tf_new[q]);
+        for (unsigned i = 0; i < n_dofs; ++i) {
+          const double phi_i = fe_face_values.shape_value(i, q);
+          cell_rhs(i) += dt * flux * phi_i * jxw;
+          if (assemble_matrix)
+            for (unsigned j = 0; j < n_dofs; ++j)
+              cell_matrix(i, j) += dt * dflux * phi_i * fe_face_values.shape_value(j, q) * jxw;
+        }
+      }
+    }
+    cell->get_dof_indices(dofs);
+    if (assemble_matrix)
+      homogeneous_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
+                                                          system_matrix_, system_rhs_);
+    else
+      homogeneous_constraints_.distribute_local_to_global(cell_rhs, dofs, system_rhs_);
+  }
+  if (assemble_matrix)
+    system_matrix_.compress(VectorOperation::add);
+  system_rhs_.compress(VectorOperation::add);
+  system_rhs_ += deposits_condensed_;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Time stepping.
+
+template <int dim> unsigned HeatSolver<dim>::solve_time_step() {
+  PETScWrappers::MPI::Vector current(locally_owned_dofs_, mpi_communicator_);
+  PETScWrappers::MPI::Vector delta(locally_owned_dofs_, mpi_communicator_);
+  current = solution_;
+  constraints_.distribute(current); // Dirichlet values at tⁿ⁺¹, hanging nodes
+  iterate_ = current;
+
+  double first_norm = 0;
+  for (unsigned it = 1; it <= settings_.max_newton_iterations; ++it) {
+    // J (and its AMG setup, the costly part) is kept while Δt and θ are unchanged and, with
+    // radiation, while the linearisation temperature has moved by less than 2 % anywhere: the
+    // Newton loop then runs as a chord iteration on the exact residual (same converged answer).
+    // After three such iterations J is refreshed every iteration.
+    bool need_matrix =
+        !preconditioner_ || time_step_ != matrix_dt_ || theta_ != matrix_theta_ || it > 3;
+    if (has_radiation_ && !need_matrix) {
+      double drift = 0;
+      for (const auto i : locally_owned_dofs_)
+        drift = std::max(drift, std::abs(current(i) - linearisation_(i)) /
+                                    std::max(std::abs(linearisation_(i)), 1e-300));
+      need_matrix = Utilities::MPI::max(drift, mpi_communicator_) > 0.02;
+    }
+    assemble_system(need_matrix);
+    if (need_matrix) {
+      linearisation_ = current;
+      PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
+      data.symmetric_operator = true;
+      preconditioner_.reset();
+      preconditioner_ =
+          std::make_unique<PETScWrappers::PreconditionBoomerAMG>(system_matrix_, data);
+      matrix_dt_    = time_step_;
+      matrix_theta_ = theta_;
+    }
+    // The CG tolerance is relative to the first residual of the step, so that the later Newton
+    // corrections cost few iterations and a residual already below it ends the loop.
+    const double rhs_norm = system_rhs_.l2_norm();
+    if (it == 1)
+      first_norm = rhs_norm;
+    delta = 0;
+    if (rhs_norm > settings_.solver_tolerance * first_norm) {
+      SolverControl control(std::max<unsigned>(1000, static_cast<unsigned>(dof_handler_.n_dofs())),
+                            settings_.solver_tolerance * first_norm);
+      try {
+        PETScWrappers::SolverCG cg(control, mpi_communicator_);
+        cg.solve(system_matrix_, delta, system_rhs_, *preconditioner_);
+        if (log_level() >= LogLevel::debug &&
+            Utilities::MPI::this_mpi_process(mpi_communicator_) == 0)
+          log_line(fmt::format("substrate: step {} Newton {}: CG {} iterations{}",
+                               timestep_number_ + 1, it, control.last_step(),
+                               need_matrix ? " (new J)" : ""));
+      } catch (const std::exception& e) {
+        throw RunError(fmt::format("substrate: CG did not converge at t = {} s (step {}): {}",
+                                   time_ + time_step_, timestep_number_ + 1, e.what()));
+      }
+    }
+    homogeneous_constraints_.distribute(delta);
+    current += delta;
+    iterate_ = current;
+    if (!has_radiation_)
+      return it;
+    const double change = delta.linfty_norm();
+    if (change <= settings_.newton_tolerance * current.linfty_norm())
+      return it;
+  }
+  throw RunError(fmt::format("substrate: the Newton iteration for radiation did not converge in {} "
+                             "iterations at t = {} s (step {})",
+                             settings_.max_newton_iterations, time_ + time_step_,
+                             timestep_number_ + 1));
+}
+
+template <int dim> void HeatSolver<dim>::advance(double dt) {
+  PULVIS_CHECK(dt > 0 && std::isfinite(dt), "substrate: time step {} s must be positive", dt);
+  time_step_ = dt;
+  make_constraints(time_ + dt);
+  old_solution_      = solution_;
+  newton_iterations_ = solve_time_step();
+  solution_          = iterate_;
+  compute_step_account();
+  time_ += dt;
+  ++timestep_number_;
+  deposits_raw_       = 0;
+  deposits_condensed_ = 0;
+  deposited_joules_   = 0;
+}
+
+template <int dim>
+void HeatSolver<dim>::run(double t_end, const std::filesystem::path& out_dir,
+                          double output_interval) {
+  PULVIS_CHECK(settings_.time_step > 0, "substrate: run() needs time.step > 0");
+  double next_output = time_;
+  while (time_ < t_end * (1 - 1e-12)) {
+    if (!out_dir.empty() && time_ >= next_output * (1 - 1e-12)) {
+      output_results(out_dir);
+      next_output += output_interval;
+    }
+    advance(std::min(settings_.time_step, t_end - time_));
+  }
+  if (!out_dir.empty())
+    output_results(out_dir);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Energy account of the last step (time_ still tⁿ, solution_ = Tⁿ⁺¹).
+
+template <int dim> void HeatSolver<dim>::compute_step_account() {
+  const QGauss<dim>                    quadrature(fe_.degree + 1);
+  const QGauss<dim - 1>                face_quadrature(fe_.degree + 1);
+  FEValues<dim>                        fe_values(mapping_, fe_, quadrature,
+                                                 update_values | update_gradients | update_JxW_values |
+                                                     update_quadrature_points);
+  FEFaceValues<dim>                    fe_face_values(mapping_, fe_, face_quadrature,
+                                                      update_values | update_JxW_values);
+  const unsigned                       n_dofs = fe_.n_dofs_per_cell();
+  const unsigned                       n_q    = quadrature.size();
+  const unsigned                       n_qf   = face_quadrature.size();
+  std::vector<types::global_dof_index> dofs(n_dofs);
+  std::vector<double>                  cell_r(n_dofs);
+  std::vector<double>         t_new(n_q), t_old(n_q), source_new(n_q, 0.0), source_old(n_q, 0.0);
+  std::vector<Tensor<1, dim>> grad_new(n_q), grad_old(n_q);
+  std::vector<double>         tf_new(n_qf), tf_old(n_qf);
+  PETScWrappers::MPI::Vector  residual(locally_owned_dofs_, mpi_communicator_);
+  const bool                  lumped = settings_.lumped_mass;
+  const QGaussLobatto<dim>    mass_quadrature(fe_.degree + 1);
+  FEValues<dim> fe_mass_values(mapping_, fe_, mass_quadrature, update_values | update_JxW_values);
+  std::vector<double> tm_new(mass_quadrature.size()), tm_old(mass_quadrature.size());
+
+  const double dt = time_step_, theta = theta_;
+  // [stored change, flux, convection, radiation, source]
+  double sums[5] = {0, 0, 0, 0, 0};
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    std::fill(cell_r.begin(), cell_r.end(), 0.0);
+    const double rho_c = heat_capacity_[cell->material_id()];
+    const double k     = conductivity_[cell->material_id()];
+    fe_values.get_function_values(solution_, t_new);
+    fe_values.get_function_values(old_solution_, t_old);
+    fe_values.get_function_gradients(solution_, grad_new);
+    fe_values.get_function_gradients(old_solution_, grad_old);
+    if (source_) {
+      source_->set_time(time_ + dt);
+      source_->value_list(fe_values.get_quadrature_points(), source_new);
+      source_->set_time(time_);
+      source_->value_list(fe_values.get_quadrature_points(), source_old);
+    }
+    for (unsigned q = 0; q < n_q; ++q) {
+      const double         jxw    = fe_values.JxW(q);
+      const Tensor<1, dim> grad_t = theta * grad_new[q] + (1 - theta) * grad_old[q];
+      const double         src    = theta * source_new[q] + (1 - theta) * source_old[q];
+      sums[0] += rho_c * (t_new[q] - t_old[q]) * jxw;
+      sums[4] += dt * src * jxw;
+      for (unsigned i = 0; i < n_dofs; ++i)
+        cell_r[i] +=
+            ((lumped ? 0.0 : 1.0) * rho_c * (t_new[q] - t_old[q]) * fe_values.shape_value(i, q) +
+             dt * k * (grad_t * fe_values.shape_grad(i, q)) -
+             dt * src * fe_values.shape_value(i, q)) *
+            jxw;
+    }
+    if (lumped) {
+      fe_mass_values.reinit(cell);
+      fe_mass_values.get_function_values(solution_, tm_new);
+      fe_mass_values.get_function_values(old_solution_, tm_old);
+      for (unsigned q = 0; q < mass_quadrature.size(); ++q)
+        for (unsigned i = 0; i < n_dofs; ++i)
+          cell_r[i] += rho_c * (tm_new[q] - tm_old[q]) * fe_mass_values.shape_value(i, q) *
+                       fe_mass_values.JxW(q);
+    }
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary())
+        continue;
+      const auto it = natural_.find(cell->face(f)->boundary_id());
+      if (it == natural_.end())
+        continue;
+      const BoundaryCondition& bc = it->second;
+      fe_face_values.reinit(cell, f);
+      fe_face_values.get_function_values(solution_, tf_new);
+      fe_face_values.get_function_values(old_solution_, tf_old);
+      for (unsigned q = 0; q < n_qf; ++q) {
+        const double jxw     = fe_face_values.JxW(q);
+        const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
+        const double q_flux  = bc.flux;
+        const double q_conv  = bc.convection_h * (bc.gas_temperature - t_theta);
+        const double q_rad   = theta * impl::radiation_flux(bc, tf_new[q]) +
+                             (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
+        sums[1] += dt * q_flux * jxw;
+        sums[2] += dt * q_conv * jxw;
+        sums[3] += dt * q_rad * jxw;
+        for (unsigned i = 0; i < n_dofs; ++i)
+          cell_r[i] -= dt * (q_flux + q_conv + q_rad) * fe_face_values.shape_value(i, q) * jxw;
+      }
+    }
+    cell->get_dof_indices(dofs);
+    residual.add(dofs, cell_r);
+  }
+  residual.compress(VectorOperation::add);
+  residual -= deposits_raw_;
+
+  // Dirichlet reaction Σ w_i R_i, w_i = 1 − Σ_j c_ij over the constraint line of dof i.
+  double reaction = 0;
+  for (const auto i : locally_owned_dofs_) {
+    if (!constraints_.is_constrained(i))
+      continue;
+    double w = 1.0;
+    if (const auto* entries = constraints_.get_constraint_entries(i))
+      for (const auto& e : *entries)
+        w -= e.second;
+    reaction += w * residual(i);
+  }
+
+  double local[6] = {sums[0], sums[1], sums[2], sums[3], sums[4], reaction};
+  double global[6];
+  Utilities::MPI::sum(ArrayView<const double>(local, 6), mpi_communicator_,
+                      ArrayView<double>(global, 6));
+
+  EnergyTerms step;
+  step.flux                   = global[1];
+  step.convection             = global[2];
+  step.radiation              = global[3];
+  step.source                 = global[4];
+  step.dirichlet              = global[5];
+  step.deposited              = deposited_joules_;
+  account_.step_stored_change = global[0];
+  account_.step_heat_in       = step;
+  account_.step_imbalance     = global[0] - step.total();
+  account_.stored_change += global[0];
+  account_.heat_in += step;
+  account_.imbalance     = account_.stored_change - account_.heat_in.total();
+  account_.stored_energy = stored_energy();
+}
+
+// ------------------------------------------------------------------------------------------------
+// Point deposits and point temperatures.
+
+template <int dim>
+std::vector<typename HeatSolver<dim>::Location>
+HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
+  constexpr double                                  kTolerance = 1e-9; // in reference coordinates
+  std::vector<Location>                             out(points.size());
+  std::vector<int>                                  owners(points.size(), 0);
+  typename Triangulation<dim>::active_cell_iterator hint;
+  const Triangulation<dim>&                         tria = triangulation_;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto first =
+        GridTools::find_active_cell_around_point(*cache_, points[k], hint, {}, kTolerance);
+    if (first.first == tria.end() || first.first.state() != IteratorState::valid)
+      continue;
+    hint = first.first;
+    // Among all cells containing the point, the one with the smallest CellId owns it; every
+    // rank that owns one of them sees all of them (as owned or ghost cells).
+    const auto all =
+        GridTools::find_all_active_cells_around_point(mapping_, tria, points[k], kTolerance, first);
+    auto best = first;
+    for (const auto& c : all)
+      if (c.first->id() < best.first->id())
+        best = c;
+    if (!best.first->is_locally_owned())
+      continue;
+    out[k].cell = typename DoFHandler<dim>::active_cell_iterator(
+        &triangulation_, best.first->level(), best.first->index(), &dof_handler_);
+    out[k].reference = GeometryInfo<dim>::project_to_unit_cell(best.second);
+    out[k].owned     = true;
+    owners[k]        = 1;
+  }
+  std::vector<int> total(points.size(), 0);
+  Utilities::MPI::sum(owners, mpi_communicator_, total);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (total[k] == 1)
+      continue;
+    std::string where;
+    for (unsigned d = 0; d < dim; ++d)
+      where += fmt::format("{}{:.9g}", d ? ", " : "", points[k][d]);
+    throw RunError(fmt::format("substrate: point {} ({}) {}", k, where,
+                               total[k] == 0 ? "lies outside the substrate mesh"
+                                             : "was claimed by several cells (internal error)"));
+  }
+  return out;
+}
+
+template <int dim>
+void HeatSolver<dim>::add_point_deposits(const std::vector<Point<dim>>& points,
+                                         const std::vector<double>&     joules) {
+  PULVIS_CHECK(points.size() == joules.size(), "substrate: {} points but {} energies",
+               points.size(), joules.size());
+  const auto                           where  = locate(points);
+  const unsigned                       n_dofs = fe_.n_dofs_per_cell();
+  std::vector<types::global_dof_index> dofs(n_dofs);
+  Vector<double>                       local(n_dofs);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    deposited_joules_ += joules[k];
+    if (!where[k].owned)
+      continue;
+    where[k].cell->get_dof_indices(dofs);
+    for (unsigned i = 0; i < n_dofs; ++i)
+      local(i) = joules[k] * fe_.shape_value(i, where[k].reference);
+    homogeneous_constraints_.distribute_local_to_global(local, dofs, deposits_condensed_);
+    deposits_raw_.add(dofs, local);
+  }
+  deposits_raw_.compress(VectorOperation::add);
+  deposits_condensed_.compress(VectorOperation::add);
+}
+
+template <int dim>
+std::vector<double>
+HeatSolver<dim>::point_temperatures(const std::vector<Point<dim>>& points) const {
+  const auto          where  = locate(points);
+  const unsigned      n_dofs = fe_.n_dofs_per_cell();
+  Vector<double>      local(n_dofs);
+  std::vector<double> values(points.size(), 0.0);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!where[k].owned)
+      continue;
+    where[k].cell->get_dof_values(solution_, local);
+    for (unsigned i = 0; i < n_dofs; ++i)
+      values[k] += local(i) * fe_.shape_value(i, where[k].reference);
+  }
+  std::vector<double> sums(points.size(), 0.0);
+  Utilities::MPI::sum(values, mpi_communicator_, sums);
+  return sums;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Output and queries.
+
+template <int dim>
+void HeatSolver<dim>::output_results(const std::filesystem::path& out_dir, double time_stamp) {
+  const double stamp = std::isnan(time_stamp) ? time_ : time_stamp;
+  if (Utilities::MPI::this_mpi_process(mpi_communicator_) == 0)
+    std::filesystem::create_directories(out_dir);
+  MPI_Barrier(mpi_communicator_);
+  const impl::HeatFlux<dim> heat_flux(conductivity_);
+  DataOut<dim>              data_out;
+  data_out.attach_dof_handler(dof_handler_);
+  data_out.add_data_vector(solution_, "temperature");
+  data_out.add_data_vector(solution_, heat_flux);
+  Vector<float> material(triangulation_.n_active_cells());
+  Vector<float> rank(triangulation_.n_active_cells());
+  for (const auto& cell : triangulation_.active_cell_iterators()) {
+    material(cell->active_cell_index()) = static_cast<float>(cell->material_id());
+    rank(cell->active_cell_index())     = static_cast<float>(cell->subdomain_id());
+  }
+  data_out.add_data_vector(material, "material_id");
+  data_out.add_data_vector(rank, "mpi_rank");
+  DataOutBase::VtkFlags flags(stamp, timestep_number_);
+  data_out.set_flags(flags);
+  data_out.build_patches(mapping_, fe_.degree);
+  const std::string pvtu = data_out.write_vtu_with_pvtu_record(
+      out_dir.string() + "/", "substrate", timestep_number_, mpi_communicator_, 5, 0);
+  pvd_records_.emplace_back(stamp, pvtu);
+  if (Utilities::MPI::this_mpi_process(mpi_communicator_) == 0) {
+    std::ofstream pvd(out_dir / "substrate.pvd");
+    DataOutBase::write_pvd_record(pvd, pvd_records_);
+  }
+}
+
+template <int dim> unsigned long HeatSolver<dim>::n_dofs() const {
+  return dof_handler_.n_dofs();
+}
+
+template <int dim> unsigned long HeatSolver<dim>::n_cells() const {
+  return triangulation_.n_global_active_cells();
+}
+
+template <int dim> double HeatSolver<dim>::stored_energy() const {
+  const QGauss<dim>   quadrature(fe_.degree + 1);
+  FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
+  std::vector<double> t(quadrature.size());
+  double              energy = 0;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    fe_values.get_function_values(solution_, t);
+    for (unsigned q = 0; q < quadrature.size(); ++q)
+      energy += heat_capacity_[cell->material_id()] * t[q] * fe_values.JxW(q);
+  }
+  return Utilities::MPI::sum(energy, mpi_communicator_);
+}
+
+template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto i : locally_owned_dofs_) {
+    lo = std::min(lo, solution_(i));
+    hi = std::max(hi, solution_(i));
+  }
+  const QGauss<dim>   quadrature(fe_.degree + 1);
+  FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
+  std::vector<double> t(quadrature.size());
+  double              sums[2] = {0, 0};
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    fe_values.get_function_values(solution_, t);
+    for (unsigned q = 0; q < quadrature.size(); ++q) {
+      sums[0] += t[q] * fe_values.JxW(q);
+      sums[1] += fe_values.JxW(q);
+    }
+  }
+  double global[2];
+  Utilities::MPI::sum(ArrayView<const double>(sums, 2), mpi_communicator_,
+                      ArrayView<double>(global, 2));
+  return {Utilities::MPI::min(lo, mpi_communicator_), global[0] / global[1],
+          Utilities::MPI::max(hi, mpi_communicator_)};
+}
+
+template <int dim> double HeatSolver<dim>::l2_error(Function<dim>& exact) const {
+  exact.set_time(time_);
+  Vector<float> cellwise(triangulation_.n_active_cells());
+  VectorTools::integrate_difference(mapping_, dof_handler_, solution_, exact, cellwise,
+                                    QGauss<dim>(fe_.degree + 2), VectorTools::L2_norm);
+  return VectorTools::compute_global_error(triangulation_, cellwise, VectorTools::L2_norm);
+}
+
+template <int dim> std::vector<unsigned> HeatSolver<dim>::top_boundary_ids() const {
+  std::vector<unsigned> ids;
+  for (const auto& bc : settings_.boundaries) {
+    if (!bc.coupled)
+      continue;
+    ids.insert(ids.end(), bc.ids.begin(), bc.ids.end());
+    for (const auto& f : bc.faces)
+      ids.push_back(impl::face_id<dim>(f));
+  }
+  if (ids.empty())
+    ids.push_back(2 * dim - 1);
+  return ids;
+}
+
+template <int dim> SubstrateInfo HeatSolver<dim>::info() const {
+  SubstrateInfo out;
+  out.n_dofs         = n_dofs();
+  out.n_cells        = n_cells();
+  out.n_ranks        = Utilities::MPI::n_mpi_processes(mpi_communicator_);
+  const auto top_ids = top_boundary_ids();
+  double     h       = 0;
+  for (const auto& cell : triangulation_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    for (const auto f : cell->face_indices()) {
+      const auto face = cell->face(f);
+      if (!face->at_boundary() ||
+          std::find(top_ids.begin(), top_ids.end(), face->boundary_id()) == top_ids.end())
+        continue;
+      h = std::max(h, dim == 2 ? face->measure() : std::sqrt(face->measure()));
+    }
+  }
+  out.top_mesh_size = Utilities::MPI::max(h, mpi_communicator_);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& v : triangulation_.get_vertices()) {
+    lo = std::min(lo, v[dim - 1]);
+    hi = std::max(hi, v[dim - 1]);
+  }
+  out.thickness         = hi - lo;
+  const MeshSettings& m = settings_.mesh;
+  const std::string   plate =
+      m.source == MeshSource::boxes ? m.material : m.gmsh_materials.begin()->second;
+  const double alpha = settings_.materials[settings_.material_index(plate)].diffusivity();
+  out.diffusion_time = out.thickness * out.thickness / alpha;
+  return out;
+}
+
+template class HeatSolver<2>;
+template class HeatSolver<3>;
+
+} // namespace pulvis::fem

@@ -1,0 +1,211 @@
+#pragma once
+/// @file heat_solver.hpp
+/// @brief Transient heat conduction in the substrate with deal.II, in the step-26 skeleton.
+///
+/// **Model.** ρc ∂T/∂t = ∇·(k∇T) + q in Ω with the boundary conditions of settings.hpp.
+///
+/// **Discretisation.** Continuous Lagrange elements Q_p (p = 1, 2) on a hexahedral
+/// (quadrilateral) mesh distributed with p4est; hanging nodes from the top refinement are
+/// constrained. The θ-scheme (θ = 1 backward Euler, θ = ½ Crank–Nicolson) is written as the
+/// residual, in joules per step (test function φ_i, T_θ = θ Tⁿ⁺¹ + (1−θ) Tⁿ, Δt the step):
+/// @f[ R_i(T^{n+1}) = \int_\Omega \rho c\,(T^{n+1}-T^n)\varphi_i
+///     + \Delta t\int_\Omega k\nabla T_\theta\cdot\nabla\varphi_i
+///     - \Delta t\int_{\Gamma_N}\big[q_{in} + h(T_{gas}-T_\theta)
+///        + \varepsilon\sigma(T_{bg}^4 - \{T^4\}_\theta)\big]\varphi_i
+///     - \Delta t\int_\Omega q_\theta\varphi_i - D_i = 0, @f]
+/// {T⁴}_θ = θ (Tⁿ⁺¹)⁴ + (1−θ)(Tⁿ)⁴, q_θ = θ q(tⁿ⁺¹) + (1−θ) q(tⁿ), D_i the deposited joules
+/// (below). Dirichlet values are taken at tⁿ⁺¹. The radiation term is linearised by Newton's
+/// method about the current iterate T*: (T⁴)' = 4T*³, so J δ = −R(T*) with
+/// J = M + θΔt (K + H_conv + 4εσT*³ M_Γ) symmetric positive definite (kept, with its AMG, while
+/// T* has moved by less than 2 %: a chord iteration on the exact residual), solved by CG with
+/// BoomerAMG (PETSc/hypre); the Newton loop makes large steps stable (the fully implicit
+/// radiation term is monotone), see e.g. Incropera et al., *Fundamentals of Heat and Mass
+/// Transfer*, 7th ed., ch. 1.2 for the radiation law. Without radiation the problem is linear,
+/// one Newton step is exact, and J and its preconditioner are reused while Δt and θ do not change.
+/// Optionally (SubstrateSettings::lumped_mass) the heat-capacity matrix M is lumped by
+/// Gauss–Lobatto quadrature at the support points: diagonal, with the row sums ∫ρcφ_i of the
+/// consistent one, so the stored energy is the same while over/undershoots near point deposits
+/// and steep fronts at small Δt disappear.
+///
+/// **Point deposits** (the conservative particle → FE transfer, coupling.md §4.6): E joules at a
+/// point x add D_i = E φ_i(x) for the shape functions of one cell containing x. Since Σ_i φ_i ≡ 1
+/// the deposited total is exact. A point on a face, edge or vertex lies in several cells (and
+/// possibly on several MPI ranks); it is given to the one with the smallest CellId among all
+/// active cells containing it (GridTools::find_all_active_cells_around_point), which every rank
+/// that owns one of those cells sees identically, so each point counts exactly once.
+/// **Point temperatures** use the same cell and the adjoint formula T(x) = Σ_i φ_i(x) T_i.
+/// Both are collective: every rank passes the same list (a replicated particle model).
+///
+/// **Energy account.** After each step the residual is assembled again without constraints;
+/// ΔE = ∫ρc (Tⁿ⁺¹ − Tⁿ) = Σ_i R_i + boundary, source and deposited heat, and the Dirichlet
+/// reaction (Gresho et al., IJNMF 7 (1987) 371) is Σ_i w_i R_i with w_i = 1 − Σ_j c_ij the weight
+/// of dof i that is not carried by free dofs (1 on Dirichlet dofs, 0 on free dofs and hanging
+/// nodes with free masters). The imbalance ΔE − (all heat in) is then the residual left on the
+/// free dofs, i.e. the solver tolerance.
+
+#include "fem/settings.hpp"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/point.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+
+#include <mpi.h>
+
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pulvis::fem {
+
+/// Minimum, volume mean and maximum of the temperature [K].
+struct TemperatureStats {
+  double min = 0, mean = 0, max = 0;
+};
+
+/**
+ * @brief The θ-scheme heat solver of the substrate on a distributed mesh, for dim = 2 and 3.
+ *
+ * Usage: construct, (optionally) set_initial_temperature / set_source / set_dirichlet_function,
+ * then advance(dt) repeatedly; deposit heat with add_point_deposits() before a step.
+ * In 2D the model is a section (per unit depth): "faces" z_min/z_max do not exist, "top" is
+ * y_max and "bottom" y_min.
+ */
+template <int dim> class HeatSolver {
+public:
+  /// Builds the mesh, the dofs and the initial temperature. Collective over `comm`.
+  HeatSolver(const SubstrateSettings& settings, MPI_Comm comm);
+  ~HeatSolver();
+  HeatSolver(const HeatSolver&)            = delete;
+  HeatSolver& operator=(const HeatSolver&) = delete;
+
+  /// Replaces the initial field (at the current time) by the nodal interpolant of `initial`.
+  void set_initial_temperature(const dealii::Function<dim>& initial);
+  /// Volumetric source q(x, t) [W/m³]; the solver calls set_time().
+  void set_source(std::shared_ptr<dealii::Function<dim>> source);
+  /// Replaces the Dirichlet value on one boundary id by g(x, t) (tests: manufactured solutions).
+  /// The id becomes a Dirichlet part if it was not one.
+  void set_dirichlet_function(unsigned boundary_id, std::shared_ptr<dealii::Function<dim>> g);
+  /// θ ∈ [½, 1] for the following steps.
+  void set_theta(double theta);
+
+  /// One step of length dt (assemble_system + solve_time_step, Newton for radiation);
+  /// consumes the deposits collected since the last step. Collective.
+  void advance(double dt);
+  /// Steps with the settings' time step up to t_end (the last step is shortened to hit it),
+  /// writing output_results() every `output_interval` of simulated time into `out_dir`.
+  void run(double t_end, const std::filesystem::path& out_dir, double output_interval);
+
+  /// Deposits joules[k] at points[k] for the next step. Collective; every rank passes the same
+  /// list. Throws RunError if a point lies in no cell.
+  void add_point_deposits(const std::vector<dealii::Point<dim>>& points,
+                          const std::vector<double>&             joules);
+  /// Temperatures at the points (consistent with the deposits). Collective, same list on all ranks.
+  [[nodiscard]] std::vector<double>
+  point_temperatures(const std::vector<dealii::Point<dim>>& points) const;
+
+  /// Writes `substrate_NNNNN.pvtu` (+ .vtu per rank) with temperature, material id, MPI rank and
+  /// the heat flux −k∇T, and rewrites `substrate.pvd`; stamped with `time_stamp` (NaN: time()).
+  /// Collective.
+  void output_results(const std::filesystem::path& out_dir,
+                      double time_stamp = std::numeric_limits<double>::quiet_NaN());
+
+  [[nodiscard]] double               time() const { return time_; }
+  [[nodiscard]] unsigned             step_number() const { return timestep_number_; }
+  [[nodiscard]] unsigned long        n_dofs() const;
+  [[nodiscard]] unsigned long        n_cells() const;
+  [[nodiscard]] const EnergyAccount& account() const { return account_; }
+  [[nodiscard]] TemperatureStats     temperature_stats() const;
+  [[nodiscard]] double               stored_energy() const; ///< ∫ρc T dx [J]
+  /// ‖T − exact‖_{L2(Ω)} at the current time (exact.set_time is called).
+  [[nodiscard]] double        l2_error(dealii::Function<dim>& exact) const;
+  [[nodiscard]] SubstrateInfo info() const;
+  /// Newton iterations of the last step.
+  [[nodiscard]] unsigned n_newton_iterations() const { return newton_iterations_; }
+
+private:
+  void make_grid();
+  void setup_system();
+  void make_constraints(double t); ///< hanging nodes + Dirichlet values at t
+  /// Assembles −R(T*) into system_rhs_ and, if assemble_matrix, J into system_matrix_
+  /// (both condensed with the homogeneous constraints).
+  void assemble_system(bool assemble_matrix);
+  /// The Newton loop of one step; returns the iterations used.
+  unsigned solve_time_step();
+  /// Fills the per-step energy terms after a step.
+  void compute_step_account();
+  /// For each point the owning locally owned cell (or none) and its reference coordinates.
+  struct Location {
+    typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+    dealii::Point<dim>                                     reference;
+    bool                                                   owned = false;
+  };
+  [[nodiscard]] std::vector<Location> locate(const std::vector<dealii::Point<dim>>& points) const;
+  [[nodiscard]] std::vector<unsigned> top_boundary_ids() const;
+  void                                interpolate_material_initial_temperature();
+
+  // Problem description.
+  SubstrateSettings settings_;
+  MPI_Comm          mpi_communicator_;
+
+  // Mesh and discretisation, in dependency order.
+  dealii::parallel::distributed::Triangulation<dim>      triangulation_;
+  dealii::MappingQ1<dim>                                 mapping_;
+  dealii::FE_Q<dim>                                      fe_;
+  dealii::DoFHandler<dim>                                dof_handler_;
+  mutable std::unique_ptr<dealii::GridTools::Cache<dim>> cache_;
+
+  dealii::IndexSet locally_owned_dofs_;
+  dealii::IndexSet locally_relevant_dofs_;
+
+  dealii::AffineConstraints<double> hanging_constraints_;     ///< hanging nodes only
+  dealii::AffineConstraints<double> constraints_;             ///< hanging + Dirichlet(t)
+  dealii::AffineConstraints<double> homogeneous_constraints_; ///< hanging + Dirichlet = 0
+
+  dealii::PETScWrappers::MPI::SparseMatrix system_matrix_;
+  dealii::PETScWrappers::MPI::Vector       system_rhs_;         ///< owned, −R
+  dealii::PETScWrappers::MPI::Vector       solution_;           ///< ghosted Tⁿ⁺¹ (current)
+  dealii::PETScWrappers::MPI::Vector       old_solution_;       ///< ghosted Tⁿ
+  dealii::PETScWrappers::MPI::Vector       iterate_;            ///< ghosted T*
+  dealii::PETScWrappers::MPI::Vector       deposits_raw_;       ///< owned, D_i unconstrained
+  dealii::PETScWrappers::MPI::Vector       deposits_condensed_; ///< owned, condensed D
+  dealii::PETScWrappers::MPI::Vector       linearisation_;      ///< owned, T* of the last J
+  std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> preconditioner_;
+
+  // Data.
+  std::vector<double>                                        conductivity_;  ///< k by material id
+  std::vector<double>                                        heat_capacity_; ///< ρc by material id
+  std::map<unsigned, std::shared_ptr<dealii::Function<dim>>> dirichlet_;
+  std::map<unsigned, BoundaryCondition>                      natural_;
+  std::shared_ptr<dealii::Function<dim>>                     source_;
+  bool                                                       has_radiation_ = false;
+  double deposited_joules_ = 0; ///< pending for the next step
+
+  // Time state.
+  double        time_              = 0;
+  double        time_step_         = 0;
+  double        theta_             = 1;
+  unsigned      timestep_number_   = 0;
+  unsigned      newton_iterations_ = 0;
+  double        matrix_dt_         = -1; ///< dt, θ the matrix was assembled for (−1: none)
+  double        matrix_theta_      = -1;
+  EnergyAccount account_;
+  std::vector<std::pair<double, std::string>> pvd_records_;
+};
+
+extern template class HeatSolver<2>;
+extern template class HeatSolver<3>;
+
+} // namespace pulvis::fem

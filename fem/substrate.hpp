@@ -1,0 +1,96 @@
+#pragma once
+/// @file substrate.hpp
+/// @brief The coupling-facing facade of the substrate heat model, free of deal.II headers.
+///
+/// Substrate is the 3D plate (and fused part) as the particle model sees it: it advances in
+/// time, takes heat deposited at points (joules, conservative: the stored energy rises by
+/// exactly the deposited total) and returns the temperature at points (consistent, the adjoint
+/// of the deposit), after coupling.md §4.6. The model, its discretisation and the energy
+/// account are described in heat_solver.hpp; Substrate owns a HeatSolver<3> through a pimpl so
+/// that callers (coupling/) include only this header and settings.hpp.
+///
+/// MPI: every call is collective over the communicator given to the constructor, and every rank
+/// passes the same points (the particle model is replicated); deposits are counted once in
+/// total, temperatures are returned on every rank. MPI and PETSc must be initialised first, for
+/// a program by one ParallelSession at the start of main().
+
+#include "base/error.hpp"
+#include "fem/settings.hpp"
+
+#include <mpi.h>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pulvis::fem {
+
+/// Initialises MPI and PETSc (deal.II's MPI_InitFinalize) for the lifetime of the object and
+/// finalises them at the end. Create one at the top of main(), before any Substrate.
+class ParallelSession {
+public:
+  ParallelSession(int& argc, char**& argv);
+  ~ParallelSession();
+  ParallelSession(const ParallelSession&)            = delete;
+  ParallelSession& operator=(const ParallelSession&) = delete;
+
+  [[nodiscard]] static unsigned this_rank(MPI_Comm comm = MPI_COMM_WORLD);
+  [[nodiscard]] static unsigned n_ranks(MPI_Comm comm = MPI_COMM_WORLD);
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The plate (3D) behind a deal.II-free interface.
+class Substrate {
+public:
+  /// Builds mesh, dofs and initial field. Throws InputError for inconsistent settings.
+  Substrate(const SubstrateSettings& settings, MPI_Comm comm);
+  ~Substrate();
+  Substrate(Substrate&&) noexcept;
+  Substrate& operator=(Substrate&&) noexcept;
+
+  /// One θ-step of length dt [s]; the deposits made since the last step enter it as heat
+  /// delivered uniformly over the step (a backward-Euler window mean, coupling.md §2.4).
+  /// Throws RunError if the solver fails.
+  void advance(double dt);
+  /// Adds joules[k] [J] at points[k] [m] for the next step. A point must lie in the body (on
+  /// the top surface is fine, up to 1e-9 of a cell size outside); throws RunError otherwise.
+  void deposit(const std::vector<Vec3>& points, const std::vector<double>& joules);
+  /// Temperature [K] at the points now.
+  [[nodiscard]] std::vector<double> temperature_at(const std::vector<Vec3>& points) const;
+  /// The energy account (cumulative and of the last step).
+  [[nodiscard]] EnergyAccount account() const;
+  /// Min, volume mean and max temperature [K].
+  [[nodiscard]] double min_temperature() const;
+  [[nodiscard]] double mean_temperature() const;
+  [[nodiscard]] double max_temperature() const;
+  /// Writes substrate_NNNNN.pvtu/.vtu and rewrites substrate.pvd in `dir`, stamped with the
+  /// simulated time (the `time` argument, so that the caller's clock labels the series).
+  void write_output(const std::filesystem::path& dir, double time);
+  /// n_dofs, top-surface mesh size, plate thickness and diffusion time L²/α.
+  [[nodiscard]] SubstrateInfo info() const;
+  /// Simulated time of the substrate [s] (sum of the steps).
+  [[nodiscard]] double time() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Plate heat-up study: steps the substrate alone with settings.time_step up to t_end and writes
+/// to out_dir `series.csv` (time; stored energy and its change; cumulative heat by Dirichlet,
+/// flux, convection, radiation, source, deposits; imbalance; min/mean/max temperature) and the
+/// ParaView series `substrate.pvd` every settings.output_interval (default t_end/20).
+/// Collective over MPI_COMM_WORLD; files are written by rank 0 (the .vtu by every rank).
+void run_substrate(const SubstrateSettings& settings, double t_end,
+                   const std::filesystem::path& out_dir);
+
+/// Lines for `pulvis check`: dofs, cells, top-surface mesh size, plate thickness, diffusion
+/// time, the time step against it, the boundary conditions. Builds the mesh (collective over
+/// MPI_COMM_WORLD), does not step.
+[[nodiscard]] std::string substrate_check_report(const SubstrateSettings& settings);
+
+} // namespace pulvis::fem
