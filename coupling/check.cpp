@@ -4,6 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#ifdef PULVIS_HAVE_DEALII
+#include "fem/substrate.hpp"
+#endif
+
 #include <cmath>
 #include <numbers>
 
@@ -104,9 +108,24 @@ Json build(const Scene& scene) {
 }
 } // namespace
 
-std::string check_report_json(const Scene& scene) { return build(scene).dump(2) + "\n"; }
+std::string substrate_lines(const Scene& scene) {
+#ifdef PULVIS_HAVE_DEALII
+  if (scene.has_substrate) return fem::substrate_check_report(*scene.substrate);
+#endif
+  (void)scene;
+  return {};
+}
+
+std::string check_report_json(const Scene& scene) {
+  Json j = scene.has_particles ? build(scene) : Json{{"scene", scene.file}, {"end_time_s", scene.t_end}};
+  if (scene.has_substrate) j["substrate_report"] = substrate_lines(scene);
+  return j.dump(2) + "\n";
+}
 
 std::string check_report(const Scene& scene) {
+  if (!scene.has_particles)
+    return fmt::format("scene            {}\nend time         {:g} s\n{}", scene.file, scene.t_end,
+                       substrate_lines(scene));
   const Json  j  = build(scene);
   const auto& ts = j["time_step"];
   std::string s;

@@ -12,6 +12,10 @@
 #include "base/error.hpp"
 #include "base/log.hpp"
 
+#ifdef PULVIS_HAVE_DEALII
+#include "fem/substrate.hpp"
+#endif
+
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -19,6 +23,10 @@
 
 int main(int argc, char** argv) {
   using namespace pulvis;
+#ifdef PULVIS_HAVE_DEALII
+  // MPI and PETSc for the substrate model (all ranks run the same particles).
+  fem::ParallelSession parallel(argc, argv);
+#endif
   CLI::App app{"Pulvis: DEM simulation of powder spreading for powder bed fusion"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "pulvis 0.1.0");

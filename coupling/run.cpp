@@ -5,6 +5,10 @@
 #include "dem/insertion.hpp"
 #include "dem/vtk_output.hpp"
 
+#ifdef PULVIS_HAVE_DEALII
+#include "fem/substrate.hpp"
+#endif
+
 #include "base/error.hpp"
 #include "base/log.hpp"
 
@@ -113,6 +117,14 @@ Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 void run_scene(Scene& scene, const RunOptions& opt) {
   namespace fs = std::filesystem;
   fs::create_directories(opt.out_dir);
+#ifdef PULVIS_HAVE_DEALII
+  if (!scene.has_particles) {
+    log_info("pulvis: substrate alone to t = {:g} s", scene.t_end);
+    fem::run_substrate(*scene.substrate, scene.t_end, opt.out_dir);
+    log_info("done; output in {}", opt.out_dir.string());
+    return;
+  }
+#endif
   auto& ds = scene.dem;
 
   const auto   wall_start = std::chrono::steady_clock::now();

@@ -6,14 +6,27 @@
 
 #include "base/scene_node.hpp"
 
+#ifdef PULVIS_HAVE_DEALII
+#include "fem/settings.hpp"
+#endif
+
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace pulvis::coupling {
 
+/// A scene: particles (the DEM sections), a substrate (the `substrate` section, solved with
+/// deal.II), or, with the coupling, both.
 struct Scene {
-  std::string    file;
-  dem::DemScene  dem;
+  std::string   file;
+  bool          has_particles = false;
+  bool          has_substrate = false;
+  dem::DemScene dem;
+  double        t_end = 0;  ///< time.end, for a substrate-only scene
+#ifdef PULVIS_HAVE_DEALII
+  std::optional<fem::SubstrateSettings> substrate;
+#endif
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

@@ -20,6 +20,12 @@ expect 2 "unknown key" "$pulvis" check "$tmp/bad.yaml"
 grep -q "bad.yaml:[0-9]*:[0-9]*: unknown key 'materials.pa12.poisson_ration' (did you mean 'poisson_ratio'?)" "$tmp/err" \
   || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
 expect 2 "time step above the bound" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set time.step=1e-3
+"$pulvis" check "$src/cases/plate_heatup/scene.yaml" >"$tmp/out" 2>"$tmp/err"
+case $? in
+  0) grep -q "dofs" "$tmp/out" && echo "ok: substrate check" || { echo "FAIL: substrate check lacks dofs"; fail=1; } ;;
+  2) grep -q "no substrate model" "$tmp/err" && echo "ok: substrate refused without deal.II" || { echo "FAIL: $(cat "$tmp/err")"; fail=1; } ;;
+  *) echo "FAIL: substrate check exit code"; fail=1 ;;
+esac
 expect 2 "unknown subcommand" "$pulvis" frobnicate
 expect 2 "missing file" "$pulvis" check "$tmp/none.yaml"
 rm -rf "$tmp"
