@@ -5,6 +5,8 @@
 #   ./setup.sh            install + build
 #   ./setup.sh --run      install + build + run the default scene (output in out/)
 #   ./setup.sh --test     install + build + run the tests (ctest)
+#   ./setup.sh --sanitize install + an AddressSanitizer/UndefinedBehaviorSanitizer build of the
+#                         particle engine and its tests (build-asan, without the deal.II model)
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores).
 set -euo pipefail
@@ -38,6 +40,15 @@ else
   echo "setup: all packages present"
 fi
 
+if [ "${1:-}" = "--sanitize" ]; then
+  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPULVIS_SANITIZE=ON \
+    -DPULVIS_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_deal.II=ON >/dev/null
+  cmake --build build-asan -j "$JOBS"
+  cd build-asan
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    exec ctest --output-on-failure -j "$JOBS" -L "unit|verification|regression"
+fi
+
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 
@@ -51,5 +62,5 @@ case "${1:-}" in
     exec ctest --output-on-failure -j "$JOBS" -LE benchmark
     ;;
   "") ;;
-  *) echo "setup: unknown option $1 (use --run or --test)" >&2; exit 2 ;;
+  *) echo "setup: unknown option $1 (use --run, --test or --sanitize)" >&2; exit 2 ;;
 esac
