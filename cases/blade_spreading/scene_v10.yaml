@@ -20,6 +20,11 @@ gravity: [0, 0, -9.81]
 contact:
   normal: hertz_viscoelastic     # Brilliantov/Müller viscoelastic Hertz, as in the chapter
   rolling: elastic_plastic
+  # With E0* = 1e4 Pa a stack of two particles higher than the 100 um gap, caught under the
+  # blade's lower face, is squeezed far beyond small-strain Hertz before it rolls out (the blade is
+  # kinematic). Such a jam is physics of this soft model, not a numerical instability; the run
+  # stops only beyond 80 % of the smaller radius, where particles would start to pass through.
+  max_overlap_fraction: 0.8
 
 materials:
   pa12:
