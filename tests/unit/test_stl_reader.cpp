@@ -258,7 +258,7 @@ TEST_F(StlReader, TruncatedBinaryThrows) {
     expect_input_error(write("truncated.stl", data), "truncated");
   }
   // Cut inside the header.
-  expect_input_error(write("stub.stl", binary_stl(unit_cube(), "binary").substr(0, 60)),
+  expect_input_error(write("header_only.stl", binary_stl(unit_cube(), "binary").substr(0, 60)),
                      "too short");
   // Cut right after the header: 12 triangles declared, none present.
   expect_input_error(write("header.stl", binary_stl(unit_cube(), "solid x").substr(0, 84)),
