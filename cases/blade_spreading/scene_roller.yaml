@@ -1,0 +1,106 @@
+# Roller spreading: the roller variant of scene.yaml. A counter-rotating roller (radius 0.5 mm,
+# lowest point 100 um above the plate) translates at 50 mm/s while it turns at -100 rad/s about +y
+# (its surface at the bottom moves forward at v + |w| R = 100 mm/s relative to the plate).
+#
+# Blade spreading of PA12-like spheres over a flat build plate (the chapter's setup with spheres).
+#
+# A strip of the powder bed 0.75 mm wide (periodic in y) and 5 mm long. Powder with a bulk particle
+# volume of 0.7 mm^3 is inserted in front of the blade, settles under gravity, and is then spread by
+# the blade moving at v = 50 mm/s with a gap of 100 um over the plate. Variants, one flag each:
+#   --set walls.1.motion.0.velocity=[0.01,0,0] --set walls.1.motion.0.stop=0.55    (10 mm/s)
+#   --set walls.1.motion.0.velocity=[0.25,0,0] --set walls.1.motion.0.stop=0.022   (250 mm/s)
+#   or the ready-made files scene_v10.yaml, scene_v250.yaml, scene_E1e6.yaml beside this one.
+# All values SI. Material parameters other than E0* are representative, not from the chapter.
+pulvis: 1
+title: "Roller spreading, PA12 spheres, E0* = 1e4 Pa, v = 50 mm/s, counter-rotating"
+
+domain:
+  lower: [-0.5e-3, 0.0, -0.1e-3]
+  upper: [6.5e-3, 0.75e-3, 2.4e-3]
+  periodic: [false, true, false]
+
+gravity: [0, 0, -9.81]
+
+contact:
+  normal: hertz_viscoelastic     # Brilliantov/Müller viscoelastic Hertz, as in the chapter
+  rolling: elastic_plastic
+  # With E0* = 1e4 Pa a stack of two particles higher than the 100 um gap, caught under the
+  # blade's lower face, is squeezed far beyond small-strain Hertz before it rolls out (the blade is
+  # kinematic). Such a jam is physics of this soft model, not a numerical instability; the run
+  # stops only beyond 80 % of the smaller radius, where particles would start to pass through.
+  max_overlap_fraction: 0.8
+
+materials:
+  pa12:
+    density: 1010                # kg/m^3
+    youngs_modulus: 1.68e4       # E* = E / (2 (1 - nu^2)) = 1.0e4 Pa for a PA12 pair (chapter's E0*)
+    poisson_ratio: 0.4
+    friction: 0.5
+    rolling_friction: 0.1
+    restitution: 0.5             # at 0.1 m/s for two 56 um particles; A follows from it
+    restitution_speed: 0.1
+    restitution_diameter: 56e-6
+  steel:
+    density: 7850
+    youngs_modulus: 2.0e11
+    poisson_ratio: 0.3
+    friction: 0.5
+    rolling_friction: 0.1
+    restitution: 0.5
+    restitution_speed: 0.1
+    restitution_diameter: 56e-6
+
+particles:
+  - name: powder
+    material: pa12
+    region:                      # in front of the blade
+      lower: [0.02e-3, 0.0, 0.0]
+      upper: [2.6e-3, 0.75e-3, 1.8e-3]
+    bulk_volume: 0.7e-9          # m^3 = 0.7 mm^3
+    diameter:
+      distribution: table
+      file: pa12_psd.csv
+      unit: um
+      basis: volume
+      min: 25e-6
+    seed: 1
+
+walls:
+  - name: plate
+    type: plane
+    point: [0, 0, 0]
+    normal: [0, 0, 1]
+    material: steel
+  - name: roller
+    type: cylinder
+    base: [-0.5e-3, -0.1e-3, 0.6e-3]    # axis along y through x = -0.5 mm, z = 0.6 mm
+    axis: [0, 1, 0]
+    radius: 0.5e-3                     # lowest point at z = 0.1 mm: the gap
+    length: 0.95e-3
+    material: steel
+    motion:
+      - type: linear
+        velocity: [0.05, 0, 0]         # 50 mm/s
+        start: 0
+        stop: 0.11                     # 5.5 mm of travel
+      - type: rotation
+        axis: [0, 1, 0]
+        center: [-0.5e-3, 0, 0.6e-3]   # on the axis, in the roller's own coordinates
+        angular_velocity: -100         # rad/s: counter-rotating
+        start: 0
+        stop: 0.11
+
+time:
+  end: 1.0                        # t_max of the chapter; the run stops earlier once static
+  step: auto
+
+phases:
+  settle:
+    max_time: 0.08
+    kinetic_energy_per_particle: 1e-16
+  static:
+    kinetic_energy_per_particle: 1e-16
+
+output:
+  interval: 1e-3
+  vtk_interval: 5e-3
