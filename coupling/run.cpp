@@ -6,6 +6,7 @@
 #include "dem/vtk_output.hpp"
 
 #ifdef PULVIS_HAVE_DEALII
+#include "coupling/plate_exchange.hpp"
 #include "fem/substrate.hpp"
 #endif
 
@@ -110,6 +111,45 @@ double kinetic_per_particle(const dem::Solver& s) {
   return p.n_local ? k / double(p.n_local) : 0.0;
 }
 
+#ifdef PULVIS_HAVE_DEALII
+const std::vector<std::string> kCoupledColumns{
+    "substrate_temperature_mean", "substrate_stored_change", "heat_into_substrate",
+    "heat_heater", "heat_substrate_surface", "coupled_energy_imbalance"};
+
+/// One ledger over both models: particles and substrate stored energy against what came from
+/// outside (heater, substrate surface, gas and radiation of the particles, particles removed).
+/// The plate exchange is internal: the substrate receives exactly what the particles lose.
+std::vector<double> coupled_row(const dem::Solver& s, const fem::Substrate& sub, std::size_t wall,
+                                const PlateExchange& ex) {
+  const auto&  ledger = s.heat_ledger();
+  const auto   acc    = sub.account();
+  const double d_p    = ledger.stored(s.particles()) - ledger.stored_initial;
+  const double d_s    = acc.stored_change;
+  double       other_walls = 0;
+  for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
+    if (k != wall) other_walls += ledger.wall_in[k];
+  const double surface = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
+  const double external = acc.heat_in.dirichlet + surface + acc.heat_in.source +
+                          ledger.convection_in + ledger.radiation_in - ledger.removed_out +
+                          other_walls;
+  // Relative to the energy turned over, but at least a millionth of the energy both models store
+  // (relative to 0 K): before any real exchange the substrate's solver round-off (~1e-18 J) is
+  // not an imbalance of the coupling.
+  const double stored_total = std::abs(acc.stored_energy) +
+                              std::abs(ledger.stored(s.particles()) +
+                                       ledger.reference_temperature * [&] {
+                                         double c = 0;
+                                         for (double x : s.particles().heat_capacity) c += x;
+                                         return c;
+                                       }());
+  const double turnover = std::max(ledger.turnover + std::abs(acc.heat_in.dirichlet) +
+                                       std::abs(surface) + std::abs(ex.deposited()),
+                                   1e-6 * stored_total);
+  const double imbalance = turnover > 0 ? std::abs(d_p + d_s - external) / turnover : 0.0;
+  return {sub.mean_temperature(), d_s, ex.deposited(), acc.heat_in.dirichlet, surface, imbalance};
+}
+#endif
+
 Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 } // namespace
@@ -133,7 +173,32 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   log_info("pulvis: {} particles, {} walls, dt = {:.4g} s, {} steps to t = {:g} s", solver.particles().n_local,
            solver.walls().size(), dt, long(std::ceil(ds.t_end / dt)), ds.t_end);
 
-  SeriesWriter series((opt.out_dir / "series.csv").string(), series_columns(solver));
+#ifdef PULVIS_HAVE_DEALII
+  std::unique_ptr<fem::Substrate> substrate;
+  std::unique_ptr<PlateExchange>  exchange;
+  if (scene.has_substrate) {
+    substrate = std::make_unique<fem::Substrate>(*scene.substrate, MPI_COMM_WORLD);
+    exchange  = std::make_unique<PlateExchange>(solver, scene.coupled_wall, *substrate, *scene.substrate);
+    log_info("coupled: substrate {} dofs, macro step {:.4g} s = {} DEM steps", substrate->info().n_dofs,
+             scene.macro_step, scene.macro_steps_dem);
+  }
+  auto columns = series_columns(solver);
+  if (exchange) columns.insert(columns.end(), kCoupledColumns.begin(), kCoupledColumns.end());
+  auto row_of = [&](Phase ph) {
+    auto r = series_row(solver, ph);
+    if (exchange) {
+      const auto c = coupled_row(solver, *substrate, scene.coupled_wall, *exchange);
+      r.insert(r.end(), c.begin(), c.end());
+    }
+    return r;
+  };
+  const long macro = exchange ? scene.macro_steps_dem : 1;
+#else
+  auto columns = series_columns(solver);
+  auto row_of  = [&](Phase ph) { return series_row(solver, ph); };
+  const long macro = 1;
+#endif
+  SeriesWriter series((opt.out_dir / "series.csv").string(), columns);
   std::unique_ptr<dem::VtkSeries>              vtk_particles;
   std::vector<std::unique_ptr<dem::VtkSeries>> vtk_walls;
   const bool vtk = opt.vtk && ds.output.vtk_interval > 0;
@@ -151,6 +216,9 @@ void run_scene(Scene& scene, const RunOptions& opt) {
     dem::write_particles(*vtk_particles, solver.time(), solver.particles());
     for (std::size_t k = 0; k < vtk_walls.size(); ++k)
       dem::write_wall(*vtk_walls[k], solver.time(), solver.walls()[k]);
+#ifdef PULVIS_HAVE_DEALII
+    if (substrate) substrate->write_output(opt.out_dir / "substrate", solver.time());
+#endif
   };
 
   Phase  phase       = ds.phases.settle_max_time > 0 ? Phase::settle : Phase::spread;
@@ -231,8 +299,8 @@ void run_scene(Scene& scene, const RunOptions& opt) {
 
   try {
     for (;;) {
-      if (solver.time() >= next_row - 0.5 * dt) {
-        series.row(series_row(solver, phase));
+      if (solver.time() >= next_row - 0.5 * dt && steps_run % macro == 0) {
+        series.row(row_of(phase));
         next_row += ds.output.interval;
       }
       if (vtk && solver.time() >= next_vtk - 0.5 * dt) {
@@ -242,6 +310,9 @@ void run_scene(Scene& scene, const RunOptions& opt) {
       if (solver.time() >= ds.t_end - 0.5 * dt) break;
       solver.step();
       ++steps_run;
+#ifdef PULVIS_HAVE_DEALII
+      if (exchange && steps_run % macro == 0) exchange->deposit_and_advance(scene.macro_step);
+#endif
       particle_steps += double(solver.particles().n_local);
       if (steps_run % check_every == 0) {
         const double ke = kinetic_per_particle(solver);
@@ -258,7 +329,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                    ke < ds.phases.static_ke && solver.particles().n_local > 0) {
           stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J", ke,
                                     ds.phases.static_ke);
-          series.row(series_row(solver, phase));
+          series.row(row_of(phase));
           snapshot();
           break;
         }
@@ -271,7 +342,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
     progress.finish(solver.time(), solver.steps());
     stop_reason = "failed";
     try {
-      series.row(series_row(solver, phase));
+      series.row(row_of(phase));
       snapshot();
     } catch (...) {
     }

@@ -1,10 +1,45 @@
 #include "coupling/scene.hpp"
 
+#include <cmath>
+
 #ifdef PULVIS_HAVE_DEALII
 #include "fem/scene_reader.hpp"
 #endif
 
 namespace pulvis::coupling {
+
+namespace {
+/// The `coupling` section of a scene with particles and a substrate (plate_exchange.hpp).
+void read_coupling(const SceneNode& root, Scene& scene) {
+  const auto  c    = root.child("coupling");
+  const auto& dem  = scene.dem;
+  const auto  name = c.text("wall");
+  if (!dem.settings.heat.enabled)
+    c.fail("wall", "coupling particles with a substrate needs a `heat` section");
+  std::size_t k = 0;
+  while (k < dem.walls.size() && dem.walls[k].name() != name) ++k;
+  if (k == dem.walls.size()) c.fail("wall", "no wall of that name");
+  const auto* plane = std::get_if<dem::PlaneGeometry>(&dem.walls[k].geometry());
+#ifdef PULVIS_HAVE_DEALII
+  const double top = scene.substrate->mesh.upper.z;
+#else
+  const double top = 0;
+#endif
+  if (!plane || std::abs(plane->normal.z - 1) > 1e-12 || std::abs(plane->point.z - top) > 1e-12)
+    c.fail("wall", fmt::format("must be a plane wall with normal [0, 0, 1] at the substrate's top "
+                               "surface z = {:g}", top));
+  if (dem.walls[k].thermal.mode != dem::WallThermal::Mode::adiabatic)
+    c.fail("wall", "the coupled wall takes its temperature from the substrate: remove its `temperature`");
+  if (dem.settings.materials[dem.walls[k].material()].thermal_conductivity <= 0)
+    c.fail("wall", "the coupled wall's material needs a thermal_conductivity");
+  const double dt  = dem.settings.dt;
+  const double req = c.number("macro_step", 1000 * dt, Range::positive());
+  scene.coupled_wall    = k;
+  scene.macro_steps_dem = std::max(1L, std::lround(req / dt));
+  scene.macro_step      = double(scene.macro_steps_dem) * dt;
+  c.finish();
+}
+} // namespace
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides, bool insert) {
   SceneNode root = SceneNode::load_file(file);
@@ -25,12 +60,10 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
                            "when it was built; ./setup.sh installs it)");
 #endif
   }
-  if (scene.has_particles && scene.has_substrate)
-    root.fail("substrate", "this version runs particles alone or a substrate alone; the coupled "
-                           "particle-substrate run comes with the coupling layer");
   if (scene.has_particles) {
     scene.dem   = dem::read_dem_scene(root, insert);
     scene.t_end = scene.dem.t_end;
+    if (scene.has_substrate) read_coupling(root, scene);
   } else {
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());

@@ -27,6 +27,10 @@ struct Scene {
 #ifdef PULVIS_HAVE_DEALII
   std::optional<fem::SubstrateSettings> substrate;
 #endif
+  // Coupled scenes (particles and substrate): the `coupling` section.
+  std::size_t coupled_wall = 0;   ///< index of the DEM plane wall that is the substrate's top
+  double      macro_step   = 0;   ///< [s], a whole number of DEM steps
+  long        macro_steps_dem = 1; ///< DEM steps per macro step
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

@@ -4,3 +4,12 @@ pulvis_add_test(NAME regression_settle SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regre
                 LIBS pulvis::coupling LABELS regression TIMEOUT 600)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_contract PROPERTIES LABELS unit TIMEOUT 120)
+if(TARGET pulvis_fem)
+  # Own main(): MPI and PETSc are initialised for the substrate before the tests run.
+  add_executable(regression_coupled ${CMAKE_CURRENT_SOURCE_DIR}/regression/test_coupled.cpp)
+  set_target_properties(regression_coupled PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_link_libraries(regression_coupled PRIVATE pulvis::coupling GTest::gtest)
+  add_test(NAME regression_coupled COMMAND regression_coupled)
+  set_tests_properties(regression_coupled PROPERTIES LABELS regression TIMEOUT 300
+                       WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()

@@ -1,0 +1,58 @@
+// A whole coupled run: spheres at 393 K settle on the FEM substrate whose bottom is held at 430 K.
+// Conservative exchange: the substrate receives exactly the joules the particles gain from it, and
+// one energy ledger over both models (particles, substrate, heater) closes to round-off.
+#include "coupling/run.hpp"
+#include "coupling/scene.hpp"
+#include "fem/substrate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace pulvis;
+
+TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
+  const auto out = std::filesystem::temp_directory_path() / "pulvis_coupled";
+  std::filesystem::remove_all(out);
+  auto scene = coupling::load_scene("tests/scenes/coupled_settle.yaml", {}, true);
+  ASSERT_TRUE(scene.has_particles && scene.has_substrate);
+  coupling::RunOptions opt;
+  opt.out_dir = out;
+  opt.vtk     = false;
+  coupling::run_scene(scene, opt);
+
+  std::ifstream in(out / "series.csv");
+  std::string   line;
+  std::getline(in, line);
+  std::vector<std::string> h;
+  std::stringstream        hs(line);
+  for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
+  auto col = [&](const std::string& n) { return std::size_t(std::find(h.begin(), h.end(), n) - h.begin()); };
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream   ss(line);
+    std::vector<double> r;
+    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  ASSERT_GT(rows.size(), 5u);
+  for (const auto& r : rows) {
+    // The substrate receives what the particles lose: exactly, up to the printed precision.
+    EXPECT_NEAR(r[col("heat_into_substrate")], -r[col("heat_from_plate")],
+                1e-9 * std::abs(r[col("heat_from_plate")]) + 1e-20);
+    EXPECT_LE(r[col("coupled_energy_imbalance")], 1e-9) << "t = " << r[col("time")];
+  }
+  // Heat flows from the hotter plate into the powder.
+  EXPECT_GT(rows.back()[col("heat_from_plate")], 0.0);
+  EXPECT_GT(rows.back()[col("temperature_mean")], 393.0);
+  EXPECT_LT(rows.back()[col("temperature_max")], 430.0);
+}
+
+int main(int argc, char** argv) {
+  pulvis::fem::ParallelSession parallel(argc, argv);  // MPI and PETSc for the substrate
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
