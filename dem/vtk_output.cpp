@@ -98,20 +98,20 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   }
 }
 
-vtkNew<vtkDoubleArray> scalar_array(const char* name, std::size_t n) {
+vtkNew<vtkDoubleArray> double_array(const char* name, std::size_t n, int components) {
   vtkNew<vtkDoubleArray> a;
   a->SetName(name);
-  a->SetNumberOfComponents(1);
+  a->SetNumberOfComponents(components);
   a->SetNumberOfTuples(static_cast<vtkIdType>(n));
   return a;
 }
 
+vtkNew<vtkDoubleArray> scalar_array(const char* name, std::size_t n) {
+  return double_array(name, n, 1);
+}
+
 vtkNew<vtkDoubleArray> vector_array(const char* name, std::size_t n) {
-  vtkNew<vtkDoubleArray> a;
-  a->SetName(name);
-  a->SetNumberOfComponents(3);
-  a->SetNumberOfTuples(static_cast<vtkIdType>(n));
-  return a;
+  return double_array(name, n, 3);
 }
 
 void set_vector(vtkDoubleArray* a, std::size_t i, const Vec3& v) {
@@ -193,7 +193,7 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
                "write_particles: {} temperatures for {} owned particles", p.temperature.size(), n);
 
   vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
+  points->SetDataType(VTK_DOUBLE);
   points->SetNumberOfPoints(static_cast<vtkIdType>(n));
 
   auto radius   = scalar_array("radius", n);
@@ -263,7 +263,7 @@ void write_wall(VtkSeries& series, double time, const Wall& wall) {
   const WallPose& pose = wall.pose();
 
   vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
+  points->SetDataType(VTK_DOUBLE);
   points->SetNumberOfPoints(static_cast<vtkIdType>(body.size()));
   auto velocity = vector_array("velocity", body.size());
   for (std::size_t i = 0; i < body.size(); ++i) {

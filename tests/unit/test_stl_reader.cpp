@@ -26,24 +26,13 @@ namespace {
 
 using Facet = std::array<Vec3, 3>;
 
-/// The unit cube [0, 1]^3 as 12 outward-wound facets.
+/// The unit cube [0, 1]^3 as 12 outward-wound facets (the box triangulation of the walls).
 std::vector<Facet> unit_cube() {
-  auto corner = [](int k) { return Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1); };
-  const std::array<std::array<int, 3>, 12> tris{{{0, 2, 1},
-                                                 {1, 2, 3},
-                                                 {4, 5, 6},
-                                                 {5, 7, 6},
-                                                 {0, 1, 4},
-                                                 {1, 5, 4},
-                                                 {2, 6, 3},
-                                                 {3, 6, 7},
-                                                 {0, 4, 2},
-                                                 {2, 4, 6},
-                                                 {1, 3, 5},
-                                                 {3, 7, 5}}};
-  std::vector<Facet>                       out;
-  for (const auto& t : tris)
-    out.push_back({corner(t[0]), corner(t[1]), corner(t[2])});
+  std::vector<Vec3>                         pts;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  wall_surface(BoxGeometry{{0, 0, 0}, {1, 1, 1}}, pts, tris);
+  std::vector<Facet> out;
+  for (const auto& t : tris) out.push_back({pts[t[0]], pts[t[1]], pts[t[2]]});
   return out;
 }
 

@@ -7,6 +7,7 @@
 // plastic rolling resistance are active, so the contact history must carry over as well.
 #include "dem/solver.hpp"
 #include "dem/time_step.hpp"
+#include "dem/wall_geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -143,23 +144,12 @@ Tris fan_triangles(int n) {
   return t;
 }
 
-/// The 12 triangles of an axis-aligned box.
+/// The 12 triangles of an axis-aligned box: the engine's own box triangulation, as a mesh.
 MeshGeometry box_mesh(const Vec3& lo, const Vec3& hi) {
-  std::vector<Vec3> pts;
-  for (int k = 0; k < 8; ++k)
-    pts.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
-  return MeshGeometry(pts, {{0, 2, 1},
-                            {1, 2, 3},
-                            {4, 5, 6},
-                            {5, 7, 6},
-                            {0, 1, 4},
-                            {1, 5, 4},
-                            {2, 6, 3},
-                            {3, 6, 7},
-                            {0, 4, 2},
-                            {2, 4, 6},
-                            {1, 3, 5},
-                            {3, 7, 5}});
+  std::vector<Vec3>                         pts;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  wall_surface(BoxGeometry{lo, hi}, pts, tris);
+  return MeshGeometry(pts, tris);
 }
 
 /// Floor z = 0 (x in [0, 20 r]) and wall x = 0 (z in [0, 20 r]) sharing the crease y axis.
