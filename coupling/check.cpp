@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #ifdef PULVIS_HAVE_DEALII
+#include "coupling/stability.hpp"
 #include "fem/substrate.hpp"
 #endif
 
@@ -110,7 +111,7 @@ Json build(const Scene& scene) {
 
 std::string substrate_lines(const Scene& scene) {
 #ifdef PULVIS_HAVE_DEALII
-  if (scene.has_substrate) return fem::substrate_check_report(*scene.substrate);
+  if (scene.has_substrate) return fem::substrate_check_report(*scene.substrate) + coupling_report(scene);
 #endif
   (void)scene;
   return {};
@@ -119,6 +120,22 @@ std::string substrate_lines(const Scene& scene) {
 std::string check_report_json(const Scene& scene) {
   Json j = scene.has_particles ? build(scene) : Json{{"scene", scene.file}, {"end_time_s", scene.t_end}};
   if (scene.has_substrate) j["substrate_report"] = substrate_lines(scene);
+  if (scene.coupling_resolved) {
+    const auto& s = scene.stability;
+    j["coupling"] = {{"scheme", to_string(scene.coupling.scheme)},
+                     {"relaxation", to_string(scene.coupling.relaxation)},
+                     {"macro_step_s", scene.macro_step},
+                     {"macro_step_dem_steps", scene.macro_steps_dem},
+                     {"macro_step_automatic", scene.macro_step_auto},
+                     {"substrate_mesh_time_s", s.substrate_time},
+                     {"powder_wall_time_s", s.powder_time},
+                     {"powder_admittance_W_per_m2K", s.powder_admittance},
+                     {"substrate_admittance_W_per_m2K", s.substrate_admittance},
+                     {"amplification_factor", s.factor()},
+                     {"reversed_amplification_factor", s.reversed_factor()},
+                     {"optimal_relaxation", s.optimal_relaxation()},
+                     {"explicit_stable", s.factor() < 1}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -177,6 +194,7 @@ std::string check_report(const Scene& scene) {
   for (const auto& w : j["walls"])
     s += fmt::format("wall             {} ({}, {}{})\n", w["name"].get<std::string>(), w["type"].get<std::string>(),
                      w["material"].get<std::string>(), w["moves"].get<bool>() ? ", moving" : "");
+  if (scene.has_substrate) s += substrate_lines(scene);
   return s;
 }
 

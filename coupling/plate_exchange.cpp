@@ -1,6 +1,7 @@
 #include "coupling/plate_exchange.hpp"
 
 #include "base/error.hpp"
+#include "base/log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,43 +9,67 @@
 namespace pulvis::coupling {
 
 PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substrate& substrate,
-                             const fem::SubstrateSettings& settings)
-    : solver_(solver), wall_(wall), substrate_(substrate), lower_(settings.mesh.lower),
-      upper_(settings.mesh.upper) {
+                             const fem::SubstrateSettings& settings, CouplingOptions options)
+    : solver_(solver), wall_(wall), substrate_(substrate), options_(options),
+      lower_(settings.mesh.lower), upper_(settings.mesh.upper) {
   const double h = 0.5 * substrate.info().top_mesh_size;
   nx_            = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
   ny_            = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
   auto& w        = solver_.walls_mutable()[wall_];
   w.thermal.mode     = dem::WallThermal::Mode::callback;
-  w.thermal.at_point = [this](const Vec3& p) { return interpolate(p); };
+  w.thermal.at_point = [this](const Vec3& p, double t) { return plate_temperature(p, t); };
   w.resize(solver_.particles().n_local);  // allocates the per-particle deposits
-  read_temperatures();
+  start_ = sample();
+  end_   = start_;
 }
 
-void PlateExchange::read_temperatures() {
+std::vector<double> PlateExchange::sample() const {
   std::vector<Vec3> points;
   points.reserve(std::size_t(nx_) * ny_);
   for (int j = 0; j < ny_; ++j)
     for (int i = 0; i < nx_; ++i)
       points.push_back({lower_.x + (upper_.x - lower_.x) * i / (nx_ - 1),
                         lower_.y + (upper_.y - lower_.y) * j / (ny_ - 1), upper_.z});
-  lattice_ = substrate_.temperature_at(points);
+  return substrate_.temperature_at(points);
 }
 
-double PlateExchange::interpolate(const Vec3& p) const {
+double PlateExchange::interpolate(const std::vector<double>& lattice, const Vec3& p) const {
   // Periodic powder strips may sit slightly outside the plate between list rebuilds: clamp.
   const double u  = std::clamp((p.x - lower_.x) / (upper_.x - lower_.x), 0.0, 1.0) * (nx_ - 1);
   const double v  = std::clamp((p.y - lower_.y) / (upper_.y - lower_.y), 0.0, 1.0) * (ny_ - 1);
   const int    i  = std::min(int(u), nx_ - 2), j = std::min(int(v), ny_ - 2);
   const double fu = u - i, fv = v - j;
-  auto         t  = [&](int a, int b) { return lattice_[std::size_t(b) * nx_ + a]; };
+  auto         t  = [&](int a, int b) { return lattice[std::size_t(b) * nx_ + a]; };
   return (1 - fu) * (1 - fv) * t(i, j) + fu * (1 - fv) * t(i + 1, j) + (1 - fu) * fv * t(i, j + 1) +
          fu * fv * t(i + 1, j + 1);
 }
 
-void PlateExchange::deposit_and_advance(double dt) {
-  auto&             w = solver_.walls_mutable()[wall_];
-  std::vector<Vec3> points;
+double PlateExchange::plate_temperature(const Vec3& p, double t) const {
+  const double a = interpolate(start_, p);
+  if (!interpolate_in_time_) return a;
+  // Implicit: linear in time between the window's start and its (iterated) end.
+  const double s = std::clamp((t - t_start_) / t_length_, 0.0, 1.0);
+  return a + s * (interpolate(end_, p) - a);
+}
+
+void PlateExchange::begin_window(double length) {
+  PULVIS_CHECK(length > 0, "coupling window of {} s", length);
+  t_start_  = solver_.time();
+  t_length_ = length;
+  if (options_.scheme == CouplingScheme::implicit) {
+    // First iterate: the converged end of the last window, held (constant extrapolation), so the
+    // mechanical pass sees what the explicit scheme would.
+    end_                 = start_;
+    interpolate_in_time_ = true;
+    deposited_start_     = deposited_;
+    substrate_.save_state();
+    solver_.record_thermal(&record_);
+  }
+}
+
+void PlateExchange::deposit_window() {
+  auto&               heat = solver_.walls_mutable()[wall_].heat;
+  std::vector<Vec3>   points;
   std::vector<double> joules;
   auto take = [&](dem::HeatDeposit& d) {
     if (d.weight <= 0) return;
@@ -57,12 +82,92 @@ void PlateExchange::deposit_and_advance(double dt) {
     deposited_ -= d.energy;
     d = {};
   };
-  for (auto& d : w.deposits) take(d);
-  for (auto& d : w.orphan_deposits) take(d);
-  w.orphan_deposits.clear();
+  for (auto& d : heat.deposits) take(d);
+  for (auto& d : heat.orphans) take(d);
+  heat.orphans.clear();
   substrate_.deposit(points, joules);
-  substrate_.advance(dt);
-  read_temperatures();
+}
+
+WindowReport PlateExchange::end_window() {
+  const double length = solver_.time() - t_start_;
+  PULVIS_CHECK(length > 0, "coupling: end_window() without DEM steps since begin_window()");
+  ++windows_;
+  if (options_.scheme == CouplingScheme::explicit_staggered) {
+    deposit_window();
+    substrate_.advance(length);
+    start_ = sample();
+    ++solves_;
+    max_used_ = std::max(max_used_, 1);
+    return {};
+  }
+
+  solver_.record_thermal(nullptr);
+  if (double(record_.bytes()) > options_.record_limit_bytes)
+    throw RunError(fmt::format(
+        "implicit coupling: the thermal record of one macro step took {:.2f} GB (limit {:.2f} GB, "
+        "coupling.record_limit): lower coupling.macro_step, or use scheme: explicit",
+        double(record_.bytes()) / 1e9, options_.record_limit_bytes / 1e9));
+  // Fixed point x = H(x) on the lattice of the window's end: H runs the particles' heat balance
+  // with the plate temperature interpolated between start_ and x, deposits it and solves the
+  // substrate, and samples the result.
+  std::vector<double> x = end_, r, r_old;
+  WindowReport        rep;
+  double              omega = options_.omega;
+  if (options_.relaxation == Relaxation::aitken && omega_prev_ != 0)
+    omega = std::copysign(std::min(options_.omega, std::abs(omega_prev_)), omega_prev_);
+  for (int k = 1;; ++k) {
+    deposit_window();
+    substrate_.advance(length);
+    ++solves_;
+    const std::vector<double> hx = sample();
+    r.resize(x.size());
+    double res = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      r[i] = hx[i] - x[i];
+      res  = std::max(res, std::abs(r[i]));
+    }
+    PULVIS_CHECK(std::isfinite(res),
+                 "implicit coupling diverged at t = {:.6e} s (iteration {}): lower "
+                 "coupling.relaxation_factor or coupling.macro_step",
+                 solver_.time(), k);
+    rep.iterations = k;
+    rep.residual   = res;
+    if (res <= options_.tolerance || k >= options_.max_iterations) {
+      rep.converged = res <= options_.tolerance;
+      start_        = hx;
+      break;
+    }
+    if (k > 1 && options_.relaxation == Relaxation::aitken) {
+      // Aitken: omega <- -omega r_old.(r - r_old) / |r - r_old|^2 (Irons & Tuck 1969).
+      double num = 0, den = 0;
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const double d = r[i] - r_old[i];
+        num += r_old[i] * d;
+        den += d * d;
+      }
+      if (den > 0) omega = -omega * num / den;
+    }
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += omega * r[i];
+    r_old = r;
+    // Back to the window's start on both sides; replay the particles' heat with the new end.
+    substrate_.restore_state();
+    deposited_ = deposited_start_;
+    end_       = x;
+    solver_.replay_thermal(record_, std::uint32_t(wall_),
+                           [this](const Vec3& p, double t) { return plate_temperature(p, t); });
+  }
+  omega_prev_ = omega;
+  max_used_   = std::max(max_used_, rep.iterations);
+  if (!rep.converged) {
+    if (unconverged_ == 0)
+      log_warn("implicit coupling did not converge within {} iterations at t = {:.4e} s "
+               "(lattice change {:.3g} K, tolerance {:.3g} K); the window is kept (energy is still "
+               "conserved). Raise coupling.max_iterations, lower coupling.macro_step, or try "
+               "relaxation: aitken",
+               options_.max_iterations, solver_.time(), rep.residual, options_.tolerance);
+    ++unconverged_;
+  }
+  return rep;
 }
 
 } // namespace pulvis::coupling

@@ -1,49 +1,93 @@
 #pragma once
 /// @file plate_exchange.hpp
 /// @brief The thermal exchange between the powder (DEM) and the substrate (FEM) through the
-/// substrate's top surface, explicit staggered, one exchange per macro step.
+/// substrate's top surface, one exchange per macro step (a whole number of DEM steps).
 ///
 /// Dirichlet-Neumann in the stable assignment (coupling.md §3): the particles, the side of low
 /// interface admittance, receive the substrate's temperature; the substrate, of high admittance,
 /// receives the heat.
-/// - Consistent read: at the start of each macro step the substrate temperature is sampled on a
-///   lattice over the top surface (spacing half the top-surface mesh size) and every DEM contact
-///   with the plate wall gets the bilinear interpolant at its contact point.
+/// - Consistent read: the substrate temperature is sampled on a lattice over the top surface
+///   (spacing half the top-surface mesh size) and every DEM contact with the plate wall gets the
+///   bilinear interpolant at its contact point.
 /// - Conservative write: the heat that crossed each particle's plate contact during the macro
-///   step (summed over the DEM steps, Wall::deposits) is deposited into the substrate at the
-///   contact's mean point with the opposite sign, through the shape functions (fem::Substrate
-///   ::deposit), so the substrate receives exactly the joules the particles gained or lost.
+///   step (summed over the DEM steps, Wall::heat.deposits, i.e. the window integral, not an
+///   end-of-step sample) is deposited into the substrate at the contact's mean point with the
+///   opposite sign, through the shape functions (fem::Substrate::deposit), so the substrate
+///   receives exactly the joules the particles gained or lost.
+///
+/// Schemes (coupling.md §1.1, §4.6):
+/// - explicit (staggered): the particles see the lattice of the window's start, held constant;
+///   one substrate solve per window. Stable when the amplification factor Y_D / Y_N < 1
+///   (coupling/stability.hpp).
+/// - implicit: the particles see the substrate temperature interpolated linearly in time between
+///   the window's start and its end, and the end is iterated to a fixed point: the DEM window
+///   runs once with the mechanics, its thermal links are recorded (dem::ThermalRecord), and each
+///   further iteration restores the particles' thermal state and the substrate's state of the
+///   window's start and replays only the particles' heat balance with the new plate temperatures
+///   ("thermal replay": the mechanics are not re-run). The lattice update is relaxed with a
+///   constant factor or Aitken's dynamic factor, started from the converged end of the last window.
 /// Only the coupling layer sees both models.
 
+#include "coupling/coupling_options.hpp"
 #include "dem/solver.hpp"
+#include "dem/thermal_replay.hpp"
 #include "fem/substrate.hpp"
 
 #include <vector>
 
 namespace pulvis::coupling {
 
+/// What one macro step did.
+struct WindowReport {
+  int    iterations = 1;   ///< substrate solves (1 for explicit)
+  double residual   = 0;   ///< [K], last max-norm lattice change (0 for explicit)
+  bool   converged  = true;
+};
+
 class PlateExchange {
 public:
   /// `wall` is the index of the DEM plane wall that is the substrate's top surface.
   PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substrate& substrate,
-                const fem::SubstrateSettings& settings);
-  /// Samples the substrate's top temperature for the next macro step.
-  void read_temperatures();
-  /// Deposits the heat of the macro step into the substrate and advances it by dt.
-  void deposit_and_advance(double dt);
+                const fem::SubstrateSettings& settings, CouplingOptions options = {});
+  PlateExchange(const PlateExchange&)            = delete;
+  PlateExchange& operator=(const PlateExchange&) = delete;
+
+  /// Call before the DEM steps of a macro step of `length` seconds.
+  void begin_window(double length);
+  /// Call after them: exchanges the window's heat, advances the substrate by the window's length
+  /// (the DEM time since begin_window) and, for the implicit scheme, iterates.
+  WindowReport end_window();
+
   /// Joules the substrate received from the powder so far (> 0 into the substrate).
   [[nodiscard]] double deposited() const { return deposited_; }
+  [[nodiscard]] const CouplingOptions& options() const { return options_; }
+  /// Totals over the run: windows, substrate solves, windows that did not converge.
+  [[nodiscard]] long windows() const { return windows_; }
+  [[nodiscard]] long solves() const { return solves_; }
+  [[nodiscard]] long unconverged() const { return unconverged_; }
+  [[nodiscard]] int  max_iterations_used() const { return max_used_; }
 
 private:
-  [[nodiscard]] double interpolate(const Vec3& p) const;
+  [[nodiscard]] std::vector<double> sample() const;
+  [[nodiscard]] double interpolate(const std::vector<double>& lattice, const Vec3& p) const;
+  [[nodiscard]] double plate_temperature(const Vec3& p, double t) const;
+  /// Drains the coupled wall's deposits into the substrate (not yet advanced).
+  void deposit_window();
 
-  dem::Solver&    solver_;
-  std::size_t     wall_;
-  fem::Substrate& substrate_;
-  Vec3            lower_, upper_;  // substrate box
-  int             nx_ = 2, ny_ = 2;
-  std::vector<double> lattice_;
-  double          deposited_ = 0;
+  dem::Solver&        solver_;
+  std::size_t         wall_;
+  fem::Substrate&     substrate_;
+  CouplingOptions     options_;
+  Vec3                lower_, upper_; // substrate box
+  int                 nx_ = 2, ny_ = 2;
+  std::vector<double> start_, end_;   // lattices at the window's start and (implicit) end
+  double              t_start_ = 0, t_length_ = 0;
+  bool                interpolate_in_time_ = false;
+  double              deposited_ = 0, deposited_start_ = 0;
+  dem::ThermalRecord  record_;
+  double              omega_prev_ = 0;
+  long                windows_ = 0, solves_ = 0, unconverged_ = 0;
+  int                 max_used_ = 0;
 };
 
 } // namespace pulvis::coupling

@@ -3,6 +3,7 @@
 #include "coupling/series.hpp"
 
 #include "dem/insertion.hpp"
+#include "dem/packing.hpp"
 #include "dem/vtk_output.hpp"
 
 #ifdef PULVIS_HAVE_DEALII
@@ -15,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -178,9 +180,13 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   std::unique_ptr<PlateExchange>  exchange;
   if (scene.has_substrate) {
     substrate = std::make_unique<fem::Substrate>(*scene.substrate, MPI_COMM_WORLD);
-    exchange  = std::make_unique<PlateExchange>(solver, scene.coupled_wall, *substrate, *scene.substrate);
-    log_info("coupled: substrate {} dofs, macro step {:.4g} s = {} DEM steps", substrate->info().n_dofs,
-             scene.macro_step, scene.macro_steps_dem);
+    exchange  = std::make_unique<PlateExchange>(solver, scene.coupled_wall, *substrate,
+                                               *scene.substrate, scene.coupling);
+    log_info("coupled: substrate {} dofs, {} scheme, macro step {:.4g} s = {} DEM steps{}, "
+             "amplification factor {:.3g}",
+             substrate->info().n_dofs, to_string(scene.coupling.scheme), scene.macro_step,
+             scene.macro_steps_dem, scene.macro_step_auto ? " (automatic)" : "",
+             scene.stability.factor());
   }
   auto columns = series_columns(solver);
   if (exchange) columns.insert(columns.end(), kCoupledColumns.begin(), kCoupledColumns.end());
@@ -209,7 +215,11 @@ void run_scene(Scene& scene, const RunOptions& opt) {
       names.push_back("wall_" + w.name());
       vtk_walls.push_back(std::make_unique<dem::VtkSeries>(opt.out_dir, names.back()));
     }
-    dem::write_paraview_script(opt.out_dir, "particles", names);
+    std::vector<std::string> fields;
+#ifdef PULVIS_HAVE_DEALII
+    if (substrate) fields.push_back("substrate/substrate");
+#endif
+    dem::write_paraview_script(opt.out_dir, "particles", names, fields);
   }
   auto snapshot = [&] {
     if (!vtk) return;
@@ -282,9 +292,23 @@ void run_scene(Scene& scene, const RunOptions& opt) {
       Json heat_walls = Json::object();
       for (std::size_t k = 0; k < solver.walls().size(); ++k)
         heat_walls[solver.walls()[k].name()] = k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0;
+      std::vector<double> sorted(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
+      std::sort(sorted.begin(), sorted.end());
+      auto pct = [&](double q) {
+        return sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, std::size_t(q * double(sorted.size())))];
+      };
+      double var = 0;
+      for (double x : sorted) var += (x - t.mean) * (x - t.mean);
+      double into = 0;
+      for (double w : ledger.wall_in) into += w;
       j["heat"] = {{"temperature_mean_K", t.mean},
                    {"temperature_min_K", t.min},
                    {"temperature_max_K", t.max},
+                   {"temperature_std_K", sorted.empty() ? 0.0 : std::sqrt(var / double(sorted.size()))},
+                   {"temperature_p10_K", pct(0.1)},
+                   {"temperature_median_K", pct(0.5)},
+                   {"temperature_p90_K", pct(0.9)},
+                   {"heat_into_powder_total_J", into},
                    {"heat_into_powder_J", heat_walls},
                    {"convection_J", ledger.convection_in},
                    {"radiation_J", ledger.radiation_in},
@@ -292,27 +316,76 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                    {"energy_imbalance", ledger.imbalance(p)},
                    {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
     }
+#ifdef PULVIS_HAVE_DEALII
+    if (exchange) {
+      const auto acc = substrate->account();
+      const auto c   = coupled_row(solver, *substrate, scene.coupled_wall, *exchange);
+      j["coupling"] = {{"scheme", to_string(scene.coupling.scheme)},
+                       {"relaxation", to_string(scene.coupling.relaxation)},
+                       {"macro_step_s", scene.macro_step},
+                       {"macro_step_dem_steps", scene.macro_steps_dem},
+                       {"macro_step_automatic", scene.macro_step_auto},
+                       {"amplification_factor", scene.stability.factor()},
+                       {"windows", exchange->windows()},
+                       {"substrate_solves", exchange->solves()},
+                       {"mean_iterations", exchange->windows() ? double(exchange->solves()) / double(exchange->windows()) : 0.0},
+                       {"max_iterations", exchange->max_iterations_used()},
+                       {"unconverged_windows", exchange->unconverged()},
+                       {"energy_imbalance", c.back()}};
+      j["substrate"] = {{"dofs", substrate->info().n_dofs},
+                        {"top_mesh_size_m", substrate->info().top_mesh_size},
+                        {"temperature_min_K", substrate->min_temperature()},
+                        {"temperature_mean_K", substrate->mean_temperature()},
+                        {"temperature_max_K", substrate->max_temperature()},
+                        {"heat_from_powder_J", exchange->deposited()},
+                        {"heat_from_heater_J", acc.heat_in.dirichlet},
+                        {"heat_through_surface_J", acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation},
+                        {"stored_change_J", acc.stored_change}};
+    }
+#endif
+    if (scene.packing) {
+      const auto& pk = *scene.packing;
+      const auto& dom = ds.settings.domain;
+      const auto  prof = dem::packing_profile(solver.particles(), pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
+                                              dom.upper.y - dom.lower.y);
+      j["packing"] = {{"x_m", prof.x}, {"density", prof.density}, {"mean", prof.mean},
+                      {"layer", {{"x_start_m", pk.x0}, {"x_end_m", pk.x1}, {"bottom_m", pk.z0},
+                                 {"height_m", pk.height}, {"bins", pk.bins}}}};
+    }
     j["memory_bytes"] = solver.bytes();
     std::ofstream out(opt.out_dir / "summary.json");
     out << j.dump(2) << '\n';
   };
 
+  // A coupling window is open between begin_window and end_window; rows and snapshots are taken
+  // between windows, where particles and substrate are at the same time.
+  bool window_open = false;
+  auto close_window = [&] {
+#ifdef PULVIS_HAVE_DEALII
+    if (exchange && window_open) exchange->end_window();
+#endif
+    window_open = false;
+  };
   try {
     for (;;) {
-      if (solver.time() >= next_row - 0.5 * dt && steps_run % macro == 0) {
+      if (!window_open && solver.time() >= next_row - 0.5 * dt) {
         series.row(row_of(phase));
         next_row += ds.output.interval;
       }
-      if (vtk && solver.time() >= next_vtk - 0.5 * dt) {
+      if (!window_open && vtk && solver.time() >= next_vtk - 0.5 * dt) {
         snapshot();
         next_vtk += ds.output.vtk_interval;
       }
       if (solver.time() >= ds.t_end - 0.5 * dt) break;
+#ifdef PULVIS_HAVE_DEALII
+      if (exchange && !window_open) {
+        exchange->begin_window(scene.macro_step);
+        window_open = true;
+      }
+#endif
       solver.step();
       ++steps_run;
-#ifdef PULVIS_HAVE_DEALII
-      if (exchange && steps_run % macro == 0) exchange->deposit_and_advance(scene.macro_step);
-#endif
+      if (steps_run % macro == 0) close_window();
       particle_steps += double(solver.particles().n_local);
       if (steps_run % check_every == 0) {
         const double ke = kinetic_per_particle(solver);
@@ -329,6 +402,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                    ke < ds.phases.static_ke && solver.particles().n_local > 0) {
           stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J", ke,
                                     ds.phases.static_ke);
+          close_window();
           series.row(row_of(phase));
           snapshot();
           break;
@@ -337,6 +411,10 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                         fmt::format("{} particles, {} contacts", solver.particles().n_local,
                                     solver.n_contacts()));
       }
+    }
+    if (window_open) {  // the end time fell inside a window: close it and record the end
+      close_window();
+      series.row(row_of(phase));
     }
   } catch (const Error& e) {
     progress.finish(solver.time(), solver.steps());

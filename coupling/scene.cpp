@@ -1,9 +1,13 @@
 #include "coupling/scene.hpp"
 
+#include "base/log.hpp"
+
 #include <cmath>
 
 #ifdef PULVIS_HAVE_DEALII
+#include "coupling/stability.hpp"
 #include "fem/scene_reader.hpp"
+#include "fem/substrate.hpp"
 #endif
 
 namespace pulvis::coupling {
@@ -32,12 +36,45 @@ void read_coupling(const SceneNode& root, Scene& scene) {
     c.fail("wall", "the coupled wall takes its temperature from the substrate: remove its `temperature`");
   if (dem.settings.materials[dem.walls[k].material()].thermal_conductivity <= 0)
     c.fail("wall", "the coupled wall's material needs a thermal_conductivity");
-  const double dt  = dem.settings.dt;
-  const double req = c.number("macro_step", 1000 * dt, Range::positive());
   scene.coupled_wall    = k;
-  scene.macro_steps_dem = std::max(1L, std::lround(req / dt));
-  scene.macro_step      = double(scene.macro_steps_dem) * dt;
+  scene.macro_step_auto = !c.has("macro_step") || c.text("macro_step") == "auto";
+  if (!scene.macro_step_auto) scene.macro_step_request = c.number("macro_step", Range::positive());
+  scene.macro_step_fraction = c.number("macro_step_fraction", 0.1, Range{0.0, 1.0, true, false});
+  auto& o  = scene.coupling;
+  o.scheme = c.choice("scheme", {"explicit", "implicit"}, "explicit") == "implicit"
+                 ? CouplingScheme::implicit
+                 : CouplingScheme::explicit_staggered;
+  o.relaxation = c.choice("relaxation", {"aitken", "constant"}, "aitken") == "aitken"
+                     ? Relaxation::aitken
+                     : Relaxation::constant;
+  o.omega          = c.number("relaxation_factor", 0.5, Range{0.0, 1.0, true, false});
+  o.tolerance      = c.number("tolerance", 1e-6, Range::positive());
+  o.max_iterations = int(c.integer("max_iterations", 30, 1, 1000));
+  o.record_limit_bytes = c.number("record_limit", 4e9, Range::positive());
+  if (o.scheme == CouplingScheme::explicit_staggered)
+    for (const char* key : {"relaxation", "relaxation_factor", "tolerance", "max_iterations", "record_limit"})
+      if (c.has(key))
+        log_warn("{}: coupling.{} applies to scheme: implicit only; ignored with explicit",
+                 c.where(), key);
   c.finish();
+}
+/// The `analysis` section.
+void read_analysis(const SceneNode& root, Scene& scene) {
+  const auto a = root.child("analysis");
+  if (const auto pk = a.optional_child("packing")) {
+    PackingSettings ps;
+    const auto      x = pk->numbers("x");
+    if (x.size() != 2 || !(x[1] > x[0]))
+      pk->fail("x", "two numbers [x_start, x_end] with x_end > x_start [m]");
+    ps.x0     = x[0];
+    ps.x1     = x[1];
+    ps.bins   = int(pk->integer("bins", 20, 1, 100000));
+    ps.z0     = pk->number("bottom", 0.0);
+    ps.height = pk->number("height", Range::positive());
+    pk->finish();
+    scene.packing = ps;
+  }
+  a.finish();
 }
 } // namespace
 
@@ -64,12 +101,17 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     scene.dem   = dem::read_dem_scene(root, insert);
     scene.t_end = scene.dem.t_end;
     if (scene.has_substrate) read_coupling(root, scene);
+    if (root.has("analysis")) read_analysis(root, scene);
   } else {
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());
     time.finish();
   }
   root.finish();
+#ifdef PULVIS_HAVE_DEALII
+  if (scene.has_particles && scene.has_substrate)
+    resolve_coupling(scene, fem::substrate_info(*scene.substrate));
+#endif
   return scene;
 }
 

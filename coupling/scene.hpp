@@ -2,6 +2,7 @@
 /// @file scene.hpp
 /// @brief A whole scene file: the DEM sections now, the substrate and coupling sections later.
 
+#include "coupling/coupling_options.hpp"
 #include "dem/scene.hpp"
 
 #include "base/scene_node.hpp"
@@ -16,6 +17,14 @@
 
 namespace pulvis::coupling {
 
+/// `analysis.packing`: the packing density of the final layer along x (dem/packing.hpp).
+struct PackingSettings {
+  double x0 = 0, x1 = 0; ///< [m]
+  int    bins   = 20;
+  double z0     = 0;     ///< layer bottom [m] (the plate)
+  double height = 0;     ///< layer height [m] (the gap)
+};
+
 /// A scene: particles (the DEM sections), a substrate (the `substrate` section, solved with
 /// deal.II), or, with the coupling, both.
 struct Scene {
@@ -28,9 +37,16 @@ struct Scene {
   std::optional<fem::SubstrateSettings> substrate;
 #endif
   // Coupled scenes (particles and substrate): the `coupling` section.
-  std::size_t coupled_wall = 0;   ///< index of the DEM plane wall that is the substrate's top
-  double      macro_step   = 0;   ///< [s], a whole number of DEM steps
-  long        macro_steps_dem = 1; ///< DEM steps per macro step
+  std::size_t     coupled_wall = 0;    ///< index of the DEM plane wall that is the substrate's top
+  CouplingOptions coupling;
+  bool            macro_step_auto     = true; ///< from the time scales (stability.hpp)
+  double          macro_step_fraction = 0.1;  ///< of the shorter time scale, when automatic
+  double          macro_step_request  = 0;    ///< [s] as the scene gave it
+  double          macro_step      = 0;  ///< [s], a whole number of DEM steps (resolve_coupling)
+  long            macro_steps_dem = 1;  ///< DEM steps per macro step
+  ExchangeStability stability;          ///< set by resolve_coupling
+  std::optional<PackingSettings> packing;
+  bool            coupling_resolved = false;
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

@@ -25,8 +25,17 @@ double HeatLedger::imbalance(const ParticleStore& p) const {
 
 void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s,
                              double dt, HeatLedger& ledger) {
+  wall_heat_.clear();  // rebuilt each step: a copied solver must not point at another's walls
+  for (auto& w : walls) wall_heat_.push_back(&w.heat);
+  advance(p, links, wall_links, wall_heat_, s, dt, ledger);
+}
+
+void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> links,
+                             std::span<const WallThermalLink> wall_links,
+                             std::span<WallHeat* const> wall_heat, const HeatSettings& s,
+                             double dt, HeatLedger& ledger) {
   const std::size_t n = p.n_local;
-  if (ledger.wall_in.size() != walls.size()) ledger.wall_in.assign(walls.size(), 0.0);
+  if (ledger.wall_in.size() != wall_heat.size()) ledger.wall_in.assign(wall_heat.size(), 0.0);
   auto h_conv = [&](std::size_t i) {
     return s.ranz_marshall ? ranz_marshall_h(2 * p.radius[i], s.gas_conductivity, s.gas_density,
                                              s.gas_viscosity, s.gas_heat_capacity,
@@ -95,7 +104,7 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
   auto apply = [&](const Rates& r, double ds) {
     for (const auto& l : wall_links) {
       const double q = l.h * (l.t_wall - p.temperature[l.i]) * ds;
-      walls[l.wall].deposit(l.i, l.point, q);
+      wall_heat[l.wall]->add(l.i, l.point, q);
       ledger.wall_in[l.wall] += q;
       ledger.turnover += std::abs(q);
     }

@@ -19,6 +19,7 @@
 #include "dem/wall.hpp"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace pulvis::dem {
@@ -58,16 +59,21 @@ public:
   std::vector<ThermalLink>     links;
   std::vector<WallThermalLink> wall_links;
 
-  /// Advances temperatures over dt; walls receive their heat (Wall::deposit) and the ledger its
-  /// entries.
+  /// Advances temperatures over dt with the links of the step; walls receive their heat
+  /// (Wall::heat) and the ledger its entries.
   void advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s, double dt,
                HeatLedger& ledger);
+  /// The same with given links and wall heat records (indexed by wall): for a thermal replay.
+  void advance(ParticleStore& p, std::span<const ThermalLink> links,
+               std::span<const WallThermalLink> wall_links, std::span<WallHeat* const> wall_heat,
+               const HeatSettings& s, double dt, HeatLedger& ledger);
   /// Shortest thermal time constant seen in the last advance() [s], and its sub-steps.
   [[nodiscard]] double shortest_time_constant() const { return tau_min_; }
   [[nodiscard]] int    substeps() const { return substeps_; }
 
 private:
-  std::vector<double> q_, g_;
+  std::vector<double>    q_, g_;
+  std::vector<WallHeat*> wall_heat_; // &walls[k].heat of the solver's walls
   double              tau_min_  = 0;
   int                 substeps_ = 1;
 };

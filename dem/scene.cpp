@@ -345,8 +345,7 @@ void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_m
   const double     area = 4 * std::numbers::pi * r * r;
   ThermalTimes     tt{INFINITY, INFINITY, INFINITY, INFINITY};
   auto radius = [&](double e_star, double m_star, double r_star) {
-    const double delta = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
-    return std::sqrt(r_star * delta);
+    return hertz_impact_contact_radius(m_star, r_star, e_star, v);
   };
   for (std::size_t a = 0; a < st.materials.size(); ++a) {
     if (!particle_mat[a]) continue;

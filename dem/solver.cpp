@@ -99,6 +99,7 @@ void Solver::rebuild() {
         ledger_.removed_out += p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
   const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
   for (auto& w : walls_) w.reorder(order);
+  if (record_) record_->on_rebuild(order);
   n_removed_ += n_out;
 }
 
@@ -125,6 +126,7 @@ void Solver::step() {
     p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
   }
   if (settings_.heat.enabled) {
+    if (record_) record_->on_step(heat_, p, t_);
     heat_.advance(p, walls_, settings_.heat, dt, ledger_);
     if (floored_ && !floor_warned_) {
       floor_warned_ = true;
@@ -141,6 +143,19 @@ void Solver::step() {
         "particles are too soft for the loads: lower time.step (or time.rayleigh_fraction), "
         "raise the Young's modulus, or lower the wall speed.",
         t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction));
+}
+
+void Solver::record_thermal(ThermalRecord* record) {
+  PULVIS_CHECK(!record || settings_.heat.enabled, "a thermal record needs a scene with heat");
+  record_ = record;
+  if (record_)
+    record_->begin(particles_, ledger_, walls_,
+                   settings_.heat.convection && settings_.heat.ranz_marshall);
+}
+
+void Solver::replay_thermal(ThermalRecord& record, std::uint32_t wall,
+                            const ThermalRecord::WallTemperature& t_wall) {
+  record.replay(particles_, walls_, ledger_, heat_, settings_.heat, settings_.dt, wall, t_wall);
 }
 
 void Solver::run_steps(long n) {

@@ -18,6 +18,7 @@
 #include "dem/domain.hpp"
 #include "dem/heat.hpp"
 #include "dem/heat_integrator.hpp"
+#include "dem/thermal_replay.hpp"
 #include "dem/neighbor_list.hpp"
 #include "dem/pair_params.hpp"
 #include "dem/particles.hpp"
@@ -101,6 +102,13 @@ public:
   [[nodiscard]] const HeatIntegrator& heat() const { return heat_; }
   /// Walls, for the coupling (temperature callbacks, draining deposits).
   [[nodiscard]] std::vector<Wall>& walls_mutable() { return walls_; }
+  /// Starts recording the thermal links of the following steps into `record` (thermal_replay.hpp);
+  /// nullptr stops. The record must outlive the recording.
+  void record_thermal(ThermalRecord* record);
+  /// Integrates the recorded window's heat balance again from its start, wall `wall` taking its
+  /// temperatures from `t_wall`; the mechanics are not touched.
+  void replay_thermal(ThermalRecord& record, std::uint32_t wall,
+                      const ThermalRecord::WallTemperature& t_wall);
 
 private:
   void rebuild();
@@ -128,6 +136,7 @@ private:
   double            max_overlap_    = 0;
   HeatIntegrator    heat_;
   HeatLedger        ledger_;
+  ThermalRecord*    record_ = nullptr;
   bool              floored_ = false, floor_warned_ = false;
   double            floored_at_ = 0;
 };

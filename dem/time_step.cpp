@@ -10,6 +10,11 @@ double rayleigh_time(double radius, double density, double youngs, double poisso
   return std::numbers::pi * radius * std::sqrt(density / g) / (0.1631 * poisson + 0.8766);
 }
 
+double hertz_impact_contact_radius(double m_star, double r_star, double e_star, double v) {
+  const double delta = std::pow(15 * m_star * v * v / (16 * e_star * std::sqrt(r_star)), 0.4);
+  return std::sqrt(r_star * delta);
+}
+
 double hertz_contact_time(double m_star, double r_star, double e_star, double v) {
   return 2.87 * std::pow(m_star * m_star / (r_star * e_star * e_star * v), 0.2);
 }

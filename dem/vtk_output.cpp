@@ -385,6 +385,16 @@ def show_wall(reader, view):
     return display
 
 
+def show_field(reader, view):
+    """A continuum field (the substrate), coloured by temperature."""
+    display = Show(reader, view)
+    display.SetRepresentationType('Surface')
+    ColorBy(display, ('POINTS', 'temperature'))
+    display.RescaleTransferFunctionToDataRange(True, False)
+    display.SetScalarBarVisibility(view, True)
+    return display
+
+
 def frame_camera(view, source):
     """Looks at the particles from the front right, above the layer, z up."""
     source.UpdatePipeline(view.ViewTime)
@@ -410,11 +420,14 @@ def main():
     view = GetActiveViewOrCreate('RenderView')
     particles = open_series(PARTICLES)
     walls = [w for w in (open_series(name) for name in WALLS) if w is not None]
+    fields = [f for f in (open_series(name) for name in FIELDS) if f is not None]
 
     scene = GetAnimationScene()
     scene.UpdateAnimationUsingDataTimeSteps()
     scene.GoToFirst()
 
+    for field in fields:
+        show_field(field, view)
     for wall in walls:
         show_wall(wall, view)
     if particles is not None:
@@ -440,15 +453,20 @@ main()
 } // namespace
 
 void write_paraview_script(const fs::path& dir, const std::string& particles_series,
-                           const std::vector<std::string>& wall_series) {
+                           const std::vector<std::string>& wall_series,
+                           const std::vector<std::string>& field_series) {
   check_series_name(particles_series);
   for (const auto& w : wall_series) check_series_name(w);
+  for (const auto& f : field_series)  // folder/name below dir: each part a plain name
+    for (const auto& part : fs::path(f)) check_series_name(part.string());
   make_directories(dir);
 
-  std::string walls = "[";
-  for (std::size_t k = 0; k < wall_series.size(); ++k)
-    walls += (k ? ", " : "") + python_literal(wall_series[k]);
-  walls += "]";
+  auto list = [](const std::vector<std::string>& names) {
+    std::string out = "[";
+    for (std::size_t k = 0; k < names.size(); ++k) out += (k ? ", " : "") + python_literal(names[k]);
+    return out + "]";
+  };
+  const std::string walls = list(wall_series);
 
   std::string text =
       "# -*- coding: utf-8 -*-\n"
@@ -457,7 +475,8 @@ void write_paraview_script(const fs::path& dir, const std::string& particles_ser
       "    paraview --script=open_in_paraview.py     (from this folder, GUI)\n"
       "    pvpython open_in_paraview.py [--interact] [--screenshot FILE.png]\n"
       "\n"
-      "Particles are spheres of their radius coloured by speed; walls are semi-transparent.\n"
+      "Particles are spheres of their radius coloured by speed; walls are semi-transparent;\n"
+      "fields (the substrate) are coloured by temperature.\n"
       "Written by Pulvis; the file names below are those of this run.\n"
       "\"\"\"\n"
       "import os\n"
@@ -467,6 +486,7 @@ void write_paraview_script(const fs::path& dir, const std::string& particles_ser
       "\n";
   text += "PARTICLES = " + python_literal(particles_series) + "\n";
   text += "WALLS = " + walls + "\n";
+  text += "FIELDS = " + list(field_series) + "\n";
   text += kScriptBody;
   write_text_atomically(dir / "open_in_paraview.py", text);
 }

@@ -23,7 +23,7 @@ double WallThermal::temperature_at(double t, const Vec3& p) const {
   switch (mode) {
   case Mode::adiabatic: return 0;
   case Mode::fixed: return temperature;
-  case Mode::callback: return at_point(p);
+  case Mode::callback: return at_point(p, t);
   case Mode::schedule: {
     if (t <= schedule.front().first) return schedule.front().second;
     if (t >= schedule.back().first) return schedule.back().second;
@@ -37,8 +37,8 @@ double WallThermal::temperature_at(double t, const Vec3& p) const {
   return 0;
 }
 
-void Wall::deposit(std::size_t i, const Vec3& p, double q) {
-  heat_into_powder += q;
+void WallHeat::add(std::size_t i, const Vec3& p, double q) {
+  into_powder += q;
   if (deposits.empty()) return;
   HeatDeposit& d = deposits[i];
   d.energy += q;
@@ -47,7 +47,7 @@ void Wall::deposit(std::size_t i, const Vec3& p, double q) {
 }
 
 void Wall::resize(std::size_t n) {
-  if (thermal.mode == WallThermal::Mode::callback) deposits.resize(n);
+  if (thermal.mode == WallThermal::Mode::callback) heat.deposits.resize(n);
   if (multi_)
     slots_.resize(n);
   else {
@@ -64,15 +64,18 @@ template <class T> void apply(std::vector<T>& a, const std::vector<std::uint32_t
 }
 } // namespace
 
+void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
+  if (deposits.empty()) return;
+  // Deposits of particles that left the run are kept, so that no joule is lost.
+  std::vector<char> kept(deposits.size(), 0);
+  for (auto o : order) kept[o] = 1;
+  for (std::size_t k = 0; k < deposits.size(); ++k)
+    if (!kept[k] && deposits[k].weight > 0) orphans.push_back(deposits[k]);
+  apply(deposits, order);
+}
+
 void Wall::reorder(const std::vector<std::uint32_t>& order) {
-  if (!deposits.empty()) {
-    // Deposits of particles that left the run are kept, so that no joule is lost.
-    std::vector<char> kept(deposits.size(), 0);
-    for (auto o : order) kept[o] = 1;
-    for (std::size_t k = 0; k < deposits.size(); ++k)
-      if (!kept[k] && deposits[k].weight > 0) orphan_deposits.push_back(deposits[k]);
-    apply(deposits, order);
-  }
+  heat.reorder(order);
   if (multi_) {
     apply(slots_, order);
   } else {

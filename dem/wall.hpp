@@ -29,8 +29,8 @@ struct WallThermal {
   double temperature = 0; ///< fixed [K]
   /// (time [s], temperature [K]) pairs, piecewise linear, held constant outside; absolute time.
   std::vector<std::pair<double, double>> schedule;
-  /// Temperature at a contact point (world frame); supplied by the coupling.
-  std::function<double(const Vec3&)> at_point;
+  /// Temperature at a contact point (world frame) and time; supplied by the coupling.
+  std::function<double(const Vec3&, double)> at_point;
 
   /// Wall temperature at time t and world point p.
   [[nodiscard]] double temperature_at(double t, const Vec3& p) const;
@@ -42,6 +42,20 @@ struct HeatDeposit {
   double energy = 0; ///< [J], > 0 into the powder
   double weight = 0; ///< sum of |Q dt|, for the mean point
   Vec3   point;      ///< sum of |Q dt| x contact point
+};
+
+/// The heat a wall exchanged with the particles: the cumulative total and, for callback walls
+/// (a coupled substrate), per owned particle since the last drain. Kept apart from the wall's
+/// mechanical state so that a thermal replay can restore and redo it alone.
+struct WallHeat {
+  double                   into_powder = 0; ///< cumulative [J]
+  std::vector<HeatDeposit> deposits;        ///< per owned particle (callback walls only)
+  std::vector<HeatDeposit> orphans;         ///< of particles removed since the last drain
+
+  /// Records heat q [J] that crossed at world point p into owned particle i.
+  void add(std::size_t i, const Vec3& p, double q);
+  /// New index k holds old index order[k]; deposits of dropped particles become orphans.
+  void reorder(const std::vector<std::uint32_t>& order);
 };
 
 class Wall {
@@ -77,13 +91,7 @@ public:
 
   // Heat.
   WallThermal thermal;
-  double      heat_into_powder = 0; ///< cumulative [J]
-  /// Per owned particle, for callback walls (empty otherwise; permuted with the particles).
-  std::vector<HeatDeposit> deposits;
-  /// Deposits of particles removed from the run since the last drain.
-  std::vector<HeatDeposit> orphan_deposits;
-  /// Records heat q [J] that crossed at world point p into owned particle i.
-  void deposit(std::size_t i, const Vec3& p, double q);
+  WallHeat    heat; ///< permuted with the particles
 
 private:
   std::string                 name_;

@@ -512,6 +512,27 @@ template <int dim> void HeatSolver<dim>::advance(double dt) {
   deposited_joules_   = 0;
 }
 
+template <int dim> void HeatSolver<dim>::save_state() {
+  if (!saved_.valid)
+    saved_.solution.reinit(locally_owned_dofs_, locally_relevant_dofs_, mpi_communicator_);
+  saved_.solution = solution_;
+  saved_.time     = time_;
+  saved_.step     = timestep_number_;
+  saved_.account  = account_;
+  saved_.valid    = true;
+}
+
+template <int dim> void HeatSolver<dim>::restore_state() {
+  PULVIS_CHECK(saved_.valid, "substrate: restore_state() without save_state()");
+  solution_           = saved_.solution;
+  time_               = saved_.time;
+  timestep_number_    = saved_.step;
+  account_            = saved_.account;
+  deposits_raw_       = 0;
+  deposits_condensed_ = 0;
+  deposited_joules_   = 0;
+}
+
 template <int dim>
 void HeatSolver<dim>::run(double t_end, const std::filesystem::path& out_dir,
                           double output_interval) {

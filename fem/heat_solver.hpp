@@ -104,6 +104,11 @@ public:
   /// One step of length dt (assemble_system + solve_time_step, Newton for radiation);
   /// consumes the deposits collected since the last step. Collective.
   void advance(double dt);
+  /// Keeps the state (field, time, energy account) to return to with restore_state(): the
+  /// checkpoint of an implicit coupling window. One slot; collective.
+  void save_state();
+  /// Returns to the state of the last save_state() and drops pending deposits. Collective.
+  void restore_state();
   /// Steps with the settings' time step up to t_end (the last step is shortened to hit it),
   /// writing output_results() every `output_interval` of simulated time into `out_dir`.
   void run(double t_end, const std::filesystem::path& out_dir, double output_interval);
@@ -203,6 +208,14 @@ private:
   double        matrix_theta_      = -1;
   EnergyAccount account_;
   std::vector<std::pair<double, std::string>> pvd_records_;
+
+  struct SavedState {
+    dealii::PETScWrappers::MPI::Vector solution;
+    double                             time = 0;
+    unsigned                           step = 0;
+    EnergyAccount                      account;
+    bool                               valid = false;
+  } saved_;
 };
 
 extern template class HeatSolver<2>;

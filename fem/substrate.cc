@@ -72,6 +72,12 @@ void Substrate::deposit(const std::vector<Vec3>& points, const std::vector<doubl
 std::vector<double> Substrate::temperature_at(const std::vector<Vec3>& points) const {
   return impl_->solver.point_temperatures(to_points(points));
 }
+void Substrate::save_state() {
+  impl_->solver.save_state();
+}
+void Substrate::restore_state() {
+  impl_->solver.restore_state();
+}
 EnergyAccount Substrate::account() const {
   return impl_->solver.account();
 }
@@ -140,6 +146,12 @@ void run_substrate(const SubstrateSettings& settings, double t_end,
   solver.output_results(out_dir);
   if (root)
     progress.finish(solver.time(), solver.step_number());
+}
+
+SubstrateInfo substrate_info(const SubstrateSettings& settings) {
+  require_mpi();
+  const HeatSolver<3> solver(settings, MPI_COMM_WORLD);
+  return solver.info();
 }
 
 std::string substrate_check_report(const SubstrateSettings& settings) {

@@ -59,6 +59,11 @@ public:
   /// Adds joules[k] [J] at points[k] [m] for the next step. A point must lie in the body (on
   /// the top surface is fine, up to 1e-9 of a cell size outside); throws RunError otherwise.
   void deposit(const std::vector<Vec3>& points, const std::vector<double>& joules);
+  /// Keeps the current state (field, time, energy account), one slot: the checkpoint of an
+  /// implicit coupling window.
+  void save_state();
+  /// Returns to the last saved state; pending deposits are dropped.
+  void restore_state();
   /// Temperature [K] at the points now.
   [[nodiscard]] std::vector<double> temperature_at(const std::vector<Vec3>& points) const;
   /// The energy account (cumulative and of the last step).
@@ -87,6 +92,10 @@ private:
 /// Collective over MPI_COMM_WORLD; files are written by rank 0 (the .vtu by every rank).
 void run_substrate(const SubstrateSettings& settings, double t_end,
                    const std::filesystem::path& out_dir);
+
+/// The mesh facts (dofs, cells, top-surface mesh size, thickness, diffusion time) of a substrate
+/// without stepping it. Builds the mesh; collective over MPI_COMM_WORLD.
+[[nodiscard]] SubstrateInfo substrate_info(const SubstrateSettings& settings);
 
 /// Lines for `pulvis check`: dofs, cells, top-surface mesh size, plate thickness, diffusion
 /// time, the time step against it, the boundary conditions. Builds the mesh (collective over

@@ -42,8 +42,8 @@ TEST(HeatAbsent, NoThermalStateWithoutHeat) {
   EXPECT_TRUE(solver.heat_ledger().wall_in.empty());
   EXPECT_EQ(solver.heat_ledger().turnover, 0.0);
   EXPECT_EQ(solver.heat_ledger().stored_initial, 0.0);
-  EXPECT_EQ(solver.walls()[0].heat_into_powder, 0.0);
-  EXPECT_TRUE(solver.walls()[0].deposits.empty());
+  EXPECT_EQ(solver.walls()[0].heat.into_powder, 0.0);
+  EXPECT_TRUE(solver.walls()[0].heat.deposits.empty());
 }
 
 TEST(HeatAbsent, HeatWithoutSofteningLeavesTheMechanicsAlone) {

@@ -73,7 +73,7 @@ TEST(HeatBed, InsulatedBedConservesThermalEnergy) {
   EXPECT_LT(led.imbalance(solver.particles()), 1e-12);
   ASSERT_EQ(led.wall_in.size(), 1u);
   EXPECT_EQ(led.wall_in[0], 0.0);
-  EXPECT_EQ(solver.walls()[0].heat_into_powder, 0.0);
+  EXPECT_EQ(solver.walls()[0].heat.into_powder, 0.0);
   EXPECT_EQ(led.convection_in + led.radiation_in + led.removed_out, 0.0);
 }
 

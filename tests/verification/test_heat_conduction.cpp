@@ -154,7 +154,7 @@ TEST(HeatConduction, SphereOnIsothermalWall) {
   }
   // Everything the particle gained came through the wall.
   const double gained = solver.particles().heat_capacity[0] * (solver.particles().temperature[0] - t0);
-  EXPECT_NEAR(solver.walls()[0].heat_into_powder, gained, 1e-12 * gained);
+  EXPECT_NEAR(solver.walls()[0].heat.into_powder, gained, 1e-12 * gained);
   EXPECT_NEAR(solver.heat_ledger().wall_in[0], gained, 1e-12 * gained);
   EXPECT_LT(solver.heat_ledger().imbalance(solver.particles()), 1e-12);
 }
@@ -217,13 +217,13 @@ TEST(HeatConduction, ChainBetweenHotAndColdWalls) {
 
   const double q = (th - tc) / (2 / h_w + (n - 1) / h_p);  // series conductances
   solver.run_steps(8000);  // 160 C/H_p, about 20 slowest time constants
-  const double hot0 = solver.walls()[0].heat_into_powder, cold0 = solver.walls()[1].heat_into_powder;
+  const double hot0 = solver.walls()[0].heat.into_powder, cold0 = solver.walls()[1].heat.into_powder;
   const double led0 = solver.heat_ledger().wall_in[0], led1 = solver.heat_ledger().wall_in[1];
   const double t_a = solver.time();
   solver.run_steps(1000);
   const double span = solver.time() - t_a;
-  const double q_hot  = (solver.walls()[0].heat_into_powder - hot0) / span;
-  const double q_cold = (solver.walls()[1].heat_into_powder - cold0) / span;
+  const double q_hot  = (solver.walls()[0].heat.into_powder - hot0) / span;
+  const double q_cold = (solver.walls()[1].heat.into_powder - cold0) / span;
   EXPECT_NEAR(q_hot / q, 1.0, 5e-3) << "steady flow in through the hot wall";
   EXPECT_NEAR(-q_cold / q, 1.0, 5e-3) << "steady flow out through the cold wall";
   EXPECT_LT(std::abs(q_hot + q_cold), 5e-3 * q) << "equal and opposite";
