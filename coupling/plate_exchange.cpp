@@ -96,6 +96,13 @@ WindowReport PlateExchange::end_window() {
     deposit_window();
     substrate_.advance(length);
     start_ = sample();
+    for (double t : start_)
+      if (!(t > 0) || !std::isfinite(t))
+        throw RunError(fmt::format(
+            "explicit coupling unstable at t = {:.6e} s: the substrate's top temperature reached "
+            "{:g} K. The scene's amplification factor (`pulvis check`) is near or above 1 for the "
+            "present contacts: lower coupling.macro_step or use coupling.scheme: implicit",
+            solver_.time(), t));
     ++solves_;
     max_used_ = std::max(max_used_, 1);
     return {};

@@ -169,6 +169,13 @@ void Solver::check_state() const {
       throw RunError(fmt::format("unstable at t = {:.6e} s (step {}): particle {} has a "
                                  "non-finite position or velocity",
                                  t_, steps_, p.id[i]));
+  if (settings_.heat.enabled)
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (!(p.temperature[i] > 0) || !std::isfinite(p.temperature[i]))
+        throw RunError(fmt::format("thermally unstable at t = {:.6e} s (step {}): particle {} has the "
+                                   "temperature {:g} K. With a coupled substrate: see the "
+                                   "amplification factor in `pulvis check`",
+                                   t_, steps_, p.id[i], p.temperature[i]));
 }
 
 void Solver::compute_forces() {

@@ -1,6 +1,6 @@
 # Verification tests of the thermal model (physics.md 6): conduction, convection, radiation,
 # conservation, E*(T), sub-stepping, and its absence in a scene without heat.
-foreach(topic conduction exchange bed softening stability absent)
+foreach(topic conduction exchange bed softening stability absent replay)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_heat_${topic}.cpp)
     pulvis_add_test(NAME verification_heat_${topic}
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_heat_${topic}.cpp
