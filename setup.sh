@@ -3,7 +3,11 @@
 # configures and builds (Release), then optionally runs the default scene or the test suite.
 #
 #   ./setup.sh            install + build
-#   ./setup.sh --run      install + build + run the default scene (output in out/)
+#   ./setup.sh --run      install + build + run the default coupled case, the documented short
+#                         variant (cases/heated_plate_spreading/scene_short.yaml, a few minutes;
+#                         output in out/heated_plate_spreading)
+#   ./setup.sh --run --full   the full case (scene.yaml; output in out/heated_plate_spreading_full)
+#                         further arguments go to `pulvis run` (e.g. --set key=value)
 #   ./setup.sh --test     install + build + run the tests (ctest)
 #   ./setup.sh --sanitize install + an AddressSanitizer/UndefinedBehaviorSanitizer build of the
 #                         particle engine and its tests (build-asan, without the deal.II model)
@@ -14,7 +18,7 @@ cd "$(dirname "$0")"
 
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}
-DEFAULT_SCENE=cases/blade_spreading/scene.yaml
+DEFAULT_CASE=cases/heated_plate_spreading
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
@@ -55,7 +59,11 @@ cmake --build "$BUILD_DIR" -j "$JOBS"
 case "${1:-}" in
   --run)
     shift
-    exec "$BUILD_DIR/pulvis" run "$DEFAULT_SCENE" --out out/blade_spreading "$@"
+    if [ "${1:-}" = "--full" ]; then
+      shift
+      exec "$BUILD_DIR/pulvis" run "$DEFAULT_CASE/scene.yaml" --out out/heated_plate_spreading_full "$@"
+    fi
+    exec "$BUILD_DIR/pulvis" run "$DEFAULT_CASE/scene_short.yaml" --out out/heated_plate_spreading "$@"
     ;;
   --test)
     cd "$BUILD_DIR"

@@ -12,7 +12,7 @@ enum class Relaxation { constant, aitken };
 struct CouplingOptions {
   CouplingScheme scheme     = CouplingScheme::explicit_staggered;
   Relaxation     relaxation = Relaxation::aitken;
-  double         omega      = 0.5;   ///< constant factor, or Aitken's first (and its cap)
+  double         omega      = 1.0;   ///< constant factor, or Aitken's first (and its cap)
   double         tolerance  = 1e-6;  ///< [K], max-norm change of the plate lattice
   int            max_iterations = 30;
   double         record_limit_bytes = 4e9; ///< thermal record of one implicit window

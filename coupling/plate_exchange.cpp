@@ -19,18 +19,32 @@ PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substra
   w.thermal.mode     = dem::WallThermal::Mode::callback;
   w.thermal.at_point = [this](const Vec3& p, double t) { return plate_temperature(p, t); };
   w.resize(solver_.particles().n_local);  // allocates the per-particle deposits
+  std::vector<Vec3> centres;
+  for (int j = 0; j + 1 < ny_; ++j)
+    for (int i = 0; i + 1 < nx_; ++i)
+      centres.push_back({lower_.x + (upper_.x - lower_.x) * (i + 0.5) / (nx_ - 1),
+                         lower_.y + (upper_.y - lower_.y) * (j + 0.5) / (ny_ - 1), upper_.z});
+  conductivity_ = substrate_.conductivity_at(centres);
+  w.thermal.conductivity_at = [this](const Vec3& p) {
+    const double u = std::clamp((p.x - lower_.x) / (upper_.x - lower_.x), 0.0, 1.0) * (nx_ - 1);
+    const double v = std::clamp((p.y - lower_.y) / (upper_.y - lower_.y), 0.0, 1.0) * (ny_ - 1);
+    const int    i = std::min(int(u), nx_ - 2), j = std::min(int(v), ny_ - 2);
+    return conductivity_[std::size_t(j) * std::size_t(nx_ - 1) + std::size_t(i)];
+  };
+  // The lattice lies on mesh vertices, edges and faces: located once (slow there), read often.
+  std::vector<Vec3> points;
+  points.reserve(std::size_t(nx_) * std::size_t(ny_));
+  for (int j = 0; j < ny_; ++j)
+    for (int i = 0; i < nx_; ++i)
+      points.push_back({lower_.x + (upper_.x - lower_.x) * i / (nx_ - 1),
+                        lower_.y + (upper_.y - lower_.y) * j / (ny_ - 1), upper_.z});
+  probe_ = substrate_.add_probe_set(points);
   start_ = sample();
   end_   = start_;
 }
 
 std::vector<double> PlateExchange::sample() const {
-  std::vector<Vec3> points;
-  points.reserve(std::size_t(nx_) * ny_);
-  for (int j = 0; j < ny_; ++j)
-    for (int i = 0; i < nx_; ++i)
-      points.push_back({lower_.x + (upper_.x - lower_.x) * i / (nx_ - 1),
-                        lower_.y + (upper_.y - lower_.y) * j / (ny_ - 1), upper_.z});
-  return substrate_.temperature_at(points);
+  return substrate_.probe_temperatures(probe_);
 }
 
 double PlateExchange::interpolate(const std::vector<double>& lattice, const Vec3& p) const {
@@ -89,8 +103,11 @@ void PlateExchange::deposit_window() {
 }
 
 WindowReport PlateExchange::end_window() {
-  const double length = solver_.time() - t_start_;
-  PULVIS_CHECK(length > 0, "coupling: end_window() without DEM steps since begin_window()");
+  // The planned length unless the window was cut short: t_start_ + n dt - t_start_ differs from
+  // n dt by rounding, and a new step length would make the substrate rebuild its matrix.
+  const double actual = solver_.time() - t_start_;
+  PULVIS_CHECK(actual > 0, "coupling: end_window() without DEM steps since begin_window()");
+  const double length = std::abs(actual - t_length_) <= 1e-9 * t_length_ ? t_length_ : actual;
   ++windows_;
   if (options_.scheme == CouplingScheme::explicit_staggered) {
     deposit_window();
@@ -169,9 +186,9 @@ WindowReport PlateExchange::end_window() {
     if (unconverged_ == 0)
       log_warn("implicit coupling did not converge within {} iterations at t = {:.4e} s "
                "(lattice change {:.3g} K, tolerance {:.3g} K); the window is kept (energy is still "
-               "conserved). Raise coupling.max_iterations, lower coupling.macro_step, or try "
-               "relaxation: aitken",
-               options_.max_iterations, solver_.time(), rep.residual, options_.tolerance);
+               "conserved). Raise coupling.max_iterations or lower coupling.macro_step{}",
+               options_.max_iterations, solver_.time(), rep.residual, options_.tolerance,
+               options_.relaxation == Relaxation::aitken ? "" : ", or use relaxation: aitken");
     ++unconverged_;
   }
   return rep;

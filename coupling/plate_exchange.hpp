@@ -26,6 +26,9 @@
 ///   window's start and replays only the particles' heat balance with the new plate temperatures
 ///   ("thermal replay": the mechanics are not re-run). The lattice update is relaxed with a
 ///   constant factor or Aitken's dynamic factor, started from the converged end of the last window.
+/// - The contact conductance uses the substrate's conductivity at the contact point (a fused PA12
+///   part conducts far less than the steel plate around it), sampled once at the centres of the
+///   lattice's cells.
 /// Only the coupling layer sees both models.
 
 #include "coupling/coupling_options.hpp"
@@ -80,7 +83,9 @@ private:
   CouplingOptions     options_;
   Vec3                lower_, upper_; // substrate box
   int                 nx_ = 2, ny_ = 2;
+  unsigned            probe_ = 0;      // the lattice, registered with the substrate
   std::vector<double> start_, end_;   // lattices at the window's start and (implicit) end
+  std::vector<double> conductivity_;  // of the top material, at the lattice's cell centres
   double              t_start_ = 0, t_length_ = 0;
   bool                interpolate_in_time_ = false;
   double              deposited_ = 0, deposited_start_ = 0;

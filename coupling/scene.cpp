@@ -47,7 +47,8 @@ void read_coupling(const SceneNode& root, Scene& scene) {
   o.relaxation = c.choice("relaxation", {"aitken", "constant"}, "aitken") == "aitken"
                      ? Relaxation::aitken
                      : Relaxation::constant;
-  o.omega          = c.number("relaxation_factor", 0.5, Range{0.0, 1.0, true, false});
+  // 0: the optimal factor 1 / (1 + rho) of the stability estimate (resolve_coupling).
+  o.omega          = c.has("relaxation_factor") ? c.number("relaxation_factor", Range{0.0, 1.0, true, false}) : 0.0;
   o.tolerance      = c.number("tolerance", 1e-6, Range::positive());
   o.max_iterations = int(c.integer("max_iterations", 30, 1, 1000));
   o.record_limit_bytes = c.number("record_limit", 4e9, Range::positive());

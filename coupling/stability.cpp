@@ -85,13 +85,20 @@ ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size, d
     const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double cap  = mass * m.heat_capacity;
     const auto&  pw   = pairs(a, wall);
-    const double h    = pw.conduction * dem::hertz_impact_contact_radius(mass, r, pw.e_star, ds.time_step.max_speed);
-    const double y    = out.contacts_per_area / (1 / h + macro_step / cap);
-    if (y > out.powder_admittance) {
-      out.powder_admittance   = y;
-      out.contact_conductance = h;
-      out.particle_capacity   = cap;
-      out.powder_time         = cap / h;
+    const double h0   = pw.conduction * dem::hertz_impact_contact_radius(mass, r, pw.e_star, ds.time_step.max_speed);
+    // The contact conducts with the substrate's local conductivity (PlateExchange): the most
+    // conductive top material bounds it.
+    const double kp = m.thermal_conductivity, km = st.materials[wall].thermal_conductivity;
+    for (const fem::Material* t : top_materials(sub)) {
+      const double kw = t->conductivity;
+      const double h  = h0 * (kw / (kp + kw)) / (km / (kp + km));
+      const double y  = out.contacts_per_area / (1 / h + macro_step / cap);
+      if (y > out.powder_admittance) {
+        out.powder_admittance   = y;
+        out.contact_conductance = h;
+        out.particle_capacity   = cap;
+        out.powder_time         = cap / h;
+      }
     }
   }
   // Substrate side: the least admittant top material; the fastest for the mesh time.
@@ -126,6 +133,7 @@ void resolve_coupling(Scene& scene, const fem::SubstrateInfo& info) {
   scene.coupling_resolved = true;
   const auto& s           = scene.stability;
   const double rho        = s.factor();
+  if (scene.coupling.omega <= 0) scene.coupling.omega = std::min(1.0, s.optimal_relaxation());
   if (scene.coupling.scheme == CouplingScheme::explicit_staggered && rho >= 1)
     throw InputError(fmt::format(
         "{}: coupling: the explicit scheme would be unstable: the Dirichlet-Neumann amplification "

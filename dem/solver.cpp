@@ -298,9 +298,17 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
                                      ? (soft = softened(pp, 0.5 * (p.temperature[i] + t_wall)))
                                      : pp;
         r = Law::evaluate(used, c, *h, dt);
-        if (conducts)
-          heat_.wall_links.push_back(
-              {std::uint32_t(i), index, pp.conduction * r.radius, t_wall, point});
+        if (conducts) {
+          double h = pp.conduction * r.radius;
+          if (w.thermal.conductivity_at) {
+            // 4 a k_p k_w / (k_p + k_w) with the wall's local k_w in place of its material's.
+            const double kp = settings_.materials[p.material[i]].thermal_conductivity;
+            const double km = settings_.materials[mat_w].thermal_conductivity;
+            const double kw = w.thermal.conductivity_at(point);
+            h *= (kw / (kp + kw)) / (km / (kp + km));
+          }
+          heat_.wall_links.push_back({std::uint32_t(i), index, h, t_wall, point});
+        }
       } else {
         r = Law::evaluate(pp, c, *h, dt);
       }

@@ -31,6 +31,9 @@ struct WallThermal {
   std::vector<std::pair<double, double>> schedule;
   /// Temperature at a contact point (world frame) and time; supplied by the coupling.
   std::function<double(const Vec3&, double)> at_point;
+  /// Optional: the wall's conductivity at a contact point (a substrate of several materials);
+  /// when set it replaces the wall material's in the contact conductance.
+  std::function<double(const Vec3&)> conductivity_at;
 
   /// Wall temperature at time t and world point p.
   [[nodiscard]] double temperature_at(double t, const Vec3& p) const;

@@ -753,18 +753,44 @@ void HeatSolver<dim>::add_point_deposits(const std::vector<Point<dim>>& points,
 template <int dim>
 std::vector<double>
 HeatSolver<dim>::point_temperatures(const std::vector<Point<dim>>& points) const {
-  const auto          where  = locate(points);
+  return temperatures_at(locate(points));
+}
+
+template <int dim>
+unsigned HeatSolver<dim>::add_probe_set(const std::vector<Point<dim>>& points) {
+  probe_sets_.push_back(locate(points));
+  return unsigned(probe_sets_.size() - 1);
+}
+
+template <int dim> std::vector<double> HeatSolver<dim>::probe_temperatures(unsigned set) const {
+  PULVIS_CHECK(set < probe_sets_.size(), "substrate: no probe set {}", set);
+  return temperatures_at(probe_sets_[set]);
+}
+
+template <int dim>
+std::vector<double> HeatSolver<dim>::temperatures_at(const std::vector<Location>& where) const {
   const unsigned      n_dofs = fe_.n_dofs_per_cell();
   Vector<double>      local(n_dofs);
-  std::vector<double> values(points.size(), 0.0);
-  for (std::size_t k = 0; k < points.size(); ++k) {
+  std::vector<double> values(where.size(), 0.0);
+  for (std::size_t k = 0; k < where.size(); ++k) {
     if (!where[k].owned)
       continue;
     where[k].cell->get_dof_values(solution_, local);
     for (unsigned i = 0; i < n_dofs; ++i)
       values[k] += local(i) * fe_.shape_value(i, where[k].reference);
   }
-  std::vector<double> sums(points.size(), 0.0);
+  std::vector<double> sums(where.size(), 0.0);
+  Utilities::MPI::sum(values, mpi_communicator_, sums);
+  return sums;
+}
+
+template <int dim>
+std::vector<double>
+HeatSolver<dim>::point_conductivities(const std::vector<Point<dim>>& points) const {
+  const auto          where = locate(points);
+  std::vector<double> values(points.size(), 0.0), sums(points.size(), 0.0);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    if (where[k].owned) values[k] = conductivity_[where[k].cell->material_id()];
   Utilities::MPI::sum(values, mpi_communicator_, sums);
   return sums;
 }

@@ -121,6 +121,15 @@ public:
   [[nodiscard]] std::vector<double>
   point_temperatures(const std::vector<dealii::Point<dim>>& points) const;
 
+  /// Registers points for repeated temperature queries (a coupling lattice): they are located in
+  /// the mesh once. Returns the handle for probe_temperatures. Collective.
+  [[nodiscard]] unsigned add_probe_set(const std::vector<dealii::Point<dim>>& points);
+  /// Temperatures at a registered point set. Collective.
+  [[nodiscard]] std::vector<double> probe_temperatures(unsigned set) const;
+  /// Conductivity k [W/(m K)] of the material at the points. Collective, same list on all ranks.
+  [[nodiscard]] std::vector<double>
+  point_conductivities(const std::vector<dealii::Point<dim>>& points) const;
+
   /// Writes `substrate_NNNNN.pvtu` (+ .vtu per rank) with temperature, material id, MPI rank and
   /// the heat flux −k∇T, and rewrites `substrate.pvd`; stamped with `time_stamp` (NaN: time()).
   /// Collective.
@@ -158,6 +167,8 @@ private:
     bool                                                   owned = false;
   };
   [[nodiscard]] std::vector<Location> locate(const std::vector<dealii::Point<dim>>& points) const;
+  [[nodiscard]] std::vector<double>   temperatures_at(const std::vector<Location>& where) const;
+  std::vector<std::vector<Location>>  probe_sets_;
   [[nodiscard]] std::vector<unsigned> top_boundary_ids() const;
   void                                interpolate_material_initial_temperature();
 

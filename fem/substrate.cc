@@ -72,6 +72,15 @@ void Substrate::deposit(const std::vector<Vec3>& points, const std::vector<doubl
 std::vector<double> Substrate::temperature_at(const std::vector<Vec3>& points) const {
   return impl_->solver.point_temperatures(to_points(points));
 }
+unsigned Substrate::add_probe_set(const std::vector<Vec3>& points) {
+  return impl_->solver.add_probe_set(to_points(points));
+}
+std::vector<double> Substrate::probe_temperatures(unsigned set) const {
+  return impl_->solver.probe_temperatures(set);
+}
+std::vector<double> Substrate::conductivity_at(const std::vector<Vec3>& points) const {
+  return impl_->solver.point_conductivities(to_points(points));
+}
 void Substrate::save_state() {
   impl_->solver.save_state();
 }

@@ -66,6 +66,13 @@ public:
   void restore_state();
   /// Temperature [K] at the points now.
   [[nodiscard]] std::vector<double> temperature_at(const std::vector<Vec3>& points) const;
+  /// Registers points for repeated temperature queries (located in the mesh once, which matters
+  /// for points on mesh vertices, edges and faces); returns the handle.
+  [[nodiscard]] unsigned add_probe_set(const std::vector<Vec3>& points);
+  /// Temperature [K] at a registered point set now.
+  [[nodiscard]] std::vector<double> probe_temperatures(unsigned set) const;
+  /// Thermal conductivity [W/(m K)] of the material at the points.
+  [[nodiscard]] std::vector<double> conductivity_at(const std::vector<Vec3>& points) const;
   /// The energy account (cumulative and of the last step).
   [[nodiscard]] EnergyAccount account() const;
   /// Min, volume mean and max temperature [K].
