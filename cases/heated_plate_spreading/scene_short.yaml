@@ -137,7 +137,18 @@ substrate:
   # x_min, x_max, y_min, y_max: insulated (the plate continues beyond the strip)
 
 coupling:
-  wall: plate                      # macro_step: the default, 1000 DEM steps (~0.87 ms)
+  wall: plate
+  # 0.1 x the shorter of the substrate's mesh time h^2/alpha (steel at h = 62.5 um: 0.98 ms) and
+  # the powder's wall time constant: 112 DEM steps, about 0.1 ms (docs/accuracy.md: error and cost).
+  macro_step: auto
+  # Amplification factor 3e-4 (`pulvis check`): the explicit scheme is stable with a wide margin.
+  scheme: explicit
+
+analysis:
+  # Packing density of the final layer along x (summary.json): the 100 um layer between the
+  # blade's start and the end of the bed at x = 2.0 mm (particles beyond are not analysed),
+  # in 0.25 mm bins.
+  packing: {x: [0.0, 2.0e-3], bins: 8, height: 100e-6}
 
 time:
   end: 1.0                         # t_max of the chapter; the run stops earlier once static
