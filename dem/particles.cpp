@@ -1,5 +1,7 @@
 #include "dem/particles.hpp"
 
+#include "dem/reorder.hpp"
+
 #include "base/error.hpp"
 
 #include <numbers>
@@ -91,12 +93,6 @@ void ParticleStore::fold_ghost_forces() {
 }
 
 namespace {
-template <class T> void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-  if (a.empty()) return;
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
-  a.swap(out);
-}
 template <class T> void apply_keep(std::vector<T>& a, const std::vector<char>& remove) {
   if (a.empty()) return;
   std::size_t w = 0;

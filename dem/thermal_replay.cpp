@@ -1,16 +1,11 @@
 #include "dem/thermal_replay.hpp"
 
+#include "dem/reorder.hpp"
+
 #include "base/error.hpp"
 
 namespace pulvis::dem {
 
-namespace {
-template <class T> void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
-  a.swap(out);
-}
-} // namespace
 
 void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
                           const std::vector<Wall>& walls, bool velocities) {
@@ -86,11 +81,11 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
       for (std::size_t i = 0; i < q.n_local; ++i)
         if (!kept[i])
           ledger.removed_out += q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
-      gather(q.temperature, order);
-      gather(q.heat_capacity, order);
-      gather(q.inv_heat_capacity, order);
-      gather(q.radius, order);
-      gather(q.material, order);
+      apply_order(q.temperature, order);
+      apply_order(q.heat_capacity, order);
+      apply_order(q.inv_heat_capacity, order);
+      apply_order(q.radius, order);
+      apply_order(q.material, order);
       q.n_local = order.size();
       for (auto& w : walls) w.heat.reorder(order);
     }

@@ -1,5 +1,7 @@
 #include "dem/wall.hpp"
 
+#include "dem/reorder.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -56,13 +58,6 @@ void Wall::resize(std::size_t n) {
   }
 }
 
-namespace {
-template <class T> void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-  std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
-  a.swap(out);
-}
-} // namespace
 
 void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
   if (deposits.empty()) return;
@@ -71,16 +66,16 @@ void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
   for (auto o : order) kept[o] = 1;
   for (std::size_t k = 0; k < deposits.size(); ++k)
     if (!kept[k] && deposits[k].weight > 0) orphans.push_back(deposits[k]);
-  apply(deposits, order);
+  apply_order(deposits, order);
 }
 
 void Wall::reorder(const std::vector<std::uint32_t>& order) {
   heat.reorder(order);
   if (multi_) {
-    apply(slots_, order);
+    apply_order(slots_, order);
   } else {
-    apply(single_, order);
-    apply(touching_, order);
+    apply_order(single_, order);
+    apply_order(touching_, order);
   }
 }
 

@@ -1,0 +1,19 @@
+#pragma once
+/// @file reorder.hpp
+/// @brief Reordering per-particle arrays: new index k holds old index order[k].
+
+#include <cstdint>
+#include <vector>
+
+namespace pulvis::dem {
+
+/// a[k] <- a[order[k]] for k < order.size(); entries not named by `order` are dropped. An empty
+/// array (an optional field not in use) stays empty.
+template <class T> void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+  if (a.empty()) return;
+  std::vector<T> out(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+  a.swap(out);
+}
+
+} // namespace pulvis::dem
