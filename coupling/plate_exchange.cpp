@@ -77,6 +77,7 @@ void PlateExchange::begin_window(double length) {
     interpolate_in_time_ = true;
     deposited_start_     = deposited_;
     substrate_.save_state();
+    record_.set_limit(options_.record_limit_bytes);
     solver_.record_thermal(&record_);
   }
 }

@@ -22,6 +22,7 @@
 
 #include "dem/heat_integrator.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -36,6 +37,8 @@ public:
   /// Starts a window: keeps the thermal state (of owned particles, the ledger, the walls' heat).
   void begin(const ParticleStore& p, const HeatLedger& ledger, const std::vector<Wall>& walls,
              bool velocities);
+  /// The most bytes the record may hold; on_step throws RunError beyond it (default: no limit).
+  void set_limit(double bytes) { limit_ = bytes; }
   /// A neighbour-list rebuild: new index k holds old index order[k] (dropped ones are absent).
   void on_rebuild(const std::vector<std::uint32_t>& order);
   /// One step's links, taken when its heat is integrated (time t at the step's end).
@@ -70,6 +73,7 @@ private:
   std::vector<std::size_t>                v_end_;
   std::vector<std::vector<std::uint32_t>> orders_;
   long                                    pending_rebuild_ = -1;
+  double                                  limit_ = INFINITY;
   // Scratch of the replay.
   ParticleStore scratch_;
 };

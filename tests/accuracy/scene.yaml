@@ -1,16 +1,20 @@
-# Accuracy study scene (tests/accuracy/run_accuracy.py): a reduced heated-plate blade spreading,
-# thermally coupled with the FEM substrate. The chapter's thermal setup (scene_thermal.yaml) on a
-# strip small enough to be run dozens of times: PA12-like spheres (~50 um) at 393 K settle onto a
-# steel plate that starts at 430 K and whose bottom is held at 430 K (the heater), a blade spreads
-# them with a 100 um gap at 50 mm/s, then the layer rests on the plate until t_end. Heat: contact
-# conduction only (no gas, no radiation), so the temperature rise of the powder is the plate's heat.
-# E0* = 1e4 Pa soft particles as in the blade case, conduction with the contact radius of the
-# real modulus, E*(T) softening with alpha = 2.
-# Settings the study sweeps: coupling.macro_step, time.step, substrate.mesh.cells /
-# substrate.mesh.top_refinement.levels. The settle phase has a fixed length (its kinetic-energy
-# threshold is never met), so the blade starts at the same time in every run.
+# Accuracy study scene (tests/accuracy/run_accuracy.py, report in docs/accuracy.md): a reduced
+# heated-plate blade spreading, thermally coupled with the FEM substrate. The chapter's thermal
+# setup (cases/blade_spreading/scene_thermal.yaml) on a strip small enough to be run dozens of
+# times: 1000 PA12-like spheres (50 +- 5 um) at 393 K settle (0.03 s) in front of a blade onto a
+# steel plate that starts at 430 K and whose bottom is held at 430 K (the heater); the blade then
+# spreads them with a 100 um gap at 50 mm/s over 0.8 mm (0.016 s), pushing the surplus into a pile
+# against the far end wall, and the powder rests on the plate until t = 0.12 s.
+# The strip is 2.0 mm long (closed by adiabatic end walls, so no particle leaves and the mean
+# temperature is always over the same 1000 particles) and 0.3 mm wide (periodic).
+# Heat: contact conduction only (no gas, no radiation), so all the heat the powder gains comes
+# from the plate. E0* = 1e4 Pa soft particles as in the blade case, conduction with the contact
+# radius of the real modulus, E*(T) softening with alpha = 2.
+# What the study sweeps: coupling.macro_step (default here: 1000 DEM steps), time.step (default
+# auto), substrate.mesh.cells. The settle phase has a fixed length (its kinetic-energy threshold is
+# never met), so the blade starts at t = 0.03 s in every run. About 15 s of CPU time as written.
 pulvis: 1
-title: "Accuracy study: coupled heated-plate spreading, 1.0 x 0.3 mm strip, alpha = 2, E0* = 1e4 Pa"
+title: "Accuracy study: coupled heated-plate spreading, 1000 PA12 spheres on a 2.0 x 0.3 mm steel strip, alpha = 2, E0* = 1e4 Pa"
 
 domain:
   lower: [-0.4e-3, 0.0, -0.05e-3]
@@ -97,11 +101,10 @@ substrate:
     - {faces: [top], type: coupled}
 
 coupling:
-  wall: plate
-  macro_step: 1e-3
+  wall: plate                    # macro_step: the default (1000 DEM steps); the study sets it
 
 time:
-  end: 0.15
+  end: 0.1205                    # the study evaluates at 0.03, 0.06, 0.09, 0.12 s
   step: auto
 
 phases:
