@@ -57,6 +57,9 @@ int main(int argc, char** argv) {
 
   try {
     if (quiet) set_log_level(LogLevel::quiet);
+#ifdef PULVIS_HAVE_DEALII
+    if (fem::ParallelSession::this_rank() != 0) set_log_level(LogLevel::quiet);  // rank 0 speaks
+#endif
     if (*check) {
       const auto scene = coupling::load_scene(scene_file, overrides, false);
       std::cout << (json ? coupling::check_report_json(scene) : coupling::check_report(scene));

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 namespace pulvis::coupling {
 
@@ -204,11 +205,22 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   auto row_of  = [&](Phase ph) { return series_row(solver, ph); };
   const long macro = 1;
 #endif
-  SeriesWriter series((opt.out_dir / "series.csv").string(), columns);
+  // With MPI every rank runs the same particles and its part of the substrate: all compute the
+  // rows (their substrate terms are collective), rank 0 writes the files.
+  bool root = true;
+#ifdef PULVIS_HAVE_DEALII
+  root = fem::ParallelSession::this_rank() == 0;
+#endif
+  std::optional<SeriesWriter> series_file;
+  if (root) series_file.emplace((opt.out_dir / "series.csv").string(), columns);
+  auto write_row = [&](Phase ph) {
+    auto r = row_of(ph);
+    if (series_file) series_file->row(r);
+  };
   std::unique_ptr<dem::VtkSeries>              vtk_particles;
   std::vector<std::unique_ptr<dem::VtkSeries>> vtk_walls;
   const bool vtk = opt.vtk && ds.output.vtk_interval > 0;
-  if (vtk) {
+  if (vtk && root) {
     vtk_particles = std::make_unique<dem::VtkSeries>(opt.out_dir, "particles");
     std::vector<std::string> names;
     for (const auto& w : solver.walls()) {
@@ -223,9 +235,11 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   }
   auto snapshot = [&] {
     if (!vtk) return;
-    dem::write_particles(*vtk_particles, solver.time(), solver.particles());
-    for (std::size_t k = 0; k < vtk_walls.size(); ++k)
-      dem::write_wall(*vtk_walls[k], solver.time(), solver.walls()[k]);
+    if (root) {
+      dem::write_particles(*vtk_particles, solver.time(), solver.particles());
+      for (std::size_t k = 0; k < vtk_walls.size(); ++k)
+        dem::write_wall(*vtk_walls[k], solver.time(), solver.walls()[k]);
+    }
 #ifdef PULVIS_HAVE_DEALII
     if (substrate) substrate->write_output(opt.out_dir / "substrate", solver.time());
 #endif
@@ -353,6 +367,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                                  {"height_m", pk.height}, {"bins", pk.bins}}}};
     }
     j["memory_bytes"] = solver.bytes();
+    if (!root) return;
     std::ofstream out(opt.out_dir / "summary.json");
     out << j.dump(2) << '\n';
   };
@@ -369,7 +384,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   try {
     for (;;) {
       if (!window_open && solver.time() >= next_row - 0.5 * dt) {
-        series.row(row_of(phase));
+        write_row(phase);
         next_row += ds.output.interval;
       }
       if (!window_open && vtk && solver.time() >= next_vtk - 0.5 * dt) {
@@ -403,7 +418,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
           stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J", ke,
                                     ds.phases.static_ke);
           close_window();
-          series.row(row_of(phase));
+          write_row(phase);
           snapshot();
           break;
         }
@@ -414,24 +429,24 @@ void run_scene(Scene& scene, const RunOptions& opt) {
     }
     if (window_open) {  // the end time fell inside a window: close it and record the end
       close_window();
-      series.row(row_of(phase));
+      write_row(phase);
     }
   } catch (const Error& e) {
     progress.finish(solver.time(), solver.steps());
     stop_reason = "failed";
     try {
-      series.row(row_of(phase));
+      write_row(phase);
       snapshot();
     } catch (...) {
     }
     const auto checkpoint = (opt.out_dir / "checkpoint_particles.csv").string();
-    dem::write_particle_file(solver.particles(), checkpoint);
+    if (root) dem::write_particle_file(solver.particles(), checkpoint);
     write_summary("failed", e.what());
     throw RunError(fmt::format("{}\noutput so far is in {}; particle checkpoint: {}", e.what(),
                                opt.out_dir.string(), checkpoint));
   }
   progress.finish(solver.time(), solver.steps());
-  dem::write_particle_file(solver.particles(), (opt.out_dir / "final_particles.csv").string());
+  if (root) dem::write_particle_file(solver.particles(), (opt.out_dir / "final_particles.csv").string());
   write_summary("ok", "");
   log_info("done: {} (t = {:.4g} s, {} steps); output in {}", stop_reason, solver.time(),
            solver.steps(), opt.out_dir.string());

@@ -12,4 +12,14 @@ if(TARGET pulvis_fem)
   add_test(NAME regression_coupled COMMAND regression_coupled)
   set_tests_properties(regression_coupled PROPERTIES LABELS regression TIMEOUT 300
                        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # The same coupled run on 2 MPI ranks (particles replicated, substrate distributed; rank 0
+  # writes): the ledger closes and the exchange stays conservative.
+  find_program(PULVIS_MPIRUN NAMES mpirun mpiexec)
+  if(PULVIS_MPIRUN)
+    add_test(NAME regression_coupled_np2
+             COMMAND ${PULVIS_MPIRUN} -np 2 --oversubscribe --allow-run-as-root
+                     $<TARGET_FILE:regression_coupled>)
+    set_tests_properties(regression_coupled_np2 PROPERTIES LABELS regression TIMEOUT 300
+                         PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  endif()
 endif()

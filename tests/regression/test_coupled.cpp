@@ -16,7 +16,9 @@ using namespace pulvis;
 
 TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
   const auto out = std::filesystem::temp_directory_path() / "pulvis_coupled";
-  std::filesystem::remove_all(out);
+  // On 2 ranks (regression_coupled_np2) rank 0 clears the folder before anyone writes.
+  if (fem::ParallelSession::this_rank() == 0) std::filesystem::remove_all(out);
+  MPI_Barrier(MPI_COMM_WORLD);
   auto scene = coupling::load_scene("tests/scenes/coupled_settle.yaml", {}, true);
   ASSERT_TRUE(scene.has_particles && scene.has_substrate);
   coupling::RunOptions opt;
