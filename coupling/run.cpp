@@ -209,7 +209,9 @@ void run_scene(Scene& scene, const RunOptions& opt) {
   // rows (their substrate terms are collective), rank 0 writes the files.
   bool root = true;
 #ifdef PULVIS_HAVE_DEALII
-  root = fem::ParallelSession::this_rank() == 0;
+  int mpi_running = 0;  // a DEM-only caller (a test) may not have started MPI
+  MPI_Initialized(&mpi_running);
+  root = !mpi_running || fem::ParallelSession::this_rank() == 0;
 #endif
   std::optional<SeriesWriter> series_file;
   if (root) series_file.emplace((opt.out_dir / "series.csv").string(), columns);
