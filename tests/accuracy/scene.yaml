@@ -10,7 +10,7 @@
 # Heat: contact conduction only (no gas, no radiation), so all the heat the powder gains comes
 # from the plate. E0* = 1e4 Pa soft particles as in the blade case, conduction with the contact
 # radius of the real modulus, E*(T) softening with alpha = 2.
-# What the study sweeps: coupling.macro_step (default here: 1000 DEM steps), time.step (default
+# What the study sweeps: coupling.macro_step (default here: automatic), time.step (default
 # auto), substrate.mesh.cells. The settle phase has a fixed length (its kinetic-energy threshold is
 # never met), so the blade starts at t = 0.03 s in every run. About 15 s of CPU time as written.
 pulvis: 1
@@ -101,7 +101,7 @@ substrate:
     - {faces: [top], type: coupled}
 
 coupling:
-  wall: plate                    # macro_step: the default (1000 DEM steps); the study sets it
+  wall: plate                    # macro_step: automatic by default; the study sets it
 
 time:
   end: 0.1205                    # the study evaluates at 0.03, 0.06, 0.09, 0.12 s
