@@ -26,10 +26,8 @@ PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substra
                          lower_.y + (upper_.y - lower_.y) * (j + 0.5) / (ny_ - 1), upper_.z});
   conductivity_ = substrate_.conductivity_at(centres);
   w.thermal.conductivity_at = [this](const Vec3& p) {
-    const double u = std::clamp((p.x - lower_.x) / (upper_.x - lower_.x), 0.0, 1.0) * (nx_ - 1);
-    const double v = std::clamp((p.y - lower_.y) / (upper_.y - lower_.y), 0.0, 1.0) * (ny_ - 1);
-    const int    i = std::min(int(u), nx_ - 2), j = std::min(int(v), ny_ - 2);
-    return conductivity_[std::size_t(j) * std::size_t(nx_ - 1) + std::size_t(i)];
+    const LatticeCell c = cell_of(p);
+    return conductivity_[std::size_t(c.j) * std::size_t(nx_ - 1) + std::size_t(c.i)];
   };
   // The lattice lies on mesh vertices, edges and faces: located once (slow there), read often.
   std::vector<Vec3> points;
@@ -47,13 +45,17 @@ std::vector<double> PlateExchange::sample() const {
   return substrate_.probe_temperatures(probe_);
 }
 
-double PlateExchange::interpolate(const std::vector<double>& lattice, const Vec3& p) const {
+PlateExchange::LatticeCell PlateExchange::cell_of(const Vec3& p) const {
   // Periodic powder strips may sit slightly outside the plate between list rebuilds: clamp.
-  const double u  = std::clamp((p.x - lower_.x) / (upper_.x - lower_.x), 0.0, 1.0) * (nx_ - 1);
-  const double v  = std::clamp((p.y - lower_.y) / (upper_.y - lower_.y), 0.0, 1.0) * (ny_ - 1);
-  const int    i  = std::min(int(u), nx_ - 2), j = std::min(int(v), ny_ - 2);
-  const double fu = u - i, fv = v - j;
-  auto         t  = [&](int a, int b) { return lattice[std::size_t(b) * nx_ + a]; };
+  const double u = std::clamp((p.x - lower_.x) / (upper_.x - lower_.x), 0.0, 1.0) * (nx_ - 1);
+  const double v = std::clamp((p.y - lower_.y) / (upper_.y - lower_.y), 0.0, 1.0) * (ny_ - 1);
+  const int    i = std::min(int(u), nx_ - 2), j = std::min(int(v), ny_ - 2);
+  return {i, j, u - i, v - j};
+}
+
+double PlateExchange::interpolate(const std::vector<double>& lattice, const Vec3& p) const {
+  const auto [i, j, fu, fv] = cell_of(p);
+  auto t = [&](int a, int b) { return lattice[std::size_t(b) * std::size_t(nx_) + std::size_t(a)]; };
   return (1 - fu) * (1 - fv) * t(i, j) + fu * (1 - fv) * t(i + 1, j) + (1 - fu) * fv * t(i, j + 1) +
          fu * fv * t(i + 1, j + 1);
 }
@@ -126,12 +128,7 @@ WindowReport PlateExchange::end_window() {
     return {};
   }
 
-  solver_.record_thermal(nullptr);
-  if (double(record_.bytes()) > options_.record_limit_bytes)
-    throw RunError(fmt::format(
-        "implicit coupling: the thermal record of one macro step took {:.2f} GB (limit {:.2f} GB, "
-        "coupling.record_limit): lower coupling.macro_step, or use scheme: explicit",
-        double(record_.bytes()) / 1e9, options_.record_limit_bytes / 1e9));
+  solver_.record_thermal(nullptr);  // the record enforced its size limit while it grew
   // Fixed point x = H(x) on the lattice of the window's end: H runs the particles' heat balance
   // with the plate temperature interpolated between start_ and x, deposits it and solves the
   // substrate, and samples the result.

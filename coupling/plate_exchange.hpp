@@ -72,6 +72,11 @@ public:
 
 private:
   [[nodiscard]] std::vector<double> sample() const;
+  struct LatticeCell {
+    int    i, j;   // lower-left lattice point
+    double fu, fv; // position in the cell, [0, 1]
+  };
+  [[nodiscard]] LatticeCell cell_of(const Vec3& p) const;
   [[nodiscard]] double interpolate(const std::vector<double>& lattice, const Vec3& p) const;
   [[nodiscard]] double plate_temperature(const Vec3& p, double t) const;
   /// Drains the coupled wall's deposits into the substrate (not yet advanced).

@@ -41,7 +41,7 @@ void ThermalRecord::on_step(const HeatIntegrator& heat, const ParticleStore& p, 
   }
   steps_.push_back({links_.size(), wall_links_.size(), pending_rebuild_, t});
   pending_rebuild_ = -1;
-  if (steps_.size() % 64 == 0 && double(bytes()) > limit_)
+  if (double(bytes()) > limit_)
     throw RunError(fmt::format(
         "the thermal record of an implicit coupling window holds {:.2f} GB after {} DEM steps, above "
         "its limit of {:.2f} GB (coupling.record_limit): a shorter coupling.macro_step needs less, "
