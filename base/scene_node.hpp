@@ -32,11 +32,11 @@ struct Range {
   [[nodiscard]] bool        contains(double v) const;
   [[nodiscard]] std::string describe() const;
 
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0}; }
-  static Range unit_open() { return {0.0, 1.0, true, true}; }   ///< (0, 1)
-  static Range unit_closed() { return {0.0, 1.0}; }             ///< [0, 1]
-  static Range at_least(double v) { return {v}; }
+  static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Range non_negative() { return {0.0}; }
+  static constexpr Range unit_open() { return {0.0, 1.0, true, true}; }   ///< (0, 1)
+  static constexpr Range unit_closed() { return {0.0, 1.0}; }             ///< [0, 1]
+  static constexpr Range at_least(double v) { return {v}; }
 };
 
 /// A node of a scene file, with its dotted path and the file it came from.

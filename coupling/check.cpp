@@ -1,6 +1,7 @@
 #include "coupling/check.hpp"
 
-#include "dem/restitution.hpp"
+#include "coupling/contact_json.hpp"
+#include "dem/contact/pair_params.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,23 @@ const char* wall_type(const dem::Wall& w) {
   }
 }
 
+/// The derived parameters of every pair of materials, for orientation with speed-dependent values
+/// for two particles of the geometric-mean diameter.
+std::vector<std::pair<std::string, dem::PairReport>> pair_reports(const Scene& scene) {
+  const auto&          ds = scene.dem;
+  const auto&          st = ds.settings;
+  const dem::PairTable pairs(st.materials, st.contact);
+  const double         r = 0.5 * std::sqrt(ds.time_step.smallest_diameter * ds.time_step.largest_diameter);
+  std::vector<std::pair<std::string, dem::PairReport>> out;
+  for (std::size_t a = 0; a < st.materials.size(); ++a)
+    for (std::size_t b = a; b < st.materials.size(); ++b) {
+      const double m = st.materials[a].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      out.emplace_back(st.materials[a].name + "-" + st.materials[b].name,
+                       dem::report_pair(st.contact, pairs(a, b), r, m));
+    }
+  return out;
+}
+
 Json build(const Scene& scene) {
   const auto& ds = scene.dem;
   const auto& st = ds.settings;
@@ -35,31 +53,13 @@ Json build(const Scene& scene) {
   j["domain"] = {{"lower", {st.domain.lower.x, st.domain.lower.y, st.domain.lower.z}},
                  {"upper", {st.domain.upper.x, st.domain.upper.y, st.domain.upper.z}},
                  {"periodic", {st.domain.periodic[0], st.domain.periodic[1], st.domain.periodic[2]}}};
-  j["contact_law"] = {{"normal", dem::to_string(st.normal)}, {"rolling", dem::to_string(st.rolling)}};
-  const dem::PairTable pairs(st.materials, st.normal);
-  Json                 jp = Json::array();
-  const double         d_ref = std::sqrt(ds.time_step.smallest_diameter * ds.time_step.largest_diameter);
-  for (std::size_t a = 0; a < st.materials.size(); ++a)
-    for (std::size_t b = a; b < st.materials.size(); ++b) {
-      const auto& p = pairs(a, b);
-      Json        e{{"pair", st.materials[a].name + "-" + st.materials[b].name},
-                    {"effective_youngs_Pa", p.e_star},
-                    {"effective_shear_Pa", p.g_star},
-                    {"friction", p.mu},
-                    {"rolling_friction", p.mu_roll}};
-      if (st.normal == dem::NormalLaw::hertz_viscoelastic) {
-        e["damping_constant_s"] = p.a_visc;
-        // Restitution of two particles of the geometric-mean diameter at 0.1 m/s, for orientation.
-        const double r = 0.5 * d_ref, m = st.materials[a].density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        if (r > 0)
-          e["restitution_at_0.1_m_per_s_mean_size"] =
-              dem::viscoelastic_restitution(p.a_visc, p.e_star, 0.5 * r, 0.5 * m, 0.1);
-      } else {
-        e["restitution"]   = p.restitution;
-        e["damping_ratio"] = p.eta;
-      }
-      jp.push_back(e);
-    }
+  j["contact_law"] = contact_law_json(st.contact);
+  Json jp          = Json::array();
+  for (const auto& [pair, report] : pair_reports(scene)) {
+    Json e{{"pair", pair}};
+    for (const auto& entry : report) e[entry.key] = entry.value;
+    jp.push_back(e);
+  }
   j["material_pairs"] = jp;
   Json ins            = Json::array();
   for (const auto& r : ds.insertions)
@@ -148,16 +148,11 @@ std::string check_report(const Scene& scene) {
   std::string s;
   s += fmt::format("scene            {}{}\n", scene.file,
                    scene.dem.title.empty() ? "" : "  (" + scene.dem.title + ")");
-  s += fmt::format("contact law      {}, rolling resistance {}\n", j["contact_law"]["normal"].get<std::string>(),
-                   j["contact_law"]["rolling"].get<std::string>());
-  for (const auto& p : j["material_pairs"]) {
-    s += fmt::format("  pair {:<18} E* = {:.4g} Pa, G* = {:.4g} Pa, mu = {:g}, mu_r = {:g}",
-                     p["pair"].get<std::string>(), p["effective_youngs_Pa"].get<double>(),
-                     p["effective_shear_Pa"].get<double>(), p["friction"].get<double>(),
-                     p["rolling_friction"].get<double>());
-    if (p.contains("damping_constant_s"))
-      s += fmt::format(", A = {:.4g} s", p["damping_constant_s"].get<double>());
-    if (p.contains("restitution")) s += fmt::format(", e = {:g}", p["restitution"].get<double>());
+  s += fmt::format("contact models   {}\n", scene.dem.settings.contact.describe());
+  for (const auto& [pair, report] : pair_reports(scene)) {
+    s += fmt::format("  pair {:<18}", pair);
+    for (std::size_t k = 0; k < report.size(); ++k)
+      s += fmt::format("{}{} = {:.4g}", k ? ", " : " ", report[k].symbol, report[k].value);
     s += "\n";
   }
   s += fmt::format("particles        about {:.0f} (diameters {:.3g} .. {:.3g} m)\n",

@@ -1,4 +1,5 @@
 #include "coupling/run.hpp"
+#include "coupling/contact_json.hpp"
 
 #include "coupling/series.hpp"
 
@@ -282,8 +283,7 @@ void run_scene(Scene& scene, const RunOptions& opt) {
                       {"contact_time_s", ds.time_step.contact_time},
                       {"max_speed_m_per_s", ds.time_step.max_speed},
                       {"bound_s", ds.time_step.bound}};
-    j["contact_law"] = {{"normal", dem::to_string(ds.settings.normal)},
-                        {"rolling", dem::to_string(ds.settings.rolling)}};
+    j["contact_law"] = contact_law_json(ds.settings.contact);
     j["settle_end_time"]  = settle_end;
     j["particles_initial"] = n_start;
     j["particles_final"]   = solver.particles().n_local;

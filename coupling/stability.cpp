@@ -1,6 +1,6 @@
 #include "coupling/stability.hpp"
 
-#include "dem/pair_params.hpp"
+#include "dem/contact/pair_params.hpp"
 #include "dem/time_step.hpp"
 
 #include "base/error.hpp"
@@ -73,7 +73,7 @@ ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size, d
   ExchangeStability out;
 
   // Powder side: the smallest particle of every particle material against the coupled wall.
-  const dem::PairTable pairs(st.materials, st.normal, dem::ConductionOptions{st.heat.radius_exponent});
+  const dem::PairTable pairs(st.materials, st.contact, dem::ConductionOptions{st.heat.radius_exponent});
   const double         r    = 0.5 * ds.time_step.smallest_diameter;
   const auto           wall = ds.walls[scene.coupled_wall].material();
   out.contacts_per_area     = 0.9069 / (std::numbers::pi * r * r);
@@ -85,13 +85,14 @@ ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size, d
     const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double cap  = mass * m.heat_capacity;
     const auto&  pw   = pairs(a, wall);
-    const double h0   = pw.conduction * dem::hertz_impact_contact_radius(mass, r, pw.e_star, ds.time_step.max_speed);
+    const double h0   = dem::contact_conductance(
+        pw.conduction, dem::hertz_impact_contact_radius(mass, r, pw.e_star, ds.time_step.max_speed));
     // The contact conducts with the substrate's local conductivity (PlateExchange): the most
     // conductive top material bounds it.
     const double kp = m.thermal_conductivity, km = st.materials[wall].thermal_conductivity;
     for (const fem::Material* t : top_materials(sub)) {
       const double kw = t->conductivity;
-      const double h  = h0 * (kw / (kp + kw)) / (km / (kp + km));
+      const double h  = h0 * dem::local_wall_factor(kp, km, kw);
       const double y  = out.contacts_per_area / (1 / h + macro_step / cap);
       if (y > out.powder_admittance) {
         out.powder_admittance   = y;

@@ -4,12 +4,8 @@
 ///
 /// Lumped temperature per particle (Biot number << 1): C_i dT_i/dt = sum_j Q_ij + Q_wall + Q_conv
 /// + Q_rad, with C_i = m_i c_i.
-/// - Conduction through a contact of radius a (Batchelor & O'Brien, Proc. R. Soc. A 355, 313
-///   (1977)): Q_ij = H_ij (T_j - T_i), H_ij = 4 k_eff a, k_eff = k_i k_j / (k_i + k_j). Against a
-///   wall (a half-space of conductivity k_w): H = 4 a k_p k_w / (k_p + k_w).
-/// - Softened particles have too large a contact: conduction uses the radius the real modulus
-///   would give, a_real = a_sim (E*_real / E*_sim)^(-x), x = 1/3 for quasi-static (Hertz) contacts,
-///   x = 1/5 for impact-dominated ones (a_max ~ E*^(-1/5)).
+/// - Conduction through a contact: Q_ij = H_ij (T_j - T_i), H of dem/contact/conduction.hpp
+///   (Batchelor & O'Brien 1977, with the real modulus's contact radius for softened particles).
 /// - Convection: Q = h A_s (T_gas - T_p), h given, or Ranz & Marshall (1952):
 ///   Nu = 2 + 0.6 Re^(1/2) Pr^(1/3), Re = rho_f d |u_f - v_p| / mu_f, Pr = c_f mu_f / k_f, h = Nu k_f/d.
 /// - Radiation to the background: Q = eps sigma A_s (T_bg^4 - T_p^4).
@@ -30,18 +26,6 @@ namespace pulvis::dem {
 
 inline constexpr double kStefanBoltzmann = 5.670374419e-8; ///< sigma [W m^-2 K^-4]
 
-/// Conductance of a particle-particle contact of radius a [W/K].
-[[nodiscard]] inline double contact_conductance(double k_i, double k_j, double a) {
-  return 4 * k_i * k_j / (k_i + k_j) * a;
-}
-/// Conductance of a particle-wall contact of radius a [W/K].
-[[nodiscard]] inline double wall_conductance(double k_p, double k_w, double a) {
-  return 4 * a * k_p * k_w / (k_p + k_w);
-}
-/// Factor a_real / a_sim for a contact simulated with E*_sim that really has E*_real.
-[[nodiscard]] inline double contact_radius_factor(double e_real, double e_sim, double exponent) {
-  return std::pow(e_real / e_sim, -exponent);
-}
 /// Ranz-Marshall heat transfer coefficient [W/(m^2 K)].
 [[nodiscard]] inline double ranz_marshall_h(double d, double k_f, double rho_f, double mu_f,
                                             double c_f, double rel_speed) {

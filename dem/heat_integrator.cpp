@@ -30,8 +30,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
   advance(p, links, wall_links, wall_heat_, s, dt, ledger);
 }
 
-void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> links,
-                             std::span<const WallThermalLink> wall_links,
+void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step_links,
+                             std::span<const WallThermalLink> step_wall_links,
                              std::span<WallHeat* const> wall_heat, const HeatSettings& s,
                              double dt, HeatLedger& ledger) {
   const std::size_t n = p.n_local;
@@ -55,7 +55,7 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> link
     std::fill(q_.begin(), q_.end(), 0.0);
     if (conductances) {
       std::fill(g_.begin(), g_.end(), 0.0);
-      for (const auto& l : links) {
+      for (const auto& l : step_links) {
         const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
         q_[l.i] += q;
         q_[l.j] -= q;
@@ -64,14 +64,14 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> link
         r.turnover += std::abs(q);
       }
     } else {
-      for (const auto& l : links) {
+      for (const auto& l : step_links) {
         const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
         q_[l.i] += q;
         q_[l.j] -= q;
         r.turnover += std::abs(q);
       }
     }
-    for (const auto& l : wall_links) {
+    for (const auto& l : step_wall_links) {
       q_[l.i] += l.h * (l.t_wall - p.temperature[l.i]);
       if (conductances) g_[l.i] += l.h;
     }
@@ -102,7 +102,7 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> link
   };
   // Applies the rates over ds: temperatures, wall deposits and the ledger.
   auto apply = [&](const Rates& r, double ds) {
-    for (const auto& l : wall_links) {
+    for (const auto& l : step_wall_links) {
       const double q = l.h * (l.t_wall - p.temperature[l.i]) * ds;
       wall_heat[l.wall]->add(l.i, l.point, q);
       ledger.wall_in[l.wall] += q;

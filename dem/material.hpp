@@ -1,9 +1,11 @@
 #pragma once
 /// @file material.hpp
-/// @brief Material properties and the mixed parameters of a pair of materials.
+/// @brief Material properties (the mixed parameters of a pair: dem/contact/pair_params.hpp).
 
+#include <functional>
+#include <map>
 #include <string>
-#include <vector>
+#include <string_view>
 
 namespace pulvis::dem {
 
@@ -34,6 +36,15 @@ struct Material {
   double thermal_conductivity = 0;   ///< k [W/(m K)]
   double emissivity           = 0;   ///< [-], for radiation
   double real_youngs_modulus  = 0;   ///< [Pa]; > 0: contact radii for conduction use it
+  /// Properties of contact models that have no field above (MaterialKey::field == nullptr), by
+  /// YAML key; only those the scene gave.
+  std::map<std::string, double, std::less<>> properties;
+
+  /// properties[key], or `fallback` when the scene did not give it.
+  [[nodiscard]] double property(std::string_view key, double fallback) const {
+    const auto it = properties.find(key);
+    return it == properties.end() ? fallback : it->second;
+  }
 };
 
 } // namespace pulvis::dem

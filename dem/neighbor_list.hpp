@@ -14,7 +14,7 @@
 /// particles closing in from both sides need at most a skin). History of pairs that were in
 /// contact is carried to the new list by pair id.
 
-#include "dem/contact_law.hpp"
+#include "dem/contact/contact_state.hpp"
 #include "dem/domain.hpp"
 #include "dem/particles.hpp"
 

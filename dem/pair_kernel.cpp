@@ -11,8 +11,8 @@
 
 #include "dem/pair_kernel.hpp"
 
-#include "dem/contact_law.hpp"
-#include "dem/solver.hpp"
+#include "dem/contact/conduction.hpp"
+#include "dem/contact/contact_law.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -50,6 +50,7 @@ struct ContactBlock {
   double wjx[kSize], wjy[kSize], wjz[kSize]; // omega_j
   double sx[kSize], sy[kSize], sz[kSize];    // tangential spring, in and out
   double mx[kSize], my[kSize], mz[kSize];    // rolling torque history, in and out (if the law has one)
+  double tw[kSize];                          // twist history, in and out (if the law has one)
   PairParams prm[kSize];                     // only filled when the block mixes material pairs
   // Pass 2 outputs.
   double fx[kSize], fy[kSize], fz[kSize];    // force on i
@@ -63,7 +64,8 @@ struct ContactBlock {
 /// kUniform: all contacts of the block have the parameters `uniform` (one material pair).
 template <class Law, bool kUniform>
 PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform, double dt) {
-  constexpr bool    kRollingHistory = Law::rolling_type::kHistory;
+  constexpr bool    kRollingHistory = Law::rolling_type::history;
+  constexpr bool    kTwist          = Law::twisting_type::active;
   const std::size_t n               = b.n;
   for (std::size_t c = 0; c < n; ++c) {
     const PairParams& pp = kUniform ? uniform : b.prm[c];
@@ -90,6 +92,7 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     ContactHistory h;
     h.spring = {b.sx[c], b.sy[c], b.sz[c]};
     if constexpr (kRollingHistory) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+    if constexpr (kTwist) h.twist = b.tw[c];
     const ContactResult r = Law::evaluate(pp, s, h, dt);
     // ---- end of the per-contact law ----
 
@@ -98,6 +101,7 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     b.tjx[c] = r.torque_j.x, b.tjy[c] = r.torque_j.y, b.tjz[c] = r.torque_j.z;
     b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
     if constexpr (kRollingHistory) b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
+    if constexpr (kTwist) b.tw[c] = h.twist;
     b.ovf[c] = s.overlap / (rj < ri ? rj : ri);
     b.rad[c] = r.radius;
   }
@@ -152,8 +156,9 @@ private:
       b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
       const ContactHistory& h = list_.history(b.k[c]);
       b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
-      if constexpr (Law::rolling_type::kHistory)
+      if constexpr (Law::rolling_type::history)
         b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
+      if constexpr (Law::twisting_type::active) b.tw[c] = h.twist;
       const PairParams* pp = &pairs_(p_.material[i], p_.material[j]);
       same                 = same && pp == first_;
       prm_[c]              = pp;
@@ -162,20 +167,9 @@ private:
     if (!uniform_)
       for (std::size_t c = 0; c < b.n; ++c) b.prm[c] = *prm_[c];
     if (soften_)  // E*(T_ij) at the contact's mean temperature, floored (heat.hpp)
-      for (std::size_t c = 0; c < b.n; ++c) {
-        const double t_mean  = 0.5 * (p_.temperature[b.i[c]] + p_.temperature[b.j[c]]);
-        bool         floored = false;
-        const double f       = heat_->settings->stiffness_factor(t_mean, floored);
-        if (floored && !heat_->floored) {
-          heat_->floored    = true;
-          heat_->floored_at = t_mean;
-        }
-        PairParams& q = b.prm[c];
-        q.e_star *= f;
-        q.g_star *= f;
-        q.k_n *= f;
-        q.k_t *= f;
-      }
+      for (std::size_t c = 0; c < b.n; ++c)
+        heat_->softening->apply(*heat_->settings, b.prm[c],
+                                0.5 * (p_.temperature[b.i[c]] + p_.temperature[b.j[c]]));
   }
 
   /// Pass 3: forces and torques to i and j, histories back to the list. i's own sums are kept
@@ -196,10 +190,11 @@ private:
       p_.torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
       ContactHistory& h = list_.history(b.k[c]);
       h.spring          = {b.sx[c], b.sy[c], b.sz[c]};
-      if constexpr (Law::rolling_type::kHistory) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+      if constexpr (Law::rolling_type::history) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+      if constexpr (Law::twisting_type::active) h.twist = b.tw[c];
       stats.max_overlap = std::max(stats.max_overlap, b.ovf[c]);
       if (heat_ && prm_[c]->conduction > 0)
-        heat_->links->push_back({i, p_.owner(j), prm_[c]->conduction * b.rad[c]});
+        heat_->links->push_back({i, p_.owner(j), contact_conductance(prm_[c]->conduction, b.rad[c])});
     }
     stats.n_contacts += b.n;
   }
@@ -217,11 +212,9 @@ private:
   Vec3             fi_, ti_;
 };
 
-} // namespace
-
 template <class Law>
-PairStats pair_forces(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
-                      PairHeat* heat) {
+PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
+                         PairHeat* heat) {
   BlockRunner<Law> run(p, list, pairs, dt, heat);
   ContactBlock&    b = run.block;
   // Pass 1: collect the touching pairs. Raw pointers and a local count: the flag stores are
@@ -262,19 +255,12 @@ PairStats pair_forces(ParticleStore& p, NeighborList& list, const PairTable& pai
   return run.stats;
 }
 
-// One instantiation per alternative of AnyContactLaw (solver.hpp).
-#define PULVIS_PAIR_FORCES(N, R)                                                                  \
-  template PairStats pair_forces<ContactLaw<N, R>>(ParticleStore&, NeighborList&,               \
-                                                   const PairTable&, double, PairHeat*);
-PULVIS_PAIR_FORCES(HertzViscoelastic, NoRolling)
-PULVIS_PAIR_FORCES(HertzViscoelastic, ConstantTorqueRolling)
-PULVIS_PAIR_FORCES(HertzViscoelastic, ElasticPlasticRolling)
-PULVIS_PAIR_FORCES(HertzRestitution, NoRolling)
-PULVIS_PAIR_FORCES(HertzRestitution, ConstantTorqueRolling)
-PULVIS_PAIR_FORCES(HertzRestitution, ElasticPlasticRolling)
-PULVIS_PAIR_FORCES(LinearSpringDashpot, NoRolling)
-PULVIS_PAIR_FORCES(LinearSpringDashpot, ConstantTorqueRolling)
-PULVIS_PAIR_FORCES(LinearSpringDashpot, ElasticPlasticRolling)
-#undef PULVIS_PAIR_FORCES
+} // namespace
+
+PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
+                      const PairTable& pairs, double dt, PairHeat* heat) {
+  return std::visit(
+      [&]<class Law>(const Law&) { return pair_forces_of<Law>(p, list, pairs, dt, heat); }, law);
+}
 
 } // namespace pulvis::dem

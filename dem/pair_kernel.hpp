@@ -35,7 +35,9 @@
 #include "dem/heat.hpp"
 #include "dem/heat_integrator.hpp"
 #include "dem/neighbor_list.hpp"
-#include "dem/pair_params.hpp"
+#include "dem/contact/contact_laws.hpp"
+#include "dem/contact/pair_params.hpp"
+#include "dem/contact/softening.hpp"
 #include "dem/particles.hpp"
 
 #include <cstddef>
@@ -53,18 +55,16 @@ struct PairStats {
 /// temperature, and a thermal link (owned i, owned owner of j, H = conduction a) per conducting
 /// contact, appended in list order.
 struct PairHeat {
-  const HeatSettings*       settings = nullptr;
-  std::vector<ThermalLink>* links    = nullptr;
-  bool                      floored    = false; ///< E*(T) hit its floor at some contact
-  double                    floored_at = 0;     ///< the first such contact temperature [K]
+  const HeatSettings*       settings  = nullptr;
+  std::vector<ThermalLink>* links     = nullptr;
+  ContactSoftening*         softening = nullptr; ///< with settings->softening
 };
 
 /// Adds the contact forces and torques of all touching listed pairs to p.force and p.torque
 /// (ghost partners included; fold them afterwards), and keeps the pair histories and touching
-/// flags of the list; with `heat`, also its softening and links. Instantiated for every
-/// ContactLaw of AnyContactLaw (solver.hpp).
-template <class Law>
-PairStats pair_forces(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
-                      PairHeat* heat = nullptr);
+/// flags of the list; with `heat`, also its softening and links. `law` is the scene's law (one
+/// kernel per valid law of the registry, contact_laws.hpp, chosen here once per call).
+PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
+                      const PairTable& pairs, double dt, PairHeat* heat = nullptr);
 
 } // namespace pulvis::dem

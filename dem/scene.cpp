@@ -1,5 +1,6 @@
 #include "dem/scene.hpp"
 
+#include "dem/contact/contact_scene.hpp"
 #include "dem/heat.hpp"
 #include "dem/time_step.hpp"
 
@@ -13,24 +14,6 @@
 #include <set>
 
 namespace pulvis::dem {
-
-const char* to_string(NormalLaw law) {
-  switch (law) {
-  case NormalLaw::hertz_viscoelastic: return "hertz_viscoelastic";
-  case NormalLaw::hertz_restitution: return "hertz_restitution";
-  case NormalLaw::linear: return "linear";
-  }
-  return "?";
-}
-
-const char* to_string(RollingLaw law) {
-  switch (law) {
-  case RollingLaw::none: return "none";
-  case RollingLaw::constant_torque: return "constant_torque";
-  case RollingLaw::elastic_plastic: return "elastic_plastic";
-  }
-  return "?";
-}
 
 namespace {
 
@@ -57,22 +40,15 @@ Domain read_domain(const SceneNode& n) {
   return d;
 }
 
-Material read_material(const SceneNode& n, const std::string& name, NormalLaw law, bool heat) {
+Material read_material(const SceneNode& n, const std::string& name, const ContactModels& models,
+                       bool heat) {
   Material m;
-  m.name             = name;
-  m.density          = n.number("density", Range::positive());
-  m.youngs_modulus   = n.number("youngs_modulus", Range::positive());
-  m.poisson_ratio    = n.number("poisson_ratio", 0.3, Range{-1.0, 0.5, true, true});
-  m.friction         = n.number("friction", 0.5, Range::non_negative());
-  m.rolling_friction = n.number("rolling_friction", 0.0, Range::non_negative());
-  m.normal_stiffness = n.number("normal_stiffness", 0.0, Range::non_negative());
-  m.tangential_stiffness_ratio = n.number("tangential_stiffness_ratio", 2.0 / 7.0, Range::positive());
-  if (n.has("restitution") && n.has("damping_constant"))
-    n.fail("damping_constant", "give either restitution or damping_constant, not both");
-  m.damping.restitution = n.number("restitution", -1.0, Range{0.0, 1.0, true, false});
-  m.damping.constant_a  = n.number("damping_constant", -1.0, Range::non_negative());
-  m.damping.reference_speed    = n.number("restitution_speed", 0.1, Range::positive());
-  m.damping.reference_diameter = n.number("restitution_diameter", 0.0, Range::non_negative());
+  m.name           = name;
+  m.density        = n.number("density", Range::positive());
+  m.youngs_modulus = n.number("youngs_modulus", Range::positive());
+  m.poisson_ratio  = n.number("poisson_ratio", 0.3, Range{-1.0, 0.5, true, true});
+  m.friction       = n.number("friction", 0.5, Range::non_negative());
+  read_model_keys(n, models, m);
   m.heat_capacity        = n.number("heat_capacity", 0.0, Range::positive());
   m.thermal_conductivity = n.number("thermal_conductivity", 0.0, Range::positive());
   m.emissivity           = n.number("emissivity", 0.0, Range::unit_closed());
@@ -80,15 +56,6 @@ Material read_material(const SceneNode& n, const std::string& name, NormalLaw la
   if (!heat)
     for (const char* key : {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
       if (n.has(key)) n.fail(key, "a thermal property needs a `heat` section in the scene");
-  if (law == NormalLaw::hertz_viscoelastic && m.damping.restitution > 0 &&
-      m.damping.reference_diameter <= 0)
-    n.fail("restitution", "hertz_viscoelastic derives A from the restitution at a reference "
-                          "pair: also give restitution_diameter [m] (and restitution_speed [m/s])");
-  if (law != NormalLaw::hertz_viscoelastic && m.damping.constant_a >= 0)
-    n.fail("damping_constant", "only the hertz_viscoelastic law takes a damping constant A; "
-                               "give restitution instead");
-  if (law == NormalLaw::linear && m.normal_stiffness <= 0)
-    n.fail("normal_stiffness", "the linear law needs normal_stiffness [N/m] > 0");
   n.finish();
   return m;
 }
@@ -297,12 +264,14 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
     if (!particle_mat[a]) continue;
     const Material& ma   = st.materials[a];
     const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-    if (st.normal != NormalLaw::linear)
-      t_r = std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
+    st.contact.get<NormalRole>().visit([&]<class Normal>() {
+      if constexpr (Normal::rayleigh_limited)
+        t_r = std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
+    });
     auto contact = [&](const Material& mb, double m_star, double r_star) {
-      if (st.normal == NormalLaw::linear)
-        return linear_contact_time(m_star, f_e / (1.0 / ma.normal_stiffness + 1.0 / mb.normal_stiffness));
-      return hertz_contact_time(m_star, r_star, f_e * effective_youngs(ma, mb), ts.max_speed);
+      return st.contact.get<NormalRole>().visit([&]<class Normal>() {
+        return Normal::contact_time(ma, mb, m_star, r_star, ts.max_speed, f_e);
+      });
     };
     for (std::size_t b = 0; b < st.materials.size(); ++b)
       if (particle_mat[b]) {
@@ -340,7 +309,7 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
 /// for particle-particle conduction.
 void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_mat) {
   const auto&      st = scene.settings;
-  const PairTable  pairs(st.materials, st.normal, ConductionOptions{st.heat.radius_exponent});
+  const PairTable  pairs(st.materials, st.contact, ConductionOptions{st.heat.radius_exponent});
   const double     r = 0.5 * scene.time_step.smallest_diameter, v = scene.time_step.max_speed;
   const double     area = 4 * std::numbers::pi * r * r;
   ThermalTimes     tt{INFINITY, INFINITY, INFINITY, INFINITY};
@@ -358,7 +327,7 @@ void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_m
     for (const auto& w : scene.walls) {
       const auto& pw = pairs(a, w.material());
       if (w.thermal.conducts() && pw.conduction > 0)
-        tt.wall = std::min(tt.wall, cap / (pw.conduction * radius(pw.e_star, mass, r)));
+        tt.wall = std::min(tt.wall, cap / contact_conductance(pw.conduction, radius(pw.e_star, mass, r)));
     }
     if (st.heat.convection) {
       const double h = st.heat.ranz_marshall
@@ -424,16 +393,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
 
   // Contact laws first: materials are validated against them.
   if (auto c = root.optional_child("contact")) {
-    const std::string normal = c->choice(
-        "normal", {"hertz_viscoelastic", "hertz_restitution", "linear"}, "hertz_viscoelastic");
-    st.normal  = normal == "hertz_viscoelastic" ? NormalLaw::hertz_viscoelastic
-                 : normal == "hertz_restitution" ? NormalLaw::hertz_restitution
-                                                 : NormalLaw::linear;
-    const std::string rolling =
-        c->choice("rolling", {"none", "constant_torque", "elastic_plastic"}, "none");
-    st.rolling = rolling == "none"              ? RollingLaw::none
-                 : rolling == "constant_torque" ? RollingLaw::constant_torque
-                                                : RollingLaw::elastic_plastic;
+    st.contact              = read_contact_models(*c);
     st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range{0.0, 1.0, true, false});
     c->finish();
   }
@@ -446,7 +406,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     const auto node = mat_node.entry(name);
     if (!node.is_map()) mat_node.fail(name, "a material is a map of properties");
     mats[name] = std::uint16_t(st.materials.size());
-    st.materials.push_back(read_material(node, name, st.normal, st.heat.enabled));
+    st.materials.push_back(read_material(node, name, st.contact, st.heat.enabled));
   }
   if (st.materials.empty()) root.fail("materials", "define at least one material");
 

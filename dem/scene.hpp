@@ -83,7 +83,5 @@ struct DemScene {
 /// Estimated memory of a run [bytes] for n particles.
 [[nodiscard]] double estimate_memory(const DemScene& scene, double n);
 
-[[nodiscard]] const char* to_string(NormalLaw law);
-[[nodiscard]] const char* to_string(RollingLaw law);
 
 } // namespace pulvis::dem

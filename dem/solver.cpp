@@ -9,28 +9,11 @@
 
 namespace pulvis::dem {
 
-AnyContactLaw make_contact_law(NormalLaw normal, RollingLaw rolling) {
-  auto with_rolling = [&]<class N>() -> AnyContactLaw {
-    switch (rolling) {
-    case RollingLaw::none: return ContactLaw<N, NoRolling>{};
-    case RollingLaw::constant_torque: return ContactLaw<N, ConstantTorqueRolling>{};
-    case RollingLaw::elastic_plastic: return ContactLaw<N, ElasticPlasticRolling>{};
-    }
-    return ContactLaw<N, NoRolling>{};
-  };
-  switch (normal) {
-  case NormalLaw::hertz_viscoelastic: return with_rolling.operator()<HertzViscoelastic>();
-  case NormalLaw::hertz_restitution: return with_rolling.operator()<HertzRestitution>();
-  case NormalLaw::linear: return with_rolling.operator()<LinearSpringDashpot>();
-  }
-  return ContactLaw<HertzViscoelastic, NoRolling>{};
-}
-
 Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls)
     : settings_(std::move(settings)), particles_(std::move(particles)), walls_(std::move(walls)),
-      pairs_(settings_.materials, settings_.normal,
+      pairs_(settings_.materials, settings_.contact,
              ConductionOptions{settings_.heat.radius_exponent}),
-      law_(make_contact_law(settings_.normal, settings_.rolling)) {
+      law_(make_contact_law(settings_.contact)) {
   PULVIS_CHECK(settings_.dt > 0, "time step must be positive, got {}", settings_.dt);
   PULVIS_CHECK(settings_.skin > 0, "Verlet skin must be positive, got {}", settings_.skin);
   for (std::size_t i = 0; i < particles_.n_local; ++i)
@@ -60,21 +43,6 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
   }
   rebuild();
   compute_forces();
-}
-
-PairParams Solver::softened(const PairParams& p, double t_mean) {
-  bool         floored = false;
-  const double f       = settings_.heat.stiffness_factor(t_mean, floored);
-  if (floored && !floored_) {
-    floored_    = true;
-    floored_at_ = t_mean;
-  }
-  PairParams q = p;
-  q.e_star *= f;
-  q.g_star *= f;
-  q.k_n *= f;
-  q.k_t *= f;
-  return q;
 }
 
 void Solver::start_motion() {
@@ -128,12 +96,12 @@ void Solver::step() {
   if (settings_.heat.enabled) {
     if (record_) record_->on_step(heat_, p, t_);
     heat_.advance(p, walls_, settings_.heat, dt, ledger_);
-    if (floored_ && !floor_warned_) {
+    if (softening_.floored && !floor_warned_) {
       floor_warned_ = true;
       log_warn("E*(T) reached its floor of {:g} E0* at a contact temperature of {:.2f} K (t = {:.4e} "
                "s): the softening law would give a non-positive modulus above {:.2f} K; contacts "
                "use the floor from here on",
-               settings_.heat.minimum_fraction, floored_at_, t_, settings_.heat.floor_temperature());
+               settings_.heat.minimum_fraction, softening_.floored_at, t_, settings_.heat.floor_temperature());
     }
   }
   if (max_overlap_ > settings_.max_overlap_fraction)
@@ -188,31 +156,23 @@ void Solver::compute_forces() {
   heat_.links.clear();
   heat_.wall_links.clear();
   if (settings_.heat.enabled) heat_.links.reserve(neighbors_.n_pairs());
-  std::visit(
-      [&]<class Law>(const Law&) {
-        if (settings_.heat.enabled) {
-          pair_forces<Law, true>();
-          p.fold_ghost_forces();
-          wall_forces<Law, true>();
-        } else {
-          pair_forces<Law, false>();
-          p.fold_ghost_forces();
-          wall_forces<Law, false>();
-        }
-      },
-      law_);
+  if (settings_.heat.enabled) {
+    pair_forces<true>();
+    p.fold_ghost_forces();
+    std::visit([&]<class Law>(const Law&) { wall_forces<Law, true>(); }, law_);
+  } else {
+    pair_forces<false>();
+    p.fold_ghost_forces();
+    std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
+  }
 }
 
-template <class Law, bool Heat> void Solver::pair_forces() {
-  PairHeat        heat{&settings_.heat, &heat_.links};
-  const PairStats s = dem::pair_forces<Law>(particles_, neighbors_, pairs_, settings_.dt,
-                                            Heat ? &heat : nullptr);
+template <bool Heat> void Solver::pair_forces() {
+  PairHeat        heat{&settings_.heat, &heat_.links, &softening_};
+  const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
+                                       Heat ? &heat : nullptr);
   max_overlap_      = std::max(max_overlap_, s.max_overlap);
   n_contacts_ += s.n_contacts;
-  if (heat.floored && !floored_) {
-    floored_    = true;
-    floored_at_ = heat.floored_at;
-  }
 }
 
 template <class Law, bool Heat> void Solver::wall_forces() {
@@ -294,20 +254,20 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
         const bool   conducts = w.thermal.conducts() && pp.conduction > 0;
         const double t_wall   = conducts ? w.thermal.temperature_at(t_, point) : p.temperature[i];
         PairParams        soft;
-        const PairParams& used = settings_.heat.softening
-                                     ? (soft = softened(pp, 0.5 * (p.temperature[i] + t_wall)))
-                                     : pp;
-        r = Law::evaluate(used, c, *h, dt);
+        const PairParams* used = &pp;
+        if (settings_.heat.softening) {
+          soft = pp;
+          softening_.apply(settings_.heat, soft, 0.5 * (p.temperature[i] + t_wall));
+          used = &soft;
+        }
+        r = Law::evaluate(*used, c, *h, dt);
         if (conducts) {
-          double h = pp.conduction * r.radius;
-          if (w.thermal.conductivity_at) {
-            // 4 a k_p k_w / (k_p + k_w) with the wall's local k_w in place of its material's.
-            const double kp = settings_.materials[p.material[i]].thermal_conductivity;
-            const double km = settings_.materials[mat_w].thermal_conductivity;
-            const double kw = w.thermal.conductivity_at(point);
-            h *= (kw / (kp + kw)) / (km / (kp + km));
-          }
-          heat_.wall_links.push_back({std::uint32_t(i), index, h, t_wall, point});
+          double conductance = contact_conductance(pp.conduction, r.radius);
+          if (w.thermal.conductivity_at)  // the wall's local k_w in place of its material's
+            conductance *= local_wall_factor(settings_.materials[p.material[i]].thermal_conductivity,
+                                   settings_.materials[mat_w].thermal_conductivity,
+                                   w.thermal.conductivity_at(point));
+          heat_.wall_links.push_back({std::uint32_t(i), index, conductance, t_wall, point});
         }
       } else {
         r = Law::evaluate(pp, c, *h, dt);

@@ -11,16 +11,18 @@
 /// Translation and rotation of spheres are both second order; without damping the energy error
 /// is O(dt^2) and bounded (symplectic).
 ///
-/// The contact law is chosen once per scene and resolved at compile time: the solver holds a
-/// std::variant of ContactLaw instantiations and visits it once per step, outside the loops.
+/// The contact law is chosen once per scene and resolved at compile time: the solver holds the
+/// std::variant of the registry's laws (dem/contact/contact_laws.hpp) and visits it once per
+/// step, outside the loops.
 
-#include "dem/contact_law.hpp"
+#include "dem/contact/contact_laws.hpp"
+#include "dem/contact/pair_params.hpp"
+#include "dem/contact/softening.hpp"
 #include "dem/domain.hpp"
 #include "dem/heat.hpp"
 #include "dem/heat_integrator.hpp"
 #include "dem/thermal_replay.hpp"
 #include "dem/neighbor_list.hpp"
-#include "dem/pair_params.hpp"
 #include "dem/particles.hpp"
 #include "dem/wall.hpp"
 
@@ -34,8 +36,7 @@ struct SolverSettings {
   Vec3                  gravity{0, 0, -9.81}; ///< [m/s^2]
   double                dt   = 0;             ///< time step [s]
   double                skin = 0;             ///< Verlet skin [m]
-  NormalLaw             normal  = NormalLaw::hertz_viscoelastic;
-  RollingLaw            rolling = RollingLaw::none;
+  ContactModels         contact;                ///< one model per role (dem/contact/models.hpp)
   std::vector<Material> materials;            ///< particles' and walls' materials
   /// A contact deeper than this fraction of the smaller radius stops the run (instability).
   double max_overlap_fraction = 0.5;
@@ -51,20 +52,6 @@ struct Energies {
   [[nodiscard]] double kinetic() const { return translational + rotational; }
   [[nodiscard]] double total() const { return kinetic() + gravitational + elastic; }
 };
-
-using AnyContactLaw =
-    std::variant<ContactLaw<HertzViscoelastic, NoRolling>,
-                 ContactLaw<HertzViscoelastic, ConstantTorqueRolling>,
-                 ContactLaw<HertzViscoelastic, ElasticPlasticRolling>,
-                 ContactLaw<HertzRestitution, NoRolling>,
-                 ContactLaw<HertzRestitution, ConstantTorqueRolling>,
-                 ContactLaw<HertzRestitution, ElasticPlasticRolling>,
-                 ContactLaw<LinearSpringDashpot, NoRolling>,
-                 ContactLaw<LinearSpringDashpot, ConstantTorqueRolling>,
-                 ContactLaw<LinearSpringDashpot, ElasticPlasticRolling>>;
-
-/// The instantiation for a scene's choice of laws.
-[[nodiscard]] AnyContactLaw make_contact_law(NormalLaw normal, RollingLaw rolling);
 
 class Solver {
 public:
@@ -113,12 +100,10 @@ public:
 private:
   void rebuild();
   void compute_forces();
-  template <class Law, bool Heat> void pair_forces();
+  template <bool Heat> void pair_forces();
   template <class Law, bool Heat> void wall_forces();
   template <class Law, bool Heat, class Geometry>
   void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
-  /// Pair parameters with E*(T) applied (heat with softening).
-  [[nodiscard]] PairParams softened(const PairParams& p, double t_mean);
   void check_state() const;
 
   SolverSettings    settings_;
@@ -137,8 +122,8 @@ private:
   HeatIntegrator    heat_;
   HeatLedger        ledger_;
   ThermalRecord*    record_ = nullptr;
-  bool              floored_ = false, floor_warned_ = false;
-  double            floored_at_ = 0;
+  ContactSoftening  softening_;
+  bool              floor_warned_ = false;
 };
 
 } // namespace pulvis::dem

@@ -3,7 +3,7 @@
 /// @brief A wall: shape, material, prescribed motion, the force and torque it takes, and the
 /// contact history of the particles touching it.
 
-#include "dem/contact_law.hpp"
+#include "dem/contact/contact_state.hpp"
 #include "dem/wall_geometry.hpp"
 #include "dem/wall_motion.hpp"
 

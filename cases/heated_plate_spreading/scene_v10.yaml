@@ -58,7 +58,8 @@ heat:
     width: 20
 
 contact:
-  normal: hertz_viscoelastic       # Brilliantov/Mueller viscoelastic Hertz, as in the chapter
+  normal: hertz       # Brilliantov/Mueller viscoelastic Hertz, as in the chapter
+  damping: viscoelastic
   rolling: elastic_plastic
   # With E0* = 1e4 Pa a stack of two particles higher than the 100 um gap, caught under the
   # blade's lower face, is squeezed far beyond small-strain Hertz before it rolls out (the blade is

@@ -31,7 +31,8 @@ heat:
     width: 20
 
 contact:
-  normal: hertz_viscoelastic
+  normal: hertz
+  damping: viscoelastic
   rolling: elastic_plastic
   max_overlap_fraction: 0.8
 

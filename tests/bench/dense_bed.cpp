@@ -16,7 +16,7 @@
 // --heat also times Pulvis with heat transfer on (conduction only: particles at 300 K, the floor
 // held at 350 K, specific heat 840 J/(kg K), k = 1 W/(m K)), alternating with the runs without
 // heat, and prints `heat cost: +X %` (the extra time per step with heat, best run against best).
-#include "dem/pair_params.hpp"
+#include "dem/contact/pair_params.hpp"
 #include "dem/solver.hpp"
 #include "dem/time_step.hpp"
 
@@ -103,8 +103,8 @@ SolverSettings settings(const Options& o, const Bed& bed, double g, double resti
   s.gravity         = {0, 0, -g};
   s.dt              = time_step(o);
   s.skin            = skin(o);
-  s.normal          = NormalLaw::hertz_restitution;
-  s.rolling         = RollingLaw::none;
+  s.contact        = choose<Hertz, RestitutionDamping>();
+  s.contact.get<RollingRole>() = RollingChoice::of<NoRolling>();
   s.materials       = {material(o.youngs, restitution)};
   return s;
 }
@@ -499,7 +499,7 @@ int main(int argc, char** argv) try {
     for (auto& g : bed.grains) g.v = {u(rng), u(rng), u(rng)};
   }
   const SolverSettings ss = settings(o, bed, kG, kRestitution);
-  const PairParams     pp = PairTable(ss.materials, ss.normal)(0, 0);
+  const PairParams     pp = PairTable(ss.materials, ss.contact)(0, 0);
   const double         e_l = liggghts_restitution(pp.eta);
   double               z_top = 0;
   for (const auto& g : bed.grains) z_top = std::max(z_top, g.x.z + g.r);

@@ -137,7 +137,7 @@ std::filesystem::path write_scene() {
 title: coupling stability estimate
 domain: {lower: [0, 0, 0], upper: [0.6e-3, 0.6e-3, 1.2e-3], periodic: [true, true, false]}
 heat: {contact_radius_exponent: 0.3333}
-contact: {normal: hertz_restitution}
+contact: {normal: hertz, damping: restitution}
 materials:
   powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, friction: 0.3,
            restitution: 0.3, heat_capacity: 1200, thermal_conductivity: 0.24}

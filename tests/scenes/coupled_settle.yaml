@@ -9,7 +9,8 @@ domain:
 heat:
   contact_radius_exponent: 0.3333
 contact:
-  normal: hertz_restitution
+  normal: hertz
+  damping: restitution
 materials:
   powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, friction: 0.3, restitution: 0.3,
            heat_capacity: 1200, thermal_conductivity: 0.24}

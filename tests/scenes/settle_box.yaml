@@ -6,7 +6,8 @@ domain:
   upper: [0.6e-3, 0.6e-3, 1.2e-3]
   periodic: [true, true, false]
 contact:
-  normal: hertz_restitution
+  normal: hertz
+  damping: restitution
 materials:
   powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, friction: 0.3, restitution: 0.3}
   plate:  {density: 7800, youngs_modulus: 2.0e11, poisson_ratio: 0.3, friction: 0.3, restitution: 0.3}

@@ -86,7 +86,7 @@ template <class Law> void check_law(int n_materials) {
     a.damping.reference_diameter = 60e-6;
     mats.push_back(a);
   }
-  const PairTable pairs(mats, Law::normal_type::law);
+  const PairTable pairs(mats, models_of<Law>());
   Domain          dom;
   const double    side = 0.6e-3;
   dom.upper            = {side, side, side};
@@ -123,7 +123,7 @@ template <class Law> void check_law(int n_materials) {
       std::fill(s->torque.begin(), s->torque.end(), Vec3{});
     }
     const std::vector<std::uint8_t> before = list.touching_flags();
-    const PairStats                 got    = pair_forces<Law>(p, list, pairs, dt);
+    const PairStats                 got    = pair_forces(AnyContactLaw{Law{}}, p, list, pairs, dt);
     const PairStats                 want   = reference_pair_forces<Law>(q, lq, pairs, dt);
     ASSERT_EQ(got.n_contacts, want.n_contacts);
     ASSERT_EQ(std::memcmp(&got.max_overlap, &want.max_overlap, sizeof(double)), 0);

@@ -18,19 +18,19 @@ struct Collision {
 };
 
 /// Head-on collision of two free spheres (radii r1, r2) at relative speed v, no gravity.
-Collision collide(NormalLaw law, const Material& m, double r1, double r2, double v, int steps_per_contact = 2000) {
+Collision collide(const ContactModels& law, const Material& m, double r1, double r2, double v, int steps_per_contact = 2000) {
   SolverSettings s;
   s.domain.lower = {-1, -1, -1};
   s.domain.upper = {1, 1, 1};
   s.gravity      = {};
-  s.normal       = law;
+  s.contact      = law;
   s.materials    = {m};
   s.skin         = 0.1 * std::min(r1, r2);
   const double m1 = m.density * 4.0 / 3.0 * M_PI * r1 * r1 * r1;
   const double m2 = m.density * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
   const double ms = m1 * m2 / (m1 + m2), rs = r1 * r2 / (r1 + r2);
   const double es = effective_youngs(m, m);
-  const double tc = law == NormalLaw::linear ? linear_contact_time(ms, 0.5 * m.normal_stiffness)
+  const double tc = law.uses<LinearSpring>() ? linear_contact_time(ms, 0.5 * m.normal_stiffness)
                                              : hertz_contact_time(ms, rs, es, v);
   s.dt = tc / steps_per_contact;
   ParticleStore p;
@@ -76,7 +76,7 @@ TEST(Restitution, ViscoelasticHertzFollowsPade) {
   m.damping.restitution        = 0.8;
   m.damping.reference_speed    = 0.1;
   m.damping.reference_diameter = 60e-6;
-  const PairParams p           = mix(m, m, NormalLaw::hertz_viscoelastic);
+  const PairParams p           = mix(m, m, choose<Hertz, ViscoelasticDamping>());
   for (double ratio : {1.0, 2.0})
     for (double v : {0.01, 0.03, 0.1, 0.3, 1.0}) {
       const double r1 = 30e-6, r2 = 30e-6 * ratio;
@@ -84,7 +84,7 @@ TEST(Restitution, ViscoelasticHertzFollowsPade) {
       const double m2 = m.density * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
       const double expected =
           viscoelastic_restitution(p.a_visc, p.e_star, r1 * r2 / (r1 + r2), m1 * m2 / (m1 + m2), v);
-      const Collision c = collide(NormalLaw::hertz_viscoelastic, m, r1, r2, v);
+      const Collision c = collide(choose<Hertz, ViscoelasticDamping>(), m, r1, r2, v);
       EXPECT_NEAR(c.restitution, expected, 0.01 * expected) << "v = " << v << " ratio " << ratio;
     }
 }
@@ -94,7 +94,7 @@ TEST(Restitution, RestitutionDampingReturnsTarget) {
     Material m            = pa12(1e6);
     m.damping.restitution = e;
     for (double v : {0.05, 0.5}) {
-      const Collision c = collide(NormalLaw::hertz_restitution, m, 30e-6, 45e-6, v);
+      const Collision c = collide(choose<Hertz, RestitutionDamping>(), m, 30e-6, 45e-6, v);
       EXPECT_NEAR(c.restitution, e, 0.01 * e) << "v = " << v;
     }
   }
@@ -104,7 +104,7 @@ TEST(Restitution, LinearReturnsTarget) {
   Material m            = pa12(1e6);
   m.normal_stiffness    = 2.0;
   m.damping.restitution = 0.6;
-  const Collision c     = collide(NormalLaw::linear, m, 30e-6, 30e-6, 0.1);
+  const Collision c     = collide(choose<LinearSpring, RestitutionDamping>(), m, 30e-6, 30e-6, 0.1);
   EXPECT_NEAR(c.restitution, 0.6, 0.006);
 }
 
@@ -113,7 +113,7 @@ TEST(Restitution, ElasticHertzDuration) {
   for (double v : {0.01, 0.1, 1.0}) {
     const double r = 30e-6, mass = m.density * 4.0 / 3.0 * M_PI * r * r * r;
     const double tc = hertz_contact_time(mass / 2, r / 2, effective_youngs(m, m), v);
-    const Collision c = collide(NormalLaw::hertz_viscoelastic, m, r, r, v);
+    const Collision c = collide(choose<Hertz, ViscoelasticDamping>(), m, r, r, v);
     EXPECT_NEAR(c.restitution, 1.0, 1e-4);
     // 2.87 approximates 2 * 1.4716 = 2.9432 * (15/16)^(2/5) = 2.868; exact to 0.1 %.
     EXPECT_NEAR(c.duration, tc, 0.01 * tc) << "v = " << v;

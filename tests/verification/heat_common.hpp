@@ -27,8 +27,8 @@ inline SolverSettings heat_settings(std::vector<Material> materials, double dt, 
   s.domain.lower = {-10, -10, -10};
   s.domain.upper = {10, 10, 10};
   s.gravity      = {0, 0, 0};
-  s.normal       = NormalLaw::hertz_restitution;
-  s.rolling      = RollingLaw::none;
+  s.contact     = choose<Hertz, RestitutionDamping>();
+  s.contact.get<RollingRole>() = RollingChoice::of<NoRolling>();
   s.dt           = dt;
   s.skin         = skin;
   s.heat.enabled = true;

@@ -107,7 +107,7 @@ std::vector<double> run(const Gas& g, double dt, long n_steps, int stride) {
   s.gravity         = {};
   s.dt              = dt;
   s.skin            = 0.2 * kR;
-  s.normal          = NormalLaw::hertz_viscoelastic;
+  s.contact        = choose<Hertz, ViscoelasticDamping>();
   s.materials       = {make_material(kYoungs, kRho, kPoisson, /*friction*/ 0)};
   Solver solver(s, g.p, {});
   EXPECT_EQ(solver.pairs()(0, 0).a_visc, 0.0);

@@ -45,14 +45,14 @@ struct Motion {
   double t_end;
 };
 
-Motion run(double theta, double mu, double mu_r, RollingLaw rolling) {
+Motion run(double theta, double mu, double mu_r, RollingChoice rolling) {
   const Material m = make_material(1e8, kRho, 0.3, mu, mu_r, /*restitution*/ 0.5);
   SolverSettings s;
   s.domain.lower = {-10, -10, -10};
   s.domain.upper = {10, 10, 10};
   s.gravity      = Vec3{std::sin(theta), 0, -std::cos(theta)} * kG;
-  s.normal       = NormalLaw::hertz_restitution;
-  s.rolling      = rolling;
+  s.contact     = choose<Hertz, RestitutionDamping>();
+  s.contact.get<RollingRole>() = rolling;
   s.materials    = {m};
   s.skin         = 0.1 * kR;
   s.dt           = 0.1 * rayleigh_time(kR, kRho, 1e8, 0.3);
@@ -98,10 +98,10 @@ void expect_rest(const Motion& r, double theta, const char* what) {
 TEST(Incline, BlockSticksBelowAndSlidesAboveFriction) {
   // (a) mu = 0.3 (atan 0.3 = 16.7 deg), mu_r = 1 > tan t for all angles used.
   const double mu = 0.3;
-  for (double tdeg : {8.0, 14.0, 16.0}) expect_rest(run(tdeg * deg, mu, 1.0, RollingLaw::constant_torque), tdeg * deg, "block, tan t < mu");
+  for (double tdeg : {8.0, 14.0, 16.0}) expect_rest(run(tdeg * deg, mu, 1.0, RollingChoice::of<ConstantTorqueRolling>()), tdeg * deg, "block, tan t < mu");
   for (double tdeg : {18.0, 22.0, 30.0}) {
     const double t = tdeg * deg;
-    expect_accel(run(t, mu, 1.0, RollingLaw::constant_torque),
+    expect_accel(run(t, mu, 1.0, RollingChoice::of<ConstantTorqueRolling>()),
                  kG * (std::sin(t) - mu * std::cos(t)), "block, tan t > mu: slides", t);
   }
 }
@@ -111,12 +111,12 @@ TEST(Incline, RollsWithoutSlipBelowAndSlipsAboveSevenHalvesMu) {
   const double mu = 0.1;
   for (double tdeg : {5.0, 12.0, 18.0}) {
     const double t = tdeg * deg;
-    expect_accel(run(t, mu, 0, RollingLaw::none), 5.0 / 7.0 * kG * std::sin(t),
+    expect_accel(run(t, mu, 0, RollingChoice::of<NoRolling>()), 5.0 / 7.0 * kG * std::sin(t),
                  "no rolling resistance: rolls", t);
   }
   for (double tdeg : {21.0, 26.0, 35.0}) {
     const double t = tdeg * deg;
-    expect_accel(run(t, mu, 0, RollingLaw::none), kG * (std::sin(t) - mu * std::cos(t)),
+    expect_accel(run(t, mu, 0, RollingChoice::of<NoRolling>()), kG * (std::sin(t) - mu * std::cos(t)),
                  "no rolling resistance: slips", t);
   }
 }
@@ -124,8 +124,8 @@ TEST(Incline, RollsWithoutSlipBelowAndSlipsAboveSevenHalvesMu) {
 TEST(Incline, RollingResistanceThreshold) {
   // (c) mu_r = 0.2 (atan 0.2 = 11.3 deg), mu = 1 (ample: no slip up to well beyond 30 deg).
   const double mu_r = 0.2;
-  for (RollingLaw law : {RollingLaw::constant_torque, RollingLaw::elastic_plastic}) {
-    const char* name = law == RollingLaw::constant_torque ? "constant torque" : "elastic-plastic";
+  for (RollingChoice law : {RollingChoice::of<ConstantTorqueRolling>(), RollingChoice::of<ElasticPlasticRolling>()}) {
+    const char* name = law == RollingChoice::of<ConstantTorqueRolling>() ? "constant torque" : "elastic-plastic";
     for (double tdeg : {4.0, 8.0, 10.5}) expect_rest(run(tdeg * deg, 1.0, mu_r, law), tdeg * deg, name);
     for (double tdeg : {12.5, 16.0, 25.0}) {
       const double t = tdeg * deg;

@@ -62,8 +62,8 @@ Outcome run(const std::vector<WallGeometry>& walls, const Shot& s) {
   st.domain.lower   = {-0.05, -0.05, -0.05};
   st.domain.upper   = {0.05, 0.05, 0.05};
   st.gravity        = {};
-  st.normal         = NormalLaw::hertz_restitution;
-  st.rolling        = RollingLaw::elastic_plastic;
+  st.contact       = choose<Hertz, RestitutionDamping>();
+  st.contact.get<RollingRole>() = RollingChoice::of<ElasticPlasticRolling>();
   st.materials      = {m};
   st.skin           = 0.1 * kR;
   const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;

@@ -62,13 +62,13 @@ Rebound impact(double v_n, double v_t, double restitution, bool linear = false) 
   s.domain.lower = {-1, -1, -1};
   s.domain.upper = {1, 1, 1};
   s.gravity      = {};
-  s.normal       = restitution < 1 ? NormalLaw::hertz_restitution : NormalLaw::hertz_viscoelastic;
+  s.contact      = restitution < 1 ? choose<Hertz, RestitutionDamping>() : choose<Hertz, ViscoelasticDamping>();
   s.materials    = {m};
   s.skin         = 0.05 * kR;
   const double mass = sphere_mass(kR, kRho);
   s.dt = linear ? linear_contact_time(mass, 1e7) / 4000
               : hertz_contact_time(mass, kR, effective_youngs(m, m), v_n) / 400;
-  if (linear) s.normal = NormalLaw::linear;
+  if (linear) s.contact = choose<LinearSpring, RestitutionDamping>();
   ParticleStore p;
   p.add({0, 0, kR * 1.0001}, {v_t, 0, -v_n}, kR, kRho, 0, 0);
   PlaneGeometry floor;
@@ -167,14 +167,14 @@ TEST(Oblique, SlidingStickingTransitionAtTheoreticalIncidence) {
 
 TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
   const Material m = make_material(kYoungs * 1e-3, kRho, 0.3, kMu, 0.05, 0.7);
-  for (RollingLaw rolling : {RollingLaw::none, RollingLaw::constant_torque,
-                             RollingLaw::elastic_plastic}) {
+  for (RollingChoice rolling : {RollingChoice::of<NoRolling>(), RollingChoice::of<ConstantTorqueRolling>(),
+                             RollingChoice::of<ElasticPlasticRolling>()}) {
     SolverSettings s;
     s.domain.lower = {-0.1, -0.1, -0.1};
     s.domain.upper = {0.1, 0.1, 0.1};
     s.gravity      = {};
-    s.normal       = NormalLaw::hertz_restitution;
-    s.rolling      = rolling;
+    s.contact     = choose<Hertz, RestitutionDamping>();
+    s.contact.get<RollingRole>() = rolling;
     s.materials    = {m};
     s.skin         = 0.05 * kR;
     const double r1 = kR, r2 = 1.7 * kR;
@@ -224,7 +224,7 @@ TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
     const auto& q = solver.particles();
     w_change      = norm(q.omega[index_of(q, 0)] - Vec3{300, -100, 500});
     EXPECT_GT(w_change, 10.0);
-    std::printf("rolling %d: |dP|/scale %.2e, |dL|/scale %.2e, spin change %.1f rad/s\n",
-                int(rolling), norm(pk - p0) / ps, norm(lk - l0) / ls, w_change);
+    std::printf("rolling %s: |dP|/scale %.2e, |dL|/scale %.2e, spin change %.1f rad/s\n",
+                std::string(rolling.name()).c_str(), norm(pk - p0) / ps, norm(lk - l0) / ls, w_change);
   }
 }

@@ -108,8 +108,8 @@ SolverSettings settings(const Scene& s, const Vec3& lower) {
   st.gravity         = {};
   st.dt              = s.dt;
   st.skin            = 0.1 * kR;  // small: many rebuilds, so contact history is carried often
-  st.normal          = NormalLaw::hertz_restitution;
-  st.rolling         = RollingLaw::elastic_plastic;
+  st.contact        = choose<Hertz, RestitutionDamping>();
+  st.contact.get<RollingRole>() = RollingChoice::of<ElasticPlasticRolling>();
   st.materials       = {gas_material()};
   return st;
 }

@@ -1,0 +1,56 @@
+#include "dem/contact/contact_scene.hpp"
+
+#include <fmt/format.h>
+
+#include <set>
+#include <string>
+
+namespace pulvis::dem {
+
+ContactModels read_contact_models(const SceneNode& contact) {
+  ContactModels models;
+  for_each_type(ContactRoles{}, [&]<class Role>() {
+    using Choice           = RoleChoice<Role>;
+    const std::string name = contact.choice(std::string(Role::key), Choice::name_strings(),
+                                            std::string(Choice{}.name()));
+    models.get<Role>()     = *Choice::parse(name);
+  });
+  try {
+    (void)make_contact_law(models);
+  } catch (const Error& e) {
+    contact.fail("", e.what());
+  }
+  return models;
+}
+
+void read_model_keys(const SceneNode& n, const ContactModels& models, Material& m) {
+  std::set<std::string_view> chosen;
+  models.for_each_chosen([&]<class Role, class M>() {
+    if constexpr (requires { M::material_keys; })
+      for (const MaterialKey& key : M::material_keys) {
+        chosen.insert(key.name);
+        const std::string k(key.name);
+        if (key.field)
+          key.field(m) = n.number(k, key.field(m), key.range);
+        else if (n.has(k))
+          m.properties[k] = n.number(k, key.range);
+      }
+  });
+  // A key of a model the scene did not choose would be ignored: refuse it, naming the models.
+  for_each_type(ContactRoles{}, [&]<class Role>() {
+    for_each_type(typename Role::models{}, [&]<class M>() {
+      if constexpr (requires { M::material_keys; })
+        for (const MaterialKey& key : M::material_keys)
+          if (!chosen.contains(key.name) && n.has(std::string(key.name)))
+            n.fail(std::string(key.name),
+                   fmt::format("is read by `{}: {}` ({}); this scene uses `{}: {}` (contact.{})",
+                               Role::key, M::name, key.description, Role::key,
+                               models.get<Role>().name(), Role::key));
+    });
+  });
+  models.for_each_chosen([&]<class Role, class M>() {
+    if constexpr (requires { M::check_material(n, m); }) M::check_material(n, m);
+  });
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,75 @@
+#pragma once
+/// @file contact_state.hpp
+/// @brief What every contact model sees and returns: the geometry and kinematics of one contact,
+/// its history, and the intermediate and final results of the roles.
+///
+/// Conventions: n points from j to i; the overlap xi > 0; xi_dot = d xi/dt > 0 while approaching;
+/// a wall is partner j with infinite mass and inertia (arm_j = 0, inv_inertia_sum = 1/I_i).
+
+#include "base/vec3.hpp"
+
+#include <cmath>
+
+namespace pulvis::dem {
+
+/// Geometry and kinematics of one contact, seen from particle i (partner j, or a wall).
+struct ContactState {
+  Vec3   n;                   ///< unit normal pointing from j to i
+  double overlap = 0;         ///< xi > 0 [m]
+  double r_star  = 0;         ///< reduced radius [m]
+  double m_star  = 0;         ///< reduced mass [kg]
+  double arm_i   = 0;         ///< distance from centre of i to the contact point [m]
+  double arm_j   = 0;         ///< same for j (0 for a wall)
+  Vec3   v_rel;               ///< velocity of i relative to j at the contact point [m/s]
+  Vec3   omega_rel;           ///< w_i - w_j [rad/s]
+  double inv_inertia_sum = 0; ///< 1/I_i + 1/I_j [1/(kg m^2)] (1/I_i for a wall)
+};
+
+/// History of one contact, one entry per role that keeps one (zero while unused).
+struct ContactHistory {
+  Vec3   spring;    ///< tangential spring s [m]
+  Vec3   rolling;   ///< elastic-plastic rolling torque [N m]
+  double twist = 0; ///< twisting spring: relative spin angle about n [rad]
+};
+
+/// The elastic part of the normal force (the normal role's result).
+struct ElasticForce {
+  double force     = 0; ///< F_el [N] (may be < 0 before the clip)
+  double stiffness = 0; ///< tangent stiffness k = dF_el/dxi [N/m]
+  double k_t       = 0; ///< tangential stiffness [N/m]
+  double radius    = 0; ///< contact radius a [m]
+};
+
+/// Normal force and the stiffness and damping the other roles derive from it.
+struct NormalForce {
+  double force     = 0; ///< F_n >= 0 [N]
+  double stiffness = 0; ///< tangent stiffness dF_el/dxi [N/m]
+  double k_t       = 0; ///< tangential stiffness [N/m]
+  double gamma_t   = 0; ///< tangential damping [N s/m]
+  double radius    = 0; ///< contact radius a [m]
+};
+
+/// What a contact does to i (j receives -force and torque_j).
+struct ContactResult {
+  Vec3   force;      ///< on i [N]
+  Vec3   torque_i;   ///< on i [N m]
+  Vec3   torque_j;   ///< on j [N m]
+  double normal = 0; ///< |F_n| >= 0 [N]
+  double radius = 0; ///< contact radius a [m], for conduction
+};
+
+/// h rotated into the plane normal to the unit n, keeping its length (zero stays zero). Branch
+/// free: if h or its projection is zero the projection is returned unscaled (Luding, Granul.
+/// Matter 10, 235 (2008), eq. 17).
+[[nodiscard]] inline Vec3 rotate_into_plane(const Vec3& h, const Vec3& n) {
+  const double len2 = norm2(h);
+  const Vec3   t    = h - n * dot(h, n);
+  const double now2 = norm2(t);
+  const bool   keep = (len2 > 0) & (now2 > 0);
+  return select(len2 > 0, t, h) * (keep ? std::sqrt(len2 / (now2 > 0 ? now2 : 1.0)) : 1.0);
+}
+
+/// max(0, x) as std::max(0.0, x) gives it (NaN gives 0), as a select.
+[[nodiscard]] inline double clip_at_zero(double x) { return 0.0 < x ? x : 0.0; }
+
+} // namespace pulvis::dem
