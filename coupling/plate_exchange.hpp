@@ -32,8 +32,8 @@
 /// Only the coupling layer sees both models.
 
 #include "coupling/coupling_options.hpp"
-#include "dem/solver.hpp"
-#include "dem/thermal_replay.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/heat/thermal_replay.hpp"
 #include "fem/substrate.hpp"
 
 #include <vector>

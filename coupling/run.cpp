@@ -3,9 +3,9 @@
 
 #include "coupling/series.hpp"
 
-#include "dem/insertion.hpp"
-#include "dem/packing.hpp"
-#include "dem/vtk_output.hpp"
+#include "dem/io/insertion.hpp"
+#include "dem/analysis/packing.hpp"
+#include "dem/io/vtk_output.hpp"
 
 #ifdef PULVIS_HAVE_DEALII
 #include "coupling/plate_exchange.hpp"

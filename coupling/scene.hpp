@@ -3,7 +3,7 @@
 /// @brief A whole scene file: the DEM sections now, the substrate and coupling sections later.
 
 #include "coupling/coupling_options.hpp"
-#include "dem/scene.hpp"
+#include "dem/io/scene.hpp"
 
 #include "base/scene_node.hpp"
 
@@ -17,7 +17,7 @@
 
 namespace pulvis::coupling {
 
-/// `analysis.packing`: the packing density of the final layer along x (dem/packing.hpp).
+/// `analysis.packing`: the packing density of the final layer along x (dem/analysis/packing.hpp).
 struct PackingSettings {
   double x0 = 0, x1 = 0; ///< [m]
   int    bins   = 20;

@@ -1,7 +1,7 @@
 #include "coupling/stability.hpp"
 
 #include "dem/contact/pair_params.hpp"
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include "base/error.hpp"
 #include "base/log.hpp"

@@ -5,7 +5,7 @@
 /// material keys the chosen models declare (MaterialKey).
 
 #include "dem/contact/contact_laws.hpp"
-#include "dem/material.hpp"
+#include "dem/contact/material.hpp"
 
 #include "base/scene_node.hpp"
 

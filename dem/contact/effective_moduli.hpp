@@ -4,7 +4,7 @@
 ///   1/E* = (1 - nu_1^2)/E_1 + (1 - nu_2^2)/E_2,
 ///   1/G* = 2(2 - nu_1)(1 + nu_1)/E_1 + 2(2 - nu_2)(1 + nu_2)/E_2.
 
-#include "dem/material.hpp"
+#include "dem/contact/material.hpp"
 
 namespace pulvis::dem {
 

@@ -6,7 +6,7 @@
 /// The scene reader reads the keys of the models a scene chose (and refuses the keys of models it
 /// did not choose, naming the model that would read them); docs/scene-format.md lists them.
 
-#include "dem/material.hpp"
+#include "dem/contact/material.hpp"
 
 #include "base/scene_node.hpp"
 

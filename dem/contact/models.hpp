@@ -3,20 +3,12 @@
 /// @brief The registry: every contact model, by role. This list is the one place a model is
 /// registered; the dispatch, the pair-kernel instantiations, the YAML values accepted under
 /// `contact:`, their error messages, to_string and the `pulvis check` report all follow from it
-/// (contact_laws.hpp). To add a model: write its file (docs/developing.md), include it here and
-/// add it to its role's list. The first model of a list is the role's default.
+/// (contact_laws.hpp). To add a model: write its file in dem/contact/models/ (docs/developing.md)
+/// and add it to its role's list here. The first model of a list is the role's default.
 
-#include "dem/contact/constant_torque_rolling.hpp"
-#include "dem/contact/coulomb_spring.hpp"
-#include "dem/contact/elastic_plastic_rolling.hpp"
-#include "dem/contact/hertz.hpp"
-#include "dem/contact/linear_spring.hpp"
 #include "dem/contact/model_list.hpp"
-#include "dem/contact/no_rolling.hpp"
-#include "dem/contact/no_twisting.hpp"
-#include "dem/contact/restitution_damping.hpp"
-#include "dem/contact/twisting_friction.hpp"
-#include "dem/contact/viscoelastic_damping.hpp"
+// Every header of dem/contact/models/, listed by dem/contact/CMakeLists.txt at configure time.
+#include "dem/contact/model_headers.hpp"
 
 #include <string_view>
 

@@ -11,7 +11,7 @@
 
 #include "dem/contact/conduction.hpp"
 #include "dem/contact/contact_laws.hpp"
-#include "dem/material.hpp"
+#include "dem/contact/material.hpp"
 
 #include <cstddef>
 #include <vector>

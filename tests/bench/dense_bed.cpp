@@ -17,8 +17,8 @@
 // held at 350 K, specific heat 840 J/(kg K), k = 1 W/(m K)), alternating with the runs without
 // heat, and prints `heat cost: +X %` (the extra time per step with heat, best run against best).
 #include "dem/contact/pair_params.hpp"
-#include "dem/solver.hpp"
-#include "dem/time_step.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -12,7 +12,7 @@
 // 10-12 windows the flow has converged to < 2e-9 (checked: the last two windows agree to 1e-8).
 //
 // The model's answer, continuum: the contact's constriction on both sides, 1/(4 a k_p) +
-// 1/(4 a k_w) = 1/H (the conductance law of dem/heat.hpp, a = sqrt(R xi)), in series with what the
+// 1/(4 a k_w) = 1/H (the conductance law of dem/heat/heat.hpp, a = sqrt(R xi)), in series with what the
 // finite plate adds to a half-space, R_box (box_resistance(), a lattice sum; -0.96 K/W here
 // against 1/H = 988 K/W):
 //     Q_ref = (T_p - T_0) / (1/H + R_box).

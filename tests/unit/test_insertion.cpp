@@ -1,8 +1,8 @@
 // Size distributions and insertion: sampled sizes follow the distribution (statistical tolerances
 // from the sample size), cuts hold, region fills place the requested amount without overlaps
 // (periodic images and walls included).
-#include "dem/insertion.hpp"
-#include "dem/size_distribution.hpp"
+#include "dem/io/insertion.hpp"
+#include "dem/particles/size_distribution.hpp"
 
 #include "base/error.hpp"
 

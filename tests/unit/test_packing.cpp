@@ -1,11 +1,11 @@
-// Packing density of a layer (dem/packing.hpp) against exact geometry.
+// Packing density of a layer (dem/analysis/packing.hpp) against exact geometry.
 // - A sphere's volume clipped to a slab: whole (4/3 pi r^3), cut at its centre (half), a cap of
 //   height h (pi h^2 (3r - h)/3), outside (0).
 // - A simple cubic monolayer (spacing 2r, the slab of height 2r centred on the spheres) has the
 //   solid fraction pi/6 in every bin; with the slab half as high and on the centres it is the
 //   fraction of a half-sphere in a half-cell, pi/6 again; shifted to hold only caps of height r/2
 //   the fraction is that cap's volume over the cell's. All to round-off (1e-12).
-#include "dem/packing.hpp"
+#include "dem/analysis/packing.hpp"
 
 #include <gtest/gtest.h>
 

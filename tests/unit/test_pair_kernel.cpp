@@ -1,12 +1,12 @@
-// The blocked, vectorised pair kernel (dem/pair_kernel.*) against the plain scalar loop it
+// The blocked, vectorised pair kernel (dem/engine/pair_kernel.*) against the plain scalar loop it
 // replaced: forces, torques, histories, touching flags and statistics must agree bit for bit, for
 // every contact law, with one material (uniform blocks) and two (mixed blocks), while contacts
 // open and close. (The reference calls the same ContactLaw::evaluate; that the branch-free laws
 // match the branched ones of 108f0c8 was checked against that build, bit for bit, see
 // docs/performance.md.)
-#include "dem/pair_kernel.hpp"
-#include "dem/solver.hpp"
-#include "dem/time_step.hpp"
+#include "dem/engine/pair_kernel.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

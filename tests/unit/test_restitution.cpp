@@ -1,8 +1,8 @@
 // Restitution of single collisions against theory: the Padé form for viscoelastic Hertz, the
 // prescribed target for restitution-based damping, and the Hertz contact duration.
-#include "dem/restitution.hpp"
-#include "dem/solver.hpp"
-#include "dem/time_step.hpp"
+#include "dem/contact/restitution.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // STL input: ASCII and binary files written at test time and read back (triangle and vertex
 // counts after merging, scale and offset, bounding box, degenerate triangles dropped), and the
 // errors on malformed, truncated, empty or missing files.
-#include "dem/mesh_geometry.hpp"
-#include "dem/wall_geometry.hpp"
+#include "dem/walls/mesh_geometry.hpp"
+#include "dem/walls/wall_geometry.hpp"
 
 #include "base/error.hpp"
 

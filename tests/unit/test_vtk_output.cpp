@@ -1,6 +1,6 @@
 // ParaView output: particles and walls written as .vtp frames and .pvd collections, read back
 // with VTK's own readers; the generated ParaView script must at least be valid Python.
-#include "dem/vtk_output.hpp"
+#include "dem/io/vtk_output.hpp"
 
 #include "base/error.hpp"
 

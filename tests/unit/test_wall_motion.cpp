@@ -1,6 +1,6 @@
 // Wall motion: the reported velocities are the time derivatives of the poses (checked by central
 // differences), superposition adds up, and start/stop and lowering depth hold.
-#include "dem/wall_motion.hpp"
+#include "dem/walls/wall_motion.hpp"
 
 #include <gtest/gtest.h>
 

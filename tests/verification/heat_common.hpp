@@ -2,8 +2,8 @@
 // Helpers shared by the thermal verification tests (tests/verification/test_heat_*.cpp).
 #include "verification_common.hpp"
 
-#include "dem/heat.hpp"
-#include "dem/time_step.hpp"
+#include "dem/heat/heat.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <cmath>
 #include <random>

@@ -34,7 +34,7 @@
 //       below half the largest error of the first quarter, at each of the three steps.
 #include "verification_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

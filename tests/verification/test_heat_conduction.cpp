@@ -26,7 +26,7 @@
 // so sum C T drifts like sqrt(steps) 1e-16: 1e-13 is allowed.
 #include "heat_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Thermal replay (dem/thermal_replay.hpp), the basis of the implicit coupling.
+// Thermal replay (dem/heat/thermal_replay.hpp), the basis of the implicit coupling.
 //
 // A jostling bed with random temperatures over a floor whose temperature comes from a callback
 // (as a coupled substrate's does); the top layer is thrown out of the domain during the window, so
@@ -13,7 +13,7 @@
 //    ledger still closes (imbalance <= 1e-12).
 #include "heat_common.hpp"
 
-#include "dem/thermal_replay.hpp"
+#include "dem/heat/thermal_replay.hpp"
 
 #include <gtest/gtest.h>
 

@@ -17,7 +17,7 @@
 //     loads 3 m g, 2 m g, m g, within 1 % (the residual of the damped settling).
 #include "heat_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

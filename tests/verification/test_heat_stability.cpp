@@ -16,7 +16,7 @@
 // test_heat_conduction).
 #include "heat_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

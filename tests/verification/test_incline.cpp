@@ -22,7 +22,7 @@
 // settles at dt F R / I, a creep speed 2.5 g sin t dt, i.e. 2.5 dt / T of g sin t T).
 #include "verification_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,9 +5,9 @@
 // rebounds like BoxGeometry on faces, edges and corners; a concave crease (floor and wall in one
 // mesh) gives exactly two contacts, each the plane's. Friction, the tangential spring and elastic-
 // plastic rolling resistance are active, so the contact history must carry over as well.
-#include "dem/solver.hpp"
-#include "dem/time_step.hpp"
-#include "dem/wall_geometry.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/contact/time_step.hpp"
+#include "dem/walls/wall_geometry.hpp"
 
 #include <gtest/gtest.h>
 

@@ -25,7 +25,7 @@
 // scales sum m|v| and sum |m r x v| + |I w|; we allow 1e-12 over the whole collision.
 #include "verification_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -23,7 +23,7 @@
 //   forces and torques agree to round-off (relative ~eps L / overlap ~1e-12; we allow 1e-9).
 #include "verification_common.hpp"
 
-#include "dem/time_step.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Twisting friction (dem/contact/twisting_friction.hpp): a sphere resting on a plane and spinning
+// Twisting friction (dem/contact/models/twisting_friction.hpp): a sphere resting on a plane and spinning
 // about the vertical.
 //
 // The contact carries F_n = m g over a Hertz circle of radius a = sqrt(R xi), xi the static
@@ -13,8 +13,8 @@
 // Without the model (twisting: none, the default) the spin is not resisted at all.
 #include "verification_common.hpp"
 
-#include "dem/scene.hpp"
-#include "dem/time_step.hpp"
+#include "dem/io/scene.hpp"
+#include "dem/contact/time_step.hpp"
 
 #include "base/error.hpp"
 #include "base/scene_node.hpp"

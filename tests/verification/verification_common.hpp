@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the verification tests (tests/verification/test_*.cpp).
-#include "dem/solver.hpp"
+#include "dem/engine/solver.hpp"
 
 #include <cmath>
 #include <cstdint>

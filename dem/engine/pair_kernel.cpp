@@ -1,0 +1,266 @@
+/// @file pair_kernel.cpp
+/// @brief The blocked, vectorised particle-particle contact kernel (design: pair_kernel.hpp).
+///
+/// Built with -fno-math-errno -fno-trapping-math -ffp-contract=off (dem/CMakeLists.txt): sqrt
+/// without the errno branch, no exceptions assumed from the selected-away lanes, no fused
+/// multiply-add. NaN and Inf still propagate as IEEE says (this is not -ffast-math).
+///
+/// Why no `#pragma omp simd`: with it GCC 12 privatises the Vec3 temporaries into per-lane arrays
+/// whose loads it then will not if-convert; the plain loop over the block's own arrays vectorises
+/// (check with -fopt-info-vec: "loop vectorized" at the loop of evaluate_block).
+
+#include "dem/engine/pair_kernel.hpp"
+
+#include "dem/contact/conduction.hpp"
+#include "dem/contact/contact_law.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace pulvis::dem {
+namespace {
+
+// evaluate_block is compiled three times on x86-64 (AVX-512, AVX2, generic) and the loader picks
+// the best the CPU has. A build that already targets AVX2 (PULVIS_NATIVE) needs no clones;
+// -DPULVIS_NO_SIMD_CLONES keeps only the build's own target (to test the SSE2 path).
+// flatten: the law must be inlined whole into the loop, or the loop cannot be vectorised.
+#if defined(__x86_64__) && !defined(__AVX2__) && !defined(PULVIS_NO_SIMD_CLONES)
+#define PULVIS_SIMD_CLONES __attribute__((flatten, target_clones("avx512f", "avx2", "default")))
+#else
+#define PULVIS_SIMD_CLONES __attribute__((flatten))
+#endif
+
+/// A block of touching contacts, structure of arrays (about 24 KB, on the stack: stays in L1).
+struct ContactBlock {
+  static constexpr std::size_t kSize = 64;
+  /// Pass 1 appends without a branch: it always writes slot n, then counts it if it touches.
+  static constexpr std::size_t kSlots = kSize + 1;
+
+  std::size_t n = 0;
+  // Pass 1: the pair and its separation.
+  std::uint32_t k[kSlots], i[kSlots], j[kSlots];
+  double        dx[kSlots], dy[kSlots], dz[kSlots], d2[kSlots];
+  // Pass 2 inputs, gathered from the particles and the list.
+  double ri[kSize], rj[kSize];         // radii
+  double mi[kSize], mj[kSize];         // 1/m
+  double ii[kSize], ij[kSize];         // 1/I
+  double dvx[kSize], dvy[kSize], dvz[kSize]; // v_i - v_j
+  double wix[kSize], wiy[kSize], wiz[kSize]; // omega_i
+  double wjx[kSize], wjy[kSize], wjz[kSize]; // omega_j
+  double sx[kSize], sy[kSize], sz[kSize];    // tangential spring, in and out
+  double mx[kSize], my[kSize], mz[kSize];    // rolling torque history, in and out (if the law has one)
+  double tw[kSize];                          // twist history, in and out (if the law has one)
+  PairParams prm[kSize];                     // only filled when the block mixes material pairs
+  // Pass 2 outputs.
+  double fx[kSize], fy[kSize], fz[kSize];    // force on i
+  double tix[kSize], tiy[kSize], tiz[kSize]; // torque on i
+  double tjx[kSize], tjy[kSize], tjz[kSize]; // torque on j
+  double ovf[kSize];                         // overlap / smaller radius
+  double rad[kSize];                         // contact radius a, for conduction
+};
+
+/// Pass 2b: the contact law on every contact of the block, one SIMD lane per contact.
+/// kUniform: all contacts of the block have the parameters `uniform` (one material pair).
+template <class Law, bool kUniform>
+PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform, double dt) {
+  constexpr bool    kRollingHistory = Law::rolling_type::history;
+  constexpr bool    kTwist          = Law::twisting_type::active;
+  const std::size_t n               = b.n;
+  for (std::size_t c = 0; c < n; ++c) {
+    const PairParams& pp = kUniform ? uniform : b.prm[c];
+    // Geometry and kinematics of the contact, seen from i.
+    const Vec3   d{b.dx[c], b.dy[c], b.dz[c]};
+    const double ri = b.ri[c], rj = b.rj[c];
+    const double rsum     = ri + rj;
+    const double dist     = std::sqrt(b.d2[c]);
+    const double inv_rsum = 1.0 / rsum;
+    const Vec3   wi{b.wix[c], b.wiy[c], b.wiz[c]};
+    const Vec3   wj{b.wjx[c], b.wjy[c], b.wjz[c]};
+    ContactState s;
+    s.n       = select(dist > 0, d * (1.0 / (dist > 0 ? dist : 1.0)), Vec3{0, 0, 1});
+    s.overlap = rsum - dist;
+    s.r_star  = ri * rj * inv_rsum;
+    s.m_star  = 1.0 / (b.mi[c] + b.mj[c]);
+    s.arm_i   = ri * (1 - s.overlap * inv_rsum);
+    s.arm_j   = rj * (1 - s.overlap * inv_rsum);
+    s.v_rel   = Vec3{b.dvx[c], b.dvy[c], b.dvz[c]} - cross(wi * s.arm_i + wj * s.arm_j, s.n);
+    s.omega_rel       = wi - wj;
+    s.inv_inertia_sum = b.ii[c] + b.ij[c];
+
+    // ---- per-contact law: force, torques, history (add further per-contact physics here) ----
+    ContactHistory h;
+    h.spring = {b.sx[c], b.sy[c], b.sz[c]};
+    if constexpr (kRollingHistory) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+    if constexpr (kTwist) h.twist = b.tw[c];
+    const ContactResult r = Law::evaluate(pp, s, h, dt);
+    // ---- end of the per-contact law ----
+
+    b.fx[c] = r.force.x, b.fy[c] = r.force.y, b.fz[c] = r.force.z;
+    b.tix[c] = r.torque_i.x, b.tiy[c] = r.torque_i.y, b.tiz[c] = r.torque_i.z;
+    b.tjx[c] = r.torque_j.x, b.tjy[c] = r.torque_j.y, b.tjz[c] = r.torque_j.z;
+    b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
+    if constexpr (kRollingHistory) b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
+    if constexpr (kTwist) b.tw[c] = h.twist;
+    b.ovf[c] = s.overlap / (rj < ri ? rj : ri);
+    b.rad[c] = r.radius;
+  }
+}
+
+/// Passes 2 and 3 for one block; owns the running sums of the current particle i.
+template <class Law> class BlockRunner {
+public:
+  BlockRunner(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
+              PairHeat* heat)
+      : p_(p), list_(list), pairs_(pairs), dt_(dt), heat_(heat),
+        soften_(heat && heat->settings->softening) {}
+
+  ContactBlock block;
+  PairStats    stats;
+
+  void flush() {
+    gather();
+    if (uniform_)
+      evaluate_block<Law, true>(block, *first_, dt_);
+    else
+      evaluate_block<Law, false>(block, *first_, dt_);
+    scatter();
+    block.n = 0;
+  }
+
+  /// Adds the sums of the last particle (call once, after the last flush).
+  void finish() {
+    if (cur_ != kNone) {
+      p_.force[cur_] += fi_;
+      p_.torque[cur_] += ti_;
+    }
+  }
+
+private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  /// Pass 2a: partner state and histories into the block's arrays.
+  void gather() {
+    ContactBlock& b = block;
+    first_          = &pairs_(p_.material[b.i[0]], p_.material[b.j[0]]);
+    bool same       = true;
+    for (std::size_t c = 0; c < b.n; ++c) {
+      const std::uint32_t i = b.i[c], j = b.j[c];
+      b.ri[c] = p_.radius[i], b.rj[c] = p_.radius[j];
+      b.mi[c] = p_.inv_mass[i], b.mj[c] = p_.inv_mass[j];
+      b.ii[c] = p_.inv_inertia[i], b.ij[c] = p_.inv_inertia[j];
+      const Vec3 dv = p_.v[i] - p_.v[j];
+      b.dvx[c] = dv.x, b.dvy[c] = dv.y, b.dvz[c] = dv.z;
+      const Vec3 wi = p_.omega[i], wj = p_.omega[j];
+      b.wix[c] = wi.x, b.wiy[c] = wi.y, b.wiz[c] = wi.z;
+      b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
+      const ContactHistory& h = list_.history(b.k[c]);
+      b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
+      if constexpr (Law::rolling_type::history)
+        b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
+      if constexpr (Law::twisting_type::active) b.tw[c] = h.twist;
+      const PairParams* pp = &pairs_(p_.material[i], p_.material[j]);
+      same                 = same && pp == first_;
+      prm_[c]              = pp;
+    }
+    uniform_ = same && !soften_;
+    if (!uniform_)
+      for (std::size_t c = 0; c < b.n; ++c) b.prm[c] = *prm_[c];
+    if (soften_)  // E*(T_ij) at the contact's mean temperature, floored (heat.hpp)
+      for (std::size_t c = 0; c < b.n; ++c)
+        heat_->softening->apply(*heat_->settings, b.prm[c],
+                                0.5 * (p_.temperature[b.i[c]] + p_.temperature[b.j[c]]));
+  }
+
+  /// Pass 3: forces and torques to i and j, histories back to the list. i's own sums are kept
+  /// apart and added when the next particle starts, as the scalar loop did.
+  void scatter() {
+    const ContactBlock& b = block;
+    for (std::size_t c = 0; c < b.n; ++c) {
+      const std::uint32_t i = b.i[c], j = b.j[c];
+      if (i != cur_) {
+        finish();
+        cur_ = i;
+        fi_ = ti_ = Vec3{};
+      }
+      const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
+      fi_ += f;
+      ti_ += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+      p_.force[j] -= f;
+      p_.torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
+      ContactHistory& h = list_.history(b.k[c]);
+      h.spring          = {b.sx[c], b.sy[c], b.sz[c]};
+      if constexpr (Law::rolling_type::history) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+      if constexpr (Law::twisting_type::active) h.twist = b.tw[c];
+      stats.max_overlap = std::max(stats.max_overlap, b.ovf[c]);
+      if (heat_ && prm_[c]->conduction > 0)
+        heat_->links->push_back({i, p_.owner(j), contact_conductance(prm_[c]->conduction, b.rad[c])});
+    }
+    stats.n_contacts += b.n;
+  }
+
+  ParticleStore&   p_;
+  NeighborList&    list_;
+  const PairTable& pairs_;
+  double           dt_;
+  PairHeat*        heat_;
+  bool             soften_;
+  const PairParams* prm_[ContactBlock::kSize];
+  const PairParams* first_  = nullptr; // parameters of the block's first contact
+  bool              uniform_ = true;    // all contacts of the block have *first_
+  std::uint32_t    cur_     = kNone;
+  Vec3             fi_, ti_;
+};
+
+template <class Law>
+PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
+                         PairHeat* heat) {
+  BlockRunner<Law> run(p, list, pairs, dt, heat);
+  ContactBlock&    b = run.block;
+  // Pass 1: collect the touching pairs. Raw pointers and a local count: the flag stores are
+  // char stores, which could alias anything, and would force reloads of members and vectors.
+  const Vec3*          x        = p.x.data();
+  const double*        radius   = p.radius.data();
+  const std::uint32_t* offsets  = list.offsets().data();
+  const std::uint32_t* partner  = list.partners().data();
+  std::uint8_t*        touching = list.touching_flags().data();
+  ContactHistory*      history  = list.histories().data();
+  std::size_t          n        = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const Vec3   xi = x[i];
+    const double ri = radius[i];
+    for (std::uint32_t k = offsets[i], end = offsets[i + 1]; k < end; ++k) {
+      const std::uint32_t j     = partner[k];
+      const Vec3          d     = xi - x[j];
+      const double        rsum  = ri + radius[j];
+      const double        d2    = norm2(d);
+      const std::uint8_t  touch = !(d2 >= rsum * rsum);
+      if (touch != touching[k]) { // the contact starts, or it ends and forgets its history
+        touching[k] = touch;
+        if (!touch) history[k] = ContactHistory{};
+      }
+      b.k[n] = k, b.i[n] = std::uint32_t(i), b.j[n] = j;
+      b.dx[n] = d.x, b.dy[n] = d.y, b.dz[n] = d.z, b.d2[n] = d2;
+      n += touch;
+      if (n == ContactBlock::kSize) {
+        b.n = n;
+        run.flush();
+        n = 0;
+      }
+    }
+  }
+  b.n = n;
+  if (n > 0) run.flush();
+  run.finish();
+  return run.stats;
+}
+
+} // namespace
+
+PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
+                      const PairTable& pairs, double dt, PairHeat* heat) {
+  return std::visit(
+      [&]<class Law>(const Law&) { return pair_forces_of<Law>(p, list, pairs, dt, heat); }, law);
+}
+
+} // namespace pulvis::dem

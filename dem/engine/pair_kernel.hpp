@@ -1,0 +1,70 @@
+#pragma once
+/// @file pair_kernel.hpp
+/// @brief The particle-particle contact forces of one step, computed in blocks of contacts so that
+/// the contact law runs in SIMD lanes.
+///
+/// The scalar loop (one listed pair at a time: distance, "touching?" branch, contact law) is bound
+/// by the latency of its sqrt and divisions, and about half of the listed pairs touch, so the
+/// branch is unpredictable. The kernel therefore works in three passes over blocks of
+/// ContactBlock::kSize touching contacts:
+///
+///  1. collect (scalar, branch-free append): for each owned i and each listed pair k = (i, j),
+///     the distance; a touching pair is appended to the block (k, i, j, d = x_i - x_j, |d|^2).
+///     A pair that stopped touching gets its history cleared here (rare, so well predicted).
+///  2. evaluate (vectorised): gather the partners' state and the histories into the block's
+///     arrays (structure of arrays), then one loop over the block computes the contact geometry
+///     and calls the law's `ContactLaw::evaluate`, the same function the walls use. The laws in
+///     contact_law.hpp are written without branches (selects), so GCC 12 vectorises the whole
+///     loop (pair_kernel.cpp is built with -fno-math-errno -fno-trapping-math so that sqrt and
+///     the guarded divisions need no branch). On x86-64 the function is cloned for AVX-512 and
+///     AVX2 and the loader picks the best the CPU has (`target_clones`); the fallback uses SSE2.
+///  3. scatter (scalar): the forces and torques go to i and j and the histories back to the
+///     list, in the order of the list.
+///
+/// The operations and their order are those of the scalar loop (selects give what the branches
+/// gave; the file is built with -ffp-contract=off, so no clone fuses a multiply-add), and forces
+/// are summed in the same order: the results are those of the scalar loop bit for bit, on every
+/// clone.
+///
+/// Per-contact physics belongs in `evaluate_block` (pair_kernel.cpp), in the block marked
+/// "per-contact law": gather the extra inputs in pass 2, add output arrays to ContactBlock,
+/// scatter them in pass 3. Heat does so: the softened parameters E*(T_ij) are gathered per
+/// contact (pass 2a), the contact radius a comes out of the law (pass 2b), and the link
+/// H = 4 k_eff a is appended in pass 3.
+
+#include "dem/heat/heat.hpp"
+#include "dem/heat/heat_integrator.hpp"
+#include "dem/neighbors/neighbor_list.hpp"
+#include "dem/contact/contact_laws.hpp"
+#include "dem/contact/pair_params.hpp"
+#include "dem/heat/softening.hpp"
+#include "dem/particles/particles.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace pulvis::dem {
+
+/// What pair_forces reports besides the forces.
+struct PairStats {
+  double      max_overlap = 0; ///< largest overlap / smaller radius
+  std::size_t n_contacts  = 0; ///< touching pairs
+};
+
+/// Heat of the particle contacts (a scene with heat): E*(T) softening of each contact at its mean
+/// temperature, and a thermal link (owned i, owned owner of j, H = conduction a) per conducting
+/// contact, appended in list order.
+struct PairHeat {
+  const HeatSettings*       settings  = nullptr;
+  std::vector<ThermalLink>* links     = nullptr;
+  ContactSoftening*         softening = nullptr; ///< with settings->softening
+};
+
+/// Adds the contact forces and torques of all touching listed pairs to p.force and p.torque
+/// (ghost partners included; fold them afterwards), and keeps the pair histories and touching
+/// flags of the list; with `heat`, also its softening and links. `law` is the scene's law (one
+/// kernel per valid law of the registry, contact_laws.hpp, chosen here once per call).
+PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
+                      const PairTable& pairs, double dt, PairHeat* heat = nullptr);
+
+} // namespace pulvis::dem

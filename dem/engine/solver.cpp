@@ -1,0 +1,332 @@
+#include "dem/engine/solver.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+#include "dem/engine/pair_kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pulvis::dem {
+
+Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls)
+    : settings_(std::move(settings)), particles_(std::move(particles)), walls_(std::move(walls)),
+      pairs_(settings_.materials, settings_.contact,
+             ConductionOptions{settings_.heat.radius_exponent}),
+      law_(make_contact_law(settings_.contact)) {
+  PULVIS_CHECK(settings_.dt > 0, "time step must be positive, got {}", settings_.dt);
+  PULVIS_CHECK(settings_.skin > 0, "Verlet skin must be positive, got {}", settings_.skin);
+  for (std::size_t i = 0; i < particles_.n_local; ++i)
+    PULVIS_CHECK(particles_.material[i] < settings_.materials.size(),
+                 "particle {} has material index {} of {}", particles_.id[i],
+                 particles_.material[i], settings_.materials.size());
+  for (auto& w : walls_) {
+    PULVIS_CHECK(w.material() < settings_.materials.size(), "wall '{}' has an unknown material",
+                 w.name());
+    w.resize(particles_.n_local);
+  }
+  if (settings_.heat.enabled) {
+    PULVIS_CHECK(particles_.has_heat() && particles_.heat_capacity.size() == particles_.n_local,
+                 "a scene with heat needs a temperature and heat capacity for every particle");
+    // 1/C kept beside C for the update; recomputed here in case C was set directly.
+    auto& p = particles_;
+    p.inv_heat_capacity.resize(p.n_local);
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      PULVIS_CHECK(p.heat_capacity[i] > 0, "particle {} has heat capacity {}", p.id[i], p.heat_capacity[i]);
+      p.inv_heat_capacity[i] = 1.0 / p.heat_capacity[i];
+    }
+    double sum = 0;
+    for (double t : particles_.temperature) sum += t;
+    ledger_.reference_temperature = particles_.n_local ? sum / double(particles_.n_local) : 0;
+    ledger_.stored_initial        = ledger_.stored(particles_);
+    ledger_.wall_in.assign(walls_.size(), 0.0);
+  }
+  rebuild();
+  compute_forces();
+}
+
+void Solver::start_motion() {
+  if (motion_started_) return;
+  motion_started_ = true;
+  motion_origin_  = t_;
+}
+
+void Solver::rebuild() {
+  auto&             p = particles_;
+  std::vector<char> remove;
+  std::size_t       n_out = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (!settings_.domain.contains(p.x[i])) {
+      if (remove.empty()) remove.assign(p.n_local, 0);
+      remove[i] = 1;
+      ++n_out;
+    }
+  if (settings_.heat.enabled && n_out > 0)
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (remove[i])
+        ledger_.removed_out += p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
+  const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
+  for (auto& w : walls_) w.reorder(order);
+  if (record_) record_->on_rebuild(order);
+  n_removed_ += n_out;
+}
+
+void Solver::step() {
+  auto&        p  = particles_;
+  const double dt = settings_.dt, half = 0.5 * dt;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    p.v[i] += p.force[i] * (half * p.inv_mass[i]);
+    p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
+    p.x[i] += p.v[i] * dt;
+  }
+  t_ += dt;
+  ++steps_;
+  for (auto& w : walls_) w.set_time(t_ - motion_origin_, motion_started_);
+  if (neighbors_.needs_rebuild(p)) {
+    check_state();
+    rebuild();
+  } else {
+    p.update_ghosts();
+  }
+  compute_forces();
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    p.v[i] += p.force[i] * (half * p.inv_mass[i]);
+    p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
+  }
+  if (settings_.heat.enabled) {
+    if (record_) record_->on_step(heat_, p, t_);
+    heat_.advance(p, walls_, settings_.heat, dt, ledger_);
+    if (softening_.floored && !floor_warned_) {
+      floor_warned_ = true;
+      log_warn("E*(T) reached its floor of {:g} E0* at a contact temperature of {:.2f} K (t = {:.4e} "
+               "s): the softening law would give a non-positive modulus above {:.2f} K; contacts "
+               "use the floor from here on",
+               settings_.heat.minimum_fraction, softening_.floored_at, t_, settings_.heat.floor_temperature());
+    }
+  }
+  if (max_overlap_ > settings_.max_overlap_fraction)
+    throw RunError(fmt::format(
+        "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller radius "
+        "(limit {:.0f} %). The time step is too large for the stiffness and speeds, or the "
+        "particles are too soft for the loads: lower time.step (or time.rayleigh_fraction), "
+        "raise the Young's modulus, or lower the wall speed.",
+        t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction));
+}
+
+void Solver::record_thermal(ThermalRecord* record) {
+  PULVIS_CHECK(!record || settings_.heat.enabled, "a thermal record needs a scene with heat");
+  record_ = record;
+  if (record_)
+    record_->begin(particles_, ledger_, walls_,
+                   settings_.heat.convection && settings_.heat.ranz_marshall);
+}
+
+void Solver::replay_thermal(ThermalRecord& record, std::uint32_t wall,
+                            const ThermalRecord::WallTemperature& t_wall) {
+  record.replay(particles_, walls_, ledger_, heat_, settings_.heat, settings_.dt, wall, t_wall);
+}
+
+void Solver::run_steps(long n) {
+  for (long k = 0; k < n; ++k) step();
+}
+
+void Solver::check_state() const {
+  const auto& p = particles_;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (!std::isfinite(p.x[i].x + p.x[i].y + p.x[i].z + p.v[i].x + p.v[i].y + p.v[i].z))
+      throw RunError(fmt::format("unstable at t = {:.6e} s (step {}): particle {} has a "
+                                 "non-finite position or velocity",
+                                 t_, steps_, p.id[i]));
+  if (settings_.heat.enabled)
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (!(p.temperature[i] > 0) || !std::isfinite(p.temperature[i]))
+        throw RunError(fmt::format("thermally unstable at t = {:.6e} s (step {}): particle {} has the "
+                                   "temperature {:g} K. With a coupled substrate: see the "
+                                   "amplification factor in `pulvis check`",
+                                   t_, steps_, p.id[i], p.temperature[i]));
+}
+
+void Solver::compute_forces() {
+  auto& p = particles_;
+  std::fill(p.force.begin(), p.force.end(), Vec3{});
+  std::fill(p.torque.begin(), p.torque.end(), Vec3{});
+  for (std::size_t i = 0; i < p.n_local; ++i) p.force[i] = settings_.gravity * p.mass(i);
+  max_overlap_ = 0;
+  n_contacts_  = 0;
+  heat_.links.clear();
+  heat_.wall_links.clear();
+  if (settings_.heat.enabled) heat_.links.reserve(neighbors_.n_pairs());
+  if (settings_.heat.enabled) {
+    pair_forces<true>();
+    p.fold_ghost_forces();
+    std::visit([&]<class Law>(const Law&) { wall_forces<Law, true>(); }, law_);
+  } else {
+    pair_forces<false>();
+    p.fold_ghost_forces();
+    std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
+  }
+}
+
+template <bool Heat> void Solver::pair_forces() {
+  PairHeat        heat{&settings_.heat, &heat_.links, &softening_};
+  const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
+                                       Heat ? &heat : nullptr);
+  max_overlap_      = std::max(max_overlap_, s.max_overlap);
+  n_contacts_ += s.n_contacts;
+}
+
+template <class Law, bool Heat> void Solver::wall_forces() {
+  for (std::uint32_t k = 0; k < walls_.size(); ++k) {
+    Wall& w  = walls_[k];
+    w.force  = {};
+    w.torque = {};
+    std::visit([&](const auto& g) { wall_forces<Law, Heat>(w, k, g); }, w.geometry());
+  }
+}
+
+template <class Law, bool Heat, class Geometry>
+void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
+  auto&          p      = particles_;
+  const double   dt     = settings_.dt;
+  const WallPose pose   = w.pose();
+  const bool     turned = pose.rotated();
+  const Vec3     w_wall = pose.axis * pose.angular_velocity;
+  const Vec3     ref    = w.reference();
+  const auto     mat_w  = w.material();
+  WallContact    buf[kMaxWallContacts];
+  double         max_ov   = 0;
+  std::size_t    n_touch  = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const double ri = p.radius[i];
+    const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
+    const int    nc = contacts(g, xb, ri, buf);
+    if (!w.multi()) {
+      std::uint8_t& touch = w.touching(i);
+      if (nc == 0) {
+        if (touch) {  // the contact just ended: forget its history
+          w.single(i) = ContactHistory{};
+          touch       = 0;
+        }
+        continue;
+      }
+      touch = 1;
+    }
+    WallSlots* slots = w.multi() ? &w.slots(i) : nullptr;
+    WallSlots  next;
+    unsigned   taken = 0;
+    for (int q = 0; q < nc; ++q) {
+      const WallContact& wc = buf[q];
+      ContactState       c;
+      c.n       = turned ? pose.direction_to_world(wc.normal) : wc.normal;
+      c.overlap = wc.overlap;
+      c.r_star  = ri;
+      c.m_star  = p.mass(i);
+      c.arm_i   = ri - wc.overlap;
+      c.arm_j   = 0;
+      const Vec3 point = p.x[i] - c.n * c.arm_i;
+      c.v_rel     = p.v[i] - cross(p.omega[i] * c.arm_i, c.n) - pose.velocity_at(point);
+      c.omega_rel = p.omega[i] - w_wall;
+      c.inv_inertia_sum = p.inv_inertia[i];
+      ContactHistory* h = nullptr;
+      if (slots) {
+        // Carry the history of the previous contact whose normal is closest (within ~25 deg).
+        // Each previous slot is carried to at most one current contact.
+        ContactHistory carried{};
+        double         best = 0.9;
+        int            from = -1;
+        for (int s = 0; s < slots->count; ++s) {
+          const double a = dot(slots->normal[s], c.n);
+          if (!(taken & (1u << s)) && a > best) best = a, from = s;
+        }
+        if (from >= 0) {
+          carried = slots->history[from];
+          taken |= 1u << from;
+        }
+        next.normal[q]  = c.n;
+        next.history[q] = carried;
+        h               = &next.history[q];
+      } else {
+        h = &w.single(i);
+      }
+      const PairParams& pp = pairs_(p.material[i], mat_w);
+      ContactResult     r;
+      if constexpr (Heat) {
+        const bool   conducts = w.thermal.conducts() && pp.conduction > 0;
+        const double t_wall   = conducts ? w.thermal.temperature_at(t_, point) : p.temperature[i];
+        PairParams        soft;
+        const PairParams* used = &pp;
+        if (settings_.heat.softening) {
+          soft = pp;
+          softening_.apply(settings_.heat, soft, 0.5 * (p.temperature[i] + t_wall));
+          used = &soft;
+        }
+        r = Law::evaluate(*used, c, *h, dt);
+        if (conducts) {
+          double conductance = contact_conductance(pp.conduction, r.radius);
+          if (w.thermal.conductivity_at)  // the wall's local k_w in place of its material's
+            conductance *= local_wall_factor(settings_.materials[p.material[i]].thermal_conductivity,
+                                   settings_.materials[mat_w].thermal_conductivity,
+                                   w.thermal.conductivity_at(point));
+          heat_.wall_links.push_back({std::uint32_t(i), index, conductance, t_wall, point});
+        }
+      } else {
+        r = Law::evaluate(pp, c, *h, dt);
+      }
+      p.force[i] += r.force;
+      p.torque[i] += r.torque_i;
+      w.force -= r.force;
+      w.torque += cross(point - ref, -r.force) + r.torque_j;
+      max_ov = std::max(max_ov, wc.overlap / ri);
+      ++n_touch;
+    }
+    if (slots) {
+      next.count = std::uint8_t(nc);
+      *slots     = next;
+    }
+  }
+  max_overlap_ = std::max(max_overlap_, max_ov);
+  n_contacts_ += n_touch;
+}
+
+Energies Solver::energies() const {
+  const auto& p = particles_;
+  Energies    e;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const double m = p.mass(i);
+    e.translational += 0.5 * m * norm2(p.v[i]);
+    e.rotational += 0.5 / p.inv_inertia[i] * norm2(p.omega[i]);
+    e.gravitational -= m * dot(settings_.gravity, p.x[i]);
+  }
+  std::visit(
+      [&]<class Law>(const Law&) {
+        using N = typename Law::normal_type;
+        for (std::size_t i = 0; i < p.n_local; ++i) {
+          for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
+            const std::uint32_t j    = neighbors_.partner(k);
+            const double        rsum = p.radius[i] + p.radius[j];
+            const double        dist = norm(p.x[i] - p.x[j]);
+            if (dist < rsum)
+              e.elastic += N::energy(pairs_(p.material[i], p.material[j]), rsum - dist,
+                                     p.radius[i] * p.radius[j] / rsum);
+          }
+          for (const auto& w : walls_) {
+            WallContact  buf[kMaxWallContacts];
+            const auto&  pose = w.pose();
+            const int    nc   = wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i], buf);
+            for (int q = 0; q < nc; ++q)
+              e.elastic += N::energy(pairs_(p.material[i], w.material()), buf[q].overlap,
+                                     p.radius[i]);
+          }
+        }
+      },
+      law_);
+  return e;
+}
+
+std::size_t Solver::bytes() const {
+  std::size_t b = particles_.bytes() * particles_.x.capacity() + neighbors_.bytes();
+  for (const auto& w : walls_) b += w.bytes();
+  return b;
+}
+
+} // namespace pulvis::dem

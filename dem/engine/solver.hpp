@@ -1,0 +1,129 @@
+#pragma once
+/// @file solver.hpp
+/// @brief The DEM time loop for spheres: velocity Verlet, linked-cell Verlet lists, periodic
+/// ghosts, walls.
+///
+/// One step (velocity Verlet; Allen & Tildesley, Computer Simulation of Liquids, 2nd ed., 3.2):
+///   v += dt/2 F/m,  w += dt/2 T/I,  x += dt v      (kick, drift)
+///   move walls to t + dt; rebuild the Verlet list if needed, else refresh ghosts
+///   F, T = gravity + contacts(x, v)                 (forces at t + dt, half-step velocities)
+///   v += dt/2 F/m,  w += dt/2 T/I                   (kick)
+/// Translation and rotation of spheres are both second order; without damping the energy error
+/// is O(dt^2) and bounded (symplectic).
+///
+/// The contact law is chosen once per scene and resolved at compile time: the solver holds the
+/// std::variant of the registry's laws (dem/contact/contact_laws.hpp) and visits it once per
+/// step, outside the loops.
+
+#include "dem/contact/contact_laws.hpp"
+#include "dem/contact/pair_params.hpp"
+#include "dem/heat/softening.hpp"
+#include "dem/particles/domain.hpp"
+#include "dem/heat/heat.hpp"
+#include "dem/heat/heat_integrator.hpp"
+#include "dem/heat/thermal_replay.hpp"
+#include "dem/neighbors/neighbor_list.hpp"
+#include "dem/particles/particles.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <variant>
+#include <vector>
+
+namespace pulvis::dem {
+
+struct SolverSettings {
+  Domain                domain;
+  Vec3                  gravity{0, 0, -9.81}; ///< [m/s^2]
+  double                dt   = 0;             ///< time step [s]
+  double                skin = 0;             ///< Verlet skin [m]
+  ContactModels         contact;                ///< one model per role (dem/contact/models.hpp)
+  std::vector<Material> materials;            ///< particles' and walls' materials
+  /// A contact deeper than this fraction of the smaller radius stops the run (instability).
+  double max_overlap_fraction = 0.5;
+  /// Heat transfer; disabled: no thermal arrays, no thermal work.
+  HeatSettings heat;
+};
+
+struct Energies {
+  double translational = 0; ///< sum m v^2 / 2 [J]
+  double rotational    = 0; ///< sum I w^2 / 2 [J]
+  double gravitational = 0; ///< -sum m g.x [J]
+  double elastic       = 0; ///< normal elastic energy stored in contacts [J]
+  [[nodiscard]] double kinetic() const { return translational + rotational; }
+  [[nodiscard]] double total() const { return kinetic() + gravitational + elastic; }
+};
+
+class Solver {
+public:
+  Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls);
+
+  /// Advances one time step.
+  void step();
+  /// Advances n steps.
+  void run_steps(long n);
+  /// Starts the prescribed wall motion now (the spreading phase); before, walls are at rest.
+  void start_motion();
+
+  [[nodiscard]] double time() const { return t_; }
+  [[nodiscard]] long   steps() const { return steps_; }
+  [[nodiscard]] double dt() const { return settings_.dt; }
+  [[nodiscard]] bool   motion_started() const { return motion_started_; }
+  [[nodiscard]] double motion_time() const { return motion_started_ ? t_ - motion_origin_ : 0; }
+
+  [[nodiscard]] const ParticleStore&     particles() const { return particles_; }
+  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+  [[nodiscard]] const SolverSettings&    settings() const { return settings_; }
+  [[nodiscard]] const NeighborList&      neighbors() const { return neighbors_; }
+  [[nodiscard]] const PairTable&         pairs() const { return pairs_; }
+
+  [[nodiscard]] Energies    energies() const;
+  [[nodiscard]] std::size_t n_contacts() const { return n_contacts_; }
+  [[nodiscard]] std::size_t n_removed() const { return n_removed_; }
+  /// Largest overlap / smaller radius seen in the last force evaluation.
+  [[nodiscard]] double max_overlap_fraction() const { return max_overlap_; }
+  /// Memory held by particles, lists and histories [bytes].
+  [[nodiscard]] std::size_t bytes() const;
+
+  [[nodiscard]] bool                  has_heat() const { return settings_.heat.enabled; }
+  [[nodiscard]] const HeatLedger&     heat_ledger() const { return ledger_; }
+  [[nodiscard]] const HeatIntegrator& heat() const { return heat_; }
+  /// Walls, for the coupling (temperature callbacks, draining deposits).
+  [[nodiscard]] std::vector<Wall>& walls_mutable() { return walls_; }
+  /// Starts recording the thermal links of the following steps into `record` (thermal_replay.hpp);
+  /// nullptr stops. The record must outlive the recording.
+  void record_thermal(ThermalRecord* record);
+  /// Integrates the recorded window's heat balance again from its start, wall `wall` taking its
+  /// temperatures from `t_wall`; the mechanics are not touched.
+  void replay_thermal(ThermalRecord& record, std::uint32_t wall,
+                      const ThermalRecord::WallTemperature& t_wall);
+
+private:
+  void rebuild();
+  void compute_forces();
+  template <bool Heat> void pair_forces();
+  template <class Law, bool Heat> void wall_forces();
+  template <class Law, bool Heat, class Geometry>
+  void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
+  void check_state() const;
+
+  SolverSettings    settings_;
+  ParticleStore     particles_;
+  std::vector<Wall> walls_;
+  PairTable         pairs_;
+  AnyContactLaw     law_;
+  NeighborList      neighbors_;
+  double            t_              = 0;
+  long              steps_          = 0;
+  bool              motion_started_ = false;
+  double            motion_origin_  = 0;
+  std::size_t       n_contacts_     = 0;
+  std::size_t       n_removed_      = 0;
+  double            max_overlap_    = 0;
+  HeatIntegrator    heat_;
+  HeatLedger        ledger_;
+  ThermalRecord*    record_ = nullptr;
+  ContactSoftening  softening_;
+  bool              floor_warned_ = false;
+};
+
+} // namespace pulvis::dem

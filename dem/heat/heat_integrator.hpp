@@ -1,0 +1,86 @@
+#pragma once
+/// @file heat_integrator.hpp
+/// @brief Time integration of particle temperatures, and the energy ledger.
+///
+/// The force loop records every conducting contact of the step as a thermal link (two owned
+/// particles, or a particle and a wall, with its conductance H). advance() then integrates
+///   C_i dT_i/dt = sum_links H (T_other - T_i) + h A (T_gas - T_i) + eps sigma A (T_bg^4 - T_i^4)
+/// explicitly over the step. Each link moves the same joules out of one body and into the other,
+/// so particle-particle exchange conserves energy exactly (to round-off). Stability for any
+/// mechanical step: the step is split into n sub-steps of at most half the shortest time constant
+/// tau = min_i C_i / (sum H + h A + 4 eps sigma A T^3). Gershgorin bounds the eigenvalues of the
+/// network by 2 / tau, so a sub-step <= tau / 2 keeps every forward-Euler factor in [0, 1]: each
+/// mode decays monotonically, with no overshoot past the common temperature (<= tau would only
+/// keep it bounded: two equal spheres would swap temperatures). In practice tau (ms to s) is
+/// orders of magnitude above the mechanical step (ns to us), so n = 1.
+
+#include "dem/heat/heat.hpp"
+#include "dem/particles/particles.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace pulvis::dem {
+
+struct ThermalLink {
+  std::uint32_t i, j; ///< owned particle indices
+  double        h;    ///< conductance [W/K]
+};
+
+struct WallThermalLink {
+  std::uint32_t i;      ///< owned particle
+  std::uint32_t wall;   ///< wall index
+  double        h;      ///< conductance [W/K]
+  double        t_wall; ///< wall temperature at the contact [K]
+  Vec3          point;  ///< contact point, world frame
+};
+
+/// Where the particles' thermal energy came from and went. Energies in J, cumulative.
+struct HeatLedger {
+  double              reference_temperature = 0; ///< T_ref of the stored energy sum C (T - T_ref)
+  double              stored_initial        = 0;
+  std::vector<double> wall_in;                   ///< heat into the powder per wall
+  double              convection_in = 0, radiation_in = 0;
+  double              removed_out   = 0;         ///< carried away by particles leaving the run
+  double              turnover      = 0;         ///< sum of |every exchange|
+
+  /// sum C_i (T_i - T_ref) over owned particles.
+  [[nodiscard]] double stored(const ParticleStore& p) const;
+  [[nodiscard]] double net_in() const;
+  /// |stored change - net heat in| / turnover (0 before anything was exchanged).
+  [[nodiscard]] double imbalance(const ParticleStore& p) const;
+};
+
+class HeatIntegrator {
+public:
+  /// Links of the current step (filled by the solver's force loops).
+  std::vector<ThermalLink>     links;
+  std::vector<WallThermalLink> wall_links;
+
+  /// Advances temperatures over dt with the links of the step; walls receive their heat
+  /// (Wall::heat) and the ledger its entries.
+  void advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s, double dt,
+               HeatLedger& ledger);
+  /// The same with given links and wall heat records (indexed by wall): for a thermal replay.
+  void advance(ParticleStore& p, std::span<const ThermalLink> links,
+               std::span<const WallThermalLink> wall_links, std::span<WallHeat* const> wall_heat,
+               const HeatSettings& s, double dt, HeatLedger& ledger);
+  /// Shortest thermal time constant seen in the last advance() [s], and its sub-steps.
+  [[nodiscard]] double shortest_time_constant() const { return tau_min_; }
+  [[nodiscard]] int    substeps() const { return substeps_; }
+
+private:
+  std::vector<double>    q_, g_;
+  std::vector<WallHeat*> wall_heat_; // &walls[k].heat of the solver's walls
+  double              tau_min_  = 0;
+  int                 substeps_ = 1;
+};
+
+/// Exposed surface of particle i [m^2] (a sphere: 4 pi r^2).
+[[nodiscard]] inline double exposed_area(const ParticleStore& p, std::size_t i) {
+  return 4 * std::numbers::pi * p.radius[i] * p.radius[i];
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,55 @@
+#pragma once
+/// @file insertion.hpp
+/// @brief Creating the initial particles: filling a region without overlaps, or reading a file.
+///
+/// Region fill is random sequential addition: diameters are drawn first until the target count or
+/// bulk particle volume (sum of sphere volumes, e.g. 0.7 mm^3) is reached, sorted from large to
+/// small, and each is placed at uniformly random positions inside the region (the whole sphere
+/// inside) until it overlaps neither an earlier particle (periodic images included) nor a wall.
+/// Random sequential addition of spheres jams near a solid fraction of 0.38; a request that
+/// cannot be placed stops with the fraction reached and the region size it would need.
+
+#include "dem/particles/domain.hpp"
+#include "dem/particles/particles.hpp"
+#include "dem/particles/size_distribution.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pulvis::dem {
+
+struct RegionFill {
+  std::string   name;            ///< for messages
+  Vec3          lower, upper;    ///< region [m]
+  std::uint16_t material = 0;
+  double        density  = 0;    ///< [kg/m^3]
+  long          count    = -1;   ///< target number, or
+  double        bulk_volume = -1; ///< target sum of particle volumes [m^3]
+  Vec3          velocity;        ///< initial velocity [m/s]
+  std::uint64_t seed     = 1;
+  int           attempts = 5000; ///< random tries per particle
+};
+
+struct FillResult {
+  std::size_t placed         = 0;
+  double      volume         = 0; ///< sum of particle volumes [m^3]
+  double      solid_fraction = 0; ///< volume / region volume
+};
+
+/// Fills the region; particles get ids next_id, next_id + 1, ... Throws InputError when the
+/// target cannot be placed.
+FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterSampler& sizes,
+                       std::uint32_t& next_id, const std::vector<Wall>& walls,
+                       const Domain& domain);
+
+/// Reads particles from CSV: a header naming columns x,y,z,r (or d for diameter) and optionally
+/// vx,vy,vz, in SI units. Throws InputError with file and line on malformed rows.
+std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
+                               double density, std::uint32_t& next_id);
+
+/// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id).
+void write_particle_file(const ParticleStore& p, const std::string& path);
+
+} // namespace pulvis::dem

@@ -1,0 +1,622 @@
+#include "dem/io/scene.hpp"
+
+#include "dem/contact/contact_scene.hpp"
+#include "dem/heat/heat.hpp"
+#include "dem/contact/time_step.hpp"
+
+#include "base/error.hpp"
+#include "base/log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+namespace pulvis::dem {
+
+namespace {
+
+using MaterialIndex = std::map<std::string, std::uint16_t>;
+
+Domain read_domain(const SceneNode& n) {
+  Domain d;
+  d.lower = n.vector("lower");
+  d.upper = n.vector("upper");
+  for (int k = 0; k < 3; ++k)
+    if (!(d.upper[k] > d.lower[k]))
+      n.fail("upper", fmt::format("must exceed lower in every direction (axis {}: {:g} <= {:g})",
+                                  "xyz"[k], d.upper[k], d.lower[k]));
+  if (n.has("periodic")) {
+    const auto p = n.child("periodic").items();
+    if (p.size() != 3) n.fail("periodic", "expected three booleans [x, y, z]");
+    for (int k = 0; k < 3; ++k) {
+      const std::string s = p[k].as_text();
+      if (s != "true" && s != "false") p[k].fail("", "expected true or false");
+      d.periodic[k] = s == "true";
+    }
+  }
+  n.finish();
+  return d;
+}
+
+Material read_material(const SceneNode& n, const std::string& name, const ContactModels& models,
+                       bool heat) {
+  Material m;
+  m.name           = name;
+  m.density        = n.number("density", Range::positive());
+  m.youngs_modulus = n.number("youngs_modulus", Range::positive());
+  m.poisson_ratio  = n.number("poisson_ratio", 0.3, Range{-1.0, 0.5, true, true});
+  m.friction       = n.number("friction", 0.5, Range::non_negative());
+  read_model_keys(n, models, m);
+  m.heat_capacity        = n.number("heat_capacity", 0.0, Range::positive());
+  m.thermal_conductivity = n.number("thermal_conductivity", 0.0, Range::positive());
+  m.emissivity           = n.number("emissivity", 0.0, Range::unit_closed());
+  m.real_youngs_modulus  = n.number("real_youngs_modulus", 0.0, Range::positive());
+  if (!heat)
+    for (const char* key : {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
+      if (n.has(key)) n.fail(key, "a thermal property needs a `heat` section in the scene");
+  n.finish();
+  return m;
+}
+
+std::vector<MotionComponent> read_motion(const SceneNode& wall) {
+  std::vector<MotionComponent> parts;
+  if (!wall.has("motion")) return parts;
+  for (const auto& m : wall.list("motion")) {
+    const std::string type =
+        m.choice("type", {"linear", "rotation", "vibration", "lowering"});
+    const double start = m.number("start", 0.0, Range::non_negative());
+    const double stop  = m.number("stop", kForever, Range::non_negative());
+    if (m.has("stop") && !(stop > start)) m.fail("stop", "must be later than start");
+    if (type == "linear") {
+      parts.push_back(LinearMotion{m.vector("velocity"), start, stop});
+    } else if (type == "rotation") {
+      const Vec3 axis = m.vector("axis");
+      if (norm(axis) == 0) m.fail("axis", "must not be the zero vector");
+      parts.push_back(RotationMotion{normalized(axis), m.vector("center"),
+                                     m.number("angular_velocity"), start, stop});
+    } else if (type == "vibration") {
+      const Vec3 dir = m.vector("direction");
+      if (norm(dir) == 0) m.fail("direction", "must not be the zero vector");
+      parts.push_back(VibrationMotion{normalized(dir), m.number("amplitude", Range::positive()),
+                                      m.number("frequency", Range::positive()), start, stop});
+    } else {
+      parts.push_back(LoweringMotion{m.number("depth", Range::positive()), start,
+                                     m.number("duration", Range::positive())});
+    }
+    m.finish();
+  }
+  return parts;
+}
+
+std::uint16_t material_of(const SceneNode& n, const MaterialIndex& mats) {
+  const std::string name = n.text("material");
+  auto              it   = mats.find(name);
+  if (it == mats.end()) {
+    std::set<std::string> known;
+    for (const auto& [k, v] : mats) known.insert(k);
+    const std::string guess = did_you_mean(name, known);
+    std::string       list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    n.fail("material", fmt::format("unknown material; defined: {}{}", list,
+                                   guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
+  }
+  return it->second;
+}
+
+PlaneGeometry plane_display(PlaneGeometry g, const Domain& d) {
+  const Vec3 mid = (d.lower + d.upper) * 0.5, len = d.length();
+  g.display_center = mid - g.normal * dot(mid - g.point, g.normal);
+  int axis = -1;
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(std::abs(g.normal[k]) - 1) < 1e-12) axis = k;
+  if (axis >= 0) {
+    Vec3 u, v;
+    u[(axis + 1) % 3] = 0.5 * len[(axis + 1) % 3];
+    v[(axis + 2) % 3] = 0.5 * len[(axis + 2) % 3];
+    g.display_u = u;
+    g.display_v = v;
+  } else {
+    const Vec3 t = std::abs(g.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const double h = 0.5 * norm(len);
+    g.display_u    = normalized(cross(g.normal, t)) * h;
+    g.display_v    = normalized(cross(g.normal, g.display_u)) * h;
+  }
+  return g;
+}
+
+Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats, const Domain& d,
+               bool heat) {
+  const std::string name = n.text("name", fmt::format("wall{}", index));
+  const std::string type = n.choice("type", {"plane", "box", "cylinder", "mesh"});
+  const auto        mat  = material_of(n, mats);
+  WallGeometry      geom;
+  if (type == "plane") {
+    PlaneGeometry g;
+    g.point             = n.vector("point");
+    const Vec3 normal   = n.vector("normal");
+    if (norm(normal) == 0) n.fail("normal", "must not be the zero vector");
+    g.normal = normalized(normal);
+    geom     = plane_display(g, d);
+  } else if (type == "box") {
+    BoxGeometry g{n.vector("lower"), n.vector("upper")};
+    for (int k = 0; k < 3; ++k)
+      if (!(g.upper[k] > g.lower[k]))
+        n.fail("upper", fmt::format("must exceed lower along {} (box would be empty)", "xyz"[k]));
+    geom = g;
+  } else if (type == "cylinder") {
+    CylinderGeometry g;
+    g.base          = n.vector("base");
+    const Vec3 axis = n.vector("axis");
+    if (norm(axis) == 0) n.fail("axis", "must not be the zero vector");
+    g.axis   = normalized(axis);
+    g.radius = n.number("radius", Range::positive());
+    g.length = n.number("length", Range::positive());
+    geom     = g;
+  } else {
+    const std::string file   = n.file_path("file");
+    const double      scale  = n.number("scale", 1.0, Range::positive());
+    const Vec3        offset = n.vector("offset", Vec3{});
+    geom                     = MeshGeometry::from_stl(file, scale, offset);
+  }
+  WallMotion motion;
+  try {
+    motion = WallMotion(read_motion(n));
+  } catch (const Error& e) {
+    n.fail("motion", e.what());
+  }
+  WallThermal thermal;
+  if (n.has("temperature")) {
+    if (!heat) n.fail("temperature", "a wall temperature needs a `heat` section in the scene");
+    const auto t = n.entry("temperature");
+    if (t.is_map()) {
+      thermal.mode = WallThermal::Mode::schedule;
+      for (const auto& row : t.list("schedule")) {
+        const auto v = row.items();
+        if (v.size() != 2) row.fail("", "expected [time, temperature]");
+        thermal.schedule.emplace_back(v[0].as_number(Range::non_negative()), v[1].as_number(Range::positive()));
+        if (thermal.schedule.size() > 1 &&
+            !(thermal.schedule.back().first > thermal.schedule[thermal.schedule.size() - 2].first))
+          row.fail("", "schedule times must increase");
+      }
+      if (thermal.schedule.empty()) t.fail("schedule", "needs at least one [time, temperature] row");
+      t.finish();
+    } else {
+      thermal.mode        = WallThermal::Mode::fixed;
+      thermal.temperature = n.number("temperature", Range::positive());
+    }
+  }
+  n.finish();
+  Wall w(name, std::move(geom), mat, std::move(motion));
+  w.thermal = std::move(thermal);
+  return w;
+}
+
+/// Axis-aligned bounds of a wall at rest (body frame = world frame at t = 0).
+void wall_bounds(const Wall& w, Vec3& lo, Vec3& hi) {
+  std::vector<Vec3>                         pts;
+  std::vector<std::array<std::uint32_t, 3>> tris;
+  wall_surface(w.geometry(), pts, tris);
+  lo = hi = pts.at(0);
+  for (const auto& p : pts)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+}
+
+bool boxes_overlap(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
+  for (int k = 0; k < 3; ++k)
+    if (a1[k] <= b0[k] || b1[k] <= a0[k]) return false;
+  return true;
+}
+
+SizeDistribution read_distribution(const SceneNode& n) {
+  SizeDistribution  s;
+  const std::string kind =
+      n.choice("distribution", {"constant", "normal", "lognormal", "table"});
+  using K = SizeDistribution::Kind;
+  if (kind == "constant") {
+    s.kind     = K::constant;
+    s.diameter = n.number("value", Range::positive());
+  } else if (kind == "normal") {
+    s.kind    = K::normal;
+    s.mean    = n.number("mean", Range::positive());
+    s.std_dev = n.number("std", Range::non_negative());
+  } else if (kind == "lognormal") {
+    s.kind   = K::lognormal;
+    s.median = n.number("median", Range::positive());
+    s.sigma  = n.number("sigma", Range::non_negative());
+  } else {
+    s.kind            = K::table;
+    s.table_by_volume = n.choice("basis", {"volume", "number"}, "volume") == "volume";
+    const std::string unit = n.choice("unit", {"m", "um"}, "m");
+    read_size_table(n.file_path("file"), s, unit == "um");
+  }
+  s.min = n.number("min", 0.0, Range::non_negative());
+  s.max = n.number("max", std::numeric_limits<double>::infinity(), Range::positive());
+  n.finish();
+  return s;
+}
+
+/// Chooses or checks the time step from the stiffest contact the scene can have: the smallest
+/// particles, at the largest expected speed (time_step.hpp).
+void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<bool>& particle_mat,
+                      double d_min, double d_max, double v_insert) {
+  auto&       st = scene.settings;
+  auto&       ts = scene.time_step;
+  ts.smallest_diameter = d_min;
+  ts.largest_diameter  = d_max;
+  // Largest expected impact speed: walls, free fall across the domain, insertion velocity.
+  double v = std::sqrt(2 * norm(st.gravity) * st.domain.length().z);
+  v        = std::max(v, v_insert);
+  for (const auto& w : scene.walls) {
+    Vec3 centre;
+    for (const auto& part : w.motion().parts())
+      if (const auto* r = std::get_if<RotationMotion>(&part)) centre = r->center;
+    v = std::max(v, w.motion().max_speed(wall_reach(w.geometry(), centre)));
+  }
+  v            = std::max(v, 1e-3);
+  ts.max_speed = time.number("max_speed", v, Range::positive());
+
+  const double r      = 0.5 * d_min;
+  double       t_r    = INFINITY, t_c = INFINITY;
+  const double f_e    = st.heat.max_softening_factor();  // the stiffest state reachable
+  for (std::size_t a = 0; a < st.materials.size(); ++a) {
+    if (!particle_mat[a]) continue;
+    const Material& ma   = st.materials[a];
+    const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    st.contact.get<NormalRole>().visit([&]<class Normal>() {
+      if constexpr (Normal::rayleigh_limited)
+        t_r = std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
+    });
+    auto contact = [&](const Material& mb, double m_star, double r_star) {
+      return st.contact.get<NormalRole>().visit([&]<class Normal>() {
+        return Normal::contact_time(ma, mb, m_star, r_star, ts.max_speed, f_e);
+      });
+    };
+    for (std::size_t b = 0; b < st.materials.size(); ++b)
+      if (particle_mat[b]) {
+        const Material& mb = st.materials[b];
+        const double mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        t_c = std::min(t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r));
+      }
+    for (const auto& w : scene.walls) t_c = std::min(t_c, contact(st.materials[w.material()], mass, r));
+  }
+  ts.rayleigh     = std::isfinite(t_r) ? t_r : 0;
+  ts.contact_time = t_c;
+  const double fraction =
+      time.number("rayleigh_fraction", kDefaultRayleighFraction, Range{0.0, kMaxRayleighFraction, true, false});
+  const double auto_dt = std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / kMinStepsPerContact);
+  ts.bound = std::min(std::isfinite(t_r) ? kMaxRayleighFraction * t_r : INFINITY,
+                      t_c / kMinStepsPerContactUser);
+  ts.automatic = !time.has("step") || time.text("step") == "auto";
+  if (ts.automatic) {
+    ts.chosen = auto_dt;
+  } else {
+    ts.chosen = time.number("step", Range::positive());
+    if (ts.chosen > ts.bound)
+      time.fail("step", fmt::format(
+          "above the stable bound {:.4g} s (= min({:g} x Rayleigh time {:.4g} s, Hertz contact "
+          "time {:.4g} s at {:.3g} m/s / {:g}) for the smallest particle, d = {:.3g} m); "
+          "use a step <= {:.4g} s or 'auto' ({:.4g} s)",
+          ts.bound, kMaxRayleighFraction, t_r, t_c, ts.max_speed, kMinStepsPerContactUser, d_min,
+          ts.bound, auto_dt));
+  }
+  st.dt = ts.chosen;
+}
+
+/// Thermal time constants of the smallest particle: one contact of an impact at max_speed
+/// (a = sqrt(R* delta_max), delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5)), six such contacts
+/// for particle-particle conduction.
+void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_mat) {
+  const auto&      st = scene.settings;
+  const PairTable  pairs(st.materials, st.contact, ConductionOptions{st.heat.radius_exponent});
+  const double     r = 0.5 * scene.time_step.smallest_diameter, v = scene.time_step.max_speed;
+  const double     area = 4 * std::numbers::pi * r * r;
+  ThermalTimes     tt{INFINITY, INFINITY, INFINITY, INFINITY};
+  auto radius = [&](double e_star, double m_star, double r_star) {
+    return hertz_impact_contact_radius(m_star, r_star, e_star, v);
+  };
+  for (std::size_t a = 0; a < st.materials.size(); ++a) {
+    if (!particle_mat[a]) continue;
+    const Material& m    = st.materials[a];
+    const double    mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const double    cap  = mass * m.heat_capacity;
+    const auto&     pp   = pairs(a, a);
+    if (pp.conduction > 0)
+      tt.contact = std::min(tt.contact, cap / (6 * pp.conduction * radius(pp.e_star, mass / 2, r / 2)));
+    for (const auto& w : scene.walls) {
+      const auto& pw = pairs(a, w.material());
+      if (w.thermal.conducts() && pw.conduction > 0)
+        tt.wall = std::min(tt.wall, cap / contact_conductance(pw.conduction, radius(pw.e_star, mass, r)));
+    }
+    if (st.heat.convection) {
+      const double h = st.heat.ranz_marshall
+                           ? ranz_marshall_h(2 * r, st.heat.gas_conductivity, st.heat.gas_density,
+                                             st.heat.gas_viscosity, st.heat.gas_heat_capacity, 0.0)
+                           : st.heat.h;
+      if (h > 0) tt.convection = std::min(tt.convection, cap / (h * area));
+    }
+    if (st.heat.radiation && m.emissivity > 0) {
+      const double t = st.heat.background_temperature;
+      tt.radiation = std::min(tt.radiation, cap / (4 * m.emissivity * kStefanBoltzmann * area * t * t * t));
+    }
+  }
+  scene.thermal_times = tt;
+}
+
+HeatSettings read_heat(const SceneNode& n) {
+  HeatSettings h;
+  h.enabled = true;
+  if (auto gas = n.optional_child("gas")) {
+    h.convection      = true;
+    h.gas_temperature = gas->number("temperature", Range::positive());
+    h.gas_velocity    = gas->vector("velocity", Vec3{});
+    if (gas->has("h") == gas->has("ranz_marshall"))
+      gas->fail("h", "give either h [W/(m^2 K)] or ranz_marshall (gas properties)");
+    if (gas->has("h")) {
+      h.h = gas->number("h", Range::non_negative());
+    } else {
+      const auto rm          = gas->child("ranz_marshall");
+      h.ranz_marshall        = true;
+      h.gas_conductivity     = rm.number("conductivity", Range::positive());
+      h.gas_density          = rm.number("density", Range::positive());
+      h.gas_viscosity        = rm.number("viscosity", Range::positive());
+      h.gas_heat_capacity    = rm.number("heat_capacity", Range::positive());
+      rm.finish();
+    }
+    gas->finish();
+  }
+  if (auto rad = n.optional_child("radiation")) {
+    h.radiation              = true;
+    h.background_temperature = rad->number("background_temperature", Range::positive());
+    rad->finish();
+  }
+  h.radius_exponent = n.number("contact_radius_exponent", 1.0 / 3.0, Range{0.0, 1.0});
+  if (auto soft = n.optional_child("softening")) {
+    h.softening        = true;
+    h.alpha            = soft->number("alpha", Range::positive());
+    h.melt_temperature = soft->number("melting_temperature", 451.0, Range::positive());
+    h.melt_width       = soft->number("width", 20.0, Range::positive());
+    h.minimum_fraction = soft->number("minimum_fraction", 0.01, Range{0.0, 1.0, true, false});
+    soft->finish();
+  }
+  n.finish();
+  return h;
+}
+
+} // namespace
+
+DemScene read_dem_scene(const SceneNode& root, bool insert) {
+  DemScene scene;
+  scene.title = root.text("title", "");
+  auto& st    = scene.settings;
+
+  // Contact laws first: materials are validated against them.
+  if (auto c = root.optional_child("contact")) {
+    st.contact              = read_contact_models(*c);
+    st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range{0.0, 1.0, true, false});
+    c->finish();
+  }
+
+  if (auto heat = root.optional_child("heat")) st.heat = read_heat(*heat);
+
+  MaterialIndex mats;
+  const auto    mat_node = root.child("materials");
+  for (const auto& name : mat_node.keys()) {
+    const auto node = mat_node.entry(name);
+    if (!node.is_map()) mat_node.fail(name, "a material is a map of properties");
+    mats[name] = std::uint16_t(st.materials.size());
+    st.materials.push_back(read_material(node, name, st.contact, st.heat.enabled));
+  }
+  if (st.materials.empty()) root.fail("materials", "define at least one material");
+
+  st.domain  = read_domain(root.child("domain"));
+  st.gravity = root.vector("gravity", Vec3{0, 0, -9.81});
+
+  // Walls.
+  if (root.has("walls")) {
+    const auto list = root.list("walls");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      scene.walls.push_back(read_wall(list[k], k, mats, st.domain, st.heat.enabled));
+      for (std::size_t o = 0; o + 1 < scene.walls.size(); ++o)
+        if (scene.walls[o].name() == scene.walls.back().name())
+          list[k].fail("name", "another wall has this name");
+    }
+  }
+
+  // Particles: region fills and files.
+  std::uint32_t next_id = 0;
+  double        d_min = INFINITY, d_max = 0, v_insert = 0;
+  std::vector<std::pair<Vec3, Vec3>> regions;
+  std::vector<bool>                  particle_mat(st.materials.size(), false);
+  std::vector<double>                initial_temperature;
+  auto read_temperature = [&](const SceneNode& n) {
+    if (!st.heat.enabled) {
+      if (n.has("temperature")) n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
+      return 0.0;
+    }
+    return n.number("temperature", Range::positive());
+  };
+  const auto    plist = root.list("particles");
+  for (std::size_t k = 0; k < plist.size(); ++k) {
+    const auto&   n   = plist[k];
+    const auto    mat = material_of(n, mats);
+    const double  rho = st.materials[mat].density;
+    particle_mat[mat] = true;
+    InsertionReport rep;
+    rep.name     = n.text("name", fmt::format("particles[{}]", k));
+    rep.material = st.materials[mat].name;
+    if (n.has("file")) {
+      const std::string file = n.file_path("file");
+      const double      temp = read_temperature(n);
+      n.finish();
+      ParticleStore tmp;
+      std::uint32_t tmp_id = 0;
+      read_particle_file(tmp, file, mat, rho, tmp_id);
+      for (std::size_t i = 0; i < tmp.n_local; ++i) {
+        d_min = std::min(d_min, 2 * tmp.radius[i]);
+        d_max = std::max(d_max, 2 * tmp.radius[i]);
+        v_insert = std::max(v_insert, norm(tmp.v[i]));
+        if (insert) {
+          scene.particles.add(tmp.x[i], tmp.v[i], tmp.radius[i], rho, mat, next_id++);
+          initial_temperature.push_back(temp);
+        }
+        rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
+      }
+      rep.estimated_count = double(tmp.n_local);
+      rep.result.placed   = insert ? tmp.n_local : 0;
+      scene.insertions.push_back(rep);
+      continue;
+    }
+    RegionFill fill;
+    fill.name     = rep.name;
+    fill.material = mat;
+    fill.density  = rho;
+    const auto region = n.child("region");
+    fill.lower        = region.vector("lower");
+    fill.upper        = region.vector("upper");
+    for (int d = 0; d < 3; ++d)
+      if (!(fill.upper[d] > fill.lower[d]))
+        region.fail("upper", fmt::format("must exceed lower along {} (the region is empty)", "xyz"[d]));
+    for (int d = 0; d < 3; ++d)
+      if (!st.domain.periodic[d] &&
+          (fill.lower[d] < st.domain.lower[d] || fill.upper[d] > st.domain.upper[d]))
+        region.fail("lower", fmt::format("the region must lie inside the domain along {}", "xyz"[d]));
+    region.finish();
+    for (const auto& [lo, hi] : regions)
+      if (boxes_overlap(lo, hi, fill.lower, fill.upper))
+        n.fail("region", "overlaps the region of an earlier particles entry");
+    regions.emplace_back(fill.lower, fill.upper);
+    for (const auto& w : scene.walls) {
+      Vec3 lo, hi;
+      wall_bounds(w, lo, hi);
+      const bool is_plane = std::holds_alternative<PlaneGeometry>(w.geometry());
+      if (is_plane) {
+        const auto& g = std::get<PlaneGeometry>(w.geometry());
+        for (int c = 0; c < 8; ++c) {
+          const Vec3 corner{c & 1 ? fill.upper.x : fill.lower.x, c & 2 ? fill.upper.y : fill.lower.y,
+                            c & 4 ? fill.upper.z : fill.lower.z};
+          if (dot(corner - g.point, g.normal) < 0)
+            n.fail("region", fmt::format("reaches behind the plane wall '{}'", w.name()));
+        }
+      } else if (!std::holds_alternative<MeshGeometry>(w.geometry()) &&
+                 boxes_overlap(lo, hi, fill.lower, fill.upper)) {
+        n.fail("region", fmt::format("overlaps wall '{}'", w.name()));
+      }
+    }
+    if (n.has("count") == n.has("bulk_volume"))
+      n.fail("count", "give exactly one of count and bulk_volume");
+    fill.count       = n.integer("count", -1, 1, 100000000);
+    fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
+    fill.velocity    = n.vector("velocity", Vec3{});
+    fill.seed        = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
+    const double temp = read_temperature(n);
+    fill.attempts    = int(n.integer("attempts", 5000, 1, 10000000));
+    const auto dist_node = n.child("diameter");
+    std::optional<DiameterSampler> sampler;
+    try {
+      sampler.emplace(read_distribution(dist_node));
+    } catch (const InputError& e) {
+      if (std::string(e.what()).find(':') != std::string::npos &&
+          std::string(e.what()).rfind(dist_node.file(), 0) == 0)
+        throw;
+      dist_node.fail("distribution", e.what());
+    }
+    n.finish();
+    d_min    = std::min(d_min, sampler->smallest());
+    d_max    = std::max(d_max, sampler->largest());
+    v_insert = std::max(v_insert, norm(fill.velocity));
+    const double mean_v = sampler->mean_volume();
+    rep.estimated_count = fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v;
+    rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
+    if (insert) {
+      rep.result = fill_region(scene.particles, fill, *sampler, next_id, scene.walls, st.domain);
+      initial_temperature.resize(scene.particles.n_local, temp);
+      rep.volume = rep.result.volume;
+    }
+    scene.insertions.push_back(rep);
+  }
+  for (const auto& r : scene.insertions) scene.estimated_particles += r.estimated_count;
+  if (st.heat.enabled) {
+    st.heat.emissivity_by_material.assign(st.materials.size(), 0.0);
+    std::vector<double> specific(st.materials.size(), 0.0);
+    for (std::size_t m = 0; m < st.materials.size(); ++m) {
+      const auto& mat = st.materials[m];
+      st.heat.emissivity_by_material[m] = mat.emissivity;
+      specific[m]                       = mat.heat_capacity;
+      const auto node = mat_node.entry(mat.name);
+      if (particle_mat[m]) {
+        if (mat.heat_capacity <= 0) node.fail("heat_capacity", "required for particles in a scene with heat [J/(kg K)]");
+        if (mat.thermal_conductivity <= 0)
+          node.fail("thermal_conductivity", "required for particles in a scene with heat [W/(m K)]");
+        if (st.heat.radiation && mat.emissivity <= 0)
+          node.fail("emissivity", "required for particles when heat.radiation is on");
+      }
+    }
+    for (const auto& w : scene.walls)
+      if (w.thermal.conducts() && st.materials[w.material()].thermal_conductivity <= 0)
+        mat_node.entry(st.materials[w.material()].name)
+            .fail("thermal_conductivity", fmt::format("required: wall '{}' has a temperature", w.name()));
+    if (insert) scene.particles.enable_heat(initial_temperature, specific);
+  }
+  scene.inserted = insert;
+
+  // Time: end, step and the checks on it.
+  const auto time = root.child("time");
+  scene.t_end     = time.number("end", Range::positive());
+  choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
+  time.finish();
+  if (st.heat.enabled) estimate_thermal_times(scene, particle_mat);
+
+  // Neighbour list skin.
+  st.skin = 0.25 * d_min;
+  if (auto nb = root.optional_child("neighbor")) {
+    st.skin = nb->number("skin", st.skin, Range::positive());
+    nb->finish();
+  }
+
+  if (auto ph = root.optional_child("phases")) {
+    if (auto s = ph->optional_child("settle")) {
+      scene.phases.settle_max_time = s->number("max_time", Range::non_negative());
+      scene.phases.settle_ke = s->number("kinetic_energy_per_particle", 1e-15, Range::positive());
+      s->finish();
+    }
+    if (auto s = ph->optional_child("static")) {
+      scene.phases.stop_when_static = s->boolean("stop", true);
+      scene.phases.static_ke = s->number("kinetic_energy_per_particle", 1e-15, Range::positive());
+      s->finish();
+    }
+    ph->finish();
+  }
+  if (auto out = root.optional_child("output")) {
+    scene.output.interval = out->number("interval", std::min(1e-3, scene.t_end / 100), Range::positive());
+    scene.output.vtk_interval = out->number("vtk_interval", scene.t_end / 50, Range::non_negative());
+    out->finish();
+  } else {
+    scene.output.interval     = std::min(1e-3, scene.t_end / 100);
+    scene.output.vtk_interval = scene.t_end / 50;
+  }
+  return scene;
+}
+
+} // namespace pulvis::dem
+
+namespace pulvis::dem {
+
+double ThermalTimes::shortest() const { return std::min({contact, wall, convection, radiation}); }
+
+double estimate_memory(const DemScene& scene, double n) {
+  // Per owned particle: the SoA fields, the position at the last list build, about 8 listed
+  // pairs (index + history), the cell scratch, per-wall history, ~15 % ghosts in thin periodic
+  // layers; measured sizes, see docs/performance.md.
+  const double fields = ParticleStore{}.bytes() + sizeof(Vec3);
+  const double pairs  = 8.0 * (sizeof(std::uint32_t) + sizeof(ContactHistory));
+  const double cells  = 3.0 * sizeof(std::uint32_t);
+  double       walls  = 0;
+  for (const auto& w : scene.walls) walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
+  // Heat: temperature and capacity per particle, a thermal link per contact (~2 per particle).
+  const double heat = scene.settings.heat.enabled ? 2 * sizeof(double) + 2.0 * sizeof(ThermalLink) : 0.0;
+  return n * (1.15 * fields + pairs + cells + walls + heat);
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,87 @@
+#pragma once
+/// @file scene.hpp
+/// @brief The DEM part of a scene file: what it says, validated, and what it implies.
+///
+/// Reads the sections domain, gravity, materials, contact, time, neighbor, particles, walls,
+/// phases and output (documented key by key in docs/scene-format.md). Every key is validated
+/// when read; errors name file, line, key, value and what is allowed (InputError, exit code 2).
+
+#include "dem/io/insertion.hpp"
+#include "dem/engine/solver.hpp"
+
+#include "base/scene_node.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pulvis::dem {
+
+/// What the time step is and where it comes from.
+struct TimeStepReport {
+  double rayleigh      = 0; ///< Rayleigh time of the smallest particle [s] (0 for linear)
+  double contact_time  = 0; ///< shortest contact duration at max_speed [s]
+  double max_speed     = 0; ///< largest expected impact speed [m/s]
+  double chosen        = 0; ///< the step used [s]
+  double bound         = 0; ///< largest step accepted [s]
+  bool   automatic     = true;
+  double smallest_diameter = 0; ///< [m]
+  double largest_diameter  = 0; ///< [m]
+};
+
+/// When the settle phase ends and when the run counts as static.
+struct Phases {
+  double settle_max_time = 0;     ///< [s]; 0: no settle phase, motion starts at t = 0
+  double settle_ke       = 1e-15; ///< kinetic energy per particle that ends settling [J]
+  bool   stop_when_static = true;
+  double static_ke        = 1e-15; ///< kinetic energy per particle that counts as static [J]
+};
+
+struct OutputSettings {
+  double interval     = 1e-3; ///< series.csv rows [s of simulated time]
+  double vtk_interval = 1e-2; ///< ParaView snapshots [s]; 0 disables them
+};
+
+/// One insertion as the scene describes it (for `pulvis check` and reports).
+struct InsertionReport {
+  std::string name;
+  std::string material;
+  double      estimated_count = 0;
+  double      volume          = 0; ///< target or actual bulk particle volume [m^3]
+  FillResult  result;              ///< after insertion
+};
+
+/// Thermal time scales of the smallest particle (scene with heat), next to the mechanical step.
+struct ThermalTimes {
+  double contact    = 0; ///< C / (6 H) with H at the Hertz contact radius of an impact at max_speed [s]
+  double wall       = 0; ///< C / H of one such contact with the most conductive heated wall [s]
+  double convection = 0; ///< C / (h A) [s]
+  double radiation  = 0; ///< C / (4 eps sigma A T^3) [s]
+  [[nodiscard]] double shortest() const;
+};
+
+struct DemScene {
+  std::string                  title;
+  SolverSettings               settings;
+  ParticleStore                particles;
+  std::vector<Wall>            walls;
+  double                       t_end = 0;
+  Phases                       phases;
+  OutputSettings               output;
+  TimeStepReport               time_step;
+  std::vector<InsertionReport> insertions;
+  double                       estimated_particles = 0;
+  ThermalTimes                 thermal_times;
+  bool                         inserted            = false;
+};
+
+/// Reads and validates the DEM sections of `root`. With `insert` false nothing is inserted (for
+/// `pulvis check`): counts are estimated from the size distributions. Does not call
+/// root.finish(): the caller reads the other sections first.
+[[nodiscard]] DemScene read_dem_scene(const SceneNode& root, bool insert);
+
+/// Estimated memory of a run [bytes] for n particles.
+[[nodiscard]] double estimate_memory(const DemScene& scene, double n);
+
+
+} // namespace pulvis::dem

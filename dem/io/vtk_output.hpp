@@ -1,0 +1,103 @@
+#pragma once
+/// @file vtk_output.hpp
+/// @brief ParaView output of a run: VTK XML PolyData time series and a script that opens them.
+///
+/// Layout of an output folder `dir` (one series per particle set and per wall):
+///
+///   dir/particles.pvd                      ParaView Data collection: one <DataSet> per frame
+///   dir/particles/particles_000000.vtp     frame 0 (VTK XML PolyData)
+///   dir/particles/particles_000001.vtp     ...
+///   dir/blade.pvd, dir/blade/blade_000000.vtp, ...
+///   dir/open_in_paraview.py                opens all series (see write_paraview_script)
+///
+/// Every .vtp is written by vtkXMLPolyDataWriter in appended raw binary, zlib-compressed, with
+/// double precision throughout, so that the files serve for post-processing (layer density,
+/// velocity profiles) as well as for pictures. After each frame the .pvd is rewritten in full
+/// (to a temporary file that is then renamed over the old one), so a run that stops mid-way, even
+/// while writing, still leaves a series that ParaView reads up to the last complete frame.
+///
+/// Particles are vertices (one vtkVertex per owned particle; ghosts are images, not particles,
+/// and are left out) carrying their state as point data. A wall is its surface triangulation
+/// (wall_surface()) moved to the wall's pose at the time of the frame, with the velocity of the
+/// wall material as point data and the force and torque the particles exert on it as field data.
+/// Both kinds of data set also carry the frame time as the field array "TimeValue", which
+/// ParaView uses when a single .vtp is opened without its .pvd.
+///
+/// The header does not include VTK: code that only calls write_particles()/write_wall() needs
+/// neither VTK's headers nor its libraries beyond those pulvis_dem links.
+
+#include "dem/particles/particles.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+class vtkPolyData;
+
+namespace pulvis::dem {
+
+/// One time series of PolyData frames: `<dir>/<name>/<name>_<index>.vtp` plus `<dir>/<name>.pvd`.
+/// Frames are numbered 0, 1, 2, ... in the order they are written (six digits, more if needed).
+/// A new series starts empty: an existing `<name>.pvd` is replaced at the first write, and
+/// frames of an earlier run beyond the ones rewritten stay on disk but are no longer listed.
+class VtkSeries {
+public:
+  /// One listed frame: its time and its file, relative to dir() (as written into the .pvd).
+  struct Frame {
+    double      time = 0;
+    std::string file;
+  };
+
+  /// Creates `<dir>/<name>/` (and `dir`) if missing. `name` becomes part of file names: it must
+  /// be non-empty and must not contain '/', '\\', control characters, or be "." or "..";
+  /// otherwise throws InputError. A directory that cannot be created throws RunError.
+  VtkSeries(std::filesystem::path dir, std::string name);
+
+  /// Writes `data` as the next frame at simulation time `time` [s], then rewrites the .pvd.
+  /// Throws RunError naming the file if either cannot be written.
+  void write(double time, vtkPolyData* data);
+
+  [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
+  [[nodiscard]] const std::string&           name() const { return name_; }
+  /// `<dir>/<name>.pvd`.
+  [[nodiscard]] std::filesystem::path pvd_path() const;
+  /// Absolute-or-relative (as `dir` was given) path of frame k's .vtp.
+  [[nodiscard]] std::filesystem::path frame_path(std::size_t k) const;
+  [[nodiscard]] const std::vector<Frame>& frames() const { return frames_; }
+
+private:
+  void write_pvd() const;
+
+  std::filesystem::path dir_;
+  std::string           name_;
+  std::vector<Frame>    frames_;
+};
+
+/// Writes the owned particles [0, n_local) of `p` as the next frame of `series`. Point data:
+///   radius, diameter [m]; velocity [m/s] (3); speed = |velocity| [m/s]; angular_velocity
+///   [rad/s] (3); force [N] (3); id (uint32); material (uint16); temperature [K] when the store
+///   has heat.
+void write_particles(VtkSeries& series, double time, const ParticleStore& p);
+
+/// Writes the surface of `wall` at its current pose (Wall::set_time() must have been called for
+/// `time`) as the next frame of `series`: triangles in world coordinates, point data "velocity"
+/// (of the wall material, pose().velocity_at()), field data "force" and "torque" (Wall::force,
+/// Wall::torque: what the particles exerted on the wall in the last force evaluation; the torque
+/// is about "reference", also written) and "name".
+void write_wall(VtkSeries& series, double time, const Wall& wall);
+
+/// Writes `<dir>/open_in_paraview.py`: a paraview.simple script that opens
+/// `<particles_series>.pvd` and `<w>.pvd` for every w in `wall_series`, all found next to the
+/// script, and shows particles as spheres of their radius coloured by speed, walls as
+/// semi-transparent surfaces, the `field_series` (paths below `dir` without `.pvd`, such as
+/// `substrate/substrate`) coloured by temperature, with a camera that frames the particles. Run it from the GUI
+/// (`paraview --script=open_in_paraview.py`) or with `pvpython open_in_paraview.py`
+/// [--interact] [--screenshot FILE.png]. Throws RunError naming the file if it cannot be written.
+void write_paraview_script(const std::filesystem::path&    dir,
+                           const std::string&              particles_series,
+                           const std::vector<std::string>& wall_series,
+                           const std::vector<std::string>& field_series = {});
+
+} // namespace pulvis::dem

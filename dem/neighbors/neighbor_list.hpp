@@ -1,0 +1,82 @@
+#pragma once
+/// @file neighbor_list.hpp
+/// @brief Linked cells plus a Verlet list with a skin, periodic ghost images, spatial sorting,
+/// and the contact history that lives with the pairs.
+///
+/// build() does, in order: wrap owned particles into the periodic box; sort them by cell (a
+/// counting sort, for cache locality); create ghost images of the particles within the cut-off of
+/// each periodic face (corner images included); bin owned and ghost particles into cells of edge
+/// >= 2 r_max + skin; list each pair (i, b), i owned, with |x_i - x_b| < r_i + r_b + skin, once:
+/// b owned with b > i, or b a ghost whose owner id is larger than id_i. The image pair (j, ghost of
+/// i) is then never listed twice. The same rule serves MPI halos, whose ghosts also carry ids.
+///
+/// The list stays valid while no particle has moved more than skin/2 since the build (two
+/// particles closing in from both sides need at most a skin). History of pairs that were in
+/// contact is carried to the new list by pair id.
+
+#include "dem/contact/contact_state.hpp"
+#include "dem/particles/domain.hpp"
+#include "dem/particles/particles.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace pulvis::dem {
+
+class NeighborList {
+public:
+  /// Rebuilds the list. Owned particles flagged in `remove` (empty: none) are dropped and the rest
+  /// reordered; returns the order applied (new index k held old index order[k] before the build)
+  /// so that per-particle data held elsewhere can follow.
+  std::vector<std::uint32_t> build(ParticleStore& p, const Domain& domain, double skin,
+                                   const std::vector<char>& remove = {});
+
+  /// True once some particle moved more than skin/2 since the last build.
+  [[nodiscard]] bool needs_rebuild(const ParticleStore& p) const;
+
+  [[nodiscard]] std::size_t n_pairs() const { return partner_.size(); }
+  [[nodiscard]] std::size_t n_builds() const { return n_builds_; }
+  [[nodiscard]] double      skin() const { return skin_; }
+
+  /// Pairs of owned particle i: partner(k) for k in [begin(i), end(i)).
+  [[nodiscard]] std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
+  [[nodiscard]] std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
+  [[nodiscard]] std::uint32_t partner(std::size_t k) const { return partner_[k]; }
+  [[nodiscard]] ContactHistory&       history(std::size_t k) { return history_[k]; }
+  /// 1 while pair k is in contact (its history is live), 0 otherwise; the force loop keeps it.
+  [[nodiscard]] std::uint8_t&         touching(std::size_t k) { return touching_[k]; }
+  [[nodiscard]] const ContactHistory& history(std::size_t k) const { return history_[k]; }
+
+  [[nodiscard]] const std::vector<std::uint32_t>& partners() const { return partner_; }
+  [[nodiscard]] std::vector<ContactHistory>&      histories() { return history_; }
+  [[nodiscard]] std::vector<std::uint8_t>&        touching_flags() { return touching_; }
+  [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+
+  /// Bytes held (capacity), for memory reports.
+  [[nodiscard]] std::size_t bytes() const;
+
+private:
+  struct Saved {
+    std::uint64_t  key;
+    ContactHistory h;
+  };
+  void save_history(const ParticleStore& p);
+
+  std::vector<std::uint32_t>  offsets_;
+  std::vector<std::uint32_t>  partner_;
+  std::vector<ContactHistory> history_;
+  std::vector<std::uint8_t>   touching_;
+  std::vector<Vec3>           x_at_build_;
+  std::vector<Saved>          saved_;
+  // Cell scratch, kept between builds to avoid reallocations.
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  double                     skin_     = 0;
+  std::size_t                n_builds_ = 0;
+};
+
+/// Key of a pair of ids, symmetric.
+[[nodiscard]] inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
+  return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,146 @@
+#include "dem/particles/particles.hpp"
+
+#include "dem/particles/reorder.hpp"
+
+#include "base/error.hpp"
+
+#include <numbers>
+
+namespace pulvis::dem {
+
+void ParticleStore::add(const Vec3& pos, const Vec3& vel, double r, double density,
+                        std::uint16_t mat, std::uint32_t pid) {
+  PULVIS_ASSERT(n_ghost() == 0, "add() with ghosts present");
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  x.push_back(pos);
+  v.push_back(vel);
+  omega.push_back({});
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(r);
+  inv_mass.push_back(1.0 / m);
+  inv_inertia.push_back(1.0 / (0.4 * m * r * r));
+  id.push_back(pid);
+  material.push_back(mat);
+  ++n_local;
+}
+
+void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
+                                const std::vector<double>& specific_heat) {
+  PULVIS_ASSERT(n_ghost() == 0 && initial_temperature.size() == n_local, "enable_heat sizes");
+  temperature = initial_temperature;
+  heat_capacity.resize(n_local);
+  inv_heat_capacity.resize(n_local);
+  for (std::size_t i = 0; i < n_local; ++i) {
+    heat_capacity[i]     = mass(i) * specific_heat[material[i]];
+    inv_heat_capacity[i] = 1.0 / heat_capacity[i];
+  }
+}
+
+void ParticleStore::clear_ghosts() {
+  const std::size_t n = n_local;
+  for (auto* a : {&x, &v, &omega, &force, &torque}) a->resize(n);
+  radius.resize(n);
+  inv_mass.resize(n);
+  inv_inertia.resize(n);
+  id.resize(n);
+  material.resize(n);
+  if (!temperature.empty()) temperature.resize(n);
+  ghost_owner.clear();
+  ghost_shift.clear();
+}
+
+void ParticleStore::add_ghost(std::uint32_t owner, const Vec3& shift) {
+  // `owner` may itself be a ghost (corner images): resolve to the owned particle.
+  Vec3 total = shift;
+  while (owner >= n_local) {
+    total += ghost_shift[owner - n_local];
+    owner = ghost_owner[owner - n_local];
+  }
+  x.push_back(x[owner] + total);
+  v.push_back(v[owner]);
+  omega.push_back(omega[owner]);
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(radius[owner]);
+  inv_mass.push_back(inv_mass[owner]);
+  inv_inertia.push_back(inv_inertia[owner]);
+  id.push_back(id[owner]);
+  material.push_back(material[owner]);
+  if (!temperature.empty()) temperature.push_back(temperature[owner]);
+  ghost_owner.push_back(owner);
+  ghost_shift.push_back(total);
+}
+
+void ParticleStore::update_ghosts() {
+  for (std::size_t k = 0; k < ghost_owner.size(); ++k) {
+    const std::size_t g = n_local + k, o = ghost_owner[k];
+    x[g]     = x[o] + ghost_shift[k];
+    v[g]     = v[o];
+    omega[g] = omega[o];
+    if (!temperature.empty()) temperature[g] = temperature[o];
+  }
+}
+
+void ParticleStore::fold_ghost_forces() {
+  for (std::size_t k = 0; k < ghost_owner.size(); ++k) {
+    const std::size_t g = n_local + k, o = ghost_owner[k];
+    force[o] += force[g];
+    torque[o] += torque[g];
+    force[g]  = {};
+    torque[g] = {};
+  }
+}
+
+namespace {
+template <class T> void apply_keep(std::vector<T>& a, const std::vector<char>& remove) {
+  if (a.empty()) return;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < remove.size(); ++i)
+    if (!remove[i]) a[w++] = a[i];
+  a.resize(w);
+}
+} // namespace
+
+void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
+  PULVIS_ASSERT(n_ghost() == 0 && order.size() == n_local, "permute() needs owned particles only");
+  apply_order(x, order);
+  apply_order(v, order);
+  apply_order(omega, order);
+  apply_order(force, order);
+  apply_order(torque, order);
+  apply_order(radius, order);
+  apply_order(inv_mass, order);
+  apply_order(inv_inertia, order);
+  apply_order(id, order);
+  apply_order(material, order);
+  apply_order(temperature, order);
+  apply_order(heat_capacity, order);
+  apply_order(inv_heat_capacity, order);
+}
+
+void ParticleStore::remove_if(const std::vector<char>& remove) {
+  PULVIS_ASSERT(n_ghost() == 0 && remove.size() == n_local, "remove_if() needs owned only");
+  apply_keep(x, remove);
+  apply_keep(v, remove);
+  apply_keep(omega, remove);
+  apply_keep(force, remove);
+  apply_keep(torque, remove);
+  apply_keep(radius, remove);
+  apply_keep(inv_mass, remove);
+  apply_keep(inv_inertia, remove);
+  apply_keep(id, remove);
+  apply_keep(material, remove);
+  apply_keep(temperature, remove);
+  apply_keep(heat_capacity, remove);
+  apply_keep(inv_heat_capacity, remove);
+  n_local = x.size();
+}
+
+std::size_t ParticleStore::bytes() const {
+  const std::size_t per = 5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) +
+                          sizeof(std::uint16_t) + (has_heat() ? 3 * sizeof(double) : 0);
+  return per;
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,111 @@
+#pragma once
+/// @file wall.hpp
+/// @brief A wall: shape, material, prescribed motion, the force and torque it takes, and the
+/// contact history of the particles touching it.
+
+#include "dem/contact/contact_state.hpp"
+#include "dem/walls/wall_geometry.hpp"
+#include "dem/walls/wall_motion.hpp"
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pulvis::dem {
+
+/// History of a particle's contacts with a multi-contact wall, matched between steps by normal.
+struct WallSlots {
+  std::array<Vec3, kMaxWallContacts>           normal{};
+  std::array<ContactHistory, kMaxWallContacts> history{};
+  std::uint8_t                                 count = 0;
+};
+
+/// Thermal side of a wall. Adiabatic walls exchange no heat; the others conduct through each
+/// contact with the wall-side spreading resistance of the wall material's conductivity.
+struct WallThermal {
+  enum class Mode { adiabatic, fixed, schedule, callback };
+  Mode   mode        = Mode::adiabatic;
+  double temperature = 0; ///< fixed [K]
+  /// (time [s], temperature [K]) pairs, piecewise linear, held constant outside; absolute time.
+  std::vector<std::pair<double, double>> schedule;
+  /// Temperature at a contact point (world frame) and time; supplied by the coupling.
+  std::function<double(const Vec3&, double)> at_point;
+  /// Optional: the wall's conductivity at a contact point (a substrate of several materials);
+  /// when set it replaces the wall material's in the contact conductance.
+  std::function<double(const Vec3&)> conductivity_at;
+
+  /// Wall temperature at time t and world point p.
+  [[nodiscard]] double temperature_at(double t, const Vec3& p) const;
+  [[nodiscard]] bool   conducts() const { return mode != Mode::adiabatic; }
+};
+
+/// Heat that crossed a callback wall at one particle's contact, accumulated since the last drain.
+struct HeatDeposit {
+  double energy = 0; ///< [J], > 0 into the powder
+  double weight = 0; ///< sum of |Q dt|, for the mean point
+  Vec3   point;      ///< sum of |Q dt| x contact point
+};
+
+/// The heat a wall exchanged with the particles: the cumulative total and, for callback walls
+/// (a coupled substrate), per owned particle since the last drain. Kept apart from the wall's
+/// mechanical state so that a thermal replay can restore and redo it alone.
+struct WallHeat {
+  double                   into_powder = 0; ///< cumulative [J]
+  std::vector<HeatDeposit> deposits;        ///< per owned particle (callback walls only)
+  std::vector<HeatDeposit> orphans;         ///< of particles removed since the last drain
+
+  /// Records heat q [J] that crossed at world point p into owned particle i.
+  void add(std::size_t i, const Vec3& p, double q);
+  /// New index k holds old index order[k]; deposits of dropped particles become orphans.
+  void reorder(const std::vector<std::uint32_t>& order);
+};
+
+class Wall {
+public:
+  Wall(std::string name, WallGeometry geometry, std::uint16_t material, WallMotion motion = {});
+
+  [[nodiscard]] const std::string&  name() const { return name_; }
+  [[nodiscard]] const WallGeometry& geometry() const { return geometry_; }
+  [[nodiscard]] const WallMotion&   motion() const { return motion_; }
+  [[nodiscard]] std::uint16_t       material() const { return material_; }
+  [[nodiscard]] const WallPose&     pose() const { return pose_; }
+  [[nodiscard]] bool                multi() const { return multi_; }
+
+  /// Sets the pose for motion time t (time since the spreading started); frozen (at rest, at the
+  /// pose of t = 0) while `started` is false.
+  void set_time(double t, bool started);
+
+  /// Force and torque (about the wall's reference point: the rotation centre, else the body
+  /// origin, moved with the wall) the particles exerted on the wall in the last force evaluation.
+  Vec3 force, torque;
+  /// Reference point for torques, world frame.
+  [[nodiscard]] Vec3 reference() const { return pose_.to_world(pose_.center); }
+
+  // Contact history of owned particle i (resized/permuted with the particles).
+  [[nodiscard]] ContactHistory& single(std::size_t i) { return single_[i]; }
+  /// 1 while owned particle i touches this (single-contact) wall.
+  [[nodiscard]] std::uint8_t&   touching(std::size_t i) { return touching_[i]; }
+  [[nodiscard]] WallSlots&      slots(std::size_t i) { return slots_[i]; }
+  void resize(std::size_t n);
+  /// New index k holds old index order[k].
+  void reorder(const std::vector<std::uint32_t>& order);
+  [[nodiscard]] std::size_t bytes() const;
+
+  // Heat.
+  WallThermal thermal;
+  WallHeat    heat; ///< permuted with the particles
+
+private:
+  std::string                 name_;
+  WallGeometry                geometry_;
+  std::uint16_t               material_;
+  WallMotion                  motion_;
+  WallPose                    pose_;
+  bool                        multi_;
+  std::vector<ContactHistory> single_;
+  std::vector<std::uint8_t>   touching_;
+  std::vector<WallSlots>      slots_;
+};
+
+} // namespace pulvis::dem

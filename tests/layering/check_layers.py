@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Checks the include direction of the code base (docs/developing.md, "Layout and dependencies").
+
+- dem/ and fem/ never include each other, nor coupling/; dem/ includes no deal.II header.
+- Inside dem/, each sub-folder includes only the sub-folders below it in LAYERS (so there is no
+  cycle).
+- Every project include names a file that exists (a stale path after a move fails here, not in a
+  later build of somebody else).
+Exits 1 with one line per violation.
+"""
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+# sub-folder of dem/ -> the sub-folders it may include (besides itself)
+LAYERS = {
+    "particles": set(),
+    "contact": set(),
+    "walls": {"contact", "particles"},
+    "neighbors": {"contact", "particles"},
+    "heat": {"contact", "particles", "walls"},
+    "engine": {"contact", "particles", "walls", "neighbors", "heat"},
+    "io": {"contact", "particles", "walls", "neighbors", "heat", "engine"},
+    "analysis": {"particles"},
+}
+GENERATED = {"dem/contact/model_headers.hpp"}  # written by dem/CMakeLists.txt
+
+INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
+
+
+def sources(top):
+    for base, _, files in os.walk(os.path.join(ROOT, top)):
+        for f in files:
+            if f.endswith((".hpp", ".cpp", ".cc", ".h")):
+                yield os.path.relpath(os.path.join(base, f), ROOT)
+
+
+def main():
+    bad = []
+    for top in ("base", "dem", "fem", "coupling"):
+        for path in sources(top):
+            text = open(os.path.join(ROOT, path), encoding="utf-8").read()
+            parts = path.split(os.sep)
+            for inc in INCLUDE.findall(text):
+                head = inc.split("/")[0]
+                if head in ("base", "dem", "fem", "coupling"):
+                    if inc not in GENERATED and not os.path.exists(os.path.join(ROOT, inc)):
+                        bad.append(f"{path}: includes {inc}, which does not exist")
+                if top == "base" and head in ("dem", "fem", "coupling"):
+                    bad.append(f"{path}: base/ includes {inc}")
+                if top == "dem" and (head in ("fem", "coupling") or inc.startswith("deal.II/")):
+                    bad.append(f"{path}: dem/ includes {inc}")
+                if top == "fem" and head in ("dem", "coupling"):
+                    bad.append(f"{path}: fem/ includes {inc}")
+                if top == "dem" and head == "dem":
+                    mine = parts[1] if len(parts) > 2 else None
+                    if mine is None:
+                        bad.append(f"{path}: a dem/ source outside the sub-folders")
+                        continue
+                    theirs = inc.split("/")[1]
+                    if theirs not in LAYERS:
+                        bad.append(f"{path}: includes {inc} of no known dem/ sub-folder")
+                    elif theirs != mine and theirs not in LAYERS.get(mine, set()):
+                        bad.append(f"{path}: dem/{mine} may not include dem/{theirs} ({inc})")
+    for line in bad:
+        print(line)
+    print(f"{len(bad)} include-direction violations")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
