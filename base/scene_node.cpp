@@ -58,8 +58,8 @@ std::string did_you_mean(const std::string& word, const std::set<std::string>& k
   return best;
 }
 
-SceneNode::SceneNode(YAML::Node node, std::shared_ptr<Context> ctx, std::string path)
-    : node_(std::move(node)), ctx_(std::move(ctx)), path_(std::move(path)) {}
+SceneNode::SceneNode(const YAML::Node& node, std::shared_ptr<Context> ctx, std::string path)
+    : node_(node), ctx_(std::move(ctx)), path_(std::move(path)) {}
 
 SceneNode SceneNode::load_file(const std::string& path) {
   auto ctx = std::make_shared<Context>();
@@ -272,7 +272,7 @@ std::string SceneNode::choice(const std::string& key, const std::vector<std::str
     if (fallback) return *fallback;
     fail(key, fmt::format("required: one of {}", list));
   }
-  const std::string v = text(key);
+  std::string v = text(key);
   if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
   const std::string guess = did_you_mean(v, std::set<std::string>(allowed.begin(), allowed.end()));
   fail(key, fmt::format("must be one of {}{}", list,

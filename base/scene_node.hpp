@@ -101,7 +101,7 @@ private:
     std::map<std::string, std::set<std::string>> asked;
     std::set<std::string>                        overridden;
   };
-  SceneNode(YAML::Node node, std::shared_ptr<Context> ctx, std::string path);
+  SceneNode(const YAML::Node& node, std::shared_ptr<Context> ctx, std::string path);
   [[nodiscard]] YAML::Node  raw(const std::string& key) const;
   [[nodiscard]] std::string key_path(const std::string& key) const;
   [[nodiscard]] std::string where_of(const YAML::Node& n) const;

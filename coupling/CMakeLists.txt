@@ -1,13 +1,17 @@
-# The coupling layer: whole-scene reading, the run driver and the `pulvis` program. Later it also
-# couples the DEM with the FEM substrate; it is the only library that sees both.
+# The coupling layer: whole-scene reading, the run driver, the `pulvis` program and the DEM-FEM
+# exchange; it is the only library that sees both models. Without deal.II the substrate link is
+# the do-nothing one (no_substrate_link.cpp), so that the run loop is the same in both builds.
 find_package(nlohmann_json REQUIRED)
-add_library(pulvis_coupling scene.cpp series.cpp run.cpp check.cpp)
+add_library(pulvis_coupling scene.cpp series.cpp series_rows.cpp summary.cpp run.cpp check.cpp)
 add_library(pulvis::coupling ALIAS pulvis_coupling)
-target_link_libraries(pulvis_coupling PUBLIC pulvis::dem PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pulvis_coupling PUBLIC pulvis::dem nlohmann_json::nlohmann_json)
 if(TARGET pulvis_fem)
-  target_sources(pulvis_coupling PRIVATE plate_exchange.cpp stability.cpp)
+  target_sources(pulvis_coupling PRIVATE plate_exchange.cpp plate_link.cpp stability.cpp
+                                         resolve_coupling.cpp)
   target_link_libraries(pulvis_coupling PUBLIC pulvis::fem)
   target_compile_definitions(pulvis_coupling PUBLIC PULVIS_HAVE_DEALII)
+else()
+  target_sources(pulvis_coupling PRIVATE no_substrate_link.cpp)
 endif()
 
 add_executable(pulvis main.cpp)

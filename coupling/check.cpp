@@ -107,6 +107,34 @@ Json build(const Scene& scene) {
   j["output"] = {{"interval_s", ds.output.interval}, {"vtk_interval_s", ds.output.vtk_interval}};
   return j;
 }
+/// Lines for `pulvis check` on the coupling: scheme, macro step, the stability estimate.
+std::string coupling_report(const Scene& scene) {
+  if (!scene.coupling_resolved) return {};
+  const auto& s = scene.stability;
+  const auto& o = scene.coupling;
+  std::string out;
+  out += fmt::format("coupling         {} scheme", to_string(o.scheme));
+  if (o.scheme == CouplingScheme::implicit)
+    out += fmt::format(" ({} relaxation, factor {:g}, tolerance {:g} K, at most {} iterations)",
+                       to_string(o.relaxation), o.omega, o.tolerance, o.max_iterations);
+  out += fmt::format("; macro step {:.4g} s = {} DEM steps{}\n", scene.macro_step, scene.macro_steps_dem,
+                     scene.macro_step_auto ? fmt::format(" (automatic: {:g} of min(substrate mesh "
+                                                         "time {:.3g} s, powder wall time {:.3g} s))",
+                                                         scene.macro_step_fraction, s.substrate_time,
+                                                         s.powder_time)
+                                           : "");
+  out += fmt::format("stability        Dirichlet-Neumann factor Y_powder/Y_substrate = {:.3g} / {:.3g} "
+                     "W/(m^2 K) = {:.3g}: {} (particles take the plate temperature, the substrate "
+                     "takes the heat); optimal relaxation {:.3g}\n",
+                     s.powder_admittance, s.substrate_admittance, s.factor(),
+                     s.factor() < 1 ? "stable" : "UNSTABLE for the explicit scheme",
+                     s.optimal_relaxation());
+  out += fmt::format("stability        the reversed assignment (substrate takes temperature, particles "
+                     "take heat) would have the factor {:.3g}: {}\n",
+                     s.reversed_factor(), s.reversed_factor() < 1 ? "stable" : "unstable");
+  return out;
+}
+
 } // namespace
 
 std::string substrate_lines(const Scene& scene) {

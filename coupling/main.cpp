@@ -10,6 +10,7 @@
 #include "coupling/scene.hpp"
 
 #include "base/error.hpp"
+#include "base/version.hpp"
 #include "base/log.hpp"
 
 #ifdef PULVIS_HAVE_DEALII
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{"Pulvis: DEM simulation of powder spreading for powder bed fusion"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pulvis 0.1.0");
+  app.set_version_flag("--version", "pulvis " + std::string(kVersion));
 
   std::string              scene_file;
   std::vector<std::string> overrides;

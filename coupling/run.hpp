@@ -5,14 +5,27 @@
 /// The loop: settle (walls at rest) until the kinetic energy per particle has fallen below the
 /// threshold after the powder started moving, or the settle time limit; then start the wall
 /// motions (spreading) and run until t_end, or until the walls have stopped and the powder is
-/// static. series.csv gets a row every output interval, ParaView snapshots every vtk interval.
-/// A failure mid-run (instability) writes a last row and snapshot, a checkpoint of the particles
-/// (checkpoint_particles.csv, readable as a `particles: - file:` entry) and summary.json with the
-/// diagnosis, then rethrows.
+/// static. series.csv gets a row every output interval, ParaView snapshots every vtk interval,
+/// both between the substrate's exchange windows (where particles and substrate are at the same
+/// time). A failure mid-run (instability) writes a last row and snapshot, a checkpoint of the
+/// particles (checkpoint_particles.csv, readable as a `particles: - file:` entry) and
+/// summary.json with the diagnosis, then throws RunError.
 
 #include "coupling/scene.hpp"
+#include "coupling/series.hpp"
+#include "coupling/series_rows.hpp"
+#include "coupling/substrate_link.hpp"
+#include "coupling/summary.hpp"
+#include "dem/engine/solver.hpp"
+#include "dem/io/vtk_output.hpp"
 
+#include "base/log.hpp"
+
+#include <chrono>
 #include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
 
 namespace pulvis::coupling {
 
@@ -21,8 +34,55 @@ struct RunOptions {
   bool                  vtk     = true;
 };
 
-/// Runs the scene; returns normally when it ended (t_end or static). Throws RunError on failure
-/// after writing what it has.
+/// One run of a scene with particles (and, coupled, a substrate).
+class Run {
+public:
+  /// Set-up: the solver from the scene (its particles and walls move into it), the substrate
+  /// link, series.csv and the ParaView series.
+  Run(Scene& scene, RunOptions options);
+  Run(const Run&)            = delete;
+  Run& operator=(const Run&) = delete;
+
+  /// Runs to the end (t_end, or static); throws RunError after writing what it has.
+  void execute();
+
+private:
+  /// One DEM step, inside the substrate's exchange window (opened and closed here).
+  void step();
+  /// Settle -> spread, and the static stop; true when the run is over.
+  [[nodiscard]] bool watch_phases();
+  /// Rows and snapshots that are due (only between windows).
+  void output_due();
+  void write_row();
+  void snapshot();
+  void close_window();
+  /// The report at the end (or at the failure): summary.json, and the particles' file.
+  void report(const std::string& particle_file);
+
+  Scene&                         scene_;
+  const dem::DemScene&           ds_;
+  RunOptions                     options_;
+  std::chrono::steady_clock::time_point started_;
+  dem::Solver                    solver_;
+  std::unique_ptr<SubstrateLink> substrate_;
+  bool                           writer_ = true; // this process writes the files
+  std::optional<SeriesWriter>    series_;
+  bool                           vtk_ = false;
+  std::optional<dem::VtkSeries>  vtk_particles_;
+  std::vector<dem::VtkSeries>    vtk_walls_;
+  Progress                       progress_;
+  RunRecord                      record_;
+
+  Phase  phase_       = Phase::spread;
+  bool   moved_       = false; // the powder started moving while settling
+  double motion_end_  = 0;     // when the last wall motion ends [s of motion time]
+  long   check_every_ = 1;     // steps between phase checks and progress updates
+  long   steps_run_   = 0;
+  double next_row_ = 0, next_vtk_ = 0;
+  bool   window_open_ = false;
+};
+
+/// Runs the scene: a substrate alone, or Run(scene, options).execute().
 void run_scene(Scene& scene, const RunOptions& options);
 
 } // namespace pulvis::coupling

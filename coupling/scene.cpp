@@ -5,7 +5,6 @@
 #include <cmath>
 
 #ifdef PULVIS_HAVE_DEALII
-#include "coupling/stability.hpp"
 #include "fem/scene_reader.hpp"
 #include "fem/substrate.hpp"
 #endif

@@ -51,6 +51,13 @@ struct Scene {
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.
 /// With `insert` false no particles are created (for `pulvis check`).
+#ifdef PULVIS_HAVE_DEALII
+/// Completes the coupling of a scene once the substrate's mesh is known: the automatic macro step
+/// and the stability analysis (stability.hpp). Throws InputError (naming the keys to change) when
+/// the explicit scheme would be unstable; warns when its factor is above 0.5.
+void resolve_coupling(Scene& scene, const fem::SubstrateInfo& info);
+#endif
+
 [[nodiscard]] Scene load_scene(const std::string& file, const std::vector<std::string>& overrides,
                                bool insert);
 

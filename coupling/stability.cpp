@@ -66,16 +66,16 @@ bool bottom_held(const fem::SubstrateSettings& s) {
 }
 } // namespace
 
-ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size, double macro_step) {
-  const auto& ds  = scene.dem;
+ExchangeStability exchange_stability(const dem::DemScene& ds, std::size_t coupled_wall,
+                                     const fem::SubstrateSettings& sub, double top_mesh_size,
+                                     double macro_step) {
   const auto& st  = ds.settings;
-  const auto& sub = *scene.substrate;
   ExchangeStability out;
 
   // Powder side: the smallest particle of every particle material against the coupled wall.
   const dem::PairTable pairs(st.materials, st.contact, dem::ConductionOptions{st.heat.radius_exponent});
   const double         r    = 0.5 * ds.time_step.smallest_diameter;
-  const auto           wall = ds.walls[scene.coupled_wall].material();
+  const auto           wall = ds.walls[coupled_wall].material();
   out.contacts_per_area     = 0.9069 / (std::numbers::pi * r * r);
   for (const auto& ins : ds.insertions) {
     std::size_t a = 0;
@@ -115,67 +115,6 @@ ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size, d
     const double t = top_mesh_size * top_mesh_size / m->diffusivity();
     out.substrate_time = out.substrate_time > 0 ? std::min(out.substrate_time, t) : t;
   }
-  return out;
-}
-
-void resolve_coupling(Scene& scene, const fem::SubstrateInfo& info) {
-  const double dt = scene.dem.settings.dt;
-  if (scene.macro_step_auto) {
-    // The time scales do not depend on the macro step except through Y_D: take them at one step.
-    const auto   probe = exchange_stability(scene, info.top_mesh_size, dt);
-    const double tau   = std::min(probe.substrate_time, probe.powder_time);
-    scene.macro_steps_dem =
-        std::isfinite(tau) ? std::max(1L, long(std::floor(scene.macro_step_fraction * tau / dt))) : 1000L;
-  } else {
-    scene.macro_steps_dem = std::max(1L, std::lround(scene.macro_step_request / dt));
-  }
-  scene.macro_step        = double(scene.macro_steps_dem) * dt;
-  scene.stability         = exchange_stability(scene, info.top_mesh_size, scene.macro_step);
-  scene.coupling_resolved = true;
-  const auto& s           = scene.stability;
-  const double rho        = s.factor();
-  if (scene.coupling.omega <= 0) scene.coupling.omega = std::min(1.0, s.optimal_relaxation());
-  if (scene.coupling.scheme == CouplingScheme::explicit_staggered && rho >= 1)
-    throw InputError(fmt::format(
-        "{}: coupling: the explicit scheme would be unstable: the Dirichlet-Neumann amplification "
-        "factor Y_powder / Y_substrate = {:.3g} / {:.3g} = {:.3g} is >= 1 (powder admittance "
-        "through {:.3g} contacts/m^2 of H = {:.3g} W/K, C = {:.3g} J/K; substrate '{}' with top "
-        "mesh size {:.3g} m, macro step {:.4g} s). Use coupling.scheme: implicit (relaxation "
-        "aitken, or a relaxation_factor below {:.3g}), or a smaller coupling.macro_step: the "
-        "substrate's admittance rises as the step shrinks",
-        scene.file, s.powder_admittance, s.substrate_admittance, rho, s.contacts_per_area,
-        s.contact_conductance, s.particle_capacity, s.substrate_material, info.top_mesh_size,
-        scene.macro_step, 2 / (1 + rho)));
-  if (scene.coupling.scheme == CouplingScheme::explicit_staggered && rho > 0.5)
-    log_warn("coupling: the explicit scheme's amplification factor is {:.3g} (stable below 1): "
-             "little margin; a smaller coupling.macro_step or scheme: implicit is safer",
-             rho);
-}
-
-std::string coupling_report(const Scene& scene) {
-  if (!scene.coupling_resolved) return {};
-  const auto& s = scene.stability;
-  const auto& o = scene.coupling;
-  std::string out;
-  out += fmt::format("coupling         {} scheme", to_string(o.scheme));
-  if (o.scheme == CouplingScheme::implicit)
-    out += fmt::format(" ({} relaxation, factor {:g}, tolerance {:g} K, at most {} iterations)",
-                       to_string(o.relaxation), o.omega, o.tolerance, o.max_iterations);
-  out += fmt::format("; macro step {:.4g} s = {} DEM steps{}\n", scene.macro_step, scene.macro_steps_dem,
-                     scene.macro_step_auto ? fmt::format(" (automatic: {:g} of min(substrate mesh "
-                                                         "time {:.3g} s, powder wall time {:.3g} s))",
-                                                         scene.macro_step_fraction, s.substrate_time,
-                                                         s.powder_time)
-                                           : "");
-  out += fmt::format("stability        Dirichlet-Neumann factor Y_powder/Y_substrate = {:.3g} / {:.3g} "
-                     "W/(m^2 K) = {:.3g}: {} (particles take the plate temperature, the substrate "
-                     "takes the heat); optimal relaxation {:.3g}\n",
-                     s.powder_admittance, s.substrate_admittance, s.factor(),
-                     s.factor() < 1 ? "stable" : "UNSTABLE for the explicit scheme",
-                     s.optimal_relaxation());
-  out += fmt::format("stability        the reversed assignment (substrate takes temperature, particles "
-                     "take heat) would have the factor {:.3g}: {}\n",
-                     s.reversed_factor(), s.reversed_factor() < 1 ? "stable" : "unstable");
   return out;
 }
 

@@ -23,9 +23,12 @@
 /// Automatic macro step: a fraction f of the shorter of the substrate's mesh time h^2 / alpha
 /// (the fastest material) and the powder's wall time constant C / H, a whole number of DEM steps.
 
-#include "coupling/scene.hpp"
+#include "coupling/coupling_options.hpp"
+#include "dem/io/scene.hpp"
 
 #include "fem/settings.hpp"
+
+#include <cstddef>
 
 #include <string>
 
@@ -36,15 +39,10 @@ namespace pulvis::coupling {
 [[nodiscard]] double slab_admittance(double k, double rho_c, double h, double thickness, double dt,
                                      double theta, bool lumped, bool far_end_held);
 
-[[nodiscard]] ExchangeStability exchange_stability(const Scene& scene, double top_mesh_size,
-                                                   double macro_step);
-
-/// Completes the coupling of a scene once the substrate's mesh is known: the automatic macro step
-/// and the stability analysis. Throws InputError (naming the keys to change) when the explicit
-/// scheme would be unstable; warns when its factor is above 0.5.
-void resolve_coupling(Scene& scene, const fem::SubstrateInfo& info);
-
-/// Lines for `pulvis check`.
-[[nodiscard]] std::string coupling_report(const Scene& scene);
+/// The estimate for the particles of `ds` on its wall `coupled_wall`, the top of `substrate`.
+[[nodiscard]] ExchangeStability exchange_stability(const dem::DemScene&         ds,
+                                                   std::size_t                  coupled_wall,
+                                                   const fem::SubstrateSettings& substrate,
+                                                   double top_mesh_size, double macro_step);
 
 } // namespace pulvis::coupling

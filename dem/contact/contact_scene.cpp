@@ -23,7 +23,7 @@ ContactModels read_contact_models(const SceneNode& contact) {
   return models;
 }
 
-void read_model_keys(const SceneNode& n, const ContactModels& models, Material& m) {
+void read_model_keys(const SceneNode& material, const ContactModels& models, Material& m) {
   std::set<std::string_view> chosen;
   models.for_each_chosen([&]<class Role, class M>() {
     if constexpr (requires { M::material_keys; })
@@ -31,9 +31,9 @@ void read_model_keys(const SceneNode& n, const ContactModels& models, Material& 
         chosen.insert(key.name);
         const std::string k(key.name);
         if (key.field)
-          key.field(m) = n.number(k, key.field(m), key.range);
-        else if (n.has(k))
-          m.properties[k] = n.number(k, key.range);
+          key.field(m) = material.number(k, key.field(m), key.range);
+        else if (material.has(k))
+          m.properties[k] = material.number(k, key.range);
       }
   });
   // A key of a model the scene did not choose would be ignored: refuse it, naming the models.
@@ -41,15 +41,17 @@ void read_model_keys(const SceneNode& n, const ContactModels& models, Material& 
     for_each_type(typename Role::models{}, [&]<class M>() {
       if constexpr (requires { M::material_keys; })
         for (const MaterialKey& key : M::material_keys)
-          if (!chosen.contains(key.name) && n.has(std::string(key.name)))
-            n.fail(std::string(key.name),
-                   fmt::format("is read by `{}: {}` ({}); this scene uses `{}: {}` (contact.{})",
-                               Role::key, M::name, key.description, Role::key,
-                               models.get<Role>().name(), Role::key));
+          if (!chosen.contains(key.name) && material.has(std::string(key.name)))
+            material.fail(
+                std::string(key.name),
+                fmt::format("is read by `{}: {}` ({}); this scene uses `{}: {}` (contact.{})",
+                            Role::key, M::name, key.description, Role::key,
+                            models.get<Role>().name(), Role::key));
     });
   });
   models.for_each_chosen([&]<class Role, class M>() {
-    if constexpr (requires { M::check_material(n, m); }) M::check_material(n, m);
+    if constexpr (requires { M::check_material(material, m); })
+      M::check_material(material, m);
   });
 }
 

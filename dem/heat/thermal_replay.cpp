@@ -73,6 +73,7 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   ledger    = ledger_;
   for (std::size_t k = 0; k < walls.size(); ++k) walls[k].heat = wall_heat_[k];
   std::vector<WallHeat*> sinks;
+  sinks.reserve(walls.size());
   for (auto& w : walls) sinks.push_back(&w.heat);
 
   std::vector<WallThermalLink> wl;

@@ -386,8 +386,9 @@ HeatSettings read_heat(const SceneNode& n) {
 
 } // namespace
 
-DemScene read_dem_scene(const SceneNode& root, bool insert) {
-  DemScene scene;
+DemSceneDescription parse_dem_scene(const SceneNode& root) {
+  DemSceneDescription description;
+  DemScene&           scene = description.scene;
   scene.title = root.text("title", "");
   auto& st    = scene.settings;
 
@@ -424,12 +425,10 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     }
   }
 
-  // Particles: region fills and files.
-  std::uint32_t next_id = 0;
-  double        d_min = INFINITY, d_max = 0, v_insert = 0;
+  // Particles: region fills and files, described (build_dem_scene inserts them).
+  double d_min = INFINITY, d_max = 0, v_insert = 0;
   std::vector<std::pair<Vec3, Vec3>> regions;
   std::vector<bool>                  particle_mat(st.materials.size(), false);
-  std::vector<double>                initial_temperature;
   auto read_temperature = [&](const SceneNode& n) {
     if (!st.heat.enabled) {
       if (n.has("temperature")) n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
@@ -446,29 +445,27 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     InsertionReport rep;
     rep.name     = n.text("name", fmt::format("particles[{}]", k));
     rep.material = st.materials[mat].name;
+    ParticleSource source;
+    source.material = mat;
     if (n.has("file")) {
       const std::string file = n.file_path("file");
-      const double      temp = read_temperature(n);
+      source.temperature     = read_temperature(n);
       n.finish();
-      ParticleStore tmp;
-      std::uint32_t tmp_id = 0;
+      ParticleStore& tmp    = source.file_particles.emplace();
+      std::uint32_t  tmp_id = 0;
       read_particle_file(tmp, file, mat, rho, tmp_id);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min = std::min(d_min, 2 * tmp.radius[i]);
         d_max = std::max(d_max, 2 * tmp.radius[i]);
         v_insert = std::max(v_insert, norm(tmp.v[i]));
-        if (insert) {
-          scene.particles.add(tmp.x[i], tmp.v[i], tmp.radius[i], rho, mat, next_id++);
-          initial_temperature.push_back(temp);
-        }
         rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
       }
       rep.estimated_count = double(tmp.n_local);
-      rep.result.placed   = insert ? tmp.n_local : 0;
       scene.insertions.push_back(rep);
+      description.sources.push_back(std::move(source));
       continue;
     }
-    RegionFill fill;
+    RegionFill& fill = source.fill;
     fill.name     = rep.name;
     fill.material = mat;
     fill.density  = rho;
@@ -510,7 +507,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
     fill.velocity    = n.vector("velocity", Vec3{});
     fill.seed        = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
-    const double temp = read_temperature(n);
+    source.temperature = read_temperature(n);
     fill.attempts    = int(n.integer("attempts", 5000, 1, 10000000));
     const auto dist_node = n.child("diameter");
     std::optional<DiameterSampler> sampler;
@@ -529,21 +526,16 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     const double mean_v = sampler->mean_volume();
     rep.estimated_count = fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v;
     rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
-    if (insert) {
-      rep.result = fill_region(scene.particles, fill, *sampler, next_id, scene.walls, st.domain);
-      initial_temperature.resize(scene.particles.n_local, temp);
-      rep.volume = rep.result.volume;
-    }
+    source.sizes.emplace(std::move(*sampler));
     scene.insertions.push_back(rep);
+    description.sources.push_back(std::move(source));
   }
   for (const auto& r : scene.insertions) scene.estimated_particles += r.estimated_count;
   if (st.heat.enabled) {
     st.heat.emissivity_by_material.assign(st.materials.size(), 0.0);
-    std::vector<double> specific(st.materials.size(), 0.0);
     for (std::size_t m = 0; m < st.materials.size(); ++m) {
       const auto& mat = st.materials[m];
       st.heat.emissivity_by_material[m] = mat.emissivity;
-      specific[m]                       = mat.heat_capacity;
       const auto node = mat_node.entry(mat.name);
       if (particle_mat[m]) {
         if (mat.heat_capacity <= 0) node.fail("heat_capacity", "required for particles in a scene with heat [J/(kg K)]");
@@ -557,9 +549,7 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
       if (w.thermal.conducts() && st.materials[w.material()].thermal_conductivity <= 0)
         mat_node.entry(st.materials[w.material()].name)
             .fail("thermal_conductivity", fmt::format("required: wall '{}' has a temperature", w.name()));
-    if (insert) scene.particles.enable_heat(initial_temperature, specific);
   }
-  scene.inserted = insert;
 
   // Time: end, step and the checks on it.
   const auto time = root.child("time");
@@ -596,7 +586,45 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
     scene.output.interval     = std::min(1e-3, scene.t_end / 100);
     scene.output.vtk_interval = scene.t_end / 50;
   }
-  return scene;
+  return description;
+}
+
+DemScene build_dem_scene(DemSceneDescription description) {
+  DemScene&           scene = description.scene;
+  const auto&         st    = scene.settings;
+  std::uint32_t       next_id = 0;
+  std::vector<double> initial_temperature;
+  for (std::size_t k = 0; k < description.sources.size(); ++k) {
+    const ParticleSource& source = description.sources[k];
+    InsertionReport&      rep    = scene.insertions[k];
+    if (source.file_particles) {
+      const ParticleStore& file = *source.file_particles;
+      const double         rho  = st.materials[source.material].density;
+      for (std::size_t i = 0; i < file.n_local; ++i) {
+        scene.particles.add(file.x[i], file.v[i], file.radius[i], rho, source.material, next_id++);
+        initial_temperature.push_back(source.temperature);
+      }
+      rep.result.placed = file.n_local;
+    } else {
+      rep.result = fill_region(scene.particles, source.fill, *source.sizes, next_id, scene.walls,
+                               st.domain);
+      initial_temperature.resize(scene.particles.n_local, source.temperature);
+      rep.volume = rep.result.volume;
+    }
+  }
+  if (st.heat.enabled) {
+    std::vector<double> specific(st.materials.size(), 0.0);
+    for (std::size_t m = 0; m < st.materials.size(); ++m) specific[m] = st.materials[m].heat_capacity;
+    scene.particles.enable_heat(initial_temperature, specific);
+  }
+  scene.inserted = true;
+  return std::move(description.scene);
+}
+
+DemScene read_dem_scene(const SceneNode& root, bool insert) {
+  DemSceneDescription description = parse_dem_scene(root);
+  if (insert) return build_dem_scene(std::move(description));
+  return std::move(description.scene);
 }
 
 } // namespace pulvis::dem

@@ -75,9 +75,34 @@ struct DemScene {
   bool                         inserted            = false;
 };
 
-/// Reads and validates the DEM sections of `root`. With `insert` false nothing is inserted (for
-/// `pulvis check`): counts are estimated from the size distributions. Does not call
-/// root.finish(): the caller reads the other sections first.
+/// One `particles` entry, validated: a particle file (its particles, read) or a region fill (with
+/// its size distribution), and the particles' initial temperature (a scene with heat).
+struct ParticleSource {
+  std::uint16_t                  material    = 0;
+  double                         temperature = 0; ///< [K]
+  std::optional<ParticleStore>   file_particles;  ///< a file entry
+  RegionFill                     fill;            ///< a region entry
+  std::optional<DiameterSampler> sizes;           ///< a region entry
+};
+
+/// The DEM sections of a scene as read and validated, nothing inserted: `scene` complete but for
+/// its particles (settings, walls, time step, phases, output, insertion estimates), and the
+/// particle sources in the order of the scene file.
+struct DemSceneDescription {
+  DemScene                    scene;
+  std::vector<ParticleSource> sources;
+};
+
+/// Step 1: reads and validates the DEM sections of `root` (every key, with file and line in the
+/// errors). Counts are estimated from the size distributions. Does not call root.finish(): the
+/// caller reads the other sections first.
+[[nodiscard]] DemSceneDescription parse_dem_scene(const SceneNode& root);
+
+/// Step 2: the scene with its particles, inserted from the sources in order (ids follow the
+/// order; region fills are seeded, so the same description gives the same particles).
+[[nodiscard]] DemScene build_dem_scene(DemSceneDescription description);
+
+/// Both steps; with `insert` false only the first (for `pulvis check`).
 [[nodiscard]] DemScene read_dem_scene(const SceneNode& root, bool insert);
 
 /// Estimated memory of a run [bytes] for n particles.

@@ -224,7 +224,7 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
 
   // One vertex cell per point: offsets 0, 1, ..., n and connectivity 0, ..., n-1.
   vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfValues(static_cast<vtkIdType>(n + 1));
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(n) + 1);
   connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
   for (vtkIdType k = 0; k <= static_cast<vtkIdType>(n); ++k) offsets->SetValue(k, k);
   for (vtkIdType k = 0; k < static_cast<vtkIdType>(n); ++k) connectivity->SetValue(k, k);
@@ -274,7 +274,7 @@ void write_wall(VtkSeries& series, double time, const Wall& wall) {
 
   vtkNew<vtkCellArray> polys;
   polys->AllocateExact(static_cast<vtkIdType>(triangles.size()),
-                       static_cast<vtkIdType>(3 * triangles.size()));
+                       3 * static_cast<vtkIdType>(triangles.size()));
   for (const auto& t : triangles) {
     PULVIS_CHECK(t[0] < body.size() && t[1] < body.size() && t[2] < body.size(),
                  "wall '{}': surface triangle refers to a missing vertex", wall.name());

@@ -34,23 +34,23 @@ int wall_contacts(const WallGeometry& g, const Vec3& c, double r, WallContact* o
 
 bool multi_contact(const WallGeometry& g) { return std::holds_alternative<MeshGeometry>(g); }
 
-void wall_surface(const WallGeometry& g, std::vector<Vec3>& pts,
-                  std::vector<std::array<std::uint32_t, 3>>& tris) {
-  pts.clear();
-  tris.clear();
+void wall_surface(const WallGeometry& g, std::vector<Vec3>& points,
+                  std::vector<std::array<std::uint32_t, 3>>& triangles) {
+  points.clear();
+  triangles.clear();
   std::visit(
       Overloaded{
           [&](const PlaneGeometry& w) {
             const Vec3 c = w.display_center, u = w.display_u, v = w.display_v;
-            pts  = {c - u - v, c + u - v, c + u + v, c - u + v};
-            tris = {{0, 1, 2}, {0, 2, 3}};
+            points    = {c - u - v, c + u - v, c + u + v, c - u + v};
+            triangles = {{0, 1, 2}, {0, 2, 3}};
           },
           [&](const BoxGeometry& w) {
             for (int k = 0; k < 8; ++k)
-              pts.push_back({k & 1 ? w.upper.x : w.lower.x, k & 2 ? w.upper.y : w.lower.y,
-                             k & 4 ? w.upper.z : w.lower.z});
-            tris = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                    {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+              points.push_back({k & 1 ? w.upper.x : w.lower.x, k & 2 ? w.upper.y : w.lower.y,
+                                k & 4 ? w.upper.z : w.lower.z});
+            triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                         {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
           },
           [&](const CylinderGeometry& w) {
             constexpr int kSeg = 48;
@@ -59,23 +59,23 @@ void wall_surface(const WallGeometry& g, std::vector<Vec3>& pts,
             for (int e = 0; e < 2; ++e)
               for (int k = 0; k < kSeg; ++k) {
                 const double a = 2 * std::numbers::pi * k / kSeg;
-                pts.push_back(w.base + w.axis * (e * w.length) +
-                              (u * std::cos(a) + v * std::sin(a)) * w.radius);
+                points.push_back(w.base + w.axis * (e * w.length) +
+                                 (u * std::cos(a) + v * std::sin(a)) * w.radius);
               }
-            pts.push_back(w.base);
-            pts.push_back(w.base + w.axis * w.length);
+            points.push_back(w.base);
+            points.push_back(w.base + w.axis * w.length);
             const std::uint32_t c0 = 2 * kSeg, c1 = 2 * kSeg + 1;
             for (std::uint32_t k = 0; k < kSeg; ++k) {
               const std::uint32_t k1 = (k + 1) % kSeg;
-              tris.push_back({k, k1, kSeg + k});
-              tris.push_back({k1, kSeg + k1, kSeg + k});
-              tris.push_back({c0, k1, k});
-              tris.push_back({c1, kSeg + k, kSeg + k1});
+              triangles.push_back({k, k1, kSeg + k});
+              triangles.push_back({k1, kSeg + k1, kSeg + k});
+              triangles.push_back({c0, k1, k});
+              triangles.push_back({c1, kSeg + k, kSeg + k1});
             }
           },
           [&](const MeshGeometry& w) {
-            pts  = w.vertices();
-            tris = w.triangles();
+            points    = w.vertices();
+            triangles = w.triangles();
           },
       },
       g);

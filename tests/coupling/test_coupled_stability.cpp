@@ -192,7 +192,7 @@ void check_definitions(const Scene& scene) {
   EXPECT_NEAR(s.substrate_admittance, yn, 1e-12 * yn);
   EXPECT_NEAR(s.factor() * s.reversed_factor(), 1.0, 1e-14);
   EXPECT_NEAR(s.optimal_relaxation(), 1 / (1 + s.factor()), 1e-15);
-  const auto again = exchange_stability(scene, top_h, scene.macro_step);
+  const auto again = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, top_h, scene.macro_step);
   EXPECT_EQ(again.factor(), s.factor());
 }
 

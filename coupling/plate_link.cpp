@@ -1,0 +1,133 @@
+// The coupled substrate of a run: the deal.II plate and its exchange with the powder
+// (plate_exchange.hpp), behind the SubstrateLink the run loop sees.
+#include "coupling/plate_exchange.hpp"
+#include "coupling/substrate_link.hpp"
+
+#include "fem/substrate.hpp"
+
+#include "base/log.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pulvis::coupling {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+class PlateLink final : public SubstrateLink {
+public:
+  PlateLink(const Scene& scene, dem::Solver& solver)
+      : scene_(scene), solver_(solver), substrate_(*scene.substrate, MPI_COMM_WORLD),
+        exchange_(solver, scene.coupled_wall, substrate_, *scene.substrate, scene.coupling) {
+    log_info("coupled: substrate {} dofs, {} scheme, macro step {:.4g} s = {} DEM steps{}, "
+             "amplification factor {:.3g}",
+             substrate_.info().n_dofs, to_string(scene.coupling.scheme), scene.macro_step,
+             scene.macro_steps_dem, scene.macro_step_auto ? " (automatic)" : "",
+             scene.stability.factor());
+  }
+
+  [[nodiscard]] long macro_steps() const override { return scene_.macro_steps_dem; }
+  void begin_window() override { exchange_.begin_window(scene_.macro_step); }
+  void end_window() override { (void)exchange_.end_window(); }
+
+  [[nodiscard]] std::vector<std::string> columns() const override {
+    return {"substrate_temperature_mean", "substrate_stored_change", "heat_into_substrate",
+            "heat_heater",                "heat_substrate_surface",  "coupled_energy_imbalance"};
+  }
+  [[nodiscard]] std::vector<double> row() const override;
+  [[nodiscard]] std::vector<std::string> paraview_series() const override {
+    return {"substrate/substrate"};
+  }
+  void snapshot(const std::filesystem::path& out_dir, double t) override {
+    substrate_.write_output(out_dir / "substrate", t);
+  }
+  void summarize(Json& j) const override;
+
+private:
+  const Scene&   scene_;
+  dem::Solver&   solver_;
+  fem::Substrate substrate_;
+  PlateExchange  exchange_;
+};
+
+/// One ledger over both models: particles and substrate stored energy against what came from
+/// outside (heater, substrate surface, gas and radiation of the particles, particles removed).
+/// The plate exchange is internal: the substrate receives exactly what the particles lose.
+std::vector<double> PlateLink::row() const {
+  const auto&  ledger      = solver_.heat_ledger();
+  const auto   acc         = substrate_.account();
+  const double d_p         = ledger.stored(solver_.particles()) - ledger.stored_initial;
+  const double d_s         = acc.stored_change;
+  double       other_walls = 0;
+  for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
+    if (k != scene_.coupled_wall) other_walls += ledger.wall_in[k];
+  const double surface  = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
+  const double external = acc.heat_in.dirichlet + surface + acc.heat_in.source +
+                          ledger.convection_in + ledger.radiation_in - ledger.removed_out +
+                          other_walls;
+  // Relative to the energy turned over, but at least a millionth of the energy both models store
+  // (relative to 0 K): before any real exchange the substrate's solver round-off (~1e-18 J) is
+  // not an imbalance of the coupling.
+  double capacity = 0;
+  for (double c : solver_.particles().heat_capacity) capacity += c;
+  const double stored_total =
+      std::abs(acc.stored_energy) +
+      std::abs(ledger.stored(solver_.particles()) + ledger.reference_temperature * capacity);
+  const double turnover  = std::max(ledger.turnover + std::abs(acc.heat_in.dirichlet) +
+                                        std::abs(surface) + std::abs(exchange_.deposited()),
+                                    1e-6 * stored_total);
+  const double imbalance = turnover > 0 ? std::abs(d_p + d_s - external) / turnover : 0.0;
+  return {substrate_.mean_temperature(), d_s, exchange_.deposited(), acc.heat_in.dirichlet,
+          surface, imbalance};
+}
+
+void PlateLink::summarize(Json& j) const {
+  const auto acc     = substrate_.account();
+  const auto windows = exchange_.windows();
+  j["coupling"]      = {
+      {"scheme", to_string(scene_.coupling.scheme)},
+      {"relaxation", to_string(scene_.coupling.relaxation)},
+      {"macro_step_s", scene_.macro_step},
+      {"macro_step_dem_steps", scene_.macro_steps_dem},
+      {"macro_step_automatic", scene_.macro_step_auto},
+      {"amplification_factor", scene_.stability.factor()},
+      {"windows", windows},
+      {"substrate_solves", exchange_.solves()},
+      {"mean_iterations", windows ? double(exchange_.solves()) / double(windows) : 0.0},
+      {"max_iterations", exchange_.max_iterations_used()},
+      {"unconverged_windows", exchange_.unconverged()},
+      {"energy_imbalance", row().back()}};
+  j["substrate"] = {
+      {"dofs", substrate_.info().n_dofs},
+      {"top_mesh_size_m", substrate_.info().top_mesh_size},
+      {"temperature_min_K", substrate_.min_temperature()},
+      {"temperature_mean_K", substrate_.mean_temperature()},
+      {"temperature_max_K", substrate_.max_temperature()},
+      {"heat_from_powder_J", exchange_.deposited()},
+      {"heat_from_heater_J", acc.heat_in.dirichlet},
+      {"heat_through_surface_J", acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation},
+      {"stored_change_J", acc.stored_change}};
+}
+
+} // namespace
+
+std::unique_ptr<SubstrateLink> make_substrate_link(const Scene& scene, dem::Solver& solver) {
+  if (scene.has_particles && scene.has_substrate) return std::make_unique<PlateLink>(scene, solver);
+  return std::make_unique<SubstrateLink>();
+}
+
+bool is_writing_rank() {
+  int mpi_running = 0; // a DEM-only caller (a test) may not have started MPI
+  MPI_Initialized(&mpi_running);
+  return !mpi_running || fem::ParallelSession::this_rank() == 0;
+}
+
+void run_substrate_alone(const Scene& scene, const std::filesystem::path& out_dir) {
+  log_info("pulvis: substrate alone to t = {:g} s", scene.t_end);
+  fem::run_substrate(*scene.substrate, scene.t_end, out_dir);
+  log_info("done; output in {}", out_dir.string());
+}
+
+} // namespace pulvis::coupling

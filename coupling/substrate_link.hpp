@@ -1,0 +1,51 @@
+#pragma once
+/// @file substrate_link.hpp
+/// @brief What the run loop needs of a substrate: the exchange windows, its series columns,
+/// snapshots and summary blocks. A scene without a substrate gets NoSubstrate, which does nothing
+/// (one DEM step per window), so that the loop is the same for every scene and builds the same
+/// with or without deal.II: the coupled plate (plate_link.cpp) exists only in a build with deal.II
+/// (no_substrate_link.cpp stands in for it otherwise).
+
+#include "coupling/scene.hpp"
+#include "dem/engine/solver.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pulvis::coupling {
+
+class SubstrateLink {
+public:
+  virtual ~SubstrateLink() = default;
+
+  /// DEM steps per exchange window.
+  [[nodiscard]] virtual long macro_steps() const { return 1; }
+  /// Before the DEM steps of a window, and after them (the exchange and the substrate's solve).
+  virtual void begin_window() {}
+  virtual void end_window() {}
+
+  /// Extra series.csv columns, and their values now (between windows).
+  [[nodiscard]] virtual std::vector<std::string> columns() const { return {}; }
+  [[nodiscard]] virtual std::vector<double>      row() const { return {}; }
+  /// ParaView series of the substrate (names for open_in_paraview.py), and one snapshot.
+  [[nodiscard]] virtual std::vector<std::string> paraview_series() const { return {}; }
+  virtual void snapshot(const std::filesystem::path& /*out_dir*/, double /*t*/) {}
+  /// Adds the `coupling` and `substrate` blocks to summary.json.
+  virtual void summarize(nlohmann::ordered_json& /*summary*/) const {}
+};
+
+/// The link of a scene: the coupled plate when it has particles and a substrate, else none.
+[[nodiscard]] std::unique_ptr<SubstrateLink> make_substrate_link(const Scene& scene,
+                                                                 dem::Solver& solver);
+
+/// True on the process that writes files and logs (rank 0, or without MPI).
+[[nodiscard]] bool is_writing_rank();
+
+/// Runs a scene that has a substrate and no particles.
+void run_substrate_alone(const Scene& scene, const std::filesystem::path& out_dir);
+
+} // namespace pulvis::coupling

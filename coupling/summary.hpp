@@ -1,0 +1,33 @@
+#pragma once
+/// @file summary.hpp
+/// @brief summary.json: what a run did and how it ended (status, diagnosis, time step, contact
+/// models, particles, walls, heat and temperature statistics, the coupled substrate's blocks,
+/// packing, memory). Written at the end of a run and when it fails.
+
+#include "coupling/scene.hpp"
+#include "coupling/substrate_link.hpp"
+#include "dem/engine/solver.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace pulvis::coupling {
+
+/// How the run went, besides the solver's state.
+struct RunRecord {
+  std::string status      = "ok";            ///< "ok" or "failed"
+  std::string diagnosis;                     ///< the failure's message
+  std::string stop_reason = "end time reached";
+  double      wall_time_s    = 0;
+  double      particle_steps = 0; ///< sum over steps of the owned particles
+  double      settle_end     = 0; ///< [s]
+  std::size_t particles_initial = 0;
+};
+
+[[nodiscard]] nlohmann::ordered_json run_summary(const Scene& scene, const dem::Solver& solver,
+                                                 const SubstrateLink& substrate,
+                                                 const RunRecord& record);
+
+} // namespace pulvis::coupling
