@@ -14,8 +14,12 @@ option(PULVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(PULVIS_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(PULVIS_BUILD_TESTS "Build the test suite" ON)
 option(PULVIS_BUILD_BENCH "Build the benchmarks" ON)
+option(PULVIS_WERROR "Treat compiler warnings as errors (CI)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(PULVIS_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(PULVIS_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -12,7 +12,8 @@
 #   ./setup.sh --sanitize install + an AddressSanitizer/UndefinedBehaviorSanitizer build of the
 #                         particle engine and its tests (build-asan, without the deal.II model)
 #
-# Environment: BUILD_DIR (default build), JOBS (default: number of cores).
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores), PULVIS_WERROR=ON
+# (warnings are errors; CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -21,7 +22,7 @@ JOBS=${JOBS:-$(nproc)}
 DEFAULT_CASE=cases/heated_plate_spreading
 
 PACKAGES=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config clang-format
   libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libvtk9-dev libeigen3-dev libhdf5-openmpi-dev
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -46,6 +47,7 @@ fi
 
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPULVIS_SANITIZE=ON \
+    -DPULVIS_WERROR="${PULVIS_WERROR:-OFF}" \
     -DPULVIS_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_deal.II=ON >/dev/null
   cmake --build build-asan -j "$JOBS"
   cd build-asan
@@ -53,7 +55,7 @@ if [ "${1:-}" = "--sanitize" ]; then
     exec ctest --output-on-failure -j "$JOBS" -L "unit|verification|regression"
 fi
 
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPULVIS_WERROR="${PULVIS_WERROR:-OFF}" >/dev/null
 cmake --build "$BUILD_DIR" -j "$JOBS"
 
 case "${1:-}" in

@@ -3,7 +3,7 @@
 /// @brief The thermal exchange between the powder (DEM) and the substrate (FEM) through the
 /// substrate's top surface, one exchange per macro step (a whole number of DEM steps).
 ///
-/// Dirichlet-Neumann in the stable assignment (coupling.md §3): the particles, the side of low
+/// Dirichlet-Neumann in the stable assignment (docs/coupling.md, "Stability"): the particles, the side of low
 /// interface admittance, receive the substrate's temperature; the substrate, of high admittance,
 /// receives the heat.
 /// - Consistent read: the substrate temperature is sampled on a lattice over the top surface
@@ -15,7 +15,7 @@
 ///   opposite sign, through the shape functions (fem::Substrate::deposit), so the substrate
 ///   receives exactly the joules the particles gained or lost.
 ///
-/// Schemes (coupling.md §1.1, §4.6):
+/// Schemes (docs/coupling.md, "Schemes" and "The interface"):
 /// - explicit (staggered): the particles see the lattice of the window's start, held constant;
 ///   one substrate solve per window. Stable when the amplification factor Y_D / Y_N < 1
 ///   (coupling/stability.hpp).

@@ -2,7 +2,7 @@
 /// @file stability.hpp
 /// @brief Stability of the powder-substrate exchange and the automatic macro step.
 ///
-/// Dirichlet-Neumann analysis (coupling.md §3): an interface temperature error theta on the side
+/// Dirichlet-Neumann analysis (docs/coupling.md, "Stability"): an interface temperature error theta on the side
 /// that receives temperature (D, here the particles) draws the heat Y_D theta from it; the side
 /// that receives that heat (N, the substrate) answers with the temperature error -Y_D/Y_N theta.
 /// The explicit staggered scheme, and the unrelaxed implicit iteration, are stable (convergent)

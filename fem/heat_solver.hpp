@@ -27,7 +27,7 @@
 /// consistent one, so the stored energy is the same while over/undershoots near point deposits
 /// and steep fronts at small Δt disappear.
 ///
-/// **Point deposits** (the conservative particle → FE transfer, coupling.md §4.6): E joules at a
+/// **Point deposits** (the conservative particle → FE transfer, docs/coupling.md, "The interface"): E joules at a
 /// point x add D_i = E φ_i(x) for the shape functions of one cell containing x. Since Σ_i φ_i ≡ 1
 /// the deposited total is exact. A point on a face, edge or vertex lies in several cells (and
 /// possibly on several MPI ranks); it is given to the one with the smallest CellId among all

@@ -5,7 +5,7 @@
 /// Substrate is the 3D plate (and fused part) as the particle model sees it: it advances in
 /// time, takes heat deposited at points (joules, conservative: the stored energy rises by
 /// exactly the deposited total) and returns the temperature at points (consistent, the adjoint
-/// of the deposit), after coupling.md §4.6. The model, its discretisation and the energy
+/// of the deposit), after docs/coupling.md, "The interface". The model, its discretisation and the energy
 /// account are described in heat_solver.hpp; Substrate owns a HeatSolver<3> through a pimpl so
 /// that callers (coupling/) include only this header and settings.hpp.
 ///
@@ -53,7 +53,7 @@ public:
   Substrate& operator=(Substrate&&) noexcept;
 
   /// One θ-step of length dt [s]; the deposits made since the last step enter it as heat
-  /// delivered uniformly over the step (a backward-Euler window mean, coupling.md §2.4).
+  /// delivered uniformly over the step (a backward-Euler window mean, docs/coupling.md, "Schemes").
   /// Throws RunError if the solver fails.
   void advance(double dt);
   /// Adds joules[k] [J] at points[k] [m] for the next step. A point must lie in the body (on

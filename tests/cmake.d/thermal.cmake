@@ -1,4 +1,4 @@
-# Verification tests of the thermal model (physics.md 6): conduction, convection, radiation,
+# Verification tests of the thermal model (docs/verification.md, "Particle heat"): conduction, convection, radiation,
 # conservation, E*(T), sub-stepping, and its absence in a scene without heat.
 foreach(topic conduction exchange bed softening stability absent replay)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_heat_${topic}.cpp)

@@ -1,5 +1,5 @@
 // A lumped sphere cooling on a substrate of finite heat capacity, everything insulated
-// (coupling.md §5 cases 6 and 7 with the plate as the second body), through the explicit and the
+// (docs/verification.md, "Coupled exchange": lumped bodies in contact with the plate as the second body), through the explicit and the
 // implicit exchange.
 //
 // Set-up: a sphere (R = 0.25 mm, C_p = 4e-3 J/K, T_p0 = 500 K, k_p = 16 W/(m K)) held at an

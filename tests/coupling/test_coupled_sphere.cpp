@@ -1,5 +1,5 @@
 // A sphere resting on the FEM substrate, steady heat flow through the coupled exchange
-// (coupling.md §4.6 sub-grid closure, §5 case 9).
+// (docs/coupling.md, "The interface": the sub-grid closure; docs/verification.md, "Coupled exchange").
 //
 // Set-up: one sphere (R = 1 mm) at a held overlap xi on the centre of the top face of a plate
 // [0, W]^2 x [-L, 0], W = 8 mm, L = 4 mm, k = 16 W/(m K) for sphere, wall material and plate, the
@@ -21,7 +21,7 @@
 // R_box + O(h^2) instead of R_box; c is the Q1 self-term of a surface node (the discrete Green's
 // function at its source scales exactly as 1/h on uniform meshes). So the relative excess
 //     x = Q_ref/Q - 1 = (R_fe - R_box) / (1/H + R_box) = c/(k h (1/H + R_box)) ~ 2 c a/h
-// (k_p = k_w = k) is the closure error O(a/h) of coupling.md §4.6. Checked:
+// (k_p = k_w = k) is the closure error O(a/h) of docs/coupling.md, "The interface". Checked:
 //  (0) H = 4 a k_p k_w/(k_p + k_w) with a from the sphere's actual overlap (1e-9);
 //  (1) the coupled steady flow equals (T_p - T_0)/(1/H + R_fe) with R_fe measured on the plate
 //      alone (a unit deposit, steady), to 1e-7: the exchange adds no error of its own beyond the

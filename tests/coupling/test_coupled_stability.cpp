@@ -1,4 +1,4 @@
-// Stability of the powder-substrate exchange (coupling.md §3; coupling/stability.hpp).
+// Stability of the powder-substrate exchange (docs/coupling.md, "Stability"; coupling/stability.hpp).
 //
 // (1) slab_admittance, the substrate side Y_N of the Dirichlet-Neumann factor, against the exact
 //     admittance of the semi-infinite P1 chain (backward Euler, cells h, s = rho c h^2/(k dt)):
@@ -6,7 +6,7 @@
 //       consistent mass:  Y = (2 A + B) + (A - B) lambda, A = rho c h/(6 dt), B = k/h, lambda the
 //                         root of modulus < 1 of lambda + 1/lambda = 2 (2 A + B)/(B - A),
 //     to 1e-9 (a Thomas sweep over 1000 cells: round-off; the slab is 158 decay lengths deep), and
-//     the limits of coupling.md §3.2 with the tolerances of the next term of the expansions:
+//     the limits of docs/coupling.md, "Stability" with the tolerances of the next term of the expansions:
 //     resolved (s -> 0) e/sqrt(dt), relative s/8 (lumped) and s/24 (consistent); under-resolved
 //     (s -> inf) rho c h/(2 dt) (lumped, 2/s) and rho c h/(2 sqrt(3) dt) (consistent, 6/s); steady
 //     with the far end held k/L (P1 is exact for linear profiles; the mass term is 1e-11);

@@ -64,7 +64,7 @@ Material pa12(double e) {
 } // namespace
 
 TEST(Restitution, PadeMatchesPublishedTable) {
-  // physics.md 1.2: Padé values for x = 0.122, 0.345, 0.548, 0.690, 1.090.
+  // Padé form of Müller & Pöschel, PRE 84, 021302 (2011): values for x = 0.122, 0.345, 0.548, 0.690, 1.090.
   EXPECT_NEAR(pade_restitution(0.122474), 0.98288, 2e-5);
   EXPECT_NEAR(pade_restitution(0.547723 * std::pow(1.0, 0.1)), 0.72274, 2e-4);
 }

@@ -1,4 +1,4 @@
-// Energy conservation of conduction in a jostling bed (physics.md 6; heat_integrator.hpp).
+// Energy conservation of conduction in a jostling bed (docs/verification.md, "Particle heat"; heat_integrator.hpp).
 //
 // A few hundred spheres with random temperatures settle and jostle in a box periodic in x and y
 // over an adiabatic floor (no wall temperature), with no gas and no radiation: no heat enters or

@@ -1,4 +1,4 @@
-// Conduction through static contacts (physics.md 6.1, 6.3) against the closed-form solutions.
+// Conduction through static contacts (docs/verification.md, "Particle heat") against the closed-form solutions.
 //
 // (1) Two spheres in static contact, insulated (no gas, no radiation, no walls, no gravity).
 //     Batchelor & O'Brien: Q = H (T_2 - T_1), H = 4 k_eff a, k_eff = k_1 k_2/(k_1 + k_2), a the

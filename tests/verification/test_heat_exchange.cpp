@@ -1,4 +1,4 @@
-// Heat exchange of a free sphere with its surroundings (physics.md 6.2), against closed forms.
+// Heat exchange of a free sphere with its surroundings (docs/verification.md, "Particle heat"), against closed forms.
 //
 // (1) Radiation only: C dT/dt = -eps sigma A (T^4 - T_b^4). Separating,
 //       1/(T^4 - b^4) = 1/(2 b^2) [1/(T^2 - b^2) - 1/(T^2 + b^2)],

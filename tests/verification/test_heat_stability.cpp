@@ -1,4 +1,4 @@
-// Stability of the temperature integration for any mechanical step (physics.md 6.3;
+// Stability of the temperature integration for any mechanical step (dem/heat/heat_integrator.hpp;
 // heat_integrator.hpp): heat made so fast (tiny heat capacity) that the mechanical step exceeds
 // the thermal time constants several times over.
 //
