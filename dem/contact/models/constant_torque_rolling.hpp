@@ -13,20 +13,11 @@
 
 namespace pulvis::dem {
 
-struct ConstantTorqueRolling {
+struct ConstantTorqueRolling : RollingFriction {
   static constexpr std::string_view name        = "constant_torque";
   static constexpr std::string_view description = "constant torque mu_r R* F_n (Ai et al. 2011, A)";
   static constexpr bool             active      = true;
   static constexpr bool             history     = false;
-
-  using Params                                  = RollingFrictionParams;
-  static constexpr MaterialKey material_keys[] = {kRollingFrictionKey};
-  template <class Law, class P> static void mix(const Material& a, const Material& b, P& p) {
-    mix_rolling_friction(a, b, p);
-  }
-  template <class P> static void report(const P& p, double, double, PairReport& out) {
-    out.push_back({"rolling_friction", "mu_r", p.mu_roll});
-  }
 
   template <class P>
   [[nodiscard]] static Vec3 torque(const P& p, const ContactState& c, const NormalForce& nf,

@@ -13,7 +13,7 @@
 
 namespace pulvis::dem {
 
-struct ElasticPlasticRolling {
+struct ElasticPlasticRolling : RollingFriction {
   static constexpr std::string_view name        = "elastic_plastic";
   static constexpr std::string_view description = "elastic-plastic spring-dashpot (Ai et al. 2011, C)";
   static constexpr bool             active      = true;
@@ -21,15 +21,6 @@ struct ElasticPlasticRolling {
   /// Critical damping ratio of the rolling spring while it is elastic (Ai et al. 2011 use 0.3);
   /// without it the elastic rolling mode of a resting sphere never decays.
   static constexpr double kDampingRatio = 0.3;
-
-  using Params                                  = RollingFrictionParams;
-  static constexpr MaterialKey material_keys[] = {kRollingFrictionKey};
-  template <class Law, class P> static void mix(const Material& a, const Material& b, P& p) {
-    mix_rolling_friction(a, b, p);
-  }
-  template <class P> static void report(const P& p, double, double, PairReport& out) {
-    out.push_back({"rolling_friction", "mu_r", p.mu_roll});
-  }
 
   template <class P>
   [[nodiscard]] static Vec3 torque(const P& p, const ContactState& c, const NormalForce& nf,
