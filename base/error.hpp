@@ -35,12 +35,14 @@ public:
 
 #define PULVIS_CHECK(cond, ...)                                                                    \
   do {                                                                                             \
-    if (!(cond)) throw ::pulvis::Error(fmt::format(__VA_ARGS__));                                  \
+    if (!(cond))                                                                                   \
+      throw ::pulvis::Error(fmt::format(__VA_ARGS__));                                             \
   } while (false)
 
 #define PULVIS_INPUT_CHECK(cond, ...)                                                              \
   do {                                                                                             \
-    if (!(cond)) throw ::pulvis::InputError(fmt::format(__VA_ARGS__));                             \
+    if (!(cond))                                                                                   \
+      throw ::pulvis::InputError(fmt::format(__VA_ARGS__));                                        \
   } while (false)
 
 #ifdef NDEBUG

@@ -8,55 +8,68 @@ namespace {
 LogLevel g_level = LogLevel::info;
 
 std::string human_seconds(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  if (s < 120) return fmt::format("{:.0f}s", s);
-  if (s < 7200) return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60.0));
+  if (!std::isfinite(s) || s < 0)
+    return "?";
+  if (s < 120)
+    return fmt::format("{:.0f}s", s);
+  if (s < 7200)
+    return fmt::format("{:.0f}m{:02.0f}s", std::floor(s / 60), std::fmod(s, 60.0));
   return fmt::format("{:.0f}h{:02.0f}m", std::floor(s / 3600), std::fmod(s / 60, 60.0));
 }
 } // namespace
 
-void     set_log_level(LogLevel level) { g_level = level; }
-LogLevel log_level() { return g_level; }
+void set_log_level(LogLevel level) {
+  g_level = level;
+}
+LogLevel log_level() {
+  return g_level;
+}
 
 void log_line(const std::string& text) {
   std::fputs(text.c_str(), stderr);
   std::fputc('\n', stderr);
 }
-void warn_line(const std::string& text) { log_line("warning: " + text); }
+void warn_line(const std::string& text) {
+  log_line("warning: " + text);
+}
 
 Progress::Progress(double t_end, double interval_s)
-    : t_end_(t_end), interval_(interval_s), tty_(isatty(fileno(stderr)) != 0),
-      start_(Clock::now()), last_(start_) {
-  if (tty_) interval_ = 0.5;
+    : t_end_(t_end), interval_(interval_s), tty_(isatty(fileno(stderr)) != 0), start_(Clock::now()),
+      last_(start_) {
+  if (tty_)
+    interval_ = 0.5;
 }
 
 void Progress::update(double t, long step, const std::string& extra) {
-  if (log_level() < LogLevel::info) return;
-  if (++calls_ % 64 != 0) return;
+  if (log_level() < LogLevel::info)
+    return;
+  if (++calls_ % 64 != 0)
+    return;
   const auto now = Clock::now();
-  if (std::chrono::duration<double>(now - last_).count() < interval_) return;
+  if (std::chrono::duration<double>(now - last_).count() < interval_)
+    return;
   print(t, step, extra, false);
 }
 
 void Progress::finish(double t, long step) {
-  if (log_level() < LogLevel::info) return;
+  if (log_level() < LogLevel::info)
+    return;
   print(t, step, {}, true);
 }
 
 void Progress::print(double t, long step, const std::string& extra, bool final) {
-  const auto   now     = Clock::now();
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double window  = std::chrono::duration<double>(now - last_).count();
-  const double rate    = window > 0 ? double(step - last_step_) / window : 0.0;
-  const double eta     = t > 0 ? elapsed * (t_end_ - t) / t : -1.0;
-  last_                = now;
-  last_step_           = step;
-  const std::string line =
-      fmt::format("t = {:.4e} s of {:.3g} s ({:5.1f} %)  step {}  {:.3g} steps/s  elapsed {}  "
-                  "ETA {}{}{}",
-                  t, t_end_, t_end_ > 0 ? 100.0 * t / t_end_ : 100.0, step, rate,
-                  human_seconds(elapsed), final ? "0s" : human_seconds(eta),
-                  extra.empty() ? "" : "  ", extra);
+  const auto   now       = Clock::now();
+  const double elapsed   = std::chrono::duration<double>(now - start_).count();
+  const double window    = std::chrono::duration<double>(now - last_).count();
+  const double rate      = window > 0 ? double(step - last_step_) / window : 0.0;
+  const double eta       = t > 0 ? elapsed * (t_end_ - t) / t : -1.0;
+  last_                  = now;
+  last_step_             = step;
+  const std::string line = fmt::format(
+      "t = {:.4e} s of {:.3g} s ({:5.1f} %)  step {}  {:.3g} steps/s  elapsed {}  "
+      "ETA {}{}{}",
+      t, t_end_, t_end_ > 0 ? 100.0 * t / t_end_ : 100.0, step, rate, human_seconds(elapsed),
+      final ? "0s" : human_seconds(eta), extra.empty() ? "" : "  ", extra);
   if (tty_) {
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
     std::fflush(stderr);

@@ -16,11 +16,12 @@ enum class LogLevel { quiet = 0, info = 1, debug = 2 };
 void     set_log_level(LogLevel level);
 LogLevel log_level();
 
-void log_line(const std::string& text);      ///< to stderr, always
-void warn_line(const std::string& text);     ///< "warning: ..." to stderr
+void log_line(const std::string& text);  ///< to stderr, always
+void warn_line(const std::string& text); ///< "warning: ..." to stderr
 
 template <class... Args> void log_info(fmt::format_string<Args...> f, Args&&... args) {
-  if (log_level() >= LogLevel::info) log_line(fmt::format(f, std::forward<Args>(args)...));
+  if (log_level() >= LogLevel::info)
+    log_line(fmt::format(f, std::forward<Args>(args)...));
 }
 template <class... Args> void log_warn(fmt::format_string<Args...> f, Args&&... args) {
   warn_line(fmt::format(f, std::forward<Args>(args)...));

@@ -8,13 +8,18 @@
 namespace pulvis {
 
 namespace {
-std::string fmt_number(double v) { return fmt::format("{:g}", v); }
+std::string fmt_number(double v) {
+  return fmt::format("{:g}", v);
+}
 
 /// The text of a node as the user wrote it (for messages).
 std::string shown(const YAML::Node& n) {
-  if (!n) return "<missing>";
-  if (n.IsScalar()) return n.Scalar();
-  if (n.IsNull()) return "<empty>";
+  if (!n)
+    return "<missing>";
+  if (n.IsScalar())
+    return n.Scalar();
+  if (n.IsNull())
+    return "<empty>";
   YAML::Emitter out;
   out << YAML::Flow << n;
   return out.c_str();
@@ -22,9 +27,12 @@ std::string shown(const YAML::Node& n) {
 } // namespace
 
 bool Range::contains(double v) const {
-  if (!std::isfinite(v)) return false;
-  if (min_open ? !(v > min) : !(v >= min)) return false;
-  if (max_open ? !(v < max) : !(v <= max)) return false;
+  if (!std::isfinite(v))
+    return false;
+  if (min_open ? !(v > min) : !(v >= min))
+    return false;
+  if (max_open ? !(v < max) : !(v <= max))
+    return false;
   return true;
 }
 
@@ -33,8 +41,10 @@ std::string Range::describe() const {
   if (lo && hi)
     return fmt::format("a number in {}{}, {}{}", min_open ? "(" : "[", fmt_number(min),
                        fmt_number(max), max_open ? ")" : "]");
-  if (lo) return fmt::format("a number {} {}", min_open ? ">" : ">=", fmt_number(min));
-  if (hi) return fmt::format("a number {} {}", max_open ? "<" : "<=", fmt_number(max));
+  if (lo)
+    return fmt::format("a number {} {}", min_open ? ">" : ">=", fmt_number(min));
+  if (hi)
+    return fmt::format("a number {} {}", max_open ? "<" : "<=", fmt_number(max));
   return "a finite number";
 }
 
@@ -43,7 +53,8 @@ std::string did_you_mean(const std::string& word, const std::set<std::string>& k
   size_t      best_d = std::max<size_t>(2, word.size() / 3) + 1;
   for (const auto& k : known) {
     std::vector<size_t> prev(k.size() + 1), cur(k.size() + 1);
-    for (size_t j = 0; j <= k.size(); ++j) prev[j] = j;
+    for (size_t j = 0; j <= k.size(); ++j)
+      prev[j] = j;
     for (size_t i = 1; i <= word.size(); ++i) {
       cur[0] = i;
       for (size_t j = 1; j <= k.size(); ++j)
@@ -62,11 +73,12 @@ SceneNode::SceneNode(const YAML::Node& node, std::shared_ptr<Context> ctx, std::
     : node_(node), ctx_(std::move(ctx)), path_(std::move(path)) {}
 
 SceneNode SceneNode::load_file(const std::string& path) {
-  auto ctx = std::make_shared<Context>();
+  auto ctx  = std::make_shared<Context>();
   ctx->file = path;
   ctx->dir  = std::filesystem::path(path).parent_path().string();
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the scene file", path));
   try {
     return SceneNode(YAML::Load(in), ctx, "");
   } catch (const YAML::Exception& e) {
@@ -99,7 +111,8 @@ void SceneNode::apply_override(const std::string& assignment) {
   }
   std::vector<std::string> parts;
   std::stringstream        ss(key);
-  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
+  for (std::string p; std::getline(ss, p, '.');)
+    parts.push_back(p);
   // Walk with yaml-cpp's reference semantics; create maps along the way for new keys.
   std::vector<YAML::Node> chain{node_};
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
@@ -113,8 +126,8 @@ void SceneNode::apply_override(const std::string& assignment) {
         throw InputError(fmt::format("--set {}: '{}' must be a list index", key, parts[i]));
       }
       if (idx >= cur.size())
-        throw InputError(fmt::format("--set {}: index {} is past the end of a list of {}", key,
-                                     idx, cur.size()));
+        throw InputError(fmt::format("--set {}: index {} is past the end of a list of {}", key, idx,
+                                     cur.size()));
       next = cur[idx];
     } else {
       next = cur[parts[i]];
@@ -143,11 +156,13 @@ std::string SceneNode::where_of(const YAML::Node& n) const {
   return ctx_->file;
 }
 
-std::string SceneNode::where() const { return where_of(node_); }
+std::string SceneNode::where() const {
+  return where_of(node_);
+}
 
 void SceneNode::fail(const std::string& key, const std::string& what) const {
-  const YAML::Node n   = raw(key);
-  const std::string kp = key.empty() ? path_ : key_path(key);
+  const YAML::Node  n   = raw(key);
+  const std::string kp  = key.empty() ? path_ : key_path(key);
   const std::string src = ctx_->overridden.count(kp) ? " (set on the command line)" : "";
   if (n && !key.empty())
     throw InputError(fmt::format("{}: {} = {}{}: {}", where_of(n), kp, shown(n), src, what));
@@ -158,13 +173,17 @@ void SceneNode::fail(const std::string& key, const std::string& what) const {
 }
 
 YAML::Node SceneNode::raw(const std::string& key) const {
-  if (key.empty()) return node_;
-  if (!node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  if (key.empty())
+    return node_;
+  if (!node_.IsMap())
+    return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& c = node_;
   return c[key];
 }
 
-void SceneNode::mark_asked(const std::string& key) const { ctx_->asked[path_].insert(key); }
+void SceneNode::mark_asked(const std::string& key) const {
+  ctx_->asked[path_].insert(key);
+}
 
 bool SceneNode::has(const std::string& key) const {
   mark_asked(key);
@@ -175,26 +194,32 @@ bool SceneNode::has(const std::string& key) const {
 SceneNode SceneNode::child(const std::string& key) const {
   mark_asked(key);
   const YAML::Node n = raw(key);
-  if (!n.IsDefined() || n.IsNull()) fail(key, "this section is required");
-  if (!n.IsMap() && !n.IsSequence()) fail(key, "expected a section (a map or a list)");
+  if (!n.IsDefined() || n.IsNull())
+    fail(key, "this section is required");
+  if (!n.IsMap() && !n.IsSequence())
+    fail(key, "expected a section (a map or a list)");
   return SceneNode(n, ctx_, key_path(key));
 }
 
 std::optional<SceneNode> SceneNode::optional_child(const std::string& key) const {
-  if (!has(key)) return std::nullopt;
+  if (!has(key))
+    return std::nullopt;
   return child(key);
 }
 
 std::vector<SceneNode> SceneNode::list(const std::string& key) const {
   mark_asked(key);
   const YAML::Node n = raw(key);
-  if (!n.IsDefined() || n.IsNull()) fail(key, "a list is required here");
-  if (!n.IsSequence()) fail(key, "expected a list");
+  if (!n.IsDefined() || n.IsNull())
+    fail(key, "a list is required here");
+  if (!n.IsSequence())
+    fail(key, "expected a list");
   return SceneNode(n, ctx_, key_path(key)).items();
 }
 
 std::vector<SceneNode> SceneNode::items() const {
-  if (!node_.IsSequence()) fail("", "expected a list");
+  if (!node_.IsSequence())
+    fail("", "expected a list");
   std::vector<SceneNode> out;
   for (size_t i = 0; i < node_.size(); ++i)
     out.push_back(SceneNode(node_[i], ctx_, fmt::format("{}[{}]", path_, i)));
@@ -203,8 +228,10 @@ std::vector<SceneNode> SceneNode::items() const {
 
 std::vector<std::string> SceneNode::keys() const {
   std::vector<std::string> out;
-  if (!node_.IsMap()) return out;
-  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  if (!node_.IsMap())
+    return out;
+  for (const auto& kv : node_)
+    out.push_back(kv.first.as<std::string>());
   return out;
 }
 
@@ -215,7 +242,8 @@ SceneNode SceneNode::entry(const std::string& key) const {
 
 template <class T> T SceneNode::scalar_as(const std::string& key, const char* type) const {
   const YAML::Node n = raw(key);
-  if (!n.IsScalar()) fail(key, fmt::format("expected {}", type));
+  if (!n.IsScalar())
+    fail(key, fmt::format("expected {}", type));
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
@@ -228,7 +256,8 @@ double SceneNode::number(const std::string& key, Range r) const {
   if (!raw(key).IsDefined() || raw(key).IsNull())
     fail(key, fmt::format("required: {}", r.describe()));
   const double v = scalar_as<double>(key, "a number");
-  if (!r.contains(v)) fail(key, fmt::format("must be {}", r.describe()));
+  if (!r.contains(v))
+    fail(key, fmt::format("must be {}", r.describe()));
   return v;
 }
 
@@ -241,7 +270,8 @@ long SceneNode::integer(const std::string& key, long min, long max) const {
   if (!raw(key).IsDefined() || raw(key).IsNull())
     fail(key, fmt::format("required: an integer in [{}, {}]", min, max));
   const long v = scalar_as<long>(key, "an integer");
-  if (v < min || v > max) fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
+  if (v < min || v > max)
+    fail(key, fmt::format("must be an integer in [{}, {}]", min, max));
   return v;
 }
 
@@ -250,13 +280,15 @@ long SceneNode::integer(const std::string& key, long fallback, long min, long ma
 }
 
 bool SceneNode::boolean(const std::string& key, bool fallback) const {
-  if (!has(key)) return fallback;
+  if (!has(key))
+    return fallback;
   return scalar_as<bool>(key, "true or false");
 }
 
 std::string SceneNode::text(const std::string& key) const {
   mark_asked(key);
-  if (!raw(key).IsDefined() || raw(key).IsNull()) fail(key, "required: a string");
+  if (!raw(key).IsDefined() || raw(key).IsNull())
+    fail(key, "required: a string");
   return scalar_as<std::string>(key, "a string");
 }
 
@@ -267,13 +299,16 @@ std::string SceneNode::text(const std::string& key, const std::string& fallback)
 std::string SceneNode::choice(const std::string& key, const std::vector<std::string>& allowed,
                               std::optional<std::string> fallback) const {
   std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  for (const auto& a : allowed)
+    list += (list.empty() ? "" : ", ") + a;
   if (!has(key)) {
-    if (fallback) return *fallback;
+    if (fallback)
+      return *fallback;
     fail(key, fmt::format("required: one of {}", list));
   }
   std::string v = text(key);
-  if (std::find(allowed.begin(), allowed.end(), v) != allowed.end()) return v;
+  if (std::find(allowed.begin(), allowed.end(), v) != allowed.end())
+    return v;
   const std::string guess = did_you_mean(v, std::set<std::string>(allowed.begin(), allowed.end()));
   fail(key, fmt::format("must be one of {}{}", list,
                         guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
@@ -282,7 +317,8 @@ std::string SceneNode::choice(const std::string& key, const std::vector<std::str
 std::vector<double> SceneNode::numbers(const std::string& key) const {
   mark_asked(key);
   const YAML::Node n = raw(key);
-  if (!n.IsSequence()) fail(key, "expected a list of numbers");
+  if (!n.IsSequence())
+    fail(key, "expected a list of numbers");
   std::vector<double> out;
   for (size_t i = 0; i < n.size(); ++i) {
     try {
@@ -290,14 +326,16 @@ std::vector<double> SceneNode::numbers(const std::string& key) const {
     } catch (const YAML::Exception&) {
       fail(key, fmt::format("item {} is not a number", i));
     }
-    if (!std::isfinite(out.back())) fail(key, fmt::format("item {} is not finite", i));
+    if (!std::isfinite(out.back()))
+      fail(key, fmt::format("item {} is not finite", i));
   }
   return out;
 }
 
 Vec3 SceneNode::vector(const std::string& key) const {
   const auto v = numbers(key);
-  if (v.size() != 3) fail(key, "expected a list of 3 numbers [x, y, z]");
+  if (v.size() != 3)
+    fail(key, "expected a list of 3 numbers [x, y, z]");
   return {v[0], v[1], v[2]};
 }
 
@@ -306,10 +344,12 @@ Vec3 SceneNode::vector(const std::string& key, const Vec3& fallback) const {
 }
 
 std::string SceneNode::file_path(const std::string& key) const {
-  const std::string           name = text(key);
-  std::filesystem::path       p(name);
-  if (p.is_relative() && !ctx_->dir.empty()) p = std::filesystem::path(ctx_->dir) / p;
-  if (!std::filesystem::exists(p)) fail(key, fmt::format("file not found: {}", p.string()));
+  const std::string     name = text(key);
+  std::filesystem::path p(name);
+  if (p.is_relative() && !ctx_->dir.empty())
+    p = std::filesystem::path(ctx_->dir) / p;
+  if (!std::filesystem::exists(p))
+    fail(key, fmt::format("file not found: {}", p.string()));
   return p.string();
 }
 
@@ -320,24 +360,29 @@ double SceneNode::as_number(Range r) const {
   } catch (const YAML::Exception&) {
     fail("", "expected a number");
   }
-  if (!r.contains(v)) fail("", fmt::format("must be {}", r.describe()));
+  if (!r.contains(v))
+    fail("", fmt::format("must be {}", r.describe()));
   return v;
 }
 
 std::string SceneNode::as_text() const {
-  if (!node_.IsScalar()) fail("", "expected a string");
+  if (!node_.IsScalar())
+    fail("", "expected a string");
   return node_.as<std::string>();
 }
 
 void SceneNode::finish() const {
-  if (!node_.IsMap()) return;
+  if (!node_.IsMap())
+    return;
   const auto& asked = ctx_->asked[path_];
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
-    if (asked.count(k)) continue;
+    if (asked.count(k))
+      continue;
     const std::string guess = did_you_mean(k, asked);
     std::string       known;
-    for (const auto& a : asked) known += (known.empty() ? "" : ", ") + a;
+    for (const auto& a : asked)
+      known += (known.empty() ? "" : ", ") + a;
     throw InputError(fmt::format("{}: unknown key '{}'{}{}", where_of(kv.first), key_path(k),
                                  guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess),
                                  known.empty() ? "" : fmt::format("; allowed here: {}", known)));

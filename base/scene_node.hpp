@@ -32,10 +32,12 @@ struct Range {
   [[nodiscard]] bool        contains(double v) const;
   [[nodiscard]] std::string describe() const;
 
-  static constexpr Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static constexpr Range positive() {
+    return {0.0, std::numeric_limits<double>::infinity(), true, false};
+  }
   static constexpr Range non_negative() { return {0.0}; }
-  static constexpr Range unit_open() { return {0.0, 1.0, true, true}; }   ///< (0, 1)
-  static constexpr Range unit_closed() { return {0.0, 1.0}; }             ///< [0, 1]
+  static constexpr Range unit_open() { return {0.0, 1.0, true, true}; } ///< (0, 1)
+  static constexpr Range unit_closed() { return {0.0, 1.0}; }           ///< [0, 1]
   static constexpr Range at_least(double v) { return {v}; }
 };
 
@@ -50,14 +52,14 @@ public:
   /// Applies an override "a.b.0.c=value" (value parsed as YAML) before reading.
   void apply_override(const std::string& assignment);
 
-  [[nodiscard]] bool               has(const std::string& key) const;
-  [[nodiscard]] SceneNode          child(const std::string& key) const;   ///< required map/list
+  [[nodiscard]] bool                     has(const std::string& key) const;
+  [[nodiscard]] SceneNode                child(const std::string& key) const; ///< required map/list
   [[nodiscard]] std::optional<SceneNode> optional_child(const std::string& key) const;
   [[nodiscard]] std::vector<SceneNode>   list(const std::string& key) const; ///< required list
   [[nodiscard]] std::vector<SceneNode>   items() const;                      ///< this node as list
   /// Keys of this map in file order (for maps whose keys are user names, e.g. materials).
   [[nodiscard]] std::vector<std::string> keys() const;
-  [[nodiscard]] SceneNode          entry(const std::string& key) const;    ///< value of a user key
+  [[nodiscard]] SceneNode entry(const std::string& key) const; ///< value of a user key
 
   [[nodiscard]] double number(const std::string& key, Range r = {}) const;
   [[nodiscard]] double number(const std::string& key, double fallback, Range r = {}) const;
@@ -69,8 +71,8 @@ public:
   /// A string that must be one of `allowed`.
   [[nodiscard]] std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                                    std::optional<std::string> fallback = std::nullopt) const;
-  [[nodiscard]] Vec3 vector(const std::string& key) const;
-  [[nodiscard]] Vec3 vector(const std::string& key, const Vec3& fallback) const;
+  [[nodiscard]] Vec3        vector(const std::string& key) const;
+  [[nodiscard]] Vec3        vector(const std::string& key, const Vec3& fallback) const;
   [[nodiscard]] std::vector<double> numbers(const std::string& key) const;
   /// A file path, resolved relative to the scene file's directory; must exist.
   [[nodiscard]] std::string file_path(const std::string& key) const;
@@ -84,7 +86,7 @@ public:
 
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] const std::string& file() const { return ctx_->file; }
-  [[nodiscard]] std::string        where() const;    ///< "file:line:col"
+  [[nodiscard]] std::string        where() const; ///< "file:line:col"
   [[nodiscard]] bool               is_map() const { return node_.IsMap(); }
   [[nodiscard]] bool               is_list() const { return node_.IsSequence(); }
   [[nodiscard]] bool               is_scalar() const { return node_.IsScalar(); }
@@ -102,10 +104,10 @@ private:
     std::set<std::string>                        overridden;
   };
   SceneNode(const YAML::Node& node, std::shared_ptr<Context> ctx, std::string path);
-  [[nodiscard]] YAML::Node  raw(const std::string& key) const;
-  [[nodiscard]] std::string key_path(const std::string& key) const;
-  [[nodiscard]] std::string where_of(const YAML::Node& n) const;
-  void                      mark_asked(const std::string& key) const;
+  [[nodiscard]] YAML::Node           raw(const std::string& key) const;
+  [[nodiscard]] std::string          key_path(const std::string& key) const;
+  [[nodiscard]] std::string          where_of(const YAML::Node& n) const;
+  void                               mark_asked(const std::string& key) const;
   template <class T> [[nodiscard]] T scalar_as(const std::string& key, const char* type) const;
 
   YAML::Node               node_;

@@ -18,20 +18,47 @@ struct Vec3 {
   [[nodiscard]] constexpr double  operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
   [[nodiscard]] constexpr double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
 
-  constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  constexpr Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  constexpr Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  constexpr Vec3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
   /// Division by a scalar multiplies by its reciprocal: one division instead of three.
   constexpr Vec3& operator/=(double s) { return *this *= 1.0 / s; }
   constexpr bool  operator==(const Vec3&) const = default;
 };
 
-[[nodiscard]] constexpr Vec3 operator+(Vec3 a, const Vec3& b) { return a += b; }
-[[nodiscard]] constexpr Vec3 operator-(Vec3 a, const Vec3& b) { return a -= b; }
-[[nodiscard]] constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
-[[nodiscard]] constexpr Vec3 operator*(Vec3 a, double s) { return a *= s; }
-[[nodiscard]] constexpr Vec3 operator*(double s, Vec3 a) { return a *= s; }
-[[nodiscard]] constexpr Vec3 operator/(Vec3 a, double s) { return a /= s; }
+[[nodiscard]] constexpr Vec3 operator+(Vec3 a, const Vec3& b) {
+  return a += b;
+}
+[[nodiscard]] constexpr Vec3 operator-(Vec3 a, const Vec3& b) {
+  return a -= b;
+}
+[[nodiscard]] constexpr Vec3 operator-(const Vec3& a) {
+  return {-a.x, -a.y, -a.z};
+}
+[[nodiscard]] constexpr Vec3 operator*(Vec3 a, double s) {
+  return a *= s;
+}
+[[nodiscard]] constexpr Vec3 operator*(double s, Vec3 a) {
+  return a *= s;
+}
+[[nodiscard]] constexpr Vec3 operator/(Vec3 a, double s) {
+  return a /= s;
+}
 
 [[nodiscard]] constexpr double dot(const Vec3& a, const Vec3& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
@@ -39,8 +66,12 @@ struct Vec3 {
 [[nodiscard]] constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-[[nodiscard]] constexpr double norm2(const Vec3& a) { return dot(a, a); }
-[[nodiscard]] inline double    norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
+[[nodiscard]] constexpr double norm2(const Vec3& a) {
+  return dot(a, a);
+}
+[[nodiscard]] inline double norm(const Vec3& a) {
+  return std::sqrt(dot(a, a));
+}
 /// Unit vector along a; the zero vector stays zero.
 [[nodiscard]] inline Vec3 normalized(const Vec3& a) {
   const double n = norm(a);

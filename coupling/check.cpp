@@ -20,10 +20,14 @@ using Json = nlohmann::ordered_json;
 
 const char* wall_type(const dem::Wall& w) {
   switch (w.geometry().index()) {
-  case 0: return "plane";
-  case 1: return "box";
-  case 2: return "cylinder";
-  default: return "mesh";
+  case 0:
+    return "plane";
+  case 1:
+    return "box";
+  case 2:
+    return "cylinder";
+  default:
+    return "mesh";
   }
 }
 
@@ -33,7 +37,7 @@ std::vector<std::pair<std::string, dem::PairReport>> pair_reports(const Scene& s
   const auto&          ds = scene.dem;
   const auto&          st = ds.settings;
   const dem::PairTable pairs(st.materials, st.contact);
-  const double         r = 0.5 * std::sqrt(ds.time_step.smallest_diameter * ds.time_step.largest_diameter);
+  const double r = 0.5 * std::sqrt(ds.time_step.smallest_diameter * ds.time_step.largest_diameter);
   std::vector<std::pair<std::string, dem::PairReport>> out;
   for (std::size_t a = 0; a < st.materials.size(); ++a)
     for (std::size_t b = a; b < st.materials.size(); ++b) {
@@ -48,22 +52,26 @@ Json build(const Scene& scene) {
   const auto& ds = scene.dem;
   const auto& st = ds.settings;
   Json        j;
-  j["scene"] = scene.file;
-  j["title"] = ds.title;
-  j["domain"] = {{"lower", {st.domain.lower.x, st.domain.lower.y, st.domain.lower.z}},
-                 {"upper", {st.domain.upper.x, st.domain.upper.y, st.domain.upper.z}},
-                 {"periodic", {st.domain.periodic[0], st.domain.periodic[1], st.domain.periodic[2]}}};
+  j["scene"]  = scene.file;
+  j["title"]  = ds.title;
+  j["domain"] = {
+      {"lower", {st.domain.lower.x, st.domain.lower.y, st.domain.lower.z}},
+      {"upper", {st.domain.upper.x, st.domain.upper.y, st.domain.upper.z}},
+      {"periodic", {st.domain.periodic[0], st.domain.periodic[1], st.domain.periodic[2]}}};
   j["contact_law"] = contact_law_json(st.contact);
   Json jp          = Json::array();
   for (const auto& [pair, report] : pair_reports(scene)) {
     Json e{{"pair", pair}};
-    for (const auto& entry : report) e[entry.key] = entry.value;
+    for (const auto& entry : report)
+      e[entry.key] = entry.value;
     jp.push_back(e);
   }
   j["material_pairs"] = jp;
   Json ins            = Json::array();
   for (const auto& r : ds.insertions)
-    ins.push_back({{"name", r.name}, {"material", r.material}, {"estimated_count", std::round(r.estimated_count)},
+    ins.push_back({{"name", r.name},
+                   {"material", r.material},
+                   {"estimated_count", std::round(r.estimated_count)},
                    {"bulk_volume_m3", r.volume}});
   j["particles"] = {{"estimated_count", std::round(ds.estimated_particles)},
                     {"smallest_diameter_m", ds.time_step.smallest_diameter},
@@ -80,25 +88,28 @@ Json build(const Scene& scene) {
   if (ds.settings.heat.enabled) {
     const auto& tt  = ds.thermal_times;
     auto        fin = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-    j["heat"] = {{"contact_time_constant_s", fin(tt.contact)},
-                 {"wall_time_constant_s", fin(tt.wall)},
-                 {"convection_time_constant_s", fin(tt.convection)},
-                 {"radiation_time_constant_s", fin(tt.radiation)},
-                 {"shortest_time_constant_s", fin(tt.shortest())},
-                 {"steps_per_shortest_time_constant", fin(tt.shortest() / ts.chosen)},
-                 {"softening", ds.settings.heat.softening},
-                 {"softening_floor_temperature_K", fin(ds.settings.heat.floor_temperature())}};
+    j["heat"]       = {{"contact_time_constant_s", fin(tt.contact)},
+                       {"wall_time_constant_s", fin(tt.wall)},
+                       {"convection_time_constant_s", fin(tt.convection)},
+                       {"radiation_time_constant_s", fin(tt.radiation)},
+                       {"shortest_time_constant_s", fin(tt.shortest())},
+                       {"steps_per_shortest_time_constant", fin(tt.shortest() / ts.chosen)},
+                       {"softening", ds.settings.heat.softening},
+                       {"softening_floor_temperature_K", fin(ds.settings.heat.floor_temperature())}};
   }
-  j["end_time_s"]   = ds.t_end;
-  j["steps_to_run"] = std::ceil(ds.t_end / ts.chosen);
-  j["neighbor_skin_m"] = st.skin;
-  const double mem  = dem::estimate_memory(ds, ds.estimated_particles);
-  j["memory_estimate_bytes"] = std::round(mem);
+  j["end_time_s"]                = ds.t_end;
+  j["steps_to_run"]              = std::ceil(ds.t_end / ts.chosen);
+  j["neighbor_skin_m"]           = st.skin;
+  const double mem               = dem::estimate_memory(ds, ds.estimated_particles);
+  j["memory_estimate_bytes"]     = std::round(mem);
   j["memory_per_particle_bytes"] = ds.estimated_particles > 0 ? mem / ds.estimated_particles : 0.0;
-  Json walls = Json::array();
+  Json walls                     = Json::array();
   for (const auto& w : ds.walls)
-    walls.push_back({{"name", w.name()}, {"type", wall_type(w)}, {"material", st.materials[w.material()].name},
-                     {"moves", w.motion().moves()}, {"motion_ends_s", w.motion().end_time()}});
+    walls.push_back({{"name", w.name()},
+                     {"type", wall_type(w)},
+                     {"material", st.materials[w.material()].name},
+                     {"moves", w.motion().moves()},
+                     {"motion_ends_s", w.motion().end_time()}});
   j["walls"]  = walls;
   j["phases"] = {{"settle_max_time_s", ds.phases.settle_max_time},
                  {"settle_kinetic_energy_per_particle_J", ds.phases.settle_ke},
@@ -109,7 +120,8 @@ Json build(const Scene& scene) {
 }
 /// Lines for `pulvis check` on the coupling: scheme, macro step, the stability estimate.
 std::string coupling_report(const Scene& scene) {
-  if (!scene.coupling_resolved) return {};
+  if (!scene.coupling_resolved)
+    return {};
   const auto& s = scene.stability;
   const auto& o = scene.coupling;
   std::string out;
@@ -117,21 +129,23 @@ std::string coupling_report(const Scene& scene) {
   if (o.scheme == CouplingScheme::implicit)
     out += fmt::format(" ({} relaxation, factor {:g}, tolerance {:g} K, at most {} iterations)",
                        to_string(o.relaxation), o.omega, o.tolerance, o.max_iterations);
-  out += fmt::format("; macro step {:.4g} s = {} DEM steps{}\n", scene.macro_step, scene.macro_steps_dem,
-                     scene.macro_step_auto ? fmt::format(" (automatic: {:g} of min(substrate mesh "
-                                                         "time {:.3g} s, powder wall time {:.3g} s))",
-                                                         scene.macro_step_fraction, s.substrate_time,
-                                                         s.powder_time)
-                                           : "");
-  out += fmt::format("stability        Dirichlet-Neumann factor Y_powder/Y_substrate = {:.3g} / {:.3g} "
-                     "W/(m^2 K) = {:.3g}: {} (particles take the plate temperature, the substrate "
-                     "takes the heat); optimal relaxation {:.3g}\n",
-                     s.powder_admittance, s.substrate_admittance, s.factor(),
-                     s.factor() < 1 ? "stable" : "UNSTABLE for the explicit scheme",
-                     s.optimal_relaxation());
-  out += fmt::format("stability        the reversed assignment (substrate takes temperature, particles "
-                     "take heat) would have the factor {:.3g}: {}\n",
-                     s.reversed_factor(), s.reversed_factor() < 1 ? "stable" : "unstable");
+  out += fmt::format("; macro step {:.4g} s = {} DEM steps{}\n", scene.macro_step,
+                     scene.macro_steps_dem,
+                     scene.macro_step_auto
+                         ? fmt::format(" (automatic: {:g} of min(substrate mesh "
+                                       "time {:.3g} s, powder wall time {:.3g} s))",
+                                       scene.macro_step_fraction, s.substrate_time, s.powder_time)
+                         : "");
+  out += fmt::format(
+      "stability        Dirichlet-Neumann factor Y_powder/Y_substrate = {:.3g} / {:.3g} "
+      "W/(m^2 K) = {:.3g}: {} (particles take the plate temperature, the substrate "
+      "takes the heat); optimal relaxation {:.3g}\n",
+      s.powder_admittance, s.substrate_admittance, s.factor(),
+      s.factor() < 1 ? "stable" : "UNSTABLE for the explicit scheme", s.optimal_relaxation());
+  out += fmt::format(
+      "stability        the reversed assignment (substrate takes temperature, particles "
+      "take heat) would have the factor {:.3g}: {}\n",
+      s.reversed_factor(), s.reversed_factor() < 1 ? "stable" : "unstable");
   return out;
 }
 
@@ -139,15 +153,18 @@ std::string coupling_report(const Scene& scene) {
 
 std::string substrate_lines(const Scene& scene) {
 #ifdef PULVIS_HAVE_DEALII
-  if (scene.has_substrate) return fem::substrate_check_report(*scene.substrate) + coupling_report(scene);
+  if (scene.has_substrate)
+    return fem::substrate_check_report(*scene.substrate) + coupling_report(scene);
 #endif
   (void)scene;
   return {};
 }
 
 std::string check_report_json(const Scene& scene) {
-  Json j = scene.has_particles ? build(scene) : Json{{"scene", scene.file}, {"end_time_s", scene.t_end}};
-  if (scene.has_substrate) j["substrate_report"] = substrate_lines(scene);
+  Json j =
+      scene.has_particles ? build(scene) : Json{{"scene", scene.file}, {"end_time_s", scene.t_end}};
+  if (scene.has_substrate)
+    j["substrate_report"] = substrate_lines(scene);
   if (scene.coupling_resolved) {
     const auto& s = scene.stability;
     j["coupling"] = {{"scheme", to_string(scene.coupling.scheme)},
@@ -188,24 +205,31 @@ std::string check_report(const Scene& scene) {
                    j["particles"]["smallest_diameter_m"].get<double>(),
                    j["particles"]["largest_diameter_m"].get<double>());
   for (const auto& r : j["particles"]["insertions"])
-    s += fmt::format("  {:<16} {:.0f} particles of {}, bulk volume {:.4g} m^3\n", r["name"].get<std::string>(),
-                     r["estimated_count"].get<double>(), r["material"].get<std::string>(),
-                     r["bulk_volume_m3"].get<double>());
-  s += fmt::format("Rayleigh time    {:.4g} s (smallest particle)\n", ts["rayleigh_time_s"].get<double>());
+    s += fmt::format("  {:<16} {:.0f} particles of {}, bulk volume {:.4g} m^3\n",
+                     r["name"].get<std::string>(), r["estimated_count"].get<double>(),
+                     r["material"].get<std::string>(), r["bulk_volume_m3"].get<double>());
+  s += fmt::format("Rayleigh time    {:.4g} s (smallest particle)\n",
+                   ts["rayleigh_time_s"].get<double>());
   s += fmt::format("Hertz contact    {:.4g} s at the largest expected speed {:.3g} m/s\n",
                    ts["hertz_contact_time_s"].get<double>(), ts["max_speed_m_per_s"].get<double>());
-  s += fmt::format("time step        {:.4g} s ({}), critical bound {:.4g} s, {:.0f} steps per contact\n",
-                   ts["chosen_step_s"].get<double>(), ts["automatic"].get<bool>() ? "automatic" : "from the scene",
-                   ts["critical_step_s"].get<double>(), ts["steps_per_contact"].get<double>());
+  s += fmt::format(
+      "time step        {:.4g} s ({}), critical bound {:.4g} s, {:.0f} steps per contact\n",
+      ts["chosen_step_s"].get<double>(),
+      ts["automatic"].get<bool>() ? "automatic" : "from the scene",
+      ts["critical_step_s"].get<double>(), ts["steps_per_contact"].get<double>());
   if (j.contains("heat")) {
     const auto& h   = j["heat"];
-    auto        val = [&](const char* k) { return h[k].is_null() ? std::string("-") : fmt::format("{:.4g} s", h[k].get<double>()); };
-    s += fmt::format("thermal          time constants of the smallest particle: contacts {}, wall {}, "
-                     "convection {}, radiation {}; shortest = {} mechanical steps\n",
-                     val("contact_time_constant_s"), val("wall_time_constant_s"),
-                     val("convection_time_constant_s"), val("radiation_time_constant_s"),
-                     h["steps_per_shortest_time_constant"].is_null() ? std::string("-")
-                         : fmt::format("{:.3g}", h["steps_per_shortest_time_constant"].get<double>()));
+    auto        val = [&](const char* k) {
+      return h[k].is_null() ? std::string("-") : fmt::format("{:.4g} s", h[k].get<double>());
+    };
+    s += fmt::format(
+        "thermal          time constants of the smallest particle: contacts {}, wall {}, "
+        "convection {}, radiation {}; shortest = {} mechanical steps\n",
+        val("contact_time_constant_s"), val("wall_time_constant_s"),
+        val("convection_time_constant_s"), val("radiation_time_constant_s"),
+        h["steps_per_shortest_time_constant"].is_null()
+            ? std::string("-")
+            : fmt::format("{:.3g}", h["steps_per_shortest_time_constant"].get<double>()));
     if (h["softening"].get<bool>() && !h["softening_floor_temperature_K"].is_null())
       s += fmt::format("softening        E*(T) reaches its floor above {:.2f} K\n",
                        h["softening_floor_temperature_K"].get<double>());
@@ -213,11 +237,14 @@ std::string check_report(const Scene& scene) {
   s += fmt::format("steps to run     {:.0f} (to t = {:g} s)\n", j["steps_to_run"].get<double>(),
                    j["end_time_s"].get<double>());
   s += fmt::format("memory estimate  {:.1f} MB ({:.0f} bytes per particle)\n",
-                   j["memory_estimate_bytes"].get<double>() / 1e6, j["memory_per_particle_bytes"].get<double>());
+                   j["memory_estimate_bytes"].get<double>() / 1e6,
+                   j["memory_per_particle_bytes"].get<double>());
   for (const auto& w : j["walls"])
-    s += fmt::format("wall             {} ({}, {}{})\n", w["name"].get<std::string>(), w["type"].get<std::string>(),
-                     w["material"].get<std::string>(), w["moves"].get<bool>() ? ", moving" : "");
-  if (scene.has_substrate) s += substrate_lines(scene);
+    s += fmt::format("wall             {} ({}, {}{})\n", w["name"].get<std::string>(),
+                     w["type"].get<std::string>(), w["material"].get<std::string>(),
+                     w["moves"].get<bool>() ? ", moving" : "");
+  if (scene.has_substrate)
+    s += substrate_lines(scene);
   return s;
 }
 

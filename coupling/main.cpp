@@ -8,10 +8,11 @@
 #include "coupling/check.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
+#include "dem/contact/contact_laws.hpp"
 
 #include "base/error.hpp"
-#include "base/version.hpp"
 #include "base/log.hpp"
+#include "base/version.hpp"
 
 #ifdef PULVIS_HAVE_DEALII
 #include "fem/substrate.hpp"
@@ -22,7 +23,9 @@
 #include <filesystem>
 #include <iostream>
 
-int main(int argc, char** argv) {
+namespace {
+
+int pulvis_main(int argc, char** argv) {
   using namespace pulvis;
 #ifdef PULVIS_HAVE_DEALII
   // MPI and PETSc for the substrate model (all ranks run the same particles).
@@ -49,6 +52,9 @@ int main(int argc, char** argv) {
   check->add_option("--set,-s", overrides, "Override a scene key: key.path=value (repeatable)");
   check->add_flag("--json", json, "Print the report as JSON");
 
+  auto* models = app.add_subcommand(
+      "models", "List the contact models by role, with the material keys each reads");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -57,20 +63,26 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (quiet) set_log_level(LogLevel::quiet);
+    if (quiet)
+      set_log_level(LogLevel::quiet);
 #ifdef PULVIS_HAVE_DEALII
-    if (fem::ParallelSession::this_rank() != 0) set_log_level(LogLevel::quiet);  // rank 0 speaks
+    if (fem::ParallelSession::this_rank() != 0)
+      set_log_level(LogLevel::quiet); // rank 0 speaks
 #endif
+    if (*models) {
+      std::cout << dem::registry_report();
+      return 0;
+    }
     if (*check) {
       const auto scene = coupling::load_scene(scene_file, overrides, false);
       std::cout << (json ? coupling::check_report_json(scene) : coupling::check_report(scene));
       return 0;
     }
-    auto scene = coupling::load_scene(scene_file, overrides, true);
+    auto                 scene = coupling::load_scene(scene_file, overrides, true);
     coupling::RunOptions opt;
-    opt.out_dir = out_dir.empty()
-                      ? std::filesystem::path("out") / std::filesystem::path(scene_file).parent_path().filename()
-                      : std::filesystem::path(out_dir);
+    opt.out_dir = out_dir.empty() ? std::filesystem::path("out") /
+                                        std::filesystem::path(scene_file).parent_path().filename()
+                                  : std::filesystem::path(out_dir);
     opt.vtk     = !no_vtk;
     coupling::run_scene(scene, opt);
     return 0;
@@ -80,6 +92,19 @@ int main(int argc, char** argv) {
   } catch (const Error& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  // Everything, the command line's set-up included, reports a failure as a message and an exit
+  // code, never as an escaped exception.
+  try {
+    return pulvis_main(argc, argv);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;

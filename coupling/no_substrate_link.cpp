@@ -6,11 +6,14 @@
 
 namespace pulvis::coupling {
 
-std::unique_ptr<SubstrateLink> make_substrate_link(const Scene& /*scene*/, dem::Solver& /*solver*/) {
+std::unique_ptr<SubstrateLink> make_substrate_link(const Scene& /*scene*/,
+                                                   dem::Solver& /*solver*/) {
   return std::make_unique<SubstrateLink>();
 }
 
-bool is_writing_rank() { return true; }
+bool is_writing_rank() {
+  return true;
+}
 
 void run_substrate_alone(const Scene& /*scene*/, const std::filesystem::path& /*out_dir*/) {
   throw InputError("this build of pulvis has no substrate model (deal.II was not found when it "

@@ -12,19 +12,19 @@ PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substra
                              const fem::SubstrateSettings& settings, CouplingOptions options)
     : solver_(solver), wall_(wall), substrate_(substrate), options_(options),
       lower_(settings.mesh.lower), upper_(settings.mesh.upper) {
-  const double h = 0.5 * substrate.info().top_mesh_size;
-  nx_            = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
-  ny_            = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
-  auto& w        = solver_.walls_mutable()[wall_];
+  const double h     = 0.5 * substrate.info().top_mesh_size;
+  nx_                = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
+  ny_                = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
+  auto& w            = solver_.walls_mutable()[wall_];
   w.thermal.mode     = dem::WallThermal::Mode::callback;
   w.thermal.at_point = [this](const Vec3& p, double t) { return plate_temperature(p, t); };
-  w.resize(solver_.particles().n_local);  // allocates the per-particle deposits
+  w.resize(solver_.particles().n_local); // allocates the per-particle deposits
   std::vector<Vec3> centres;
   for (int j = 0; j + 1 < ny_; ++j)
     for (int i = 0; i + 1 < nx_; ++i)
       centres.push_back({lower_.x + (upper_.x - lower_.x) * (i + 0.5) / (nx_ - 1),
                          lower_.y + (upper_.y - lower_.y) * (j + 0.5) / (ny_ - 1), upper_.z});
-  conductivity_ = substrate_.conductivity_at(centres);
+  conductivity_             = substrate_.conductivity_at(centres);
   w.thermal.conductivity_at = [this](const Vec3& p) {
     const LatticeCell c = cell_of(p);
     return conductivity_[std::size_t(c.j) * std::size_t(nx_ - 1) + std::size_t(c.i)];
@@ -55,14 +55,17 @@ PlateExchange::LatticeCell PlateExchange::cell_of(const Vec3& p) const {
 
 double PlateExchange::interpolate(const std::vector<double>& lattice, const Vec3& p) const {
   const auto [i, j, fu, fv] = cell_of(p);
-  auto t = [&](int a, int b) { return lattice[std::size_t(b) * std::size_t(nx_) + std::size_t(a)]; };
+  auto t                    = [&](int a, int b) {
+    return lattice[std::size_t(b) * std::size_t(nx_) + std::size_t(a)];
+  };
   return (1 - fu) * (1 - fv) * t(i, j) + fu * (1 - fv) * t(i + 1, j) + (1 - fu) * fv * t(i, j + 1) +
          fu * fv * t(i + 1, j + 1);
 }
 
 double PlateExchange::plate_temperature(const Vec3& p, double t) const {
   const double a = interpolate(start_, p);
-  if (!interpolate_in_time_) return a;
+  if (!interpolate_in_time_)
+    return a;
   // Implicit: linear in time between the window's start and its (iterated) end.
   const double s = std::clamp((t - t_start_) / t_length_, 0.0, 1.0);
   return a + s * (interpolate(end_, p) - a);
@@ -88,19 +91,22 @@ void PlateExchange::deposit_window() {
   auto&               heat = solver_.walls_mutable()[wall_].heat;
   std::vector<Vec3>   points;
   std::vector<double> joules;
-  auto take = [&](dem::HeatDeposit& d) {
-    if (d.weight <= 0) return;
+  auto                take = [&](dem::HeatDeposit& d) {
+    if (d.weight <= 0)
+      return;
     Vec3 p = d.point / d.weight;
     p.x    = std::clamp(p.x, lower_.x, upper_.x);
     p.y    = std::clamp(p.y, lower_.y, upper_.y);
     p.z    = upper_.z;
     points.push_back(p);
-    joules.push_back(-d.energy);  // what the powder gained, the substrate lost
+    joules.push_back(-d.energy); // what the powder gained, the substrate lost
     deposited_ -= d.energy;
     d = {};
   };
-  for (auto& d : heat.deposits) take(d);
-  for (auto& d : heat.orphans) take(d);
+  for (auto& d : heat.deposits)
+    take(d);
+  for (auto& d : heat.orphans)
+    take(d);
   heat.orphans.clear();
   substrate_.deposit(points, joules);
 }
@@ -128,7 +134,7 @@ WindowReport PlateExchange::end_window() {
     return {};
   }
 
-  solver_.record_thermal(nullptr);  // the record enforced its size limit while it grew
+  solver_.record_thermal(nullptr); // the record enforced its size limit while it grew
   // Fixed point x = H(x) on the lattice of the window's end: H runs the particles' heat balance
   // with the plate temperature interpolated between start_ and x, deposits it and solves the
   // substrate, and samples the result.
@@ -167,9 +173,11 @@ WindowReport PlateExchange::end_window() {
         num += r_old[i] * d;
         den += d * d;
       }
-      if (den > 0) omega = -omega * num / den;
+      if (den > 0)
+        omega = -omega * num / den;
     }
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += omega * r[i];
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] += omega * r[i];
     r_old = r;
     // Back to the window's start on both sides; replay the particles' heat with the new end.
     substrate_.restore_state();

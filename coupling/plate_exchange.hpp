@@ -3,9 +3,9 @@
 /// @brief The thermal exchange between the powder (DEM) and the substrate (FEM) through the
 /// substrate's top surface, one exchange per macro step (a whole number of DEM steps).
 ///
-/// Dirichlet-Neumann in the stable assignment (docs/coupling.md, "Stability"): the particles, the side of low
-/// interface admittance, receive the substrate's temperature; the substrate, of high admittance,
-/// receives the heat.
+/// Dirichlet-Neumann in the stable assignment (docs/coupling.md, "Stability"): the particles, the
+/// side of low interface admittance, receive the substrate's temperature; the substrate, of high
+/// admittance, receives the heat.
 /// - Consistent read: the substrate temperature is sampled on a lattice over the top surface
 ///   (spacing half the top-surface mesh size) and every DEM contact with the plate wall gets the
 ///   bilinear interpolant at its contact point.
@@ -42,8 +42,8 @@ namespace pulvis::coupling {
 
 /// What one macro step did.
 struct WindowReport {
-  int    iterations = 1;   ///< substrate solves (1 for explicit)
-  double residual   = 0;   ///< [K], last max-norm lattice change (0 for explicit)
+  int    iterations = 1; ///< substrate solves (1 for explicit)
+  double residual   = 0; ///< [K], last max-norm lattice change (0 for explicit)
   bool   converged  = true;
 };
 
@@ -62,7 +62,7 @@ public:
   WindowReport end_window();
 
   /// Joules the substrate received from the powder so far (> 0 into the substrate).
-  [[nodiscard]] double deposited() const { return deposited_; }
+  [[nodiscard]] double                 deposited() const { return deposited_; }
   [[nodiscard]] const CouplingOptions& options() const { return options_; }
   /// Totals over the run: windows, substrate solves, windows that did not converge.
   [[nodiscard]] long windows() const { return windows_; }
@@ -77,8 +77,8 @@ private:
     double fu, fv; // position in the cell, [0, 1]
   };
   [[nodiscard]] LatticeCell cell_of(const Vec3& p) const;
-  [[nodiscard]] double interpolate(const std::vector<double>& lattice, const Vec3& p) const;
-  [[nodiscard]] double plate_temperature(const Vec3& p, double t) const;
+  [[nodiscard]] double      interpolate(const std::vector<double>& lattice, const Vec3& p) const;
+  [[nodiscard]] double      plate_temperature(const Vec3& p, double t) const;
   /// Drains the coupled wall's deposits into the substrate (not yet advanced).
   void deposit_window();
 
@@ -88,9 +88,9 @@ private:
   CouplingOptions     options_;
   Vec3                lower_, upper_; // substrate box
   int                 nx_ = 2, ny_ = 2;
-  unsigned            probe_ = 0;      // the lattice, registered with the substrate
-  std::vector<double> start_, end_;   // lattices at the window's start and (implicit) end
-  std::vector<double> conductivity_;  // of the top material, at the lattice's cell centres
+  unsigned            probe_ = 0;    // the lattice, registered with the substrate
+  std::vector<double> start_, end_;  // lattices at the window's start and (implicit) end
+  std::vector<double> conductivity_; // of the top material, at the lattice's cell centres
   double              t_start_ = 0, t_length_ = 0;
   bool                interpolate_in_time_ = false;
   double              deposited_ = 0, deposited_start_ = 0;

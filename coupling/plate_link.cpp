@@ -29,14 +29,15 @@ public:
   }
 
   [[nodiscard]] long macro_steps() const override { return scene_.macro_steps_dem; }
-  void begin_window() override { exchange_.begin_window(scene_.macro_step); }
-  void end_window() override { (void)exchange_.end_window(); }
+  void               begin_window() override { exchange_.begin_window(scene_.macro_step); }
+  void               end_window() override { (void)exchange_.end_window(); }
 
   [[nodiscard]] std::vector<std::string> columns() const override {
-    return {"substrate_temperature_mean", "substrate_stored_change", "heat_into_substrate",
-            "heat_heater",                "heat_substrate_surface",  "coupled_energy_imbalance"};
+    return {"substrate_temperature_mean", "substrate_stored_change",
+            "heat_into_substrate",        "heat_heater",
+            "heat_substrate_surface",     "coupled_energy_imbalance"};
   }
-  [[nodiscard]] std::vector<double> row() const override;
+  [[nodiscard]] std::vector<double>      row() const override;
   [[nodiscard]] std::vector<std::string> paraview_series() const override {
     return {"substrate/substrate"};
   }
@@ -62,7 +63,8 @@ std::vector<double> PlateLink::row() const {
   const double d_s         = acc.stored_change;
   double       other_walls = 0;
   for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
-    if (k != scene_.coupled_wall) other_walls += ledger.wall_in[k];
+    if (k != scene_.coupled_wall)
+      other_walls += ledger.wall_in[k];
   const double surface  = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
   const double external = acc.heat_in.dirichlet + surface + acc.heat_in.source +
                           ledger.convection_in + ledger.radiation_in - ledger.removed_out +
@@ -71,7 +73,8 @@ std::vector<double> PlateLink::row() const {
   // (relative to 0 K): before any real exchange the substrate's solver round-off (~1e-18 J) is
   // not an imbalance of the coupling.
   double capacity = 0;
-  for (double c : solver_.particles().heat_capacity) capacity += c;
+  for (double c : solver_.particles().heat_capacity)
+    capacity += c;
   const double stored_total =
       std::abs(acc.stored_energy) +
       std::abs(ledger.stored(solver_.particles()) + ledger.reference_temperature * capacity);
@@ -79,26 +82,26 @@ std::vector<double> PlateLink::row() const {
                                         std::abs(surface) + std::abs(exchange_.deposited()),
                                     1e-6 * stored_total);
   const double imbalance = turnover > 0 ? std::abs(d_p + d_s - external) / turnover : 0.0;
-  return {substrate_.mean_temperature(), d_s, exchange_.deposited(), acc.heat_in.dirichlet,
-          surface, imbalance};
+  return {substrate_.mean_temperature(), d_s,     exchange_.deposited(),
+          acc.heat_in.dirichlet,         surface, imbalance};
 }
 
 void PlateLink::summarize(Json& j) const {
   const auto acc     = substrate_.account();
   const auto windows = exchange_.windows();
   j["coupling"]      = {
-      {"scheme", to_string(scene_.coupling.scheme)},
-      {"relaxation", to_string(scene_.coupling.relaxation)},
-      {"macro_step_s", scene_.macro_step},
-      {"macro_step_dem_steps", scene_.macro_steps_dem},
-      {"macro_step_automatic", scene_.macro_step_auto},
-      {"amplification_factor", scene_.stability.factor()},
-      {"windows", windows},
-      {"substrate_solves", exchange_.solves()},
-      {"mean_iterations", windows ? double(exchange_.solves()) / double(windows) : 0.0},
-      {"max_iterations", exchange_.max_iterations_used()},
-      {"unconverged_windows", exchange_.unconverged()},
-      {"energy_imbalance", row().back()}};
+           {"scheme", to_string(scene_.coupling.scheme)},
+           {"relaxation", to_string(scene_.coupling.relaxation)},
+           {"macro_step_s", scene_.macro_step},
+           {"macro_step_dem_steps", scene_.macro_steps_dem},
+           {"macro_step_automatic", scene_.macro_step_auto},
+           {"amplification_factor", scene_.stability.factor()},
+           {"windows", windows},
+           {"substrate_solves", exchange_.solves()},
+           {"mean_iterations", windows ? double(exchange_.solves()) / double(windows) : 0.0},
+           {"max_iterations", exchange_.max_iterations_used()},
+           {"unconverged_windows", exchange_.unconverged()},
+           {"energy_imbalance", row().back()}};
   j["substrate"] = {
       {"dofs", substrate_.info().n_dofs},
       {"top_mesh_size_m", substrate_.info().top_mesh_size},
@@ -114,7 +117,8 @@ void PlateLink::summarize(Json& j) const {
 } // namespace
 
 std::unique_ptr<SubstrateLink> make_substrate_link(const Scene& scene, dem::Solver& solver) {
-  if (scene.has_particles && scene.has_substrate) return std::make_unique<PlateLink>(scene, solver);
+  if (scene.has_particles && scene.has_substrate)
+    return std::make_unique<PlateLink>(scene, solver);
   return std::make_unique<SubstrateLink>();
 }
 

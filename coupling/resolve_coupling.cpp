@@ -14,19 +14,23 @@ void resolve_coupling(Scene& scene, const fem::SubstrateInfo& info) {
   const double dt = scene.dem.settings.dt;
   if (scene.macro_step_auto) {
     // The time scales do not depend on the macro step except through Y_D: take them at one step.
-    const auto   probe = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, info.top_mesh_size, dt);
-    const double tau   = std::min(probe.substrate_time, probe.powder_time);
+    const auto probe =
+        exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, info.top_mesh_size, dt);
+    const double tau = std::min(probe.substrate_time, probe.powder_time);
     scene.macro_steps_dem =
-        std::isfinite(tau) ? std::max(1L, long(std::floor(scene.macro_step_fraction * tau / dt))) : 1000L;
+        std::isfinite(tau) ? std::max(1L, long(std::floor(scene.macro_step_fraction * tau / dt)))
+                           : 1000L;
   } else {
     scene.macro_steps_dem = std::max(1L, std::lround(scene.macro_step_request / dt));
   }
   scene.macro_step        = double(scene.macro_steps_dem) * dt;
-  scene.stability         = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, info.top_mesh_size, scene.macro_step);
+  scene.stability         = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate,
+                                               info.top_mesh_size, scene.macro_step);
   scene.coupling_resolved = true;
-  const auto& s           = scene.stability;
+  const auto&  s          = scene.stability;
   const double rho        = s.factor();
-  if (scene.coupling.omega <= 0) scene.coupling.omega = std::min(1.0, s.optimal_relaxation());
+  if (scene.coupling.omega <= 0)
+    scene.coupling.omega = std::min(1.0, s.optimal_relaxation());
   if (scene.coupling.scheme == CouplingScheme::explicit_staggered && rho >= 1)
     throw InputError(fmt::format(
         "{}: coupling: the explicit scheme would be unstable: the Dirichlet-Neumann amplification "

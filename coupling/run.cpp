@@ -23,11 +23,12 @@ Run::Run(Scene& scene, RunOptions options)
 
   // With MPI every rank runs the same particles and its part of the substrate: all compute the
   // rows (their substrate terms are collective), one writes the files.
-  writer_       = is_writing_rank();
-  auto columns  = series_columns(solver_);
-  auto coupled  = substrate_->columns();
+  writer_      = is_writing_rank();
+  auto columns = series_columns(solver_);
+  auto coupled = substrate_->columns();
   columns.insert(columns.end(), coupled.begin(), coupled.end());
-  if (writer_) series_.emplace((options_.out_dir / "series.csv").string(), columns);
+  if (writer_)
+    series_.emplace((options_.out_dir / "series.csv").string(), columns);
 
   vtk_ = options_.vtk && ds_.output.vtk_interval > 0;
   if (vtk_ && writer_) {
@@ -41,8 +42,10 @@ Run::Run(Scene& scene, RunOptions options)
   }
 
   phase_ = ds_.phases.settle_max_time > 0 ? Phase::settle : Phase::spread;
-  if (phase_ == Phase::spread) solver_.start_motion();
-  for (const auto& w : solver_.walls()) motion_end_ = std::max(motion_end_, w.motion().end_time());
+  if (phase_ == Phase::spread)
+    solver_.start_motion();
+  for (const auto& w : solver_.walls())
+    motion_end_ = std::max(motion_end_, w.motion().end_time());
   check_every_              = std::max(1L, long(ds_.output.interval / dt / 10));
   record_.particles_initial = solver_.particles().n_local;
 }
@@ -52,9 +55,11 @@ void Run::execute() {
   try {
     for (;;) {
       output_due();
-      if (solver_.time() >= ds_.t_end - half_dt) break;
+      if (solver_.time() >= ds_.t_end - half_dt)
+        break;
       step();
-      if (steps_run_ % check_every_ == 0 && watch_phases()) break;
+      if (steps_run_ % check_every_ == 0 && watch_phases())
+        break;
     }
     if (window_open_) { // the end time fell inside a window: close it and record the end
       close_window();
@@ -88,7 +93,8 @@ void Run::step() {
   }
   solver_.step();
   ++steps_run_;
-  if (steps_run_ % substrate_->macro_steps() == 0) close_window();
+  if (steps_run_ % substrate_->macro_steps() == 0)
+    close_window();
   record_.particle_steps += double(solver_.particles().n_local);
 }
 
@@ -112,14 +118,15 @@ bool Run::watch_phases() {
     snapshot();
     return true;
   }
-  progress_.update(solver_.time(), solver_.steps(),
-                   fmt::format("{} particles, {} contacts", solver_.particles().n_local,
-                               solver_.n_contacts()));
+  progress_.update(
+      solver_.time(), solver_.steps(),
+      fmt::format("{} particles, {} contacts", solver_.particles().n_local, solver_.n_contacts()));
   return false;
 }
 
 void Run::output_due() {
-  if (window_open_) return;
+  if (window_open_)
+    return;
   const double half_dt = 0.5 * solver_.dt();
   if (solver_.time() >= next_row_ - half_dt) {
     write_row();
@@ -135,11 +142,13 @@ void Run::write_row() {
   auto       row     = series_row(solver_, phase_);
   const auto coupled = substrate_->row();
   row.insert(row.end(), coupled.begin(), coupled.end());
-  if (series_) series_->row(row);
+  if (series_)
+    series_->row(row);
 }
 
 void Run::snapshot() {
-  if (!vtk_) return;
+  if (!vtk_)
+    return;
   if (writer_) {
     dem::write_particles(*vtk_particles_, solver_.time(), solver_.particles());
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
@@ -149,7 +158,8 @@ void Run::snapshot() {
 }
 
 void Run::close_window() {
-  if (window_open_) substrate_->end_window();
+  if (window_open_)
+    substrate_->end_window();
   window_open_ = false;
 }
 
@@ -157,7 +167,8 @@ void Run::report(const std::string& particle_file) {
   record_.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const auto summary = run_summary(scene_, solver_, *substrate_, record_);
-  if (!writer_) return;
+  if (!writer_)
+    return;
   dem::write_particle_file(solver_.particles(), particle_file);
   std::ofstream(options_.out_dir / "summary.json") << summary.dump(2) << '\n';
 }

@@ -59,19 +59,19 @@ private:
   /// The report at the end (or at the failure): summary.json, and the particles' file.
   void report(const std::string& particle_file);
 
-  Scene&                         scene_;
-  const dem::DemScene&           ds_;
-  RunOptions                     options_;
+  Scene&                                scene_;
+  const dem::DemScene&                  ds_;
+  RunOptions                            options_;
   std::chrono::steady_clock::time_point started_;
-  dem::Solver                    solver_;
-  std::unique_ptr<SubstrateLink> substrate_;
-  bool                           writer_ = true; // this process writes the files
-  std::optional<SeriesWriter>    series_;
-  bool                           vtk_ = false;
-  std::optional<dem::VtkSeries>  vtk_particles_;
-  std::vector<dem::VtkSeries>    vtk_walls_;
-  Progress                       progress_;
-  RunRecord                      record_;
+  dem::Solver                           solver_;
+  std::unique_ptr<SubstrateLink>        substrate_;
+  bool                                  writer_ = true; // this process writes the files
+  std::optional<SeriesWriter>           series_;
+  bool                                  vtk_ = false;
+  std::optional<dem::VtkSeries>         vtk_particles_;
+  std::vector<dem::VtkSeries>           vtk_walls_;
+  Progress                              progress_;
+  RunRecord                             record_;
 
   Phase  phase_       = Phase::spread;
   bool   moved_       = false; // the powder started moving while settling

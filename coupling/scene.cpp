@@ -20,8 +20,10 @@ void read_coupling(const SceneNode& root, Scene& scene) {
   if (!dem.settings.heat.enabled)
     c.fail("wall", "coupling particles with a substrate needs a `heat` section");
   std::size_t k = 0;
-  while (k < dem.walls.size() && dem.walls[k].name() != name) ++k;
-  if (k == dem.walls.size()) c.fail("wall", "no wall of that name");
+  while (k < dem.walls.size() && dem.walls[k].name() != name)
+    ++k;
+  if (k == dem.walls.size())
+    c.fail("wall", "no wall of that name");
   const auto* plane = std::get_if<dem::PlaneGeometry>(&dem.walls[k].geometry());
 #ifdef PULVIS_HAVE_DEALII
   const double top = scene.substrate->mesh.upper.z;
@@ -30,29 +32,34 @@ void read_coupling(const SceneNode& root, Scene& scene) {
 #endif
   if (!plane || std::abs(plane->normal.z - 1) > 1e-12 || std::abs(plane->point.z - top) > 1e-12)
     c.fail("wall", fmt::format("must be a plane wall with normal [0, 0, 1] at the substrate's top "
-                               "surface z = {:g}", top));
+                               "surface z = {:g}",
+                               top));
   if (dem.walls[k].thermal.mode != dem::WallThermal::Mode::adiabatic)
-    c.fail("wall", "the coupled wall takes its temperature from the substrate: remove its `temperature`");
+    c.fail("wall",
+           "the coupled wall takes its temperature from the substrate: remove its `temperature`");
   if (dem.settings.materials[dem.walls[k].material()].thermal_conductivity <= 0)
     c.fail("wall", "the coupled wall's material needs a thermal_conductivity");
   scene.coupled_wall    = k;
   scene.macro_step_auto = !c.has("macro_step") || c.text("macro_step") == "auto";
-  if (!scene.macro_step_auto) scene.macro_step_request = c.number("macro_step", Range::positive());
+  if (!scene.macro_step_auto)
+    scene.macro_step_request = c.number("macro_step", Range::positive());
   scene.macro_step_fraction = c.number("macro_step_fraction", 0.1, Range{0.0, 1.0, true, false});
-  auto& o  = scene.coupling;
-  o.scheme = c.choice("scheme", {"explicit", "implicit"}, "explicit") == "implicit"
-                 ? CouplingScheme::implicit
-                 : CouplingScheme::explicit_staggered;
-  o.relaxation = c.choice("relaxation", {"aitken", "constant"}, "aitken") == "aitken"
-                     ? Relaxation::aitken
-                     : Relaxation::constant;
+  auto& o                   = scene.coupling;
+  o.scheme                  = c.choice("scheme", {"explicit", "implicit"}, "explicit") == "implicit"
+                                  ? CouplingScheme::implicit
+                                  : CouplingScheme::explicit_staggered;
+  o.relaxation              = c.choice("relaxation", {"aitken", "constant"}, "aitken") == "aitken"
+                                  ? Relaxation::aitken
+                                  : Relaxation::constant;
   // 0: the optimal factor 1 / (1 + rho) of the stability estimate (resolve_coupling).
-  o.omega          = c.has("relaxation_factor") ? c.number("relaxation_factor", Range{0.0, 1.0, true, false}) : 0.0;
-  o.tolerance      = c.number("tolerance", 1e-6, Range::positive());
-  o.max_iterations = int(c.integer("max_iterations", 30, 1, 1000));
+  o.omega = c.has("relaxation_factor") ? c.number("relaxation_factor", Range{0.0, 1.0, true, false})
+                                       : 0.0;
+  o.tolerance          = c.number("tolerance", 1e-6, Range::positive());
+  o.max_iterations     = int(c.integer("max_iterations", 30, 1, 1000));
   o.record_limit_bytes = c.number("record_limit", 4e9, Range::positive());
   if (o.scheme == CouplingScheme::explicit_staggered)
-    for (const char* key : {"relaxation", "relaxation_factor", "tolerance", "max_iterations", "record_limit"})
+    for (const char* key :
+         {"relaxation", "relaxation_factor", "tolerance", "max_iterations", "record_limit"})
       if (c.has(key))
         log_warn("{}: coupling.{} applies to scheme: implicit only; ignored with explicit",
                  c.where(), key);
@@ -80,11 +87,13 @@ void read_analysis(const SceneNode& root, Scene& scene) {
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides, bool insert) {
   SceneNode root = SceneNode::load_file(file);
-  if (!root.is_map()) root.fail("", "a scene file is a map of sections (domain, materials, ...)");
-  for (const auto& o : overrides) root.apply_override(o);
+  if (!root.is_map())
+    root.fail("", "a scene file is a map of sections (domain, materials, ...)");
+  for (const auto& o : overrides)
+    root.apply_override(o);
   Scene scene;
   scene.file = file;
-  (void)root.integer("pulvis", 1, 1, 1);  // format version
+  (void)root.integer("pulvis", 1, 1, 1); // format version
   scene.has_particles = root.has("particles");
   scene.has_substrate = root.has("substrate");
   if (!scene.has_particles && !scene.has_substrate)
@@ -100,8 +109,10 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   if (scene.has_particles) {
     scene.dem   = dem::read_dem_scene(root, insert);
     scene.t_end = scene.dem.t_end;
-    if (scene.has_substrate) read_coupling(root, scene);
-    if (root.has("analysis")) read_analysis(root, scene);
+    if (scene.has_substrate)
+      read_coupling(root, scene);
+    if (root.has("analysis"))
+      read_analysis(root, scene);
   } else {
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());

@@ -21,8 +21,8 @@ namespace pulvis::coupling {
 struct PackingSettings {
   double x0 = 0, x1 = 0; ///< [m]
   int    bins   = 20;
-  double z0     = 0;     ///< layer bottom [m] (the plate)
-  double height = 0;     ///< layer height [m] (the gap)
+  double z0     = 0; ///< layer bottom [m] (the plate)
+  double height = 0; ///< layer height [m] (the gap)
 };
 
 /// A scene: particles (the DEM sections), a substrate (the `substrate` section, solved with
@@ -32,21 +32,21 @@ struct Scene {
   bool          has_particles = false;
   bool          has_substrate = false;
   dem::DemScene dem;
-  double        t_end = 0;  ///< time.end, for a substrate-only scene
+  double        t_end = 0; ///< time.end, for a substrate-only scene
 #ifdef PULVIS_HAVE_DEALII
   std::optional<fem::SubstrateSettings> substrate;
 #endif
   // Coupled scenes (particles and substrate): the `coupling` section.
-  std::size_t     coupled_wall = 0;    ///< index of the DEM plane wall that is the substrate's top
-  CouplingOptions coupling;
-  bool            macro_step_auto     = true; ///< from the time scales (stability.hpp)
-  double          macro_step_fraction = 0.1;  ///< of the shorter time scale, when automatic
-  double          macro_step_request  = 0;    ///< [s] as the scene gave it
-  double          macro_step      = 0;  ///< [s], a whole number of DEM steps (resolve_coupling)
-  long            macro_steps_dem = 1;  ///< DEM steps per macro step
-  ExchangeStability stability;          ///< set by resolve_coupling
+  std::size_t       coupled_wall = 0; ///< index of the DEM plane wall that is the substrate's top
+  CouplingOptions   coupling;
+  bool              macro_step_auto     = true; ///< from the time scales (stability.hpp)
+  double            macro_step_fraction = 0.1;  ///< of the shorter time scale, when automatic
+  double            macro_step_request  = 0;    ///< [s] as the scene gave it
+  double            macro_step      = 0; ///< [s], a whole number of DEM steps (resolve_coupling)
+  long              macro_steps_dem = 1; ///< DEM steps per macro step
+  ExchangeStability stability;           ///< set by resolve_coupling
   std::optional<PackingSettings> packing;
-  bool            coupling_resolved = false;
+  bool                           coupling_resolved = false;
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

@@ -6,8 +6,10 @@ namespace pulvis::coupling {
 
 SeriesWriter::SeriesWriter(const std::string& path, std::vector<std::string> columns)
     : out_(path), columns_(std::move(columns)) {
-  if (!out_) throw RunError(fmt::format("{}: cannot write", path));
-  for (std::size_t k = 0; k < columns_.size(); ++k) out_ << (k ? "," : "") << columns_[k];
+  if (!out_)
+    throw RunError(fmt::format("{}: cannot write", path));
+  for (std::size_t k = 0; k < columns_.size(); ++k)
+    out_ << (k ? "," : "") << columns_[k];
   out_ << '\n';
   out_.flush();
 }
@@ -15,7 +17,8 @@ SeriesWriter::SeriesWriter(const std::string& path, std::vector<std::string> col
 void SeriesWriter::row(const std::vector<double>& values) {
   PULVIS_ASSERT(values.size() == columns_.size(), "series row has {} values for {} columns",
                 values.size(), columns_.size());
-  for (std::size_t k = 0; k < values.size(); ++k) out_ << (k ? "," : "") << fmt::format("{:.10g}", values[k]);
+  for (std::size_t k = 0; k < values.size(); ++k)
+    out_ << (k ? "," : "") << fmt::format("{:.10g}", values[k]);
   out_ << '\n';
   out_.flush();
 }

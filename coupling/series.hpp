@@ -13,7 +13,7 @@ class SeriesWriter {
 public:
   SeriesWriter(const std::string& path, std::vector<std::string> columns);
   /// Appends a row; values in column order.
-  void row(const std::vector<double>& values);
+  void                                          row(const std::vector<double>& values);
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
 
 private:

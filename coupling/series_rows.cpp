@@ -6,7 +6,8 @@
 namespace pulvis::coupling {
 
 TemperatureStats temperature_stats(const dem::ParticleStore& p) {
-  if (p.n_local == 0) return {};
+  if (p.n_local == 0)
+    return {};
   TemperatureStats t{0, INFINITY, -INFINITY};
   for (std::size_t i = 0; i < p.n_local; ++i) {
     t.min = std::min(t.min, p.temperature[i]);
@@ -18,15 +19,24 @@ TemperatureStats temperature_stats(const dem::ParticleStore& p) {
 }
 
 std::vector<std::string> series_columns(const dem::Solver& s) {
-  std::vector<std::string> c{"time",           "step",          "phase",
-                             "particles",      "contacts",      "ke_translational",
-                             "ke_rotational",  "ke_per_particle", "max_overlap_fraction",
+  std::vector<std::string> c{"time",
+                             "step",
+                             "phase",
+                             "particles",
+                             "contacts",
+                             "ke_translational",
+                             "ke_rotational",
+                             "ke_per_particle",
+                             "max_overlap_fraction",
                              "removed"};
   for (const auto& w : s.walls())
-    for (const char* k : {"fx", "fy", "fz"}) c.push_back(w.name() + "_" + k);
+    for (const char* k : {"fx", "fy", "fz"})
+      c.push_back(w.name() + "_" + k);
   if (s.has_heat()) {
-    for (const char* k : {"temperature_mean", "temperature_min", "temperature_max"}) c.push_back(k);
-    for (const auto& w : s.walls()) c.push_back("heat_from_" + w.name());
+    for (const char* k : {"temperature_mean", "temperature_min", "temperature_max"})
+      c.push_back(k);
+    for (const auto& w : s.walls())
+      c.push_back("heat_from_" + w.name());
     for (const char* k : {"heat_convection", "heat_radiation", "heat_removed", "thermal_energy",
                           "energy_imbalance"})
       c.push_back(k);
@@ -35,8 +45,8 @@ std::vector<std::string> series_columns(const dem::Solver& s) {
 }
 
 std::vector<double> series_row(const dem::Solver& s, Phase phase) {
-  const auto   e = s.energies();
-  const double n = double(s.particles().n_local);
+  const auto          e = s.energies();
+  const double        n = double(s.particles().n_local);
   std::vector<double> r{s.time(),
                         double(s.steps()),
                         phase == Phase::settle ? 0.0 : 1.0,
@@ -73,7 +83,8 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
 double kinetic_per_particle(const dem::Solver& s) {
   const auto& p = s.particles();
   double      k = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i) k += 0.5 * p.mass(i) * norm2(p.v[i]);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    k += 0.5 * p.mass(i) * norm2(p.v[i]);
   return p.n_local ? k / double(p.n_local) : 0.0;
 }
 

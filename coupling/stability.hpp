@@ -2,13 +2,13 @@
 /// @file stability.hpp
 /// @brief Stability of the powder-substrate exchange and the automatic macro step.
 ///
-/// Dirichlet-Neumann analysis (docs/coupling.md, "Stability"): an interface temperature error theta on the side
-/// that receives temperature (D, here the particles) draws the heat Y_D theta from it; the side
-/// that receives that heat (N, the substrate) answers with the temperature error -Y_D/Y_N theta.
-/// The explicit staggered scheme, and the unrelaxed implicit iteration, are stable (convergent)
-/// iff the amplification factor rho = Y_D / Y_N < 1; relaxation with omega < 2 / (1 + rho)
-/// converges for any rho, fastest at omega* = 1 / (1 + rho). Y are admittances per unit plate area
-/// over one macro step dt [W/(m^2 K)]:
+/// Dirichlet-Neumann analysis (docs/coupling.md, "Stability"): an interface temperature error theta
+/// on the side that receives temperature (D, here the particles) draws the heat Y_D theta from it;
+/// the side that receives that heat (N, the substrate) answers with the temperature error -Y_D/Y_N
+/// theta. The explicit staggered scheme, and the unrelaxed implicit iteration, are stable
+/// (convergent) iff the amplification factor rho = Y_D / Y_N < 1; relaxation with omega < 2 / (1 +
+/// rho) converges for any rho, fastest at omega* = 1 / (1 + rho). Y are admittances per unit plate
+/// area over one macro step dt [W/(m^2 K)]:
 /// - powder: Y_D = n_c / (1/H + dt/C): n_c contacts per unit area (a dense monolayer of the
 ///   smallest particles, 0.9069 / (pi r^2)), each a lumped particle of heat capacity C behind the
 ///   wall conductance H at the Hertz contact radius of an impact at the largest expected speed
@@ -40,8 +40,8 @@ namespace pulvis::coupling {
                                      double theta, bool lumped, bool far_end_held);
 
 /// The estimate for the particles of `ds` on its wall `coupled_wall`, the top of `substrate`.
-[[nodiscard]] ExchangeStability exchange_stability(const dem::DemScene&         ds,
-                                                   std::size_t                  coupled_wall,
+[[nodiscard]] ExchangeStability exchange_stability(const dem::DemScene&          ds,
+                                                   std::size_t                   coupled_wall,
                                                    const fem::SubstrateSettings& substrate,
                                                    double top_mesh_size, double macro_step);
 

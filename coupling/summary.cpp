@@ -14,87 +14,104 @@ namespace pulvis::coupling {
 
 namespace {
 using Json = nlohmann::ordered_json;
-Json vec_json(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+Json vec_json(const Vec3& v) {
+  return Json::array({v.x, v.y, v.z});
+}
 } // namespace
 
 Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateLink& substrate,
                  const RunRecord& record) {
   const auto& ds = scene.dem;
-  Json j;
+  Json        j;
   j["pulvis_version"] = std::string(kVersion);
   j["scene"]          = scene.file;
   j["title"]          = ds.title;
   j["status"]         = record.status;
-  if (!record.diagnosis.empty()) j["diagnosis"] = record.diagnosis;
-  j["stop_reason"]        = record.stop_reason;
-  j["simulated_time"]     = solver.time();
-  j["steps"]              = solver.steps();
-  j["wall_time_s"]        = record.wall_time_s;
-  j["particle_steps_per_s"] = record.wall_time_s > 0 ? record.particle_steps / record.wall_time_s : 0.0;
-  j["time_step"] = {{"chosen_s", solver.dt()},
-                    {"automatic", ds.time_step.automatic},
-                    {"rayleigh_time_s", ds.time_step.rayleigh},
-                    {"contact_time_s", ds.time_step.contact_time},
-                    {"max_speed_m_per_s", ds.time_step.max_speed},
-                    {"bound_s", ds.time_step.bound}};
-  j["contact_law"] = contact_law_json(ds.settings.contact);
-  j["settle_end_time"]  = record.settle_end;
+  if (!record.diagnosis.empty())
+    j["diagnosis"] = record.diagnosis;
+  j["stop_reason"]    = record.stop_reason;
+  j["simulated_time"] = solver.time();
+  j["steps"]          = solver.steps();
+  j["wall_time_s"]    = record.wall_time_s;
+  j["particle_steps_per_s"] =
+      record.wall_time_s > 0 ? record.particle_steps / record.wall_time_s : 0.0;
+  j["time_step"]         = {{"chosen_s", solver.dt()},
+                            {"automatic", ds.time_step.automatic},
+                            {"rayleigh_time_s", ds.time_step.rayleigh},
+                            {"contact_time_s", ds.time_step.contact_time},
+                            {"max_speed_m_per_s", ds.time_step.max_speed},
+                            {"bound_s", ds.time_step.bound}};
+  j["contact_law"]       = contact_law_json(ds.settings.contact);
+  j["settle_end_time"]   = record.settle_end;
   j["particles_initial"] = record.particles_initial;
   j["particles_final"]   = solver.particles().n_local;
   j["particles_removed"] = solver.n_removed();
   const auto e           = solver.energies();
-  j["final"] = {{"ke_translational", e.translational},
-                {"ke_rotational", e.rotational},
-                {"contacts", solver.n_contacts()},
-                {"listed_pairs", solver.neighbors().n_pairs()},
-                {"list_builds", solver.neighbors().n_builds()},
-                {"ghosts", solver.particles().n_ghost()},
-                {"max_overlap_fraction", solver.max_overlap_fraction()}};
-  Json walls = Json::array();
+  j["final"]             = {{"ke_translational", e.translational},
+                            {"ke_rotational", e.rotational},
+                            {"contacts", solver.n_contacts()},
+                            {"listed_pairs", solver.neighbors().n_pairs()},
+                            {"list_builds", solver.neighbors().n_builds()},
+                            {"ghosts", solver.particles().n_ghost()},
+                            {"max_overlap_fraction", solver.max_overlap_fraction()}};
+  Json walls             = Json::array();
   for (const auto& w : solver.walls())
-    walls.push_back({{"name", w.name()}, {"force", vec_json(w.force)}, {"torque", vec_json(w.torque)},
+    walls.push_back({{"name", w.name()},
+                     {"force", vec_json(w.force)},
+                     {"torque", vec_json(w.torque)},
                      {"position", vec_json(w.pose().translation)}});
-  j["walls"]        = walls;
+  j["walls"] = walls;
   if (solver.has_heat()) {
-    const auto& p      = solver.particles();
-    const auto& ledger = solver.heat_ledger();
-    const auto  t      = temperature_stats(p);
-    Json heat_walls = Json::object();
+    const auto& p          = solver.particles();
+    const auto& ledger     = solver.heat_ledger();
+    const auto  t          = temperature_stats(p);
+    Json        heat_walls = Json::object();
     for (std::size_t k = 0; k < solver.walls().size(); ++k)
       heat_walls[solver.walls()[k].name()] = k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0;
     std::vector<double> sorted(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
     std::sort(sorted.begin(), sorted.end());
     auto pct = [&](double q) {
-      return sorted.empty() ? 0.0 : sorted[std::min(sorted.size() - 1, std::size_t(q * double(sorted.size())))];
+      return sorted.empty()
+                 ? 0.0
+                 : sorted[std::min(sorted.size() - 1, std::size_t(q * double(sorted.size())))];
     };
     double var = 0;
-    for (double x : sorted) var += (x - t.mean) * (x - t.mean);
+    for (double x : sorted)
+      var += (x - t.mean) * (x - t.mean);
     double into = 0;
-    for (double w : ledger.wall_in) into += w;
-    j["heat"] = {{"temperature_mean_K", t.mean},
-                 {"temperature_min_K", t.min},
-                 {"temperature_max_K", t.max},
-                 {"temperature_std_K", sorted.empty() ? 0.0 : std::sqrt(var / double(sorted.size()))},
-                 {"temperature_p10_K", pct(0.1)},
-                 {"temperature_median_K", pct(0.5)},
-                 {"temperature_p90_K", pct(0.9)},
-                 {"heat_into_powder_total_J", into},
-                 {"heat_into_powder_J", heat_walls},
-                 {"convection_J", ledger.convection_in},
-                 {"radiation_J", ledger.radiation_in},
-                 {"removed_with_particles_J", ledger.removed_out},
-                 {"energy_imbalance", ledger.imbalance(p)},
-                 {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
+    for (double w : ledger.wall_in)
+      into += w;
+    j["heat"] = {
+        {"temperature_mean_K", t.mean},
+        {"temperature_min_K", t.min},
+        {"temperature_max_K", t.max},
+        {"temperature_std_K", sorted.empty() ? 0.0 : std::sqrt(var / double(sorted.size()))},
+        {"temperature_p10_K", pct(0.1)},
+        {"temperature_median_K", pct(0.5)},
+        {"temperature_p90_K", pct(0.9)},
+        {"heat_into_powder_total_J", into},
+        {"heat_into_powder_J", heat_walls},
+        {"convection_J", ledger.convection_in},
+        {"radiation_J", ledger.radiation_in},
+        {"removed_with_particles_J", ledger.removed_out},
+        {"energy_imbalance", ledger.imbalance(p)},
+        {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
   }
   substrate.summarize(j);
   if (scene.packing) {
-    const auto& pk = *scene.packing;
-    const auto& dom = ds.settings.domain;
-    const auto  prof = dem::packing_profile(solver.particles(), pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
-                                            dom.upper.y - dom.lower.y);
-    j["packing"] = {{"x_m", prof.x}, {"density", prof.density}, {"mean", prof.mean},
-                    {"layer", {{"x_start_m", pk.x0}, {"x_end_m", pk.x1}, {"bottom_m", pk.z0},
-                               {"height_m", pk.height}, {"bins", pk.bins}}}};
+    const auto& pk   = *scene.packing;
+    const auto& dom  = ds.settings.domain;
+    const auto  prof = dem::packing_profile(solver.particles(), pk.x0, pk.x1, pk.bins, pk.z0,
+                                            pk.height, dom.upper.y - dom.lower.y);
+    j["packing"]     = {{"x_m", prof.x},
+                        {"density", prof.density},
+                        {"mean", prof.mean},
+                        {"layer",
+                         {{"x_start_m", pk.x0},
+                          {"x_end_m", pk.x1},
+                          {"bottom_m", pk.z0},
+                          {"height_m", pk.height},
+                          {"bins", pk.bins}}}};
   }
   j["memory_bytes"] = solver.bytes();
   return j;

@@ -17,17 +17,17 @@ namespace pulvis::coupling {
 
 /// How the run went, besides the solver's state.
 struct RunRecord {
-  std::string status      = "ok";            ///< "ok" or "failed"
-  std::string diagnosis;                     ///< the failure's message
-  std::string stop_reason = "end time reached";
-  double      wall_time_s    = 0;
-  double      particle_steps = 0; ///< sum over steps of the owned particles
-  double      settle_end     = 0; ///< [s]
+  std::string status = "ok"; ///< "ok" or "failed"
+  std::string diagnosis;     ///< the failure's message
+  std::string stop_reason       = "end time reached";
+  double      wall_time_s       = 0;
+  double      particle_steps    = 0; ///< sum over steps of the owned particles
+  double      settle_end        = 0; ///< [s]
   std::size_t particles_initial = 0;
 };
 
 [[nodiscard]] nlohmann::ordered_json run_summary(const Scene& scene, const dem::Solver& solver,
                                                  const SubstrateLink& substrate,
-                                                 const RunRecord& record);
+                                                 const RunRecord&     record);
 
 } // namespace pulvis::coupling

@@ -97,6 +97,27 @@ double radiation_flux(const BoundaryCondition& bc, double t) {
   return bc.emissivity * kStefanBoltzmann * (tb * tb * tb * tb - t * t * t * t);
 }
 
+/// Calls visit(bc) for every face of `cell` on a boundary with a natural condition `bc`, after
+/// reinitialising `face_values` on it and evaluating `current` and `old` at its quadrature points
+/// into t_new and t_old: the one loop over the face terms that the assembly and the energy account
+/// share.
+template <int dim, class Cell, class Vector, class Visit>
+void for_each_natural_face(const Cell& cell, const std::map<unsigned, BoundaryCondition>& natural,
+                           FEFaceValues<dim>& face_values, const Vector& current, const Vector& old,
+                           std::vector<double>& t_new, std::vector<double>& t_old, Visit&& visit) {
+  for (const auto f : cell->face_indices()) {
+    if (!cell->face(f)->at_boundary())
+      continue;
+    const auto it = natural.find(cell->face(f)->boundary_id());
+    if (it == natural.end())
+      continue;
+    face_values.reinit(cell, f);
+    face_values.get_function_values(current, t_new);
+    face_values.get_function_values(old, t_old);
+    visit(it->second);
+  }
+}
+
 } // namespace internal::HeatSolverImplementation
 
 namespace impl = internal::HeatSolverImplementation;
@@ -383,34 +404,27 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
               cell_matrix(i, j) += rho_c * phi_i * fe_mass_values.shape_value(j, q);
         }
     }
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary())
-        continue;
-      const auto it = natural_.find(cell->face(f)->boundary_id());
-      if (it == natural_.end())
-        continue;
-      const BoundaryCondition& bc = it->second;
-      fe_face_values.reinit(cell, f);
-      fe_face_values.get_function_values(iterate_, tf_new);
-      fe_face_values.get_function_values(old_solution_, tf_old);
-      for (unsigned q = 0; q < n_qf; ++q) {
-        const double jxw     = fe_face_values.JxW(q);
-        const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
-        const double flux    = bc.flux + bc.convection_h * (bc.gas_temperature - t_theta) +
-                            theta * impl::radiation_flux(bc, tf_new[q]) +
-                            (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
-        // d(flux)/dT_new: −θ h − θ 4 ε σ T*³.
-        const double dflux = theta * (bc.convection_h + 4 * bc.emissivity * kStefanBoltzmann *
-                                                            tf_new[q] * tf_new[q] * tf_new[q]);
-        for (unsigned i = 0; i < n_dofs; ++i) {
-          const double phi_i = fe_face_values.shape_value(i, q);
-          cell_rhs(i) += dt * flux * phi_i * jxw;
-          if (assemble_matrix)
-            for (unsigned j = 0; j < n_dofs; ++j)
-              cell_matrix(i, j) += dt * dflux * phi_i * fe_face_values.shape_value(j, q) * jxw;
-        }
-      }
-    }
+    impl::for_each_natural_face<dim>(
+        cell, natural_, fe_face_values, iterate_, old_solution_, tf_new, tf_old,
+        [&](const BoundaryCondition& bc) {
+          for (unsigned q = 0; q < n_qf; ++q) {
+            const double jxw     = fe_face_values.JxW(q);
+            const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
+            const double flux    = bc.flux + bc.convection_h * (bc.gas_temperature - t_theta) +
+                                theta * impl::radiation_flux(bc, tf_new[q]) +
+                                (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
+            // d(flux)/dT_new: −θ h − θ 4 ε σ T*³.
+            const double dflux = theta * (bc.convection_h + 4 * bc.emissivity * kStefanBoltzmann *
+                                                                tf_new[q] * tf_new[q] * tf_new[q]);
+            for (unsigned i = 0; i < n_dofs; ++i) {
+              const double phi_i = fe_face_values.shape_value(i, q);
+              cell_rhs(i) += dt * flux * phi_i * jxw;
+              if (assemble_matrix)
+                for (unsigned j = 0; j < n_dofs; ++j)
+                  cell_matrix(i, j) += dt * dflux * phi_i * fe_face_values.shape_value(j, q) * jxw;
+            }
+          }
+        });
     cell->get_dof_indices(dofs);
     if (assemble_matrix)
       homogeneous_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
@@ -616,30 +630,23 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
           cell_r[i] += rho_c * (tm_new[q] - tm_old[q]) * fe_mass_values.shape_value(i, q) *
                        fe_mass_values.JxW(q);
     }
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary())
-        continue;
-      const auto it = natural_.find(cell->face(f)->boundary_id());
-      if (it == natural_.end())
-        continue;
-      const BoundaryCondition& bc = it->second;
-      fe_face_values.reinit(cell, f);
-      fe_face_values.get_function_values(solution_, tf_new);
-      fe_face_values.get_function_values(old_solution_, tf_old);
-      for (unsigned q = 0; q < n_qf; ++q) {
-        const double jxw     = fe_face_values.JxW(q);
-        const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
-        const double q_flux  = bc.flux;
-        const double q_conv  = bc.convection_h * (bc.gas_temperature - t_theta);
-        const double q_rad   = theta * impl::radiation_flux(bc, tf_new[q]) +
-                             (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
-        sums[1] += dt * q_flux * jxw;
-        sums[2] += dt * q_conv * jxw;
-        sums[3] += dt * q_rad * jxw;
-        for (unsigned i = 0; i < n_dofs; ++i)
-          cell_r[i] -= dt * (q_flux + q_conv + q_rad) * fe_face_values.shape_value(i, q) * jxw;
-      }
-    }
+    impl::for_each_natural_face<dim>(
+        cell, natural_, fe_face_values, solution_, old_solution_, tf_new, tf_old,
+        [&](const BoundaryCondition& bc) {
+          for (unsigned q = 0; q < n_qf; ++q) {
+            const double jxw     = fe_face_values.JxW(q);
+            const double t_theta = theta * tf_new[q] + (1 - theta) * tf_old[q];
+            const double q_flux  = bc.flux;
+            const double q_conv  = bc.convection_h * (bc.gas_temperature - t_theta);
+            const double q_rad   = theta * impl::radiation_flux(bc, tf_new[q]) +
+                                 (1 - theta) * impl::radiation_flux(bc, tf_old[q]);
+            sums[1] += dt * q_flux * jxw;
+            sums[2] += dt * q_conv * jxw;
+            sums[3] += dt * q_rad * jxw;
+            for (unsigned i = 0; i < n_dofs; ++i)
+              cell_r[i] -= dt * (q_flux + q_conv + q_rad) * fe_face_values.shape_value(i, q) * jxw;
+          }
+        });
     cell->get_dof_indices(dofs);
     residual.add(dofs, cell_r);
   }
@@ -756,8 +763,7 @@ HeatSolver<dim>::point_temperatures(const std::vector<Point<dim>>& points) const
   return temperatures_at(locate(points));
 }
 
-template <int dim>
-unsigned HeatSolver<dim>::add_probe_set(const std::vector<Point<dim>>& points) {
+template <int dim> unsigned HeatSolver<dim>::add_probe_set(const std::vector<Point<dim>>& points) {
   probe_sets_.push_back(locate(points));
   return unsigned(probe_sets_.size() - 1);
 }
@@ -790,7 +796,8 @@ HeatSolver<dim>::point_conductivities(const std::vector<Point<dim>>& points) con
   const auto          where = locate(points);
   std::vector<double> values(points.size(), 0.0), sums(points.size(), 0.0);
   for (std::size_t k = 0; k < points.size(); ++k)
-    if (where[k].owned) values[k] = conductivity_[where[k].cell->material_id()];
+    if (where[k].owned)
+      values[k] = conductivity_[where[k].cell->material_id()];
   Utilities::MPI::sum(values, mpi_communicator_, sums);
   return sums;
 }

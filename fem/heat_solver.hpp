@@ -27,11 +27,11 @@
 /// consistent one, so the stored energy is the same while over/undershoots near point deposits
 /// and steep fronts at small Δt disappear.
 ///
-/// **Point deposits** (the conservative particle → FE transfer, docs/coupling.md, "The interface"): E joules at a
-/// point x add D_i = E φ_i(x) for the shape functions of one cell containing x. Since Σ_i φ_i ≡ 1
-/// the deposited total is exact. A point on a face, edge or vertex lies in several cells (and
-/// possibly on several MPI ranks); it is given to the one with the smallest CellId among all
-/// active cells containing it (GridTools::find_all_active_cells_around_point), which every rank
+/// **Point deposits** (the conservative particle → FE transfer, docs/coupling.md, "The interface"):
+/// E joules at a point x add D_i = E φ_i(x) for the shape functions of one cell containing x. Since
+/// Σ_i φ_i ≡ 1 the deposited total is exact. A point on a face, edge or vertex lies in several
+/// cells (and possibly on several MPI ranks); it is given to the one with the smallest CellId among
+/// all active cells containing it (GridTools::find_all_active_cells_around_point), which every rank
 /// that owns one of those cells sees identically, so each point counts exactly once.
 /// **Point temperatures** use the same cell and the adjoint formula T(x) = Σ_i φ_i(x) T_i.
 /// Both are collective: every rank passes the same list (a replicated particle model).

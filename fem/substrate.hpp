@@ -5,9 +5,9 @@
 /// Substrate is the 3D plate (and fused part) as the particle model sees it: it advances in
 /// time, takes heat deposited at points (joules, conservative: the stored energy rises by
 /// exactly the deposited total) and returns the temperature at points (consistent, the adjoint
-/// of the deposit), after docs/coupling.md, "The interface". The model, its discretisation and the energy
-/// account are described in heat_solver.hpp; Substrate owns a HeatSolver<3> through a pimpl so
-/// that callers (coupling/) include only this header and settings.hpp.
+/// of the deposit), after docs/coupling.md, "The interface". The model, its discretisation and the
+/// energy account are described in heat_solver.hpp; Substrate owns a HeatSolver<3> through a pimpl
+/// so that callers (coupling/) include only this header and settings.hpp.
 ///
 /// MPI: every call is collective over the communicator given to the constructor, and every rank
 /// passes the same points (the particle model is replicated); deposits are counted once in

@@ -21,16 +21,19 @@ PackingProfile packing_profile(const ParticleStore& p, double x0, double x1, int
   const double   dx = (x1 - x0) / bins;
   out.x.resize(std::size_t(bins));
   out.density.assign(std::size_t(bins), 0.0);
-  for (int b = 0; b < bins; ++b) out.x[std::size_t(b)] = x0 + (b + 0.5) * dx;
+  for (int b = 0; b < bins; ++b)
+    out.x[std::size_t(b)] = x0 + (b + 0.5) * dx;
   double total = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) {
-    if (p.x[i].x < x0 || p.x[i].x >= x1) continue;
+    if (p.x[i].x < x0 || p.x[i].x >= x1)
+      continue;
     const double v = sphere_slab_volume(p.x[i].z, p.radius[i], z0, z0 + height);
     out.density[std::min(std::size_t((p.x[i].x - x0) / dx), std::size_t(bins - 1))] += v;
     total += v;
   }
   const double cell = dx * width * height;
-  for (double& d : out.density) d /= cell;
+  for (double& d : out.density)
+    d /= cell;
   out.mean = total / (cell * bins);
   return out;
 }

@@ -14,8 +14,8 @@
 namespace pulvis::dem {
 
 struct PackingProfile {
-  std::vector<double> x;       ///< bin centres [m]
-  std::vector<double> density; ///< solid volume fraction per bin
+  std::vector<double> x;        ///< bin centres [m]
+  std::vector<double> density;  ///< solid volume fraction per bin
   double              mean = 0; ///< over the whole profile
 };
 

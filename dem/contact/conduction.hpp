@@ -16,7 +16,8 @@
 
 namespace pulvis::dem {
 
-/// Exponent x of the contact-radius correction for softened particles (heat.contact_radius_exponent).
+/// Exponent x of the contact-radius correction for softened particles
+/// (heat.contact_radius_exponent).
 struct ConductionOptions {
   double radius_exponent = 1.0 / 3.0;
 };
@@ -24,11 +25,14 @@ struct ConductionOptions {
 /// The pair's conduction coefficient 4 k_eff (a_real/a_sim) [W/(m K)]; 0 unless both conduct.
 [[nodiscard]] inline double conduction_coefficient(const Material& a, const Material& b,
                                                    double e_star, const ConductionOptions& heat) {
-  if (!(a.thermal_conductivity > 0 && b.thermal_conductivity > 0)) return 0;
+  if (!(a.thermal_conductivity > 0 && b.thermal_conductivity > 0))
+    return 0;
   // a_real/a_sim = (E*_real/E*_sim)^(-x), E*_real from the real moduli where given.
   Material ra = a, rb = b;
-  if (a.real_youngs_modulus > 0) ra.youngs_modulus = a.real_youngs_modulus;
-  if (b.real_youngs_modulus > 0) rb.youngs_modulus = b.real_youngs_modulus;
+  if (a.real_youngs_modulus > 0)
+    ra.youngs_modulus = a.real_youngs_modulus;
+  if (b.real_youngs_modulus > 0)
+    rb.youngs_modulus = b.real_youngs_modulus;
   const double factor = std::pow(effective_youngs(ra, rb) / e_star, -heat.radius_exponent);
   return 4 * a.thermal_conductivity * b.thermal_conductivity /
          (a.thermal_conductivity + b.thermal_conductivity) * factor;

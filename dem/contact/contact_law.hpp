@@ -28,8 +28,8 @@ struct ContactLaw {
 
   /// Force and torques of one contact; updates its history.
   template <class P>
-  [[nodiscard, gnu::always_inline]] static ContactResult
-  evaluate(const P& p, const ContactState& c, ContactHistory& h, double dt) {
+  [[nodiscard, gnu::always_inline]] static ContactResult evaluate(const P& p, const ContactState& c,
+                                                                  ContactHistory& h, double dt) {
     const double       xi_dot = -dot(c.v_rel, c.n);
     const ElasticForce e      = Normal::elastic(p, c.overlap, c.r_star);
     NormalForce        nf;
@@ -38,9 +38,9 @@ struct ContactLaw {
     nf.k_t       = e.k_t;
     nf.gamma_t   = Damping::coefficient(p, e.k_t, c.m_star);
     nf.radius    = e.radius;
-    const Vec3 f_t    = Tangential::force(p, c, nf, h.spring, dt);
-    const Vec3 m_roll = Rolling::torque(p, c, nf, h.rolling, dt);
-    const Vec3 nxf    = cross(c.n, f_t);
+    const Vec3    f_t    = Tangential::force(p, c, nf, h.spring, dt);
+    const Vec3    m_roll = Rolling::torque(p, c, nf, h.rolling, dt);
+    const Vec3    nxf    = cross(c.n, f_t);
     ContactResult r;
     r.force    = c.n * nf.force + f_t;
     r.torque_i = -c.arm_i * nxf + m_roll;

@@ -26,9 +26,7 @@ template <class M, class Law> constexpr bool model_accepts() {
     return true;
 }
 template <class Combo> struct LawOf;
-template <class... M> struct LawOf<TypeList<M...>> {
-  using type = ContactLaw<M...>;
-};
+template <class... M> struct LawOf<TypeList<M...>> { using type = ContactLaw<M...>; };
 template <class Law> struct IsValid;
 template <class... M> struct IsValid<ContactLaw<M...>> {
   static constexpr bool value = (model_accepts<M, ContactLaw<M...>>() && ...);
@@ -119,6 +117,10 @@ template <class... M> [[nodiscard]] ContactModels choose() {
 
 /// The law of a scene's choice; throws Error naming the model whose requirement fails.
 [[nodiscard]] AnyContactLaw make_contact_law(const ContactModels& choice);
+
+/// The registry as text, for `pulvis models`: each role with its YAML key and its models (the
+/// default first), each model with its description and the material keys it reads.
+[[nodiscard]] std::string registry_report();
 
 /// The choice a law stands for.
 template <class Law> [[nodiscard]] ContactModels models_of() {

@@ -70,6 +70,8 @@ struct ContactResult {
 }
 
 /// max(0, x) as std::max(0.0, x) gives it (NaN gives 0), as a select.
-[[nodiscard]] inline double clip_at_zero(double x) { return 0.0 < x ? x : 0.0; }
+[[nodiscard]] inline double clip_at_zero(double x) {
+  return 0.0 < x ? x : 0.0;
+}
 
 } // namespace pulvis::dem

@@ -23,19 +23,19 @@ struct DampingSpec {
 
 struct Material {
   std::string name;
-  double      density          = 0;   ///< [kg/m^3]
-  double      youngs_modulus   = 0;   ///< E [Pa]
-  double      poisson_ratio    = 0.3; ///< nu [-]
-  double      friction         = 0.5; ///< sliding friction coefficient mu [-]
-  double      rolling_friction = 0.0; ///< rolling resistance coefficient mu_r [-]
-  double      normal_stiffness = 0;   ///< k_n [N/m], linear spring-dashpot model only
+  double      density                    = 0;   ///< [kg/m^3]
+  double      youngs_modulus             = 0;   ///< E [Pa]
+  double      poisson_ratio              = 0.3; ///< nu [-]
+  double      friction                   = 0.5; ///< sliding friction coefficient mu [-]
+  double      rolling_friction           = 0.0; ///< rolling resistance coefficient mu_r [-]
+  double      normal_stiffness           = 0;   ///< k_n [N/m], linear spring-dashpot model only
   double      tangential_stiffness_ratio = 2.0 / 7.0; ///< k_t/k_n, linear model only
   DampingSpec damping;
   // Thermal properties (used when the scene has heat).
-  double heat_capacity        = 0;   ///< specific heat c [J/(kg K)]
-  double thermal_conductivity = 0;   ///< k [W/(m K)]
-  double emissivity           = 0;   ///< [-], for radiation
-  double real_youngs_modulus  = 0;   ///< [Pa]; > 0: contact radii for conduction use it
+  double heat_capacity        = 0; ///< specific heat c [J/(kg K)]
+  double thermal_conductivity = 0; ///< k [W/(m K)]
+  double emissivity           = 0; ///< [-], for radiation
+  double real_youngs_modulus  = 0; ///< [Pa]; > 0: contact radii for conduction use it
   /// Properties of contact models that have no field above (MaterialKey::field == nullptr), by
   /// YAML key; only those the scene gave.
   std::map<std::string, double, std::less<>> properties;

@@ -18,18 +18,12 @@
 
 namespace pulvis::dem {
 
-template <class... T> struct TypeList {
-  static constexpr std::size_t size = sizeof...(T);
-};
+template <class... T> struct TypeList { static constexpr std::size_t size = sizeof...(T); };
 
 /// Concatenation of type lists.
 template <class... L> struct Concat;
-template <> struct Concat<> {
-  using type = TypeList<>;
-};
-template <class... A> struct Concat<TypeList<A...>> {
-  using type = TypeList<A...>;
-};
+template <> struct Concat<> { using type = TypeList<>; };
+template <class... A> struct Concat<TypeList<A...>> { using type = TypeList<A...>; };
 template <class... A, class... B, class... Rest>
 struct Concat<TypeList<A...>, TypeList<B...>, Rest...> {
   using type = typename Concat<TypeList<A..., B...>, Rest...>::type;
@@ -44,17 +38,13 @@ template <template <class...> class T, class... A> struct Apply<T, TypeList<A...
 
 /// Cartesian product: every TypeList<a, b, ...> with a from the first list, b from the second...
 template <class... L> struct Product;
-template <> struct Product<> {
-  using type = TypeList<TypeList<>>;
-};
+template <> struct Product<> { using type = TypeList<TypeList<>>; };
 template <class... A, class... Rest> struct Product<TypeList<A...>, Rest...> {
 private:
   template <class X, class Tuples> struct Prepend;
   template <class X, class... T> struct Prepend<X, TypeList<T...>> {
     template <class U> struct One;
-    template <class... U> struct One<TypeList<U...>> {
-      using type = TypeList<X, U...>;
-    };
+    template <class... U> struct One<TypeList<U...>> { using type = TypeList<X, U...>; };
     using type = TypeList<typename One<T>::type...>;
   };
   using tail = typename Product<Rest...>::type;
@@ -75,7 +65,8 @@ template <class T, class... U> struct IndexOf<T, TypeList<U...>> {
   static constexpr std::size_t value = [] {
     constexpr bool same[] = {std::is_same_v<T, U>..., false};
     std::size_t    k      = 0;
-    while (k < sizeof...(U) && !same[k]) ++k;
+    while (k < sizeof...(U) && !same[k])
+      ++k;
     return k;
   }();
 };
@@ -101,10 +92,11 @@ public:
   [[nodiscard]] std::string_view      name() const { return names()[index_]; }
 
   /// The names of the role's models, in list order (the YAML values accepted).
-  [[nodiscard]] static constexpr auto names() { return names_of(models{}); }
+  [[nodiscard]] static constexpr auto           names() { return names_of(models{}); }
   [[nodiscard]] static std::vector<std::string> name_strings() {
     std::vector<std::string> out;
-    for (auto n : names()) out.emplace_back(n);
+    for (auto n : names())
+      out.emplace_back(n);
     return out;
   }
   /// The model of that name, if the role has one.
@@ -133,7 +125,8 @@ private:
     if constexpr (sizeof...(M) == 0) {
       return f.template operator()<First>();
     } else {
-      if (index_ == K) return f.template operator()<First>();
+      if (index_ == K)
+        return f.template operator()<First>();
       return visit_at<K + 1>(f, TypeList<M...>{});
     }
   }

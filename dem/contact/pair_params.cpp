@@ -17,7 +17,8 @@ PairParams mix_for(const Material& a, const Material& b, const ConductionOptions
   p.mu          = 0.5 * (a.friction + b.friction);
   p.restitution = 0.5 * (restitution_of(a) + restitution_of(b));
   for_each_type(typename Law::models{}, [&]<class M>() {
-    if constexpr (requires { M::template mix<Law>(a, b, p); }) M::template mix<Law>(a, b, p);
+    if constexpr (requires { M::template mix<Law>(a, b, p); })
+      M::template mix<Law>(a, b, p);
   });
   p.conduction = conduction_coefficient(a, b, p.e_star, heat);
   return p;
@@ -35,7 +36,8 @@ PairReport report_pair(const ContactModels& models, const PairParams& p, double 
                  {"effective_shear_Pa", "G*", p.g_star},
                  {"friction", "mu", p.mu}};
   models.for_each_chosen([&]<class Role, class M>() {
-    if constexpr (requires { M::report(p, r, m, out); }) M::report(p, r, m, out);
+    if constexpr (requires { M::report(p, r, m, out); })
+      M::report(p, r, m, out);
   });
   return out;
 }
@@ -44,7 +46,8 @@ void soften(PairParams& p, double f) {
   p.e_star *= f;
   p.g_star *= f;
   for_each_type(AllContactModels{}, [&]<class M>() {
-    if constexpr (requires { M::soften(p, f); }) M::soften(p, f);
+    if constexpr (requires { M::soften(p, f); })
+      M::soften(p, f);
   });
 }
 
@@ -55,7 +58,8 @@ PairTable::PairTable(const std::vector<Material>& materials, const ContactModels
       [&]<class Law>(const Law&) {
         for (std::size_t i = 0; i < n_; ++i)
           for (std::size_t j = i; j < n_; ++j)
-            table_[i * n_ + j] = table_[j * n_ + i] = mix_for<Law>(materials[i], materials[j], heat);
+            table_[i * n_ + j] = table_[j * n_ + i] =
+                mix_for<Law>(materials[i], materials[j], heat);
       },
       make_contact_law(models));
 }

@@ -28,18 +28,16 @@ struct CommonPairParams {
 };
 
 namespace detail {
-template <class M> struct ParamsOf {
-  using type = TypeList<>;
-};
+template <class M> struct ParamsOf { using type = TypeList<>; };
 template <class M>
-  requires requires { typename M::Params; }
+requires requires {
+  typename M::Params;
+}
 struct ParamsOf<M> {
   using type = TypeList<typename M::Params>;
 };
 template <class Done, class Todo> struct Unique;
-template <class Done> struct Unique<Done, TypeList<>> {
-  using type = Done;
-};
+template <class Done> struct Unique<Done, TypeList<>> { using type = Done; };
 template <class... D, class T, class... Rest> struct Unique<TypeList<D...>, TypeList<T, Rest...>> {
   using type = typename Unique<
       std::conditional_t<(std::is_same_v<T, D> || ...), TypeList<D...>, TypeList<D..., T>>,
@@ -53,8 +51,7 @@ template <class... P> struct ComposeParams : CommonPairParams, P... {};
 } // namespace detail
 
 struct PairParams
-    : Apply<detail::ComposeParams,
-            typename detail::ModelParams<AllContactModels>::type>::type {};
+    : Apply<detail::ComposeParams, typename detail::ModelParams<AllContactModels>::type>::type {};
 
 /// Mixes the parameters of two materials for the scene's contact models.
 [[nodiscard]] PairParams mix(const Material& a, const Material& b, const ContactModels& models,

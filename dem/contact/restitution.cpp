@@ -27,11 +27,12 @@ double viscoelastic_restitution(double a_const, double e_star, double r_star, do
 double viscoelastic_constant_for(double eps, double v, double e_star, double r_star,
                                  double m_star) {
   PULVIS_CHECK(eps > 0 && eps <= 1, "restitution {} must be in (0, 1]", eps);
-  if (eps == 1) return 0;
+  if (eps == 1)
+    return 0;
   // eps(x) decreases monotonically on [0, inf): bisection.
   double lo = 0, hi = 50;
   for (int it = 0; it < 200; ++it) {
-    const double mid = 0.5 * (lo + hi);
+    const double mid                        = 0.5 * (lo + hi);
     (pade_restitution(mid) > eps ? lo : hi) = mid;
   }
   const double x    = 0.5 * (lo + hi);
@@ -44,9 +45,9 @@ double damped_restitution(ElasticExponent law, double eta) {
   // x'' = -(x^p + eta x^q x'), x(0) = 0, x'(0) = 1, until the force returns to zero.
   // Classical RK4 with a step resolving the dimensionless contact time (~3 for Hertz, pi for
   // linear) in 20000 steps; error ~1e-12, far below the 1e-3 the inversion needs.
-  const double p = law == ElasticExponent::hertz ? 1.5 : 1.0;
-  const double q = law == ElasticExponent::hertz ? 0.25 : 0.0;
-  auto force = [&](double x, double u) {
+  const double p     = law == ElasticExponent::hertz ? 1.5 : 1.0;
+  const double q     = law == ElasticExponent::hertz ? 0.25 : 0.0;
+  auto         force = [&](double x, double u) {
     const double xs = std::max(x, 0.0);
     return std::pow(xs, p) + eta * std::pow(xs, q) * u;
   };
@@ -63,7 +64,7 @@ double damped_restitution(ElasticExponent law, double eta) {
     if (un < 0 && (force(xn, un) <= 0 || xn <= 0)) {
       // Linear interpolation of the velocity to the zero of the force / overlap.
       const double f0 = force(x, u), f1 = force(xn, un);
-      const double s  = (xn <= 0 && f1 > 0) ? x / (x - xn) : f0 / (f0 - f1);
+      const double s = (xn <= 0 && f1 > 0) ? x / (x - xn) : f0 / (f0 - f1);
       return -(u + s * (un - u));
     }
     x = xn;
@@ -74,11 +75,13 @@ double damped_restitution(ElasticExponent law, double eta) {
 
 double damping_ratio_for(ElasticExponent law, double eps) {
   PULVIS_CHECK(eps > 0 && eps <= 1, "restitution {} must be in (0, 1]", eps);
-  if (eps >= 1) return 0;
+  if (eps >= 1)
+    return 0;
   double lo = 0, hi = 1;
-  while (damped_restitution(law, hi) > eps) hi *= 2;
+  while (damped_restitution(law, hi) > eps)
+    hi *= 2;
   for (int it = 0; it < 60 && hi - lo > 1e-10 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
+    const double mid                               = 0.5 * (lo + hi);
     (damped_restitution(law, mid) > eps ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);

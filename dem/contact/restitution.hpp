@@ -9,11 +9,11 @@
 /// with c1 = 0.501086, c2 = 1.15345, c3 = 0.577977, c4 = 0.532178 (error < 0.1 % for eps > 0.8).
 ///
 /// Restitution-based damping (Tsuji et al. 1992 form, F_d = -eta sqrt(m* k) xi_dot with
-/// k = dF_el/dxi) and the linear spring-dashpot give a speed-independent restitution that depends on
-/// the dimensionless damping eta only. With the physically required rule that the normal force never
-/// pulls (F_n >= 0; contact ends when the force reaches zero), the closed forms used by other codes
-/// are not exact; Pulvis integrates the dimensionless contact once and inverts it by bisection, so
-/// the prescribed restitution is what a collision returns.
+/// k = dF_el/dxi) and the linear spring-dashpot give a speed-independent restitution that depends
+/// on the dimensionless damping eta only. With the physically required rule that the normal force
+/// never pulls (F_n >= 0; contact ends when the force reaches zero), the closed forms used by other
+/// codes are not exact; Pulvis integrates the dimensionless contact once and inverts it by
+/// bisection, so the prescribed restitution is what a collision returns.
 
 namespace pulvis::dem {
 

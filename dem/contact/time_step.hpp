@@ -23,6 +23,7 @@ inline constexpr double kMinStepsPerContactUser  = 10;
 [[nodiscard]] double linear_contact_time(double m_star, double k_n);
 /// Contact radius at the largest overlap of an elastic Hertz impact at speed v:
 /// a = sqrt(R* delta_max), delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5) (Johnson 1985).
-[[nodiscard]] double hertz_impact_contact_radius(double m_star, double r_star, double e_star, double v);
+[[nodiscard]] double hertz_impact_contact_radius(double m_star, double r_star, double e_star,
+                                                 double v);
 
 } // namespace pulvis::dem

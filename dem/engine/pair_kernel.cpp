@@ -42,16 +42,16 @@ struct ContactBlock {
   std::uint32_t k[kSlots], i[kSlots], j[kSlots];
   double        dx[kSlots], dy[kSlots], dz[kSlots], d2[kSlots];
   // Pass 2 inputs, gathered from the particles and the list.
-  double ri[kSize], rj[kSize];         // radii
-  double mi[kSize], mj[kSize];         // 1/m
-  double ii[kSize], ij[kSize];         // 1/I
+  double ri[kSize], rj[kSize];               // radii
+  double mi[kSize], mj[kSize];               // 1/m
+  double ii[kSize], ij[kSize];               // 1/I
   double dvx[kSize], dvy[kSize], dvz[kSize]; // v_i - v_j
   double wix[kSize], wiy[kSize], wiz[kSize]; // omega_i
   double wjx[kSize], wjy[kSize], wjz[kSize]; // omega_j
   double sx[kSize], sy[kSize], sz[kSize];    // tangential spring, in and out
-  double mx[kSize], my[kSize], mz[kSize];    // rolling torque history, in and out (if the law has one)
-  double tw[kSize];                          // twist history, in and out (if the law has one)
-  PairParams prm[kSize];                     // only filled when the block mixes material pairs
+  double mx[kSize], my[kSize], mz[kSize]; // rolling torque history, in and out (if the law has one)
+  double tw[kSize];                       // twist history, in and out (if the law has one)
+  PairParams prm[kSize];                  // only filled when the block mixes material pairs
   // Pass 2 outputs.
   double fx[kSize], fy[kSize], fz[kSize];    // force on i
   double tix[kSize], tiy[kSize], tiz[kSize]; // torque on i
@@ -78,21 +78,23 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     const Vec3   wi{b.wix[c], b.wiy[c], b.wiz[c]};
     const Vec3   wj{b.wjx[c], b.wjy[c], b.wjz[c]};
     ContactState s;
-    s.n       = select(dist > 0, d * (1.0 / (dist > 0 ? dist : 1.0)), Vec3{0, 0, 1});
-    s.overlap = rsum - dist;
-    s.r_star  = ri * rj * inv_rsum;
-    s.m_star  = 1.0 / (b.mi[c] + b.mj[c]);
-    s.arm_i   = ri * (1 - s.overlap * inv_rsum);
-    s.arm_j   = rj * (1 - s.overlap * inv_rsum);
-    s.v_rel   = Vec3{b.dvx[c], b.dvy[c], b.dvz[c]} - cross(wi * s.arm_i + wj * s.arm_j, s.n);
-    s.omega_rel       = wi - wj;
+    s.n         = select(dist > 0, d * (1.0 / (dist > 0 ? dist : 1.0)), Vec3{0, 0, 1});
+    s.overlap   = rsum - dist;
+    s.r_star    = ri * rj * inv_rsum;
+    s.m_star    = 1.0 / (b.mi[c] + b.mj[c]);
+    s.arm_i     = ri * (1 - s.overlap * inv_rsum);
+    s.arm_j     = rj * (1 - s.overlap * inv_rsum);
+    s.v_rel     = Vec3{b.dvx[c], b.dvy[c], b.dvz[c]} - cross(wi * s.arm_i + wj * s.arm_j, s.n);
+    s.omega_rel = wi - wj;
     s.inv_inertia_sum = b.ii[c] + b.ij[c];
 
     // ---- per-contact law: force, torques, history (add further per-contact physics here) ----
     ContactHistory h;
     h.spring = {b.sx[c], b.sy[c], b.sz[c]};
-    if constexpr (kRollingHistory) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
-    if constexpr (kTwist) h.twist = b.tw[c];
+    if constexpr (kRollingHistory)
+      h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+    if constexpr (kTwist)
+      h.twist = b.tw[c];
     const ContactResult r = Law::evaluate(pp, s, h, dt);
     // ---- end of the per-contact law ----
 
@@ -100,8 +102,10 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     b.tix[c] = r.torque_i.x, b.tiy[c] = r.torque_i.y, b.tiz[c] = r.torque_i.z;
     b.tjx[c] = r.torque_j.x, b.tjy[c] = r.torque_j.y, b.tjz[c] = r.torque_j.z;
     b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
-    if constexpr (kRollingHistory) b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
-    if constexpr (kTwist) b.tw[c] = h.twist;
+    if constexpr (kRollingHistory)
+      b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
+    if constexpr (kTwist)
+      b.tw[c] = h.twist;
     b.ovf[c] = s.overlap / (rj < ri ? rj : ri);
     b.rad[c] = r.radius;
   }
@@ -158,15 +162,17 @@ private:
       b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
       if constexpr (Law::rolling_type::history)
         b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
-      if constexpr (Law::twisting_type::active) b.tw[c] = h.twist;
+      if constexpr (Law::twisting_type::active)
+        b.tw[c] = h.twist;
       const PairParams* pp = &pairs_(p_.material[i], p_.material[j]);
       same                 = same && pp == first_;
       prm_[c]              = pp;
     }
     uniform_ = same && !soften_;
     if (!uniform_)
-      for (std::size_t c = 0; c < b.n; ++c) b.prm[c] = *prm_[c];
-    if (soften_)  // E*(T_ij) at the contact's mean temperature, floored (heat.hpp)
+      for (std::size_t c = 0; c < b.n; ++c)
+        b.prm[c] = *prm_[c];
+    if (soften_) // E*(T_ij) at the contact's mean temperature, floored (heat.hpp)
       for (std::size_t c = 0; c < b.n; ++c)
         heat_->softening->apply(*heat_->settings, b.prm[c],
                                 0.5 * (p_.temperature[b.i[c]] + p_.temperature[b.j[c]]));
@@ -190,26 +196,29 @@ private:
       p_.torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
       ContactHistory& h = list_.history(b.k[c]);
       h.spring          = {b.sx[c], b.sy[c], b.sz[c]};
-      if constexpr (Law::rolling_type::history) h.rolling = {b.mx[c], b.my[c], b.mz[c]};
-      if constexpr (Law::twisting_type::active) h.twist = b.tw[c];
+      if constexpr (Law::rolling_type::history)
+        h.rolling = {b.mx[c], b.my[c], b.mz[c]};
+      if constexpr (Law::twisting_type::active)
+        h.twist = b.tw[c];
       stats.max_overlap = std::max(stats.max_overlap, b.ovf[c]);
       if (heat_ && prm_[c]->conduction > 0)
-        heat_->links->push_back({i, p_.owner(j), contact_conductance(prm_[c]->conduction, b.rad[c])});
+        heat_->links->push_back(
+            {i, p_.owner(j), contact_conductance(prm_[c]->conduction, b.rad[c])});
     }
     stats.n_contacts += b.n;
   }
 
-  ParticleStore&   p_;
-  NeighborList&    list_;
-  const PairTable& pairs_;
-  double           dt_;
-  PairHeat*        heat_;
-  bool             soften_;
+  ParticleStore&    p_;
+  NeighborList&     list_;
+  const PairTable&  pairs_;
+  double            dt_;
+  PairHeat*         heat_;
+  bool              soften_;
   const PairParams* prm_[ContactBlock::kSize];
-  const PairParams* first_  = nullptr; // parameters of the block's first contact
+  const PairParams* first_   = nullptr; // parameters of the block's first contact
   bool              uniform_ = true;    // all contacts of the block have *first_
-  std::uint32_t    cur_     = kNone;
-  Vec3             fi_, ti_;
+  std::uint32_t     cur_     = kNone;
+  Vec3              fi_, ti_;
 };
 
 template <class Law>
@@ -237,7 +246,8 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
       const std::uint8_t  touch = !(d2 >= rsum * rsum);
       if (touch != touching[k]) { // the contact starts, or it ends and forgets its history
         touching[k] = touch;
-        if (!touch) history[k] = ContactHistory{};
+        if (!touch)
+          history[k] = ContactHistory{};
       }
       b.k[n] = k, b.i[n] = std::uint32_t(i), b.j[n] = j;
       b.dx[n] = d.x, b.dy[n] = d.y, b.dz[n] = d.z, b.d2[n] = d2;
@@ -250,7 +260,8 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
     }
   }
   b.n = n;
-  if (n > 0) run.flush();
+  if (n > 0)
+    run.flush();
   run.finish();
   return run.stats;
 }

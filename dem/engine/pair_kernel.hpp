@@ -32,12 +32,12 @@
 /// contact (pass 2a), the contact radius a comes out of the law (pass 2b), and the link
 /// H = 4 k_eff a is appended in pass 3.
 
-#include "dem/heat/heat.hpp"
-#include "dem/heat/heat_integrator.hpp"
-#include "dem/neighbors/neighbor_list.hpp"
 #include "dem/contact/contact_laws.hpp"
 #include "dem/contact/pair_params.hpp"
+#include "dem/heat/heat.hpp"
+#include "dem/heat/heat_integrator.hpp"
 #include "dem/heat/softening.hpp"
+#include "dem/neighbors/neighbor_list.hpp"
 #include "dem/particles/particles.hpp"
 
 #include <cstddef>

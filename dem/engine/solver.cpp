@@ -32,11 +32,13 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
     auto& p = particles_;
     p.inv_heat_capacity.resize(p.n_local);
     for (std::size_t i = 0; i < p.n_local; ++i) {
-      PULVIS_CHECK(p.heat_capacity[i] > 0, "particle {} has heat capacity {}", p.id[i], p.heat_capacity[i]);
+      PULVIS_CHECK(p.heat_capacity[i] > 0, "particle {} has heat capacity {}", p.id[i],
+                   p.heat_capacity[i]);
       p.inv_heat_capacity[i] = 1.0 / p.heat_capacity[i];
     }
     double sum = 0;
-    for (double t : particles_.temperature) sum += t;
+    for (double t : particles_.temperature)
+      sum += t;
     ledger_.reference_temperature = particles_.n_local ? sum / double(particles_.n_local) : 0;
     ledger_.stored_initial        = ledger_.stored(particles_);
     ledger_.wall_in.assign(walls_.size(), 0.0);
@@ -46,7 +48,8 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
 }
 
 void Solver::start_motion() {
-  if (motion_started_) return;
+  if (motion_started_)
+    return;
   motion_started_ = true;
   motion_origin_  = t_;
 }
@@ -57,17 +60,21 @@ void Solver::rebuild() {
   std::size_t       n_out = 0;
   for (std::size_t i = 0; i < p.n_local; ++i)
     if (!settings_.domain.contains(p.x[i])) {
-      if (remove.empty()) remove.assign(p.n_local, 0);
+      if (remove.empty())
+        remove.assign(p.n_local, 0);
       remove[i] = 1;
       ++n_out;
     }
   if (settings_.heat.enabled && n_out > 0)
     for (std::size_t i = 0; i < p.n_local; ++i)
       if (remove[i])
-        ledger_.removed_out += p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
+        ledger_.removed_out +=
+            p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
   const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
-  for (auto& w : walls_) w.reorder(order);
-  if (record_) record_->on_rebuild(order);
+  for (auto& w : walls_)
+    w.reorder(order);
+  if (record_)
+    record_->on_rebuild(order);
   n_removed_ += n_out;
 }
 
@@ -81,7 +88,8 @@ void Solver::step() {
   }
   t_ += dt;
   ++steps_;
-  for (auto& w : walls_) w.set_time(t_ - motion_origin_, motion_started_);
+  for (auto& w : walls_)
+    w.set_time(t_ - motion_origin_, motion_started_);
   if (neighbors_.needs_rebuild(p)) {
     check_state();
     rebuild();
@@ -94,14 +102,17 @@ void Solver::step() {
     p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
   }
   if (settings_.heat.enabled) {
-    if (record_) record_->on_step(heat_, p, t_);
+    if (record_)
+      record_->on_step(heat_, p, t_);
     heat_.advance(p, walls_, settings_.heat, dt, ledger_);
     if (softening_.floored && !floor_warned_) {
       floor_warned_ = true;
-      log_warn("E*(T) reached its floor of {:g} E0* at a contact temperature of {:.2f} K (t = {:.4e} "
-               "s): the softening law would give a non-positive modulus above {:.2f} K; contacts "
-               "use the floor from here on",
-               settings_.heat.minimum_fraction, softening_.floored_at, t_, settings_.heat.floor_temperature());
+      log_warn(
+          "E*(T) reached its floor of {:g} E0* at a contact temperature of {:.2f} K (t = {:.4e} "
+          "s): the softening law would give a non-positive modulus above {:.2f} K; contacts "
+          "use the floor from here on",
+          settings_.heat.minimum_fraction, softening_.floored_at, t_,
+          settings_.heat.floor_temperature());
     }
   }
   if (max_overlap_ > settings_.max_overlap_fraction)
@@ -127,7 +138,8 @@ void Solver::replay_thermal(ThermalRecord& record, std::uint32_t wall,
 }
 
 void Solver::run_steps(long n) {
-  for (long k = 0; k < n; ++k) step();
+  for (long k = 0; k < n; ++k)
+    step();
 }
 
 void Solver::check_state() const {
@@ -140,22 +152,25 @@ void Solver::check_state() const {
   if (settings_.heat.enabled)
     for (std::size_t i = 0; i < p.n_local; ++i)
       if (!(p.temperature[i] > 0) || !std::isfinite(p.temperature[i]))
-        throw RunError(fmt::format("thermally unstable at t = {:.6e} s (step {}): particle {} has the "
-                                   "temperature {:g} K. With a coupled substrate: see the "
-                                   "amplification factor in `pulvis check`",
-                                   t_, steps_, p.id[i], p.temperature[i]));
+        throw RunError(
+            fmt::format("thermally unstable at t = {:.6e} s (step {}): particle {} has the "
+                        "temperature {:g} K. With a coupled substrate: see the "
+                        "amplification factor in `pulvis check`",
+                        t_, steps_, p.id[i], p.temperature[i]));
 }
 
 void Solver::compute_forces() {
   auto& p = particles_;
   std::fill(p.force.begin(), p.force.end(), Vec3{});
   std::fill(p.torque.begin(), p.torque.end(), Vec3{});
-  for (std::size_t i = 0; i < p.n_local; ++i) p.force[i] = settings_.gravity * p.mass(i);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    p.force[i] = settings_.gravity * p.mass(i);
   max_overlap_ = 0;
   n_contacts_  = 0;
   heat_.links.clear();
   heat_.wall_links.clear();
-  if (settings_.heat.enabled) heat_.links.reserve(neighbors_.n_pairs());
+  if (settings_.heat.enabled)
+    heat_.links.reserve(neighbors_.n_pairs());
   if (settings_.heat.enabled) {
     pair_forces<true>();
     p.fold_ghost_forces();
@@ -169,9 +184,9 @@ void Solver::compute_forces() {
 
 template <bool Heat> void Solver::pair_forces() {
   PairHeat        heat{&settings_.heat, &heat_.links, &softening_};
-  const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
-                                       Heat ? &heat : nullptr);
-  max_overlap_      = std::max(max_overlap_, s.max_overlap);
+  const PairStats s =
+      dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt, Heat ? &heat : nullptr);
+  max_overlap_ = std::max(max_overlap_, s.max_overlap);
   n_contacts_ += s.n_contacts;
 }
 
@@ -194,8 +209,8 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   const Vec3     ref    = w.reference();
   const auto     mat_w  = w.material();
   WallContact    buf[kMaxWallContacts];
-  double         max_ov   = 0;
-  std::size_t    n_touch  = 0;
+  double         max_ov  = 0;
+  std::size_t    n_touch = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const double ri = p.radius[i];
     const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
@@ -203,7 +218,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
     if (!w.multi()) {
       std::uint8_t& touch = w.touching(i);
       if (nc == 0) {
-        if (touch) {  // the contact just ended: forget its history
+        if (touch) { // the contact just ended: forget its history
           w.single(i) = ContactHistory{};
           touch       = 0;
         }
@@ -217,15 +232,15 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
     for (int q = 0; q < nc; ++q) {
       const WallContact& wc = buf[q];
       ContactState       c;
-      c.n       = turned ? pose.direction_to_world(wc.normal) : wc.normal;
-      c.overlap = wc.overlap;
-      c.r_star  = ri;
-      c.m_star  = p.mass(i);
-      c.arm_i   = ri - wc.overlap;
-      c.arm_j   = 0;
-      const Vec3 point = p.x[i] - c.n * c.arm_i;
-      c.v_rel     = p.v[i] - cross(p.omega[i] * c.arm_i, c.n) - pose.velocity_at(point);
-      c.omega_rel = p.omega[i] - w_wall;
+      c.n               = turned ? pose.direction_to_world(wc.normal) : wc.normal;
+      c.overlap         = wc.overlap;
+      c.r_star          = ri;
+      c.m_star          = p.mass(i);
+      c.arm_i           = ri - wc.overlap;
+      c.arm_j           = 0;
+      const Vec3 point  = p.x[i] - c.n * c.arm_i;
+      c.v_rel           = p.v[i] - cross(p.omega[i] * c.arm_i, c.n) - pose.velocity_at(point);
+      c.omega_rel       = p.omega[i] - w_wall;
       c.inv_inertia_sum = p.inv_inertia[i];
       ContactHistory* h = nullptr;
       if (slots) {
@@ -236,7 +251,8 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
         int            from = -1;
         for (int s = 0; s < slots->count; ++s) {
           const double a = dot(slots->normal[s], c.n);
-          if (!(taken & (1u << s)) && a > best) best = a, from = s;
+          if (!(taken & (1u << s)) && a > best)
+            best = a, from = s;
         }
         if (from >= 0) {
           carried = slots->history[from];
@@ -253,7 +269,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
       if constexpr (Heat) {
         const bool   conducts = w.thermal.conducts() && pp.conduction > 0;
         const double t_wall   = conducts ? w.thermal.temperature_at(t_, point) : p.temperature[i];
-        PairParams        soft;
+        PairParams   soft;
         const PairParams* used = &pp;
         if (settings_.heat.softening) {
           soft = pp;
@@ -263,10 +279,10 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
         r = Law::evaluate(*used, c, *h, dt);
         if (conducts) {
           double conductance = contact_conductance(pp.conduction, r.radius);
-          if (w.thermal.conductivity_at)  // the wall's local k_w in place of its material's
-            conductance *= local_wall_factor(settings_.materials[p.material[i]].thermal_conductivity,
-                                   settings_.materials[mat_w].thermal_conductivity,
-                                   w.thermal.conductivity_at(point));
+          if (w.thermal.conductivity_at) // the wall's local k_w in place of its material's
+            conductance *= local_wall_factor(
+                settings_.materials[p.material[i]].thermal_conductivity,
+                settings_.materials[mat_w].thermal_conductivity, w.thermal.conductivity_at(point));
           heat_.wall_links.push_back({std::uint32_t(i), index, conductance, t_wall, point});
         }
       } else {
@@ -310,12 +326,12 @@ Energies Solver::energies() const {
                                      p.radius[i] * p.radius[j] / rsum);
           }
           for (const auto& w : walls_) {
-            WallContact  buf[kMaxWallContacts];
-            const auto&  pose = w.pose();
-            const int    nc   = wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i], buf);
+            WallContact buf[kMaxWallContacts];
+            const auto& pose = w.pose();
+            const int   nc   = wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i], buf);
             for (int q = 0; q < nc; ++q)
-              e.elastic += N::energy(pairs_(p.material[i], w.material()), buf[q].overlap,
-                                     p.radius[i]);
+              e.elastic +=
+                  N::energy(pairs_(p.material[i], w.material()), buf[q].overlap, p.radius[i]);
           }
         }
       },
@@ -325,7 +341,8 @@ Energies Solver::energies() const {
 
 std::size_t Solver::bytes() const {
   std::size_t b = particles_.bytes() * particles_.x.capacity() + neighbors_.bytes();
-  for (const auto& w : walls_) b += w.bytes();
+  for (const auto& w : walls_)
+    b += w.bytes();
   return b;
 }
 

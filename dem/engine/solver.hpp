@@ -17,12 +17,12 @@
 
 #include "dem/contact/contact_laws.hpp"
 #include "dem/contact/pair_params.hpp"
-#include "dem/heat/softening.hpp"
-#include "dem/particles/domain.hpp"
 #include "dem/heat/heat.hpp"
 #include "dem/heat/heat_integrator.hpp"
+#include "dem/heat/softening.hpp"
 #include "dem/heat/thermal_replay.hpp"
 #include "dem/neighbors/neighbor_list.hpp"
+#include "dem/particles/domain.hpp"
 #include "dem/particles/particles.hpp"
 #include "dem/walls/wall.hpp"
 
@@ -36,7 +36,7 @@ struct SolverSettings {
   Vec3                  gravity{0, 0, -9.81}; ///< [m/s^2]
   double                dt   = 0;             ///< time step [s]
   double                skin = 0;             ///< Verlet skin [m]
-  ContactModels         contact;                ///< one model per role (dem/contact/models.hpp)
+  ContactModels         contact;              ///< one model per role (dem/contact/models.hpp)
   std::vector<Material> materials;            ///< particles' and walls' materials
   /// A contact deeper than this fraction of the smaller radius stops the run (instability).
   double max_overlap_fraction = 0.5;
@@ -45,10 +45,10 @@ struct SolverSettings {
 };
 
 struct Energies {
-  double translational = 0; ///< sum m v^2 / 2 [J]
-  double rotational    = 0; ///< sum I w^2 / 2 [J]
-  double gravitational = 0; ///< -sum m g.x [J]
-  double elastic       = 0; ///< normal elastic energy stored in contacts [J]
+  double               translational = 0; ///< sum m v^2 / 2 [J]
+  double               rotational    = 0; ///< sum I w^2 / 2 [J]
+  double               gravitational = 0; ///< -sum m g.x [J]
+  double               elastic       = 0; ///< normal elastic energy stored in contacts [J]
   [[nodiscard]] double kinetic() const { return translational + rotational; }
   [[nodiscard]] double total() const { return kinetic() + gravitational + elastic; }
 };
@@ -98,9 +98,9 @@ public:
                       const ThermalRecord::WallTemperature& t_wall);
 
 private:
-  void rebuild();
-  void compute_forces();
-  template <bool Heat> void pair_forces();
+  void                                 rebuild();
+  void                                 compute_forces();
+  template <bool Heat> void            pair_forces();
   template <class Law, bool Heat> void wall_forces();
   template <class Law, bool Heat, class Geometry>
   void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);

@@ -7,7 +7,8 @@
 /// - Conduction through a contact: Q_ij = H_ij (T_j - T_i), H of dem/contact/conduction.hpp
 ///   (Batchelor & O'Brien 1977, with the real modulus's contact radius for softened particles).
 /// - Convection: Q = h A_s (T_gas - T_p), h given, or Ranz & Marshall (1952):
-///   Nu = 2 + 0.6 Re^(1/2) Pr^(1/3), Re = rho_f d |u_f - v_p| / mu_f, Pr = c_f mu_f / k_f, h = Nu k_f/d.
+///   Nu = 2 + 0.6 Re^(1/2) Pr^(1/3), Re = rho_f d |u_f - v_p| / mu_f, Pr = c_f mu_f / k_f, h = Nu
+///   k_f/d.
 /// - Radiation to the background: Q = eps sigma A_s (T_bg^4 - T_p^4).
 ///   A_s is the particle's exposed surface (4 pi r^2 for a sphere).
 /// - Temperature-dependent stiffness (Luding et al., J. Mech. Phys. Solids 53, 455 (2005)):
@@ -46,26 +47,26 @@ inline constexpr double kStefanBoltzmann = 5.670374419e-8; ///< sigma [W m^-2 K^
 /// Scene-level heat settings. A scene without a `heat` section has enabled == false and the
 /// engine allocates and computes nothing thermal.
 struct HeatSettings {
-  bool   enabled = false;
+  bool enabled = false;
   // Gas around the particles.
-  bool   convection = false;
-  double gas_temperature = 293.15; ///< [K]
-  double h               = 0;      ///< given coefficient [W/(m^2 K)]; 0 with ranz_marshall
-  bool   ranz_marshall   = false;
+  bool   convection       = false;
+  double gas_temperature  = 293.15; ///< [K]
+  double h                = 0;      ///< given coefficient [W/(m^2 K)]; 0 with ranz_marshall
+  bool   ranz_marshall    = false;
   double gas_conductivity = 0, gas_density = 0, gas_viscosity = 0, gas_heat_capacity = 0;
   Vec3   gas_velocity;
   // Radiation.
-  bool   radiation = false;
-  std::vector<double> emissivity_by_material; ///< indexed by material
-  double background_temperature = 293.15; ///< [K]
+  bool                radiation = false;
+  std::vector<double> emissivity_by_material;          ///< indexed by material
+  double              background_temperature = 293.15; ///< [K]
   // Contact radius correction exponent (1/3 quasi-static, 1/5 impacts).
   double radius_exponent = 1.0 / 3.0;
   // Temperature-dependent stiffness.
   bool   softening        = false;
   double alpha            = 2;
-  double melt_temperature = 451;    ///< T_m [K]
-  double melt_width       = 20;     ///< dT [K]
-  double minimum_fraction = 0.01;   ///< floor of E*(T)/E0*
+  double melt_temperature = 451;  ///< T_m [K]
+  double melt_width       = 20;   ///< dT [K]
+  double minimum_fraction = 0.01; ///< floor of E*(T)/E0*
   /// Largest E*(T)/E0* the scene can reach (>1 when alpha < 1: stiffening), for the time step.
   [[nodiscard]] double max_softening_factor() const {
     return softening ? std::max(1.0, (2 - alpha) / alpha) : 1.0;
@@ -83,7 +84,8 @@ struct HeatSettings {
   [[nodiscard]] double floor_temperature() const {
     // Solve (1 + (alpha-1) tanh(u))/alpha = f_min for u = (T_m - T)/dT.
     const double th = (alpha * minimum_fraction - 1) / (alpha - 1);
-    if (alpha == 1 || th <= -1 || th >= 1) return INFINITY;
+    if (alpha == 1 || th <= -1 || th >= 1)
+      return INFINITY;
     return melt_temperature - melt_width * std::atanh(th);
   }
 };

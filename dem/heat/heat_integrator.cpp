@@ -14,28 +14,32 @@ double HeatLedger::stored(const ParticleStore& p) const {
 
 double HeatLedger::net_in() const {
   double in = convection_in + radiation_in - removed_out;
-  for (double w : wall_in) in += w;
+  for (double w : wall_in)
+    in += w;
   return in;
 }
 
 double HeatLedger::imbalance(const ParticleStore& p) const {
-  if (turnover <= 0) return 0;
+  if (turnover <= 0)
+    return 0;
   return std::abs(stored(p) - stored_initial - net_in()) / turnover;
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s,
                              double dt, HeatLedger& ledger) {
-  wall_heat_.clear();  // rebuilt each step: a copied solver must not point at another's walls
-  for (auto& w : walls) wall_heat_.push_back(&w.heat);
+  wall_heat_.clear(); // rebuilt each step: a copied solver must not point at another's walls
+  for (auto& w : walls)
+    wall_heat_.push_back(&w.heat);
   advance(p, links, wall_links, wall_heat_, s, dt, ledger);
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step_links,
                              std::span<const WallThermalLink> step_wall_links,
-                             std::span<WallHeat* const> wall_heat, const HeatSettings& s,
-                             double dt, HeatLedger& ledger) {
+                             std::span<WallHeat* const> wall_heat, const HeatSettings& s, double dt,
+                             HeatLedger& ledger) {
   const std::size_t n = p.n_local;
-  if (ledger.wall_in.size() != wall_heat.size()) ledger.wall_in.assign(wall_heat.size(), 0.0);
+  if (ledger.wall_in.size() != wall_heat.size())
+    ledger.wall_in.assign(wall_heat.size(), 0.0);
   auto h_conv = [&](std::size_t i) {
     return s.ranz_marshall ? ranz_marshall_h(2 * p.radius[i], s.gas_conductivity, s.gas_density,
                                              s.gas_viscosity, s.gas_heat_capacity,
@@ -73,7 +77,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     }
     for (const auto& l : step_wall_links) {
       q_[l.i] += l.h * (l.t_wall - p.temperature[l.i]);
-      if (conductances) g_[l.i] += l.h;
+      if (conductances)
+        g_[l.i] += l.h;
     }
     if (s.convection || s.radiation)
       for (std::size_t i = 0; i < n; ++i) {
@@ -84,10 +89,12 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
           q_[i] += q;
           r.convection += q;
           r.turnover += std::abs(q);
-          if (conductances) g_[i] += h;
+          if (conductances)
+            g_[i] += h;
         }
         if (s.radiation) {
-          const double q = radiation_power(emissivity(i), area, p.temperature[i], s.background_temperature);
+          const double q =
+              radiation_power(emissivity(i), area, p.temperature[i], s.background_temperature);
           q_[i] += q;
           r.radiation += q;
           r.turnover += std::abs(q);
@@ -111,7 +118,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     ledger.convection_in += r.convection * ds;
     ledger.radiation_in += r.radiation * ds;
     ledger.turnover += r.turnover * ds;
-    for (std::size_t i = 0; i < n; ++i) p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
+    for (std::size_t i = 0; i < n; ++i)
+      p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
   };
 
   q_.resize(n);
@@ -121,14 +129,16 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   // C^-1 L by 2 / tau_min, so ds <= tau_min / 2 keeps every Euler factor 1 - ds lambda in [0, 1]
   // (monotone decay, no overshoot). ds <= tau_min would only keep it in [-1, 1]: two equal spheres
   // would swap temperatures. The usual case, dt far below, costs one comparison per particle.
-  double c_min = 1, g_min = 0;  // tau_min = c_min / g_min, compared without dividing
+  double c_min = 1, g_min = 0; // tau_min = c_min / g_min, compared without dividing
   for (std::size_t i = 0; i < n; ++i)
-    if (g_[i] * c_min > g_min * p.heat_capacity[i]) c_min = p.heat_capacity[i], g_min = g_[i];
-  tau_min_ = g_min > 0 ? c_min / g_min : INFINITY;
-  substeps_ = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
+    if (g_[i] * c_min > g_min * p.heat_capacity[i])
+      c_min = p.heat_capacity[i], g_min = g_[i];
+  tau_min_        = g_min > 0 ? c_min / g_min : INFINITY;
+  substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
   const double ds = dt / substeps_;
   apply(first, ds);
-  for (int sub = 1; sub < substeps_; ++sub) apply(fluxes(false), ds);
+  for (int sub = 1; sub < substeps_; ++sub)
+    apply(fluxes(false), ds);
 }
 
 } // namespace pulvis::dem

@@ -41,10 +41,10 @@ struct WallThermalLink {
 struct HeatLedger {
   double              reference_temperature = 0; ///< T_ref of the stored energy sum C (T - T_ref)
   double              stored_initial        = 0;
-  std::vector<double> wall_in;                   ///< heat into the powder per wall
+  std::vector<double> wall_in; ///< heat into the powder per wall
   double              convection_in = 0, radiation_in = 0;
-  double              removed_out   = 0;         ///< carried away by particles leaving the run
-  double              turnover      = 0;         ///< sum of |every exchange|
+  double              removed_out = 0; ///< carried away by particles leaving the run
+  double              turnover    = 0; ///< sum of |every exchange|
 
   /// sum C_i (T_i - T_ref) over owned particles.
   [[nodiscard]] double stored(const ParticleStore& p) const;
@@ -74,8 +74,8 @@ public:
 private:
   std::vector<double>    q_, g_;
   std::vector<WallHeat*> wall_heat_; // &walls[k].heat of the solver's walls
-  double              tau_min_  = 0;
-  int                 substeps_ = 1;
+  double                 tau_min_  = 0;
+  int                    substeps_ = 1;
 };
 
 /// Exposed surface of particle i [m^2] (a sphere: 4 pi r^2).

@@ -1,8 +1,8 @@
 #pragma once
 /// @file softening.hpp
 /// @brief E*(T) softening of one contact, the same for particle pairs and walls: the pair's
-/// parameters scaled by the floored factor of HeatSettings::stiffness_factor (dem/heat/heat.hpp) at the
-/// contact's mean temperature, (T_i + T_j)/2 or (T_i + T_wall)/2.
+/// parameters scaled by the floored factor of HeatSettings::stiffness_factor (dem/heat/heat.hpp) at
+/// the contact's mean temperature, (T_i + T_j)/2 or (T_i + T_wall)/2.
 
 #include "dem/contact/pair_params.hpp"
 #include "dem/heat/heat.hpp"

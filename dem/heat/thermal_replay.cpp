@@ -6,7 +6,6 @@
 
 namespace pulvis::dem {
 
-
 void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
                           const std::vector<Wall>& walls, bool velocities) {
   const std::size_t n = p.n_local;
@@ -16,7 +15,8 @@ void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
   material_.assign(p.material.begin(), p.material.begin() + long(n));
   ledger_ = ledger;
   wall_heat_.clear();
-  for (const auto& w : walls) wall_heat_.push_back(w.heat);
+  for (const auto& w : walls)
+    wall_heat_.push_back(w.heat);
   velocities_ = velocities;
   steps_.clear();
   links_.clear();
@@ -43,7 +43,8 @@ void ThermalRecord::on_step(const HeatIntegrator& heat, const ParticleStore& p, 
   pending_rebuild_ = -1;
   if (double(bytes()) > limit_)
     throw RunError(fmt::format(
-        "the thermal record of an implicit coupling window holds {:.2f} GB after {} DEM steps, above "
+        "the thermal record of an implicit coupling window holds {:.2f} GB after {} DEM steps, "
+        "above "
         "its limit of {:.2f} GB (coupling.record_limit): a shorter coupling.macro_step needs less, "
         "the explicit scheme none",
         double(bytes()) / 1e9, steps_.size(), limit_ / 1e9));
@@ -53,14 +54,16 @@ std::size_t ThermalRecord::bytes() const {
   std::size_t b = links_.capacity() * sizeof(ThermalLink) +
                   wall_links_.capacity() * sizeof(WallThermalLink) + v_.capacity() * sizeof(Vec3) +
                   steps_.capacity() * sizeof(Step);
-  for (const auto& o : orders_) b += o.capacity() * sizeof(std::uint32_t);
+  for (const auto& o : orders_)
+    b += o.capacity() * sizeof(std::uint32_t);
   return b;
 }
 
 void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger,
                            HeatIntegrator& heat, const HeatSettings& s, double dt,
                            std::uint32_t wall, const WallTemperature& wall_temperature) {
-  PULVIS_CHECK(wall_heat_.size() == walls.size(), "thermal replay: {} walls recorded, {} now", wall_heat_.size(), walls.size());
+  PULVIS_CHECK(wall_heat_.size() == walls.size(), "thermal replay: {} walls recorded, {} now",
+               wall_heat_.size(), walls.size());
   // The thermal fields of the window's start, in the start's order.
   ParticleStore& q = scratch_;
   q.temperature    = temperature_;
@@ -68,13 +71,16 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   q.radius         = radius_;
   q.material       = material_;
   q.inv_heat_capacity.resize(q.heat_capacity.size());
-  for (std::size_t i = 0; i < q.heat_capacity.size(); ++i) q.inv_heat_capacity[i] = 1 / q.heat_capacity[i];
+  for (std::size_t i = 0; i < q.heat_capacity.size(); ++i)
+    q.inv_heat_capacity[i] = 1 / q.heat_capacity[i];
   q.n_local = temperature_.size();
   ledger    = ledger_;
-  for (std::size_t k = 0; k < walls.size(); ++k) walls[k].heat = wall_heat_[k];
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    walls[k].heat = wall_heat_[k];
   std::vector<WallHeat*> sinks;
   sinks.reserve(walls.size());
-  for (auto& w : walls) sinks.push_back(&w.heat);
+  for (auto& w : walls)
+    sinks.push_back(&w.heat);
 
   std::vector<WallThermalLink> wl;
   std::size_t                  l0 = 0, w0 = 0, v0 = 0;
@@ -84,21 +90,25 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
       // As Solver::rebuild: the energy of the particles dropped leaves with them.
       const auto&       order = orders_[std::size_t(st.rebuild)];
       std::vector<char> kept(q.n_local, 0);
-      for (auto o : order) kept[o] = 1;
+      for (auto o : order)
+        kept[o] = 1;
       for (std::size_t i = 0; i < q.n_local; ++i)
         if (!kept[i])
-          ledger.removed_out += q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
+          ledger.removed_out +=
+              q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
       apply_order(q.temperature, order);
       apply_order(q.heat_capacity, order);
       apply_order(q.inv_heat_capacity, order);
       apply_order(q.radius, order);
       apply_order(q.material, order);
       q.n_local = order.size();
-      for (auto& w : walls) w.heat.reorder(order);
+      for (auto& w : walls)
+        w.heat.reorder(order);
     }
     wl.assign(wall_links_.begin() + long(w0), wall_links_.begin() + long(st.wall_links_end));
     for (auto& l : wl)
-      if (l.wall == wall) l.t_wall = wall_temperature(l.point, st.time);
+      if (l.wall == wall)
+        l.t_wall = wall_temperature(l.point, st.time);
     if (velocities_) {
       q.v.assign(v_.begin() + long(v0), v_.begin() + long(v_end_[k]));
       v0 = v_end_[k];
@@ -107,7 +117,8 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
     l0 = st.links_end;
     w0 = st.wall_links_end;
   }
-  PULVIS_CHECK(q.n_local == p.n_local, "thermal replay ends with {} particles, the run has {}", q.n_local, p.n_local);
+  PULVIS_CHECK(q.n_local == p.n_local, "thermal replay ends with {} particles, the run has {}",
+               q.n_local, p.n_local);
   std::copy(q.temperature.begin(), q.temperature.end(), p.temperature.begin());
 }
 

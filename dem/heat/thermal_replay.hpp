@@ -4,7 +4,8 @@
 /// again with other wall temperatures, without re-running the mechanics ("thermal replay").
 ///
 /// Over a window the particles' thermal ODE
-///   C_i dT_i/dt = sum_links H (T_other - T_i) + sum_wall_links H (T_w(x_c, t) - T_i) + Q_gas + Q_rad
+///   C_i dT_i/dt = sum_links H (T_other - T_i) + sum_wall_links H (T_w(x_c, t) - T_i) + Q_gas +
+///   Q_rad
 /// depends on the mechanics only through the links of each step (who touches whom, with which
 /// conductance H and contact point), the reorderings of the particle arrays at neighbour-list
 /// rebuilds (and the particles dropped there), and, for Ranz-Marshall convection, the velocities.
@@ -46,8 +47,8 @@ public:
 
   /// Restores the window's start and integrates its steps again; the wall links of wall `wall`
   /// take their temperature from `wall_temperature`, all others the recorded one.
-  void replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger,
-              HeatIntegrator& heat, const HeatSettings& s, double dt, std::uint32_t wall,
+  void replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger, HeatIntegrator& heat,
+              const HeatSettings& s, double dt, std::uint32_t wall,
               const WallTemperature& wall_temperature);
 
   [[nodiscard]] std::size_t steps() const { return steps_.size(); }
@@ -69,11 +70,11 @@ private:
   std::vector<Step>                       steps_;
   std::vector<ThermalLink>                links_;
   std::vector<WallThermalLink>            wall_links_;
-  std::vector<Vec3>                       v_;      ///< per step, n_local each (Ranz-Marshall)
+  std::vector<Vec3>                       v_; ///< per step, n_local each (Ranz-Marshall)
   std::vector<std::size_t>                v_end_;
   std::vector<std::vector<std::uint32_t>> orders_;
   long                                    pending_rebuild_ = -1;
-  double                                  limit_ = INFINITY;
+  double                                  limit_           = INFINITY;
   // Scratch of the replay.
   ParticleStore scratch_;
 };

@@ -16,22 +16,24 @@ namespace {
 class CellHash {
 public:
   explicit CellHash(double h) : inv_h_(1.0 / h) {}
-  void add(const Vec3& x, std::uint32_t i) { cells_[key(x)].push_back(i); }
+  void                    add(const Vec3& x, std::uint32_t i) { cells_[key(x)].push_back(i); }
   template <class F> bool any_near(const Vec3& x, F&& hit) const {
     const long cx = coord(x.x), cy = coord(x.y), cz = coord(x.z);
     for (long z = cz - 1; z <= cz + 1; ++z)
       for (long y = cy - 1; y <= cy + 1; ++y)
         for (long xx = cx - 1; xx <= cx + 1; ++xx) {
           auto it = cells_.find(pack(xx, y, z));
-          if (it == cells_.end()) continue;
+          if (it == cells_.end())
+            continue;
           for (auto i : it->second)
-            if (hit(i)) return true;
+            if (hit(i))
+              return true;
         }
     return false;
   }
 
 private:
-  [[nodiscard]] long coord(double v) const { return long(std::floor(v * inv_h_)); }
+  [[nodiscard]] long   coord(double v) const { return long(std::floor(v * inv_h_)); }
   static std::uint64_t pack(long x, long y, long z) {
     return (std::uint64_t(x & 0x1FFFFF) << 42) | (std::uint64_t(y & 0x1FFFFF) << 21) |
            std::uint64_t(z & 0x1FFFFF);
@@ -39,11 +41,13 @@ private:
   [[nodiscard]] std::uint64_t key(const Vec3& x) const {
     return pack(coord(x.x), coord(x.y), coord(x.z));
   }
-  double                                                   inv_h_;
+  double                                                        inv_h_;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
 };
 
-double sphere_volume(double d) { return std::numbers::pi / 6 * d * d * d; }
+double sphere_volume(double d) {
+  return std::numbers::pi / 6 * d * d * d;
+}
 } // namespace
 
 FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterSampler& sizes,
@@ -51,11 +55,12 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
                        const Domain& domain) {
   std::mt19937_64     rng(spec.seed);
   std::vector<double> diameters;
-  double              volume = 0;
-  const Vec3          len    = spec.upper - spec.lower;
+  double              volume        = 0;
+  const Vec3          len           = spec.upper - spec.lower;
   const double        region_volume = len.x * len.y * len.z;
   if (spec.count >= 0) {
-    for (long k = 0; k < spec.count; ++k) diameters.push_back(sizes.sample(rng));
+    for (long k = 0; k < spec.count; ++k)
+      diameters.push_back(sizes.sample(rng));
   } else {
     PULVIS_INPUT_CHECK(spec.bulk_volume < 0.74 * region_volume,
                        "{}: bulk particle volume {:g} m^3 cannot fit into a region of {:g} m^3",
@@ -68,16 +73,19 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
   std::sort(diameters.begin(), diameters.end(), std::greater<>());
 
   double d_max = sizes.largest();
-  for (std::size_t i = 0; i < p.n_local; ++i) d_max = std::max(d_max, 2 * p.radius[i]);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    d_max = std::max(d_max, 2 * p.radius[i]);
   CellHash hash(d_max);
-  for (std::uint32_t i = 0; i < p.n_local; ++i) hash.add(p.x[i], i);
+  for (std::uint32_t i = 0; i < p.n_local; ++i)
+    hash.add(p.x[i], i);
 
   // Periodic images of a candidate that may reach across a periodic face.
   auto images = [&](const Vec3& x, double r, Vec3* out) {
-    int n     = 0;
-    out[n++]  = x;
+    int n    = 0;
+    out[n++] = x;
     for (int d = 0; d < 3; ++d) {
-      if (!domain.periodic[d]) continue;
+      if (!domain.periodic[d])
+        continue;
       const double l = domain.upper[d] - domain.lower[d];
       const int    m = n;
       for (int k = 0; k < m; ++k) {
@@ -98,17 +106,20 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
   FillResult                             res;
   for (const double d : diameters) {
     const double r = 0.5 * d;
-    PULVIS_INPUT_CHECK(len.x > d && len.y > d && len.z > d,
-                       "{}: region {:g} x {:g} x {:g} m is smaller than a particle of diameter {:g}",
-                       spec.name, len.x, len.y, len.z, d);
+    PULVIS_INPUT_CHECK(
+        len.x > d && len.y > d && len.z > d,
+        "{}: region {:g} x {:g} x {:g} m is smaller than a particle of diameter {:g}", spec.name,
+        len.x, len.y, len.z, d);
     bool placed = false;
     for (int attempt = 0; attempt < spec.attempts && !placed; ++attempt) {
       Vec3 x;
-      for (int k = 0; k < 3; ++k) x[k] = spec.lower[k] + r + u01(rng) * (len[k] - d);
-      if (!domain.contains(x)) continue;
-      Vec3       img[27];
-      const int  n_img   = images(x, r, img);
-      bool       overlap = false;
+      for (int k = 0; k < 3; ++k)
+        x[k] = spec.lower[k] + r + u01(rng) * (len[k] - d);
+      if (!domain.contains(x))
+        continue;
+      Vec3      img[27];
+      const int n_img   = images(x, r, img);
+      bool      overlap = false;
       for (int k = 0; k < n_img && !overlap; ++k)
         overlap = hash.any_near(img[k], [&](std::uint32_t j) {
           const double rs = r + p.radius[j];
@@ -118,7 +129,8 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
         WallContact c[kMaxWallContacts];
         overlap = wall_contacts(walls[w].geometry(), walls[w].pose().to_body(x), r, c) > 0;
       }
-      if (overlap) continue;
+      if (overlap)
+        continue;
       const auto idx = std::uint32_t(p.n_local);
       p.add(domain.wrap(x), spec.velocity, r, spec.density, spec.material, next_id++);
       hash.add(p.x[idx], idx);
@@ -142,13 +154,15 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
 std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
                                double density, std::uint32_t& next_id) {
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the particle file", path));
-  std::string line;
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the particle file", path));
+  std::string              line;
   std::vector<std::string> names;
-  int         line_no = 0;
+  int                      line_no = 0;
   while (names.empty() && std::getline(in, line)) {
     ++line_no;
-    if (line.empty() || line[0] == '#') continue;
+    if (line.empty() || line[0] == '#')
+      continue;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) {
       c.erase(0, c.find_first_not_of(" \t"));
@@ -167,7 +181,8 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
   std::size_t n = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
+      continue;
     std::vector<double> v;
     std::stringstream   ss(line);
     for (std::string c; std::getline(ss, c, ',');) {
@@ -180,7 +195,8 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
     PULVIS_INPUT_CHECK(v.size() >= names.size(), "{}:{}: expected {} columns, got {}", path,
                        line_no, names.size(), v.size());
     const double r = cr >= 0 ? v[cr] : 0.5 * v[cd];
-    PULVIS_INPUT_CHECK(r > 0 && std::isfinite(r), "{}:{}: radius {:g} must be > 0", path, line_no, r);
+    PULVIS_INPUT_CHECK(r > 0 && std::isfinite(r), "{}:{}: radius {:g} must be > 0", path, line_no,
+                       r);
     const Vec3 vel{cvx >= 0 ? v[cvx] : 0, cvy >= 0 ? v[cvy] : 0, cvz >= 0 ? v[cvz] : 0};
     p.add({v[cx], v[cy], v[cz]}, vel, r, density, material, next_id++);
     ++n;
@@ -191,7 +207,8 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
 
 void write_particle_file(const ParticleStore& p, const std::string& path) {
   std::ofstream out(path);
-  if (!out) throw RunError(fmt::format("{}: cannot write the particle file", path));
+  if (!out)
+    throw RunError(fmt::format("{}: cannot write the particle file", path));
   out << "id,x,y,z,r,vx,vy,vz\n";
   out.precision(17);
   for (std::size_t i = 0; i < p.n_local; ++i)

@@ -21,13 +21,13 @@
 namespace pulvis::dem {
 
 struct RegionFill {
-  std::string   name;            ///< for messages
-  Vec3          lower, upper;    ///< region [m]
-  std::uint16_t material = 0;
-  double        density  = 0;    ///< [kg/m^3]
-  long          count    = -1;   ///< target number, or
+  std::string   name;         ///< for messages
+  Vec3          lower, upper; ///< region [m]
+  std::uint16_t material    = 0;
+  double        density     = 0;  ///< [kg/m^3]
+  long          count       = -1; ///< target number, or
   double        bulk_volume = -1; ///< target sum of particle volumes [m^3]
-  Vec3          velocity;        ///< initial velocity [m/s]
+  Vec3          velocity;         ///< initial velocity [m/s]
   std::uint64_t seed     = 1;
   int           attempts = 5000; ///< random tries per particle
 };

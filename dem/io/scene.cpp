@@ -1,8 +1,8 @@
 #include "dem/io/scene.hpp"
 
 #include "dem/contact/contact_scene.hpp"
-#include "dem/heat/heat.hpp"
 #include "dem/contact/time_step.hpp"
+#include "dem/heat/heat.hpp"
 
 #include "base/error.hpp"
 #include "base/log.hpp"
@@ -29,10 +29,12 @@ Domain read_domain(const SceneNode& n) {
                                   "xyz"[k], d.upper[k], d.lower[k]));
   if (n.has("periodic")) {
     const auto p = n.child("periodic").items();
-    if (p.size() != 3) n.fail("periodic", "expected three booleans [x, y, z]");
+    if (p.size() != 3)
+      n.fail("periodic", "expected three booleans [x, y, z]");
     for (int k = 0; k < 3; ++k) {
       const std::string s = p[k].as_text();
-      if (s != "true" && s != "false") p[k].fail("", "expected true or false");
+      if (s != "true" && s != "false")
+        p[k].fail("", "expected true or false");
       d.periodic[k] = s == "true";
     }
   }
@@ -54,31 +56,36 @@ Material read_material(const SceneNode& n, const std::string& name, const Contac
   m.emissivity           = n.number("emissivity", 0.0, Range::unit_closed());
   m.real_youngs_modulus  = n.number("real_youngs_modulus", 0.0, Range::positive());
   if (!heat)
-    for (const char* key : {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
-      if (n.has(key)) n.fail(key, "a thermal property needs a `heat` section in the scene");
+    for (const char* key :
+         {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
+      if (n.has(key))
+        n.fail(key, "a thermal property needs a `heat` section in the scene");
   n.finish();
   return m;
 }
 
 std::vector<MotionComponent> read_motion(const SceneNode& wall) {
   std::vector<MotionComponent> parts;
-  if (!wall.has("motion")) return parts;
+  if (!wall.has("motion"))
+    return parts;
   for (const auto& m : wall.list("motion")) {
-    const std::string type =
-        m.choice("type", {"linear", "rotation", "vibration", "lowering"});
-    const double start = m.number("start", 0.0, Range::non_negative());
-    const double stop  = m.number("stop", kForever, Range::non_negative());
-    if (m.has("stop") && !(stop > start)) m.fail("stop", "must be later than start");
+    const std::string type  = m.choice("type", {"linear", "rotation", "vibration", "lowering"});
+    const double      start = m.number("start", 0.0, Range::non_negative());
+    const double      stop  = m.number("stop", kForever, Range::non_negative());
+    if (m.has("stop") && !(stop > start))
+      m.fail("stop", "must be later than start");
     if (type == "linear") {
       parts.push_back(LinearMotion{m.vector("velocity"), start, stop});
     } else if (type == "rotation") {
       const Vec3 axis = m.vector("axis");
-      if (norm(axis) == 0) m.fail("axis", "must not be the zero vector");
+      if (norm(axis) == 0)
+        m.fail("axis", "must not be the zero vector");
       parts.push_back(RotationMotion{normalized(axis), m.vector("center"),
                                      m.number("angular_velocity"), start, stop});
     } else if (type == "vibration") {
       const Vec3 dir = m.vector("direction");
-      if (norm(dir) == 0) m.fail("direction", "must not be the zero vector");
+      if (norm(dir) == 0)
+        m.fail("direction", "must not be the zero vector");
       parts.push_back(VibrationMotion{normalized(dir), m.number("amplitude", Range::positive()),
                                       m.number("frequency", Range::positive()), start, stop});
     } else {
@@ -95,12 +102,15 @@ std::uint16_t material_of(const SceneNode& n, const MaterialIndex& mats) {
   auto              it   = mats.find(name);
   if (it == mats.end()) {
     std::set<std::string> known;
-    for (const auto& [k, v] : mats) known.insert(k);
+    for (const auto& [k, v] : mats)
+      known.insert(k);
     const std::string guess = did_you_mean(name, known);
     std::string       list;
-    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    n.fail("material", fmt::format("unknown material; defined: {}{}", list,
-                                   guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
+    for (const auto& k : known)
+      list += (list.empty() ? "" : ", ") + k;
+    n.fail("material",
+           fmt::format("unknown material; defined: {}{}", list,
+                       guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess)));
   }
   return it->second;
 }
@@ -108,17 +118,18 @@ std::uint16_t material_of(const SceneNode& n, const MaterialIndex& mats) {
 PlaneGeometry plane_display(PlaneGeometry g, const Domain& d) {
   const Vec3 mid = (d.lower + d.upper) * 0.5, len = d.length();
   g.display_center = mid - g.normal * dot(mid - g.point, g.normal);
-  int axis = -1;
+  int axis         = -1;
   for (int k = 0; k < 3; ++k)
-    if (std::abs(std::abs(g.normal[k]) - 1) < 1e-12) axis = k;
+    if (std::abs(std::abs(g.normal[k]) - 1) < 1e-12)
+      axis = k;
   if (axis >= 0) {
     Vec3 u, v;
     u[(axis + 1) % 3] = 0.5 * len[(axis + 1) % 3];
     v[(axis + 2) % 3] = 0.5 * len[(axis + 2) % 3];
-    g.display_u = u;
-    g.display_v = v;
+    g.display_u       = u;
+    g.display_v       = v;
   } else {
-    const Vec3 t = std::abs(g.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    const Vec3   t = std::abs(g.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
     const double h = 0.5 * norm(len);
     g.display_u    = normalized(cross(g.normal, t)) * h;
     g.display_v    = normalized(cross(g.normal, g.display_u)) * h;
@@ -134,9 +145,10 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
   WallGeometry      geom;
   if (type == "plane") {
     PlaneGeometry g;
-    g.point             = n.vector("point");
-    const Vec3 normal   = n.vector("normal");
-    if (norm(normal) == 0) n.fail("normal", "must not be the zero vector");
+    g.point           = n.vector("point");
+    const Vec3 normal = n.vector("normal");
+    if (norm(normal) == 0)
+      n.fail("normal", "must not be the zero vector");
     g.normal = normalized(normal);
     geom     = plane_display(g, d);
   } else if (type == "box") {
@@ -149,7 +161,8 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
     CylinderGeometry g;
     g.base          = n.vector("base");
     const Vec3 axis = n.vector("axis");
-    if (norm(axis) == 0) n.fail("axis", "must not be the zero vector");
+    if (norm(axis) == 0)
+      n.fail("axis", "must not be the zero vector");
     g.axis   = normalized(axis);
     g.radius = n.number("radius", Range::positive());
     g.length = n.number("length", Range::positive());
@@ -168,19 +181,23 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
   }
   WallThermal thermal;
   if (n.has("temperature")) {
-    if (!heat) n.fail("temperature", "a wall temperature needs a `heat` section in the scene");
+    if (!heat)
+      n.fail("temperature", "a wall temperature needs a `heat` section in the scene");
     const auto t = n.entry("temperature");
     if (t.is_map()) {
       thermal.mode = WallThermal::Mode::schedule;
       for (const auto& row : t.list("schedule")) {
         const auto v = row.items();
-        if (v.size() != 2) row.fail("", "expected [time, temperature]");
-        thermal.schedule.emplace_back(v[0].as_number(Range::non_negative()), v[1].as_number(Range::positive()));
+        if (v.size() != 2)
+          row.fail("", "expected [time, temperature]");
+        thermal.schedule.emplace_back(v[0].as_number(Range::non_negative()),
+                                      v[1].as_number(Range::positive()));
         if (thermal.schedule.size() > 1 &&
             !(thermal.schedule.back().first > thermal.schedule[thermal.schedule.size() - 2].first))
           row.fail("", "schedule times must increase");
       }
-      if (thermal.schedule.empty()) t.fail("schedule", "needs at least one [time, temperature] row");
+      if (thermal.schedule.empty())
+        t.fail("schedule", "needs at least one [time, temperature] row");
       t.finish();
     } else {
       thermal.mode        = WallThermal::Mode::fixed;
@@ -200,20 +217,21 @@ void wall_bounds(const Wall& w, Vec3& lo, Vec3& hi) {
   wall_surface(w.geometry(), pts, tris);
   lo = hi = pts.at(0);
   for (const auto& p : pts)
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    for (int k = 0; k < 3; ++k)
+      lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
 }
 
 bool boxes_overlap(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1) {
   for (int k = 0; k < 3; ++k)
-    if (a1[k] <= b0[k] || b1[k] <= a0[k]) return false;
+    if (a1[k] <= b0[k] || b1[k] <= a0[k])
+      return false;
   return true;
 }
 
 SizeDistribution read_distribution(const SceneNode& n) {
   SizeDistribution  s;
-  const std::string kind =
-      n.choice("distribution", {"constant", "normal", "lognormal", "table"});
-  using K = SizeDistribution::Kind;
+  const std::string kind = n.choice("distribution", {"constant", "normal", "lognormal", "table"});
+  using K                = SizeDistribution::Kind;
   if (kind == "constant") {
     s.kind     = K::constant;
     s.diameter = n.number("value", Range::positive());
@@ -226,8 +244,8 @@ SizeDistribution read_distribution(const SceneNode& n) {
     s.median = n.number("median", Range::positive());
     s.sigma  = n.number("sigma", Range::non_negative());
   } else {
-    s.kind            = K::table;
-    s.table_by_volume = n.choice("basis", {"volume", "number"}, "volume") == "volume";
+    s.kind                 = K::table;
+    s.table_by_volume      = n.choice("basis", {"volume", "number"}, "volume") == "volume";
     const std::string unit = n.choice("unit", {"m", "um"}, "m");
     read_size_table(n.file_path("file"), s, unit == "um");
   }
@@ -241,8 +259,8 @@ SizeDistribution read_distribution(const SceneNode& n) {
 /// particles, at the largest expected speed (time_step.hpp).
 void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<bool>& particle_mat,
                       double d_min, double d_max, double v_insert) {
-  auto&       st = scene.settings;
-  auto&       ts = scene.time_step;
+  auto& st             = scene.settings;
+  auto& ts             = scene.time_step;
   ts.smallest_diameter = d_min;
   ts.largest_diameter  = d_max;
   // Largest expected impact speed: walls, free fall across the domain, insertion velocity.
@@ -251,22 +269,25 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
   for (const auto& w : scene.walls) {
     Vec3 centre;
     for (const auto& part : w.motion().parts())
-      if (const auto* r = std::get_if<RotationMotion>(&part)) centre = r->center;
+      if (const auto* r = std::get_if<RotationMotion>(&part))
+        centre = r->center;
     v = std::max(v, w.motion().max_speed(wall_reach(w.geometry(), centre)));
   }
   v            = std::max(v, 1e-3);
   ts.max_speed = time.number("max_speed", v, Range::positive());
 
-  const double r      = 0.5 * d_min;
-  double       t_r    = INFINITY, t_c = INFINITY;
-  const double f_e    = st.heat.max_softening_factor();  // the stiffest state reachable
+  const double r   = 0.5 * d_min;
+  double       t_r = INFINITY, t_c = INFINITY;
+  const double f_e = st.heat.max_softening_factor(); // the stiffest state reachable
   for (std::size_t a = 0; a < st.materials.size(); ++a) {
-    if (!particle_mat[a]) continue;
+    if (!particle_mat[a])
+      continue;
     const Material& ma   = st.materials[a];
     const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     st.contact.get<NormalRole>().visit([&]<class Normal>() {
       if constexpr (Normal::rayleigh_limited)
-        t_r = std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
+        t_r =
+            std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
     });
     auto contact = [&](const Material& mb, double m_star, double r_star) {
       return st.contact.get<NormalRole>().visit([&]<class Normal>() {
@@ -275,17 +296,19 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
     };
     for (std::size_t b = 0; b < st.materials.size(); ++b)
       if (particle_mat[b]) {
-        const Material& mb = st.materials[b];
-        const double mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+        const Material& mb     = st.materials[b];
+        const double    mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
         t_c = std::min(t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r));
       }
-    for (const auto& w : scene.walls) t_c = std::min(t_c, contact(st.materials[w.material()], mass, r));
+    for (const auto& w : scene.walls)
+      t_c = std::min(t_c, contact(st.materials[w.material()], mass, r));
   }
-  ts.rayleigh     = std::isfinite(t_r) ? t_r : 0;
-  ts.contact_time = t_c;
-  const double fraction =
-      time.number("rayleigh_fraction", kDefaultRayleighFraction, Range{0.0, kMaxRayleighFraction, true, false});
-  const double auto_dt = std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / kMinStepsPerContact);
+  ts.rayleigh           = std::isfinite(t_r) ? t_r : 0;
+  ts.contact_time       = t_c;
+  const double fraction = time.number("rayleigh_fraction", kDefaultRayleighFraction,
+                                      Range{0.0, kMaxRayleighFraction, true, false});
+  const double auto_dt =
+      std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / kMinStepsPerContact);
   ts.bound = std::min(std::isfinite(t_r) ? kMaxRayleighFraction * t_r : INFINITY,
                       t_c / kMinStepsPerContactUser);
   ts.automatic = !time.has("step") || time.text("step") == "auto";
@@ -294,12 +317,14 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
   } else {
     ts.chosen = time.number("step", Range::positive());
     if (ts.chosen > ts.bound)
-      time.fail("step", fmt::format(
-          "above the stable bound {:.4g} s (= min({:g} x Rayleigh time {:.4g} s, Hertz contact "
-          "time {:.4g} s at {:.3g} m/s / {:g}) for the smallest particle, d = {:.3g} m); "
-          "use a step <= {:.4g} s or 'auto' ({:.4g} s)",
-          ts.bound, kMaxRayleighFraction, t_r, t_c, ts.max_speed, kMinStepsPerContactUser, d_min,
-          ts.bound, auto_dt));
+      time.fail(
+          "step",
+          fmt::format(
+              "above the stable bound {:.4g} s (= min({:g} x Rayleigh time {:.4g} s, Hertz contact "
+              "time {:.4g} s at {:.3g} m/s / {:g}) for the smallest particle, d = {:.3g} m); "
+              "use a step <= {:.4g} s or 'auto' ({:.4g} s)",
+              ts.bound, kMaxRayleighFraction, t_r, t_c, ts.max_speed, kMinStepsPerContactUser,
+              d_min, ts.bound, auto_dt));
   }
   st.dt = ts.chosen;
 }
@@ -308,37 +333,42 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
 /// (a = sqrt(R* delta_max), delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5)), six such contacts
 /// for particle-particle conduction.
 void estimate_thermal_times(DemScene& scene, const std::vector<bool>& particle_mat) {
-  const auto&      st = scene.settings;
-  const PairTable  pairs(st.materials, st.contact, ConductionOptions{st.heat.radius_exponent});
-  const double     r = 0.5 * scene.time_step.smallest_diameter, v = scene.time_step.max_speed;
-  const double     area = 4 * std::numbers::pi * r * r;
-  ThermalTimes     tt{INFINITY, INFINITY, INFINITY, INFINITY};
-  auto radius = [&](double e_star, double m_star, double r_star) {
+  const auto&     st = scene.settings;
+  const PairTable pairs(st.materials, st.contact, ConductionOptions{st.heat.radius_exponent});
+  const double    r = 0.5 * scene.time_step.smallest_diameter, v = scene.time_step.max_speed;
+  const double    area = 4 * std::numbers::pi * r * r;
+  ThermalTimes    tt{INFINITY, INFINITY, INFINITY, INFINITY};
+  auto            radius = [&](double e_star, double m_star, double r_star) {
     return hertz_impact_contact_radius(m_star, r_star, e_star, v);
   };
   for (std::size_t a = 0; a < st.materials.size(); ++a) {
-    if (!particle_mat[a]) continue;
+    if (!particle_mat[a])
+      continue;
     const Material& m    = st.materials[a];
     const double    mass = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
     const double    cap  = mass * m.heat_capacity;
     const auto&     pp   = pairs(a, a);
     if (pp.conduction > 0)
-      tt.contact = std::min(tt.contact, cap / (6 * pp.conduction * radius(pp.e_star, mass / 2, r / 2)));
+      tt.contact =
+          std::min(tt.contact, cap / (6 * pp.conduction * radius(pp.e_star, mass / 2, r / 2)));
     for (const auto& w : scene.walls) {
       const auto& pw = pairs(a, w.material());
       if (w.thermal.conducts() && pw.conduction > 0)
-        tt.wall = std::min(tt.wall, cap / contact_conductance(pw.conduction, radius(pw.e_star, mass, r)));
+        tt.wall =
+            std::min(tt.wall, cap / contact_conductance(pw.conduction, radius(pw.e_star, mass, r)));
     }
     if (st.heat.convection) {
       const double h = st.heat.ranz_marshall
                            ? ranz_marshall_h(2 * r, st.heat.gas_conductivity, st.heat.gas_density,
                                              st.heat.gas_viscosity, st.heat.gas_heat_capacity, 0.0)
                            : st.heat.h;
-      if (h > 0) tt.convection = std::min(tt.convection, cap / (h * area));
+      if (h > 0)
+        tt.convection = std::min(tt.convection, cap / (h * area));
     }
     if (st.heat.radiation && m.emissivity > 0) {
       const double t = st.heat.background_temperature;
-      tt.radiation = std::min(tt.radiation, cap / (4 * m.emissivity * kStefanBoltzmann * area * t * t * t));
+      tt.radiation =
+          std::min(tt.radiation, cap / (4 * m.emissivity * kStefanBoltzmann * area * t * t * t));
     }
   }
   scene.thermal_times = tt;
@@ -356,12 +386,12 @@ HeatSettings read_heat(const SceneNode& n) {
     if (gas->has("h")) {
       h.h = gas->number("h", Range::non_negative());
     } else {
-      const auto rm          = gas->child("ranz_marshall");
-      h.ranz_marshall        = true;
-      h.gas_conductivity     = rm.number("conductivity", Range::positive());
-      h.gas_density          = rm.number("density", Range::positive());
-      h.gas_viscosity        = rm.number("viscosity", Range::positive());
-      h.gas_heat_capacity    = rm.number("heat_capacity", Range::positive());
+      const auto rm       = gas->child("ranz_marshall");
+      h.ranz_marshall     = true;
+      h.gas_conductivity  = rm.number("conductivity", Range::positive());
+      h.gas_density       = rm.number("density", Range::positive());
+      h.gas_viscosity     = rm.number("viscosity", Range::positive());
+      h.gas_heat_capacity = rm.number("heat_capacity", Range::positive());
       rm.finish();
     }
     gas->finish();
@@ -389,8 +419,8 @@ HeatSettings read_heat(const SceneNode& n) {
 DemSceneDescription parse_dem_scene(const SceneNode& root) {
   DemSceneDescription description;
   DemScene&           scene = description.scene;
-  scene.title = root.text("title", "");
-  auto& st    = scene.settings;
+  scene.title               = root.text("title", "");
+  auto& st                  = scene.settings;
 
   // Contact laws first: materials are validated against them.
   if (auto c = root.optional_child("contact")) {
@@ -399,17 +429,20 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     c->finish();
   }
 
-  if (auto heat = root.optional_child("heat")) st.heat = read_heat(*heat);
+  if (auto heat = root.optional_child("heat"))
+    st.heat = read_heat(*heat);
 
   MaterialIndex mats;
   const auto    mat_node = root.child("materials");
   for (const auto& name : mat_node.keys()) {
     const auto node = mat_node.entry(name);
-    if (!node.is_map()) mat_node.fail(name, "a material is a map of properties");
+    if (!node.is_map())
+      mat_node.fail(name, "a material is a map of properties");
     mats[name] = std::uint16_t(st.materials.size());
     st.materials.push_back(read_material(node, name, st.contact, st.heat.enabled));
   }
-  if (st.materials.empty()) root.fail("materials", "define at least one material");
+  if (st.materials.empty())
+    root.fail("materials", "define at least one material");
 
   st.domain  = read_domain(root.child("domain"));
   st.gravity = root.vector("gravity", Vec3{0, 0, -9.81});
@@ -426,21 +459,22 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   }
 
   // Particles: region fills and files, described (build_dem_scene inserts them).
-  double d_min = INFINITY, d_max = 0, v_insert = 0;
+  double                             d_min = INFINITY, d_max = 0, v_insert = 0;
   std::vector<std::pair<Vec3, Vec3>> regions;
   std::vector<bool>                  particle_mat(st.materials.size(), false);
-  auto read_temperature = [&](const SceneNode& n) {
+  auto                               read_temperature = [&](const SceneNode& n) {
     if (!st.heat.enabled) {
-      if (n.has("temperature")) n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
+      if (n.has("temperature"))
+        n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
       return 0.0;
     }
     return n.number("temperature", Range::positive());
   };
-  const auto    plist = root.list("particles");
+  const auto plist = root.list("particles");
   for (std::size_t k = 0; k < plist.size(); ++k) {
-    const auto&   n   = plist[k];
-    const auto    mat = material_of(n, mats);
-    const double  rho = st.materials[mat].density;
+    const auto&  n    = plist[k];
+    const auto   mat  = material_of(n, mats);
+    const double rho  = st.materials[mat].density;
     particle_mat[mat] = true;
     InsertionReport rep;
     rep.name     = n.text("name", fmt::format("particles[{}]", k));
@@ -455,8 +489,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       std::uint32_t  tmp_id = 0;
       read_particle_file(tmp, file, mat, rho, tmp_id);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
-        d_min = std::min(d_min, 2 * tmp.radius[i]);
-        d_max = std::max(d_max, 2 * tmp.radius[i]);
+        d_min    = std::min(d_min, 2 * tmp.radius[i]);
+        d_max    = std::max(d_max, 2 * tmp.radius[i]);
         v_insert = std::max(v_insert, norm(tmp.v[i]));
         rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
       }
@@ -465,20 +499,22 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       description.sources.push_back(std::move(source));
       continue;
     }
-    RegionFill& fill = source.fill;
-    fill.name     = rep.name;
-    fill.material = mat;
-    fill.density  = rho;
+    RegionFill& fill  = source.fill;
+    fill.name         = rep.name;
+    fill.material     = mat;
+    fill.density      = rho;
     const auto region = n.child("region");
     fill.lower        = region.vector("lower");
     fill.upper        = region.vector("upper");
     for (int d = 0; d < 3; ++d)
       if (!(fill.upper[d] > fill.lower[d]))
-        region.fail("upper", fmt::format("must exceed lower along {} (the region is empty)", "xyz"[d]));
+        region.fail("upper",
+                    fmt::format("must exceed lower along {} (the region is empty)", "xyz"[d]));
     for (int d = 0; d < 3; ++d)
       if (!st.domain.periodic[d] &&
           (fill.lower[d] < st.domain.lower[d] || fill.upper[d] > st.domain.upper[d]))
-        region.fail("lower", fmt::format("the region must lie inside the domain along {}", "xyz"[d]));
+        region.fail("lower",
+                    fmt::format("the region must lie inside the domain along {}", "xyz"[d]));
     region.finish();
     for (const auto& [lo, hi] : regions)
       if (boxes_overlap(lo, hi, fill.lower, fill.upper))
@@ -491,7 +527,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       if (is_plane) {
         const auto& g = std::get<PlaneGeometry>(w.geometry());
         for (int c = 0; c < 8; ++c) {
-          const Vec3 corner{c & 1 ? fill.upper.x : fill.lower.x, c & 2 ? fill.upper.y : fill.lower.y,
+          const Vec3 corner{c & 1 ? fill.upper.x : fill.lower.x,
+                            c & 2 ? fill.upper.y : fill.lower.y,
                             c & 4 ? fill.upper.z : fill.lower.z};
           if (dot(corner - g.point, g.normal) < 0)
             n.fail("region", fmt::format("reaches behind the plane wall '{}'", w.name()));
@@ -503,13 +540,13 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     }
     if (n.has("count") == n.has("bulk_volume"))
       n.fail("count", "give exactly one of count and bulk_volume");
-    fill.count       = n.integer("count", -1, 1, 100000000);
-    fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
-    fill.velocity    = n.vector("velocity", Vec3{});
-    fill.seed        = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
-    source.temperature = read_temperature(n);
-    fill.attempts    = int(n.integer("attempts", 5000, 1, 10000000));
-    const auto dist_node = n.child("diameter");
+    fill.count                               = n.integer("count", -1, 1, 100000000);
+    fill.bulk_volume                         = n.number("bulk_volume", -1.0, Range::positive());
+    fill.velocity                            = n.vector("velocity", Vec3{});
+    fill.seed                                = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
+    source.temperature                       = read_temperature(n);
+    fill.attempts                            = int(n.integer("attempts", 5000, 1, 10000000));
+    const auto                     dist_node = n.child("diameter");
     std::optional<DiameterSampler> sampler;
     try {
       sampler.emplace(read_distribution(dist_node));
@@ -520,9 +557,9 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       dist_node.fail("distribution", e.what());
     }
     n.finish();
-    d_min    = std::min(d_min, sampler->smallest());
-    d_max    = std::max(d_max, sampler->largest());
-    v_insert = std::max(v_insert, norm(fill.velocity));
+    d_min               = std::min(d_min, sampler->smallest());
+    d_max               = std::max(d_max, sampler->largest());
+    v_insert            = std::max(v_insert, norm(fill.velocity));
     const double mean_v = sampler->mean_volume();
     rep.estimated_count = fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v;
     rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
@@ -530,17 +567,20 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     scene.insertions.push_back(rep);
     description.sources.push_back(std::move(source));
   }
-  for (const auto& r : scene.insertions) scene.estimated_particles += r.estimated_count;
+  for (const auto& r : scene.insertions)
+    scene.estimated_particles += r.estimated_count;
   if (st.heat.enabled) {
     st.heat.emissivity_by_material.assign(st.materials.size(), 0.0);
     for (std::size_t m = 0; m < st.materials.size(); ++m) {
-      const auto& mat = st.materials[m];
+      const auto& mat                   = st.materials[m];
       st.heat.emissivity_by_material[m] = mat.emissivity;
-      const auto node = mat_node.entry(mat.name);
+      const auto node                   = mat_node.entry(mat.name);
       if (particle_mat[m]) {
-        if (mat.heat_capacity <= 0) node.fail("heat_capacity", "required for particles in a scene with heat [J/(kg K)]");
+        if (mat.heat_capacity <= 0)
+          node.fail("heat_capacity", "required for particles in a scene with heat [J/(kg K)]");
         if (mat.thermal_conductivity <= 0)
-          node.fail("thermal_conductivity", "required for particles in a scene with heat [W/(m K)]");
+          node.fail("thermal_conductivity",
+                    "required for particles in a scene with heat [W/(m K)]");
         if (st.heat.radiation && mat.emissivity <= 0)
           node.fail("emissivity", "required for particles when heat.radiation is on");
       }
@@ -548,7 +588,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     for (const auto& w : scene.walls)
       if (w.thermal.conducts() && st.materials[w.material()].thermal_conductivity <= 0)
         mat_node.entry(st.materials[w.material()].name)
-            .fail("thermal_conductivity", fmt::format("required: wall '{}' has a temperature", w.name()));
+            .fail("thermal_conductivity",
+                  fmt::format("required: wall '{}' has a temperature", w.name()));
   }
 
   // Time: end, step and the checks on it.
@@ -556,7 +597,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   scene.t_end     = time.number("end", Range::positive());
   choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
   time.finish();
-  if (st.heat.enabled) estimate_thermal_times(scene, particle_mat);
+  if (st.heat.enabled)
+    estimate_thermal_times(scene, particle_mat);
 
   // Neighbour list skin.
   st.skin = 0.25 * d_min;
@@ -579,8 +621,10 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     ph->finish();
   }
   if (auto out = root.optional_child("output")) {
-    scene.output.interval = out->number("interval", std::min(1e-3, scene.t_end / 100), Range::positive());
-    scene.output.vtk_interval = out->number("vtk_interval", scene.t_end / 50, Range::non_negative());
+    scene.output.interval =
+        out->number("interval", std::min(1e-3, scene.t_end / 100), Range::positive());
+    scene.output.vtk_interval =
+        out->number("vtk_interval", scene.t_end / 50, Range::non_negative());
     out->finish();
   } else {
     scene.output.interval     = std::min(1e-3, scene.t_end / 100);
@@ -590,8 +634,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
 }
 
 DemScene build_dem_scene(DemSceneDescription description) {
-  DemScene&           scene = description.scene;
-  const auto&         st    = scene.settings;
+  DemScene&           scene   = description.scene;
+  const auto&         st      = scene.settings;
   std::uint32_t       next_id = 0;
   std::vector<double> initial_temperature;
   for (std::size_t k = 0; k < description.sources.size(); ++k) {
@@ -606,15 +650,16 @@ DemScene build_dem_scene(DemSceneDescription description) {
       }
       rep.result.placed = file.n_local;
     } else {
-      rep.result = fill_region(scene.particles, source.fill, *source.sizes, next_id, scene.walls,
-                               st.domain);
+      rep.result =
+          fill_region(scene.particles, source.fill, *source.sizes, next_id, scene.walls, st.domain);
       initial_temperature.resize(scene.particles.n_local, source.temperature);
       rep.volume = rep.result.volume;
     }
   }
   if (st.heat.enabled) {
     std::vector<double> specific(st.materials.size(), 0.0);
-    for (std::size_t m = 0; m < st.materials.size(); ++m) specific[m] = st.materials[m].heat_capacity;
+    for (std::size_t m = 0; m < st.materials.size(); ++m)
+      specific[m] = st.materials[m].heat_capacity;
     scene.particles.enable_heat(initial_temperature, specific);
   }
   scene.inserted = true;
@@ -623,7 +668,8 @@ DemScene build_dem_scene(DemSceneDescription description) {
 
 DemScene read_dem_scene(const SceneNode& root, bool insert) {
   DemSceneDescription description = parse_dem_scene(root);
-  if (insert) return build_dem_scene(std::move(description));
+  if (insert)
+    return build_dem_scene(std::move(description));
   return std::move(description.scene);
 }
 
@@ -631,7 +677,9 @@ DemScene read_dem_scene(const SceneNode& root, bool insert) {
 
 namespace pulvis::dem {
 
-double ThermalTimes::shortest() const { return std::min({contact, wall, convection, radiation}); }
+double ThermalTimes::shortest() const {
+  return std::min({contact, wall, convection, radiation});
+}
 
 double estimate_memory(const DemScene& scene, double n) {
   // Per owned particle: the SoA fields, the position at the last list build, about 8 listed
@@ -641,9 +689,11 @@ double estimate_memory(const DemScene& scene, double n) {
   const double pairs  = 8.0 * (sizeof(std::uint32_t) + sizeof(ContactHistory));
   const double cells  = 3.0 * sizeof(std::uint32_t);
   double       walls  = 0;
-  for (const auto& w : scene.walls) walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
+  for (const auto& w : scene.walls)
+    walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
   // Heat: temperature and capacity per particle, a thermal link per contact (~2 per particle).
-  const double heat = scene.settings.heat.enabled ? 2 * sizeof(double) + 2.0 * sizeof(ThermalLink) : 0.0;
+  const double heat =
+      scene.settings.heat.enabled ? 2 * sizeof(double) + 2.0 * sizeof(ThermalLink) : 0.0;
   return n * (1.15 * fields + pairs + cells + walls + heat);
 }
 

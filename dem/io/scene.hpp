@@ -6,8 +6,8 @@
 /// phases and output (documented key by key in docs/scene-format.md). Every key is validated
 /// when read; errors name file, line, key, value and what is allowed (InputError, exit code 2).
 
-#include "dem/io/insertion.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/io/insertion.hpp"
 
 #include "base/scene_node.hpp"
 
@@ -19,20 +19,20 @@ namespace pulvis::dem {
 
 /// What the time step is and where it comes from.
 struct TimeStepReport {
-  double rayleigh      = 0; ///< Rayleigh time of the smallest particle [s] (0 for linear)
-  double contact_time  = 0; ///< shortest contact duration at max_speed [s]
-  double max_speed     = 0; ///< largest expected impact speed [m/s]
-  double chosen        = 0; ///< the step used [s]
-  double bound         = 0; ///< largest step accepted [s]
-  bool   automatic     = true;
+  double rayleigh          = 0; ///< Rayleigh time of the smallest particle [s] (0 for linear)
+  double contact_time      = 0; ///< shortest contact duration at max_speed [s]
+  double max_speed         = 0; ///< largest expected impact speed [m/s]
+  double chosen            = 0; ///< the step used [s]
+  double bound             = 0; ///< largest step accepted [s]
+  bool   automatic         = true;
   double smallest_diameter = 0; ///< [m]
   double largest_diameter  = 0; ///< [m]
 };
 
 /// When the settle phase ends and when the run counts as static.
 struct Phases {
-  double settle_max_time = 0;     ///< [s]; 0: no settle phase, motion starts at t = 0
-  double settle_ke       = 1e-15; ///< kinetic energy per particle that ends settling [J]
+  double settle_max_time  = 0;     ///< [s]; 0: no settle phase, motion starts at t = 0
+  double settle_ke        = 1e-15; ///< kinetic energy per particle that ends settling [J]
   bool   stop_when_static = true;
   double static_ke        = 1e-15; ///< kinetic energy per particle that counts as static [J]
 };
@@ -53,7 +53,8 @@ struct InsertionReport {
 
 /// Thermal time scales of the smallest particle (scene with heat), next to the mechanical step.
 struct ThermalTimes {
-  double contact    = 0; ///< C / (6 H) with H at the Hertz contact radius of an impact at max_speed [s]
+  double contact =
+      0; ///< C / (6 H) with H at the Hertz contact radius of an impact at max_speed [s]
   double wall       = 0; ///< C / H of one such contact with the most conductive heated wall [s]
   double convection = 0; ///< C / (h A) [s]
   double radiation  = 0; ///< C / (4 eps sigma A T^3) [s]
@@ -72,7 +73,7 @@ struct DemScene {
   std::vector<InsertionReport> insertions;
   double                       estimated_particles = 0;
   ThermalTimes                 thermal_times;
-  bool                         inserted            = false;
+  bool                         inserted = false;
 };
 
 /// One `particles` entry, validated: a particle file (its particles, read) or a region fill (with
@@ -107,6 +108,5 @@ struct DemSceneDescription {
 
 /// Estimated memory of a run [bytes] for n particles.
 [[nodiscard]] double estimate_memory(const DemScene& scene, double n);
-
 
 } // namespace pulvis::dem

@@ -32,12 +32,23 @@ std::string xml_escape(const std::string& s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    case '\'': out += "&apos;"; break;
-    default: out += c;
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += c;
     }
   }
   return out;
@@ -64,7 +75,8 @@ std::string python_literal(const std::string& s) {
 void check_series_name(const std::string& name) {
   bool ok = !name.empty() && name != "." && name != "..";
   for (const char c : name)
-    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ok = false;
+    if (c == '/' || c == '\\' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      ok = false;
   if (!ok)
     throw InputError(fmt::format("'{}' cannot name an output series: it must be a plain file name "
                                  "(no '/', '\\', control characters; not '.' or '..')",
@@ -85,10 +97,12 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   tmp += ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw RunError(fmt::format("cannot open '{}' for writing", tmp.string()));
+    if (!out)
+      throw RunError(fmt::format("cannot open '{}' for writing", tmp.string()));
     out << text;
     out.close();
-    if (!out) throw RunError(fmt::format("cannot write '{}' (disk full?)", tmp.string()));
+    if (!out)
+      throw RunError(fmt::format("cannot write '{}' (disk full?)", tmp.string()));
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
@@ -137,12 +151,15 @@ void add_time_field(vtkPolyData* data, double time) {
 // ---------------------------------------------------------------------------------------------
 // VtkSeries
 
-VtkSeries::VtkSeries(fs::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
+VtkSeries::VtkSeries(fs::path dir, std::string name)
+    : dir_(std::move(dir)), name_(std::move(name)) {
   check_series_name(name_);
   make_directories(dir_ / name_);
 }
 
-fs::path VtkSeries::pvd_path() const { return dir_ / (name_ + ".pvd"); }
+fs::path VtkSeries::pvd_path() const {
+  return dir_ / (name_ + ".pvd");
+}
 
 fs::path VtkSeries::frame_path(std::size_t k) const {
   return dir_ / name_ / fmt::format("{}_{:06d}.vtp", name_, k);
@@ -196,12 +213,12 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
   points->SetDataType(VTK_DOUBLE);
   points->SetNumberOfPoints(static_cast<vtkIdType>(n));
 
-  auto radius   = scalar_array("radius", n);
-  auto diameter = scalar_array("diameter", n);
-  auto speed    = scalar_array("speed", n);
-  auto velocity = vector_array("velocity", n);
-  auto omega    = vector_array("angular_velocity", n);
-  auto force    = vector_array("force", n);
+  auto                       radius   = scalar_array("radius", n);
+  auto                       diameter = scalar_array("diameter", n);
+  auto                       speed    = scalar_array("speed", n);
+  auto                       velocity = vector_array("velocity", n);
+  auto                       omega    = vector_array("angular_velocity", n);
+  auto                       force    = vector_array("force", n);
   vtkNew<vtkTypeUInt32Array> id;
   id->SetName("id");
   id->SetNumberOfTuples(static_cast<vtkIdType>(n));
@@ -226,8 +243,10 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfValues(static_cast<vtkIdType>(n) + 1);
   connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
-  for (vtkIdType k = 0; k <= static_cast<vtkIdType>(n); ++k) offsets->SetValue(k, k);
-  for (vtkIdType k = 0; k < static_cast<vtkIdType>(n); ++k) connectivity->SetValue(k, k);
+  for (vtkIdType k = 0; k <= static_cast<vtkIdType>(n); ++k)
+    offsets->SetValue(k, k);
+  for (vtkIdType k = 0; k < static_cast<vtkIdType>(n); ++k)
+    connectivity->SetValue(k, k);
   vtkNew<vtkCellArray> verts;
   verts->SetData(offsets, connectivity);
 
@@ -456,14 +475,17 @@ void write_paraview_script(const fs::path& dir, const std::string& particles_ser
                            const std::vector<std::string>& wall_series,
                            const std::vector<std::string>& field_series) {
   check_series_name(particles_series);
-  for (const auto& w : wall_series) check_series_name(w);
-  for (const auto& f : field_series)  // folder/name below dir: each part a plain name
-    for (const auto& part : fs::path(f)) check_series_name(part.string());
+  for (const auto& w : wall_series)
+    check_series_name(w);
+  for (const auto& f : field_series) // folder/name below dir: each part a plain name
+    for (const auto& part : fs::path(f))
+      check_series_name(part.string());
   make_directories(dir);
 
   auto list = [](const std::vector<std::string>& names) {
     std::string out = "[";
-    for (std::size_t k = 0; k < names.size(); ++k) out += (k ? ", " : "") + python_literal(names[k]);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      out += (k ? ", " : "") + python_literal(names[k]);
     return out + "]";
   };
   const std::string walls = list(wall_series);

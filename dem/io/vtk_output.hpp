@@ -64,7 +64,7 @@ public:
   /// `<dir>/<name>.pvd`.
   [[nodiscard]] std::filesystem::path pvd_path() const;
   /// Absolute-or-relative (as `dir` was given) path of frame k's .vtp.
-  [[nodiscard]] std::filesystem::path frame_path(std::size_t k) const;
+  [[nodiscard]] std::filesystem::path     frame_path(std::size_t k) const;
   [[nodiscard]] const std::vector<Frame>& frames() const { return frames_; }
 
 private:
@@ -92,11 +92,11 @@ void write_wall(VtkSeries& series, double time, const Wall& wall);
 /// `<particles_series>.pvd` and `<w>.pvd` for every w in `wall_series`, all found next to the
 /// script, and shows particles as spheres of their radius coloured by speed, walls as
 /// semi-transparent surfaces, the `field_series` (paths below `dir` without `.pvd`, such as
-/// `substrate/substrate`) coloured by temperature, with a camera that frames the particles. Run it from the GUI
+/// `substrate/substrate`) coloured by temperature, with a camera that frames the particles. Run it
+/// from the GUI
 /// (`paraview --script=open_in_paraview.py`) or with `pvpython open_in_paraview.py`
 /// [--interact] [--screenshot FILE.png]. Throws RunError naming the file if it cannot be written.
-void write_paraview_script(const std::filesystem::path&    dir,
-                           const std::string&              particles_series,
+void write_paraview_script(const std::filesystem::path& dir, const std::string& particles_series,
                            const std::vector<std::string>& wall_series,
                            const std::vector<std::string>& field_series = {});
 

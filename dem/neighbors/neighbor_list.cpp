@@ -26,8 +26,10 @@ struct Grid {
     double       h     = cut;
     for (;;) {
       double cells = 1;
-      for (int k = 0; k < 3; ++k) cells *= std::floor((hi[k] - lo[k]) / h) + 1;
-      if (cells <= limit) break;
+      for (int k = 0; k < 3; ++k)
+        cells *= std::floor((hi[k] - lo[k]) / h) + 1;
+      if (cells <= limit)
+        break;
       h *= std::max(1.01, std::cbrt(cells / limit));
     }
     for (int k = 0; k < 3; ++k) {
@@ -51,15 +53,18 @@ struct Grid {
 void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells,
          std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
   start.assign(cells + 1, 0);
-  for (auto c : cell_of) ++start[c + 1];
-  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  for (auto c : cell_of)
+    ++start[c + 1];
+  for (std::size_t c = 0; c < cells; ++c)
+    start[c + 1] += start[c];
   items.resize(cell_of.size());
   std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t b = 0; b < cell_of.size(); ++b) items[fill[cell_of[b]]++] = b;
+  for (std::uint32_t b = 0; b < cell_of.size(); ++b)
+    items[fill[cell_of[b]]++] = b;
 }
 
 bool is_zero(const ContactHistory& h) {
-  return norm2(h.spring) == 0 && norm2(h.rolling) == 0;
+  return norm2(h.spring) == 0 && norm2(h.rolling) == 0 && h.twist == 0;
 }
 
 /// Fix (verification, tests/verification/test_periodic.cpp): a pair's history is stored as seen
@@ -68,15 +73,17 @@ bool is_zero(const ContactHistory& h) {
 /// partners but as (lower id, ghost of higher id) across a periodic face, and the cell sort
 /// reorders particles at every build, so the same pair can be listed the other way round after a
 /// rebuild. The saved history is therefore kept in a canonical orientation (that of the lower id)
-/// and turned back to the orientation of the new list on restore.
+/// and turned back to the orientation of the new list on restore. The twist angle, the integral
+/// of (w_i - w_j).n, is the same seen from either side (both factors change sign).
 ContactHistory oriented(const ContactHistory& h, std::uint32_t id_first, std::uint32_t id_second) {
-  return id_first < id_second ? h : ContactHistory{-h.spring, -h.rolling};
+  return id_first < id_second ? h : ContactHistory{-h.spring, -h.rolling, h.twist};
 }
 } // namespace
 
 void NeighborList::save_history(const ParticleStore& p) {
   saved_.clear();
-  if (offsets_.size() != p.n_local + 1) return;
+  if (offsets_.size() != p.n_local + 1)
+    return;
   for (std::size_t i = 0; i < p.n_local; ++i)
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
       if (touching_[k] && !is_zero(history_[k]))
@@ -86,22 +93,25 @@ void NeighborList::save_history(const ParticleStore& p) {
             [](const Saved& a, const Saved& b) { return a.key < b.key; });
 }
 
-std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& domain,
-                                               double skin, const std::vector<char>& remove) {
+std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
+                                               const std::vector<char>& remove) {
   save_history(p);
   p.clear_ghosts();
   std::vector<std::uint32_t> kept;
   if (!remove.empty()) {
     for (std::uint32_t i = 0; i < p.n_local; ++i)
-      if (!remove[i]) kept.push_back(i);
+      if (!remove[i])
+        kept.push_back(i);
     p.remove_if(remove);
   }
-  skin_            = skin;
+  skin_               = skin;
   const std::size_t n = p.n_local;
-  for (std::size_t i = 0; i < n; ++i) p.x[i] = domain.wrap(p.x[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    p.x[i] = domain.wrap(p.x[i]);
 
   double r_max = 0;
-  for (std::size_t i = 0; i < n; ++i) r_max = std::max(r_max, p.radius[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    r_max = std::max(r_max, p.radius[i]);
   const double cut = 2 * r_max + skin;
   for (int d = 0; d < 3; ++d)
     PULVIS_CHECK(!domain.periodic[d] || domain.upper[d] - domain.lower[d] >= 2 * cut,
@@ -111,23 +121,28 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   // 1. Sort owned particles by cell.
   const Grid sort_grid(p.x, n, cut);
   cell_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cell_of_[i] = sort_grid.index(p.x[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_[i] = sort_grid.index(p.x[i]);
   bin(cell_of_, sort_grid.size(), cell_start_, cell_items_);
   std::vector<std::uint32_t> order(cell_items_.begin(), cell_items_.end());
   p.permute(order);
   if (!remove.empty())
-    for (auto& o : order) o = kept[o];
+    for (auto& o : order)
+      o = kept[o];
 
   // 2. Ghost images near periodic faces; later axes also image earlier ghosts (corners).
   for (int d = 0; d < 3; ++d) {
-    if (!domain.periodic[d]) continue;
+    if (!domain.periodic[d])
+      continue;
     const double len = domain.upper[d] - domain.lower[d];
     Vec3         shift;
     shift[d]            = len;
     const std::size_t m = p.size();
     for (std::uint32_t b = 0; b < m; ++b) {
-      if (p.x[b][d] < domain.lower[d] + cut) p.add_ghost(b, shift);
-      if (p.x[b][d] >= domain.upper[d] - cut) p.add_ghost(b, -shift);
+      if (p.x[b][d] < domain.lower[d] + cut)
+        p.add_ghost(b, shift);
+      if (p.x[b][d] >= domain.upper[d] - cut)
+        p.add_ghost(b, -shift);
     }
   }
 
@@ -135,26 +150,29 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   const std::size_t m = p.size();
   const Grid        grid(p.x, m, cut);
   cell_of_.resize(m);
-  for (std::size_t b = 0; b < m; ++b) cell_of_[b] = grid.index(p.x[b]);
+  for (std::size_t b = 0; b < m; ++b)
+    cell_of_[b] = grid.index(p.x[b]);
   bin(cell_of_, grid.size(), cell_start_, cell_items_);
 
   offsets_.assign(n + 1, 0);
   partner_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    offsets_[i]        = std::uint32_t(partner_.size());
-    const Vec3   xi    = p.x[i];
-    const double ri    = p.radius[i] + skin;
-    const int    cx    = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
-    const auto   id_i  = p.id[i];
+    offsets_[i]     = std::uint32_t(partner_.size());
+    const Vec3   xi = p.x[i];
+    const double ri = p.radius[i] + skin;
+    const int    cx = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
+    const auto   id_i = p.id[i];
     for (int z = std::max(0, cz - 1); z <= std::min(grid.n[2] - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(grid.n[0] - 1, cx + 1); ++x) {
           const std::uint32_t c = grid.index(x, y, z);
           for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
             const std::uint32_t b = cell_items_[s];
-            if (b < n ? b <= i : p.id[b] <= id_i) continue;
+            if (b < n ? b <= i : p.id[b] <= id_i)
+              continue;
             const double rc = ri + p.radius[b];
-            if (norm2(xi - p.x[b]) < rc * rc) partner_.push_back(b);
+            if (norm2(xi - p.x[b]) < rc * rc)
+              partner_.push_back(b);
           }
         }
     // Ascending partner order: neighbours close in memory are visited in order.
@@ -169,8 +187,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
         const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
-        auto it = std::lower_bound(saved_.begin(), saved_.end(), key,
-                                   [](const Saved& s, std::uint64_t v) { return s.key < v; });
+        auto                it  = std::lower_bound(saved_.begin(), saved_.end(), key,
+                                                   [](const Saved& s, std::uint64_t v) { return s.key < v; });
         if (it != saved_.end() && it->key == key) {
           history_[k]  = oriented(it->h, p.id[i], p.id[partner_[k]]);
           touching_[k] = 1;
@@ -183,15 +201,18 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
 }
 
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
-  if (x_at_build_.size() != p.n_local) return true;
+  if (x_at_build_.size() != p.n_local)
+    return true;
   const double limit2 = 0.25 * skin_ * skin_;
   for (std::size_t i = 0; i < p.n_local; ++i)
-    if (norm2(p.x[i] - x_at_build_[i]) > limit2) return true;
+    if (norm2(p.x[i] - x_at_build_[i]) > limit2)
+      return true;
   return false;
 }
 
 std::size_t NeighborList::bytes() const {
-  return touching_.capacity() + offsets_.capacity() * sizeof(std::uint32_t) + partner_.capacity() * sizeof(std::uint32_t) +
+  return touching_.capacity() + offsets_.capacity() * sizeof(std::uint32_t) +
+         partner_.capacity() * sizeof(std::uint32_t) +
          history_.capacity() * sizeof(ContactHistory) + x_at_build_.capacity() * sizeof(Vec3) +
          saved_.capacity() * sizeof(Saved) +
          (cell_start_.capacity() + cell_items_.capacity() + cell_of_.capacity()) *

@@ -39,10 +39,10 @@ public:
   [[nodiscard]] double      skin() const { return skin_; }
 
   /// Pairs of owned particle i: partner(k) for k in [begin(i), end(i)).
-  [[nodiscard]] std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
-  [[nodiscard]] std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
-  [[nodiscard]] std::uint32_t partner(std::size_t k) const { return partner_[k]; }
-  [[nodiscard]] ContactHistory&       history(std::size_t k) { return history_[k]; }
+  [[nodiscard]] std::uint32_t   begin(std::size_t i) const { return offsets_[i]; }
+  [[nodiscard]] std::uint32_t   end(std::size_t i) const { return offsets_[i + 1]; }
+  [[nodiscard]] std::uint32_t   partner(std::size_t k) const { return partner_[k]; }
+  [[nodiscard]] ContactHistory& history(std::size_t k) { return history_[k]; }
   /// 1 while pair k is in contact (its history is live), 0 otherwise; the force loop keeps it.
   [[nodiscard]] std::uint8_t&         touching(std::size_t k) { return touching_[k]; }
   [[nodiscard]] const ContactHistory& history(std::size_t k) const { return history_[k]; }

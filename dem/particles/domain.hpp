@@ -27,14 +27,16 @@ struct Domain {
       if (periodic[d]) {
         const double l = upper[d] - lower[d];
         p[d] -= l * std::floor((p[d] - lower[d]) / l);
-        if (p[d] >= upper[d]) p[d] = lower[d];  // round-off at the upper face
+        if (p[d] >= upper[d])
+          p[d] = lower[d]; // round-off at the upper face
       }
     return p;
   }
   /// True if p lies inside the box in every non-periodic direction.
   [[nodiscard]] bool contains(const Vec3& p) const {
     for (int d = 0; d < 3; ++d)
-      if (!periodic[d] && (p[d] < lower[d] || p[d] > upper[d])) return false;
+      if (!periodic[d] && (p[d] < lower[d] || p[d] > upper[d]))
+        return false;
     return true;
   }
 };

@@ -39,13 +39,15 @@ void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
 
 void ParticleStore::clear_ghosts() {
   const std::size_t n = n_local;
-  for (auto* a : {&x, &v, &omega, &force, &torque}) a->resize(n);
+  for (auto* a : {&x, &v, &omega, &force, &torque})
+    a->resize(n);
   radius.resize(n);
   inv_mass.resize(n);
   inv_inertia.resize(n);
   id.resize(n);
   material.resize(n);
-  if (!temperature.empty()) temperature.resize(n);
+  if (!temperature.empty())
+    temperature.resize(n);
   ghost_owner.clear();
   ghost_shift.clear();
 }
@@ -67,7 +69,8 @@ void ParticleStore::add_ghost(std::uint32_t owner, const Vec3& shift) {
   inv_inertia.push_back(inv_inertia[owner]);
   id.push_back(id[owner]);
   material.push_back(material[owner]);
-  if (!temperature.empty()) temperature.push_back(temperature[owner]);
+  if (!temperature.empty())
+    temperature.push_back(temperature[owner]);
   ghost_owner.push_back(owner);
   ghost_shift.push_back(total);
 }
@@ -78,7 +81,8 @@ void ParticleStore::update_ghosts() {
     x[g]     = x[o] + ghost_shift[k];
     v[g]     = v[o];
     omega[g] = omega[o];
-    if (!temperature.empty()) temperature[g] = temperature[o];
+    if (!temperature.empty())
+      temperature[g] = temperature[o];
   }
 }
 
@@ -94,10 +98,12 @@ void ParticleStore::fold_ghost_forces() {
 
 namespace {
 template <class T> void apply_keep(std::vector<T>& a, const std::vector<char>& remove) {
-  if (a.empty()) return;
+  if (a.empty())
+    return;
   std::size_t w = 0;
   for (std::size_t i = 0; i < remove.size(); ++i)
-    if (!remove[i]) a[w++] = a[i];
+    if (!remove[i])
+      a[w++] = a[i];
   a.resize(w);
 }
 } // namespace

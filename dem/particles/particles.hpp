@@ -18,19 +18,19 @@ namespace pulvis::dem {
 
 struct ParticleStore {
   // Per-particle fields, one contiguous array each.
-  std::vector<Vec3>          x;        ///< position [m]
-  std::vector<Vec3>          v;        ///< velocity [m/s]
-  std::vector<Vec3>          omega;    ///< angular velocity [rad/s]
-  std::vector<Vec3>          force;    ///< force [N]
-  std::vector<Vec3>          torque;   ///< torque [N m]
-  std::vector<double>        radius;   ///< [m]
-  std::vector<double>        inv_mass; ///< 1/m [1/kg]
+  std::vector<Vec3>          x;           ///< position [m]
+  std::vector<Vec3>          v;           ///< velocity [m/s]
+  std::vector<Vec3>          omega;       ///< angular velocity [rad/s]
+  std::vector<Vec3>          force;       ///< force [N]
+  std::vector<Vec3>          torque;      ///< torque [N m]
+  std::vector<double>        radius;      ///< [m]
+  std::vector<double>        inv_mass;    ///< 1/m [1/kg]
   std::vector<double>        inv_inertia; ///< 1/I, I = (2/5) m r^2 for a sphere [1/(kg m^2)]
-  std::vector<std::uint32_t> id;       ///< global id, stable over the run
-  std::vector<std::uint16_t> material; ///< index into the material table
+  std::vector<std::uint32_t> id;          ///< global id, stable over the run
+  std::vector<std::uint16_t> material;    ///< index into the material table
   std::vector<double>        temperature; ///< [K]; empty when the scene has no heat
-  std::vector<double>        heat_capacity; ///< C = m c [J/K] of owned particles; empty without heat
-  std::vector<double>        inv_heat_capacity; ///< 1/C [K/J], kept with heat_capacity
+  std::vector<double> heat_capacity;      ///< C = m c [J/K] of owned particles; empty without heat
+  std::vector<double> inv_heat_capacity;  ///< 1/C [K/J], kept with heat_capacity
 
   std::size_t n_local = 0; ///< owned particles come first
 

@@ -10,9 +10,11 @@ namespace pulvis::dem {
 /// a[k] <- a[order[k]] for k < order.size(); entries not named by `order` are dropped. An empty
 /// array (an optional field not in use) stays empty.
 template <class T> void apply_order(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-  if (a.empty()) return;
+  if (a.empty())
+    return;
   std::vector<T> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = a[order[k]];
+  for (std::size_t k = 0; k < order.size(); ++k)
+    out[k] = a[order[k]];
   a.swap(out);
 }
 

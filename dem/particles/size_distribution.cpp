@@ -12,20 +12,25 @@ namespace pulvis::dem {
 
 void read_size_table(const std::string& path, SizeDistribution& dist, bool micrometres) {
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open the size distribution table", path));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the size distribution table", path));
   dist.table_diameter.clear();
   dist.table_cumulative.clear();
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    if (const auto hash = line.find('#'); hash != std::string::npos)
+      line.resize(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
     std::replace(line.begin(), line.end(), ';', ' ');
     std::istringstream ss(line);
     double             d = 0, q = 0;
     if (!(ss >> d)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      if (dist.table_diameter.empty()) continue;  // a header line
-      throw InputError(fmt::format("{}:{}: expected 'diameter, cumulative fraction'", path, line_no));
+      if (line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
+      if (dist.table_diameter.empty())
+        continue; // a header line
+      throw InputError(
+          fmt::format("{}:{}: expected 'diameter, cumulative fraction'", path, line_no));
     }
     if (!(ss >> q))
       throw InputError(fmt::format("{}:{}: missing cumulative fraction", path, line_no));
@@ -35,7 +40,8 @@ void read_size_table(const std::string& path, SizeDistribution& dist, bool micro
   // Accept percentages.
   if (!dist.table_cumulative.empty() && dist.table_cumulative.back() > 1.0 + 1e-9 &&
       dist.table_cumulative.back() <= 100.0 + 1e-9)
-    for (auto& q : dist.table_cumulative) q /= 100.0;
+    for (auto& q : dist.table_cumulative)
+      q /= 100.0;
 }
 
 DiameterSampler::DiameterSampler(SizeDistribution dist) : dist_(std::move(dist)) {
@@ -45,7 +51,8 @@ DiameterSampler::DiameterSampler(SizeDistribution dist) : dist_(std::move(dist))
                      dist_.max);
   switch (dist_.kind) {
   case K::constant:
-    PULVIS_INPUT_CHECK(dist_.diameter > 0, "constant diameter must be > 0, got {:g}", dist_.diameter);
+    PULVIS_INPUT_CHECK(dist_.diameter > 0, "constant diameter must be > 0, got {:g}",
+                       dist_.diameter);
     PULVIS_INPUT_CHECK(dist_.diameter >= dist_.min && dist_.diameter <= dist_.max,
                        "constant diameter {:g} lies outside the cut [{:g}, {:g}]", dist_.diameter,
                        dist_.min, dist_.max);
@@ -86,16 +93,19 @@ DiameterSampler::DiameterSampler(SizeDistribution dist) : dist_(std::move(dist))
     for (std::size_t k = 1; k < d.size(); ++k) {
       const double dq = q[k] - q[k - 1];
       double       w  = dq;
-      if (dist_.table_by_volume)  // integral of d^-3 over the interval, per unit d
+      if (dist_.table_by_volume) // integral of d^-3 over the interval, per unit d
         w = dq * 0.5 * (1 / (d[k - 1] * d[k - 1]) - 1 / (d[k] * d[k])) / (d[k] - d[k - 1]);
       bin_cdf_[k] = bin_cdf_[k - 1] + w;
     }
     PULVIS_INPUT_CHECK(bin_cdf_.back() > 0, "size table has no weight");
-    for (auto& c : bin_cdf_) c /= bin_cdf_.back();
+    for (auto& c : bin_cdf_)
+      c /= bin_cdf_.back();
     std::size_t first = 1;
-    while (first < d.size() && q[first] == q[first - 1]) ++first;
+    while (first < d.size() && q[first] == q[first - 1])
+      ++first;
     std::size_t last = d.size() - 1;
-    while (last > 1 && q[last] == q[last - 1]) --last;
+    while (last > 1 && q[last] == q[last - 1])
+      --last;
     d_lo_ = std::max(dist_.min, d[first - 1]);
     d_hi_ = std::min(dist_.max, d[last]);
     break;
@@ -118,19 +128,23 @@ double DiameterSampler::draw(std::mt19937_64& rng) const {
   using K = SizeDistribution::Kind;
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   switch (dist_.kind) {
-  case K::constant: return dist_.diameter;
-  case K::normal: return std::normal_distribution<double>(dist_.mean, dist_.std_dev)(rng);
+  case K::constant:
+    return dist_.diameter;
+  case K::normal:
+    return std::normal_distribution<double>(dist_.mean, dist_.std_dev)(rng);
   case K::lognormal:
     return std::exp(std::normal_distribution<double>(std::log(dist_.median), dist_.sigma)(rng));
   case K::table: {
     const double u = u01(rng);
-    std::size_t  k = std::size_t(std::upper_bound(bin_cdf_.begin(), bin_cdf_.end(), u) -
-                                bin_cdf_.begin());
-    k              = std::clamp<std::size_t>(k, 1, bin_cdf_.size() - 1);
-    while (bin_cdf_[k] == bin_cdf_[k - 1] && k + 1 < bin_cdf_.size()) ++k;
+    std::size_t  k =
+        std::size_t(std::upper_bound(bin_cdf_.begin(), bin_cdf_.end(), u) - bin_cdf_.begin());
+    k = std::clamp<std::size_t>(k, 1, bin_cdf_.size() - 1);
+    while (bin_cdf_[k] == bin_cdf_[k - 1] && k + 1 < bin_cdf_.size())
+      ++k;
     const double a = dist_.table_diameter[k - 1], b = dist_.table_diameter[k];
     const double s = u01(rng);
-    if (!dist_.table_by_volume) return a + s * (b - a);
+    if (!dist_.table_by_volume)
+      return a + s * (b - a);
     // Inverse of the integral of d^-3 from a: d = (a^-2 - s (a^-2 - b^-2))^(-1/2).
     return 1.0 / std::sqrt(1 / (a * a) - s * (1 / (a * a) - 1 / (b * b)));
   }
@@ -141,7 +155,8 @@ double DiameterSampler::draw(std::mt19937_64& rng) const {
 double DiameterSampler::sample(std::mt19937_64& rng) const {
   for (;;) {
     const double d = draw(rng);
-    if (d >= dist_.min && d <= dist_.max && d > 0) return d;
+    if (d >= dist_.min && d <= dist_.max && d > 0)
+      return d;
   }
 }
 

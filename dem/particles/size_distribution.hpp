@@ -22,17 +22,17 @@ namespace pulvis::dem {
 
 struct SizeDistribution {
   enum class Kind { constant, normal, lognormal, table };
-  Kind   kind     = Kind::constant;
-  double diameter = 0;  ///< constant [m]
-  double mean     = 0;  ///< normal [m]
-  double std_dev  = 0;  ///< normal [m]
-  double median   = 0;  ///< lognormal [m]
-  double sigma    = 0;  ///< lognormal, of ln d [-]
+  Kind                kind     = Kind::constant;
+  double              diameter = 0;     ///< constant [m]
+  double              mean     = 0;     ///< normal [m]
+  double              std_dev  = 0;     ///< normal [m]
+  double              median   = 0;     ///< lognormal [m]
+  double              sigma    = 0;     ///< lognormal, of ln d [-]
   std::vector<double> table_diameter;   ///< ascending [m]
   std::vector<double> table_cumulative; ///< non-decreasing, from 0 to 1
-  bool   table_by_volume = true;
-  double min = 0;
-  double max = std::numeric_limits<double>::infinity();
+  bool                table_by_volume = true;
+  double              min             = 0;
+  double              max             = std::numeric_limits<double>::infinity();
 };
 
 /// Reads a table distribution from CSV (two columns: diameter, cumulative fraction; a header line
@@ -53,9 +53,9 @@ public:
   [[nodiscard]] double mean_volume(std::size_t n = 20000) const;
 
 private:
-  double draw(std::mt19937_64& rng) const;
+  double              draw(std::mt19937_64& rng) const;
   SizeDistribution    dist_;
-  std::vector<double> bin_cdf_;  ///< number-weight CDF over table intervals
+  std::vector<double> bin_cdf_; ///< number-weight CDF over table intervals
   double              d_lo_ = 0, d_hi_ = 0;
 };
 

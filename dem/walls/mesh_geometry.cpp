@@ -1,6 +1,5 @@
 #include "dem/walls/mesh_geometry.hpp"
 
-
 #include "base/error.hpp"
 
 #include <algorithm>

@@ -49,7 +49,6 @@
 
 namespace pulvis::dem {
 
-
 class MeshGeometry {
 public:
   MeshGeometry() = default;
@@ -84,9 +83,9 @@ private:
   // Acceleration structure over triangles (uniform grid in the body frame), built once: the
   // triangles listed in cell k are cell_tris_[cell_start_[k] .. cell_start_[k + 1]), cells
   // numbered x fastest.
-  std::array<int, 3>                        grid_n_{1, 1, 1};
-  Vec3                                      grid_h_{1, 1, 1};
-  std::vector<std::uint32_t>                cell_start_, cell_tris_;
+  std::array<int, 3>         grid_n_{1, 1, 1};
+  Vec3                       grid_h_{1, 1, 1};
+  std::vector<std::uint32_t> cell_start_, cell_tris_;
 };
 
 } // namespace pulvis::dem

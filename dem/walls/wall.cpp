@@ -23,14 +23,19 @@ void Wall::set_time(double t, bool started) {
 
 double WallThermal::temperature_at(double t, const Vec3& p) const {
   switch (mode) {
-  case Mode::adiabatic: return 0;
-  case Mode::fixed: return temperature;
-  case Mode::callback: return at_point(p, t);
+  case Mode::adiabatic:
+    return 0;
+  case Mode::fixed:
+    return temperature;
+  case Mode::callback:
+    return at_point(p, t);
   case Mode::schedule: {
-    if (t <= schedule.front().first) return schedule.front().second;
-    if (t >= schedule.back().first) return schedule.back().second;
-    auto it = std::upper_bound(schedule.begin(), schedule.end(), t,
-                               [](double v, const auto& e) { return v < e.first; });
+    if (t <= schedule.front().first)
+      return schedule.front().second;
+    if (t >= schedule.back().first)
+      return schedule.back().second;
+    auto it              = std::upper_bound(schedule.begin(), schedule.end(), t,
+                                            [](double v, const auto& e) { return v < e.first; });
     const auto& [t1, v1] = *it;
     const auto& [t0, v0] = *(it - 1);
     return v0 + (v1 - v0) * (t - t0) / (t1 - t0);
@@ -41,7 +46,8 @@ double WallThermal::temperature_at(double t, const Vec3& p) const {
 
 void WallHeat::add(std::size_t i, const Vec3& p, double q) {
   into_powder += q;
-  if (deposits.empty()) return;
+  if (deposits.empty())
+    return;
   HeatDeposit& d = deposits[i];
   d.energy += q;
   d.weight += std::abs(q);
@@ -49,7 +55,8 @@ void WallHeat::add(std::size_t i, const Vec3& p, double q) {
 }
 
 void Wall::resize(std::size_t n) {
-  if (thermal.mode == WallThermal::Mode::callback) heat.deposits.resize(n);
+  if (thermal.mode == WallThermal::Mode::callback)
+    heat.deposits.resize(n);
   if (multi_)
     slots_.resize(n);
   else {
@@ -58,14 +65,16 @@ void Wall::resize(std::size_t n) {
   }
 }
 
-
 void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
-  if (deposits.empty()) return;
+  if (deposits.empty())
+    return;
   // Deposits of particles that left the run are kept, so that no joule is lost.
   std::vector<char> kept(deposits.size(), 0);
-  for (auto o : order) kept[o] = 1;
+  for (auto o : order)
+    kept[o] = 1;
   for (std::size_t k = 0; k < deposits.size(); ++k)
-    if (!kept[k] && deposits[k].weight > 0) orphans.push_back(deposits[k]);
+    if (!kept[k] && deposits[k].weight > 0)
+      orphans.push_back(deposits[k]);
   apply_order(deposits, order);
 }
 
@@ -80,7 +89,8 @@ void Wall::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 std::size_t Wall::bytes() const {
-  return single_.capacity() * sizeof(ContactHistory) + touching_.capacity() + slots_.capacity() * sizeof(WallSlots);
+  return single_.capacity() * sizeof(ContactHistory) + touching_.capacity() +
+         slots_.capacity() * sizeof(WallSlots);
 }
 
 } // namespace pulvis::dem

@@ -85,11 +85,11 @@ public:
   // Contact history of owned particle i (resized/permuted with the particles).
   [[nodiscard]] ContactHistory& single(std::size_t i) { return single_[i]; }
   /// 1 while owned particle i touches this (single-contact) wall.
-  [[nodiscard]] std::uint8_t&   touching(std::size_t i) { return touching_[i]; }
-  [[nodiscard]] WallSlots&      slots(std::size_t i) { return slots_[i]; }
-  void resize(std::size_t n);
+  [[nodiscard]] std::uint8_t& touching(std::size_t i) { return touching_[i]; }
+  [[nodiscard]] WallSlots&    slots(std::size_t i) { return slots_[i]; }
+  void                        resize(std::size_t n);
   /// New index k holds old index order[k].
-  void reorder(const std::vector<std::uint32_t>& order);
+  void                      reorder(const std::vector<std::uint32_t>& order);
   [[nodiscard]] std::size_t bytes() const;
 
   // Heat.

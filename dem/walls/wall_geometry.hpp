@@ -23,11 +23,11 @@ namespace pulvis::dem {
 
 /// Half-space below the plane through `point` with outward unit `normal`.
 struct PlaneGeometry {
-  Vec3   point;
-  Vec3   normal{0, 0, 1};
+  Vec3 point;
+  Vec3 normal{0, 0, 1};
   /// Display patch: centre and two half-edge vectors in the plane (output only).
-  Vec3   display_center;
-  Vec3   display_u, display_v;
+  Vec3 display_center;
+  Vec3 display_u, display_v;
 };
 
 /// Axis-aligned solid box in the body frame (a blade).
@@ -64,9 +64,10 @@ void wall_surface(const WallGeometry& g, std::vector<Vec3>& points,
 
 /// Contact from the closest point q of a solid to a centre c outside it.
 inline int outside_contact(const Vec3& c, const Vec3& q, double r, WallContact* out) {
-  const Vec3   d    = c - q;
+  const Vec3   d     = c - q;
   const double dist2 = norm2(d);
-  if (dist2 >= r * r) return 0;
+  if (dist2 >= r * r)
+    return 0;
   const double dist = std::sqrt(dist2);
   *out              = {q, d / dist, r - dist};
   return 1;
@@ -74,7 +75,8 @@ inline int outside_contact(const Vec3& c, const Vec3& q, double r, WallContact* 
 
 inline int contacts(const PlaneGeometry& g, const Vec3& c, double r, WallContact* out) {
   const double s = dot(c - g.point, g.normal);
-  if (s >= r) return 0;
+  if (s >= r)
+    return 0;
   *out = {c - g.normal * s, g.normal, r - s};
   return 1;
 }
@@ -82,13 +84,16 @@ inline int contacts(const PlaneGeometry& g, const Vec3& c, double r, WallContact
 inline int contacts(const BoxGeometry& g, const Vec3& c, double r, WallContact* out) {
   const Vec3 q{std::clamp(c.x, g.lower.x, g.upper.x), std::clamp(c.y, g.lower.y, g.upper.y),
                std::clamp(c.z, g.lower.z, g.upper.z)};
-  if (!(q == c)) return outside_contact(c, q, r, out);
+  if (!(q == c))
+    return outside_contact(c, q, r, out);
   // Centre inside the solid: push out through the nearest face.
   double best = INFINITY;
   int    axis = 0, side = 0;
   for (int k = 0; k < 3; ++k) {
-    if (c[k] - g.lower[k] < best) best = c[k] - g.lower[k], axis = k, side = -1;
-    if (g.upper[k] - c[k] < best) best = g.upper[k] - c[k], axis = k, side = +1;
+    if (c[k] - g.lower[k] < best)
+      best = c[k] - g.lower[k], axis = k, side = -1;
+    if (g.upper[k] - c[k] < best)
+      best = g.upper[k] - c[k], axis = k, side = +1;
   }
   Vec3 n, p = c;
   n[axis] = side;
@@ -98,14 +103,14 @@ inline int contacts(const BoxGeometry& g, const Vec3& c, double r, WallContact* 
 }
 
 inline int contacts(const CylinderGeometry& g, const Vec3& c, double r, WallContact* out) {
-  const Vec3   rel   = c - g.base;
-  const double s     = dot(rel, g.axis);
-  const Vec3   rho   = rel - g.axis * s;
-  const double rho_l = norm(rho);
+  const Vec3   rel      = c - g.base;
+  const double s        = dot(rel, g.axis);
+  const Vec3   rho      = rel - g.axis * s;
+  const double rho_l    = norm(rho);
   const bool   in_axial = s >= 0 && s <= g.length, in_radial = rho_l <= g.radius;
   if (!(in_axial && in_radial)) {
-    const double sc  = std::clamp(s, 0.0, g.length);
-    const Vec3   rc  = in_radial ? rho : rho * (g.radius / rho_l);
+    const double sc = std::clamp(s, 0.0, g.length);
+    const Vec3   rc = in_radial ? rho : rho * (g.radius / rho_l);
     return outside_contact(c, g.base + g.axis * sc + rc, r, out);
   }
   const double d_side = g.radius - rho_l, d_low = s, d_high = g.length - s;

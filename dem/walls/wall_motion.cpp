@@ -9,21 +9,22 @@
 namespace pulvis::dem {
 
 namespace {
-template <class... F> struct Overloaded : F... {
-  using F::operator()...;
-};
+template <class... F> struct Overloaded : F... { using F::operator()...; };
 template <class... F> Overloaded(F...) -> Overloaded<F...>;
 
 /// Elapsed active time in [start, stop] and whether the motion is active now.
 double active(double t, double start, double stop) {
   return std::clamp(t - start, 0.0, std::max(0.0, stop - start));
 }
-bool is_on(double t, double start, double stop) { return t >= start && t < stop; }
+bool is_on(double t, double start, double stop) {
+  return t >= start && t < stop;
+}
 } // namespace
 
 WallMotion::WallMotion(std::vector<MotionComponent> parts) : parts_(std::move(parts)) {
   int n_rot = 0;
-  for (const auto& p : parts_) n_rot += std::holds_alternative<RotationMotion>(p);
+  for (const auto& p : parts_)
+    n_rot += std::holds_alternative<RotationMotion>(p);
   PULVIS_CHECK(n_rot <= 1, "a wall can have at most one rotation, got {}", n_rot);
 }
 
@@ -33,20 +34,23 @@ WallPose WallMotion::pose(double t) const {
     std::visit(Overloaded{
                    [&](const LinearMotion& m) {
                      w.translation += m.velocity * active(t, m.start, m.stop);
-                     if (is_on(t, m.start, m.stop)) w.velocity += m.velocity;
+                     if (is_on(t, m.start, m.stop))
+                       w.velocity += m.velocity;
                    },
                    [&](const RotationMotion& m) {
                      w.axis   = m.axis;
                      w.center = m.center;
                      w.angle  = m.angular_velocity * active(t, m.start, m.stop);
-                     if (is_on(t, m.start, m.stop)) w.angular_velocity = m.angular_velocity;
+                     if (is_on(t, m.start, m.stop))
+                       w.angular_velocity = m.angular_velocity;
                    },
                    [&](const VibrationMotion& m) {
-                     if (t < m.start || t > m.stop) return;
+                     if (t < m.start || t > m.stop)
+                       return;
                      const double ph = 2 * std::numbers::pi * m.frequency * (t - m.start);
                      w.translation += m.direction * (m.amplitude * std::sin(ph));
-                     w.velocity += m.direction * (m.amplitude * 2 * std::numbers::pi *
-                                                  m.frequency * std::cos(ph));
+                     w.velocity += m.direction * (m.amplitude * 2 * std::numbers::pi * m.frequency *
+                                                  std::cos(ph));
                    },
                    [&](const LoweringMotion& m) {
                      const double s = std::clamp((t - m.start) / m.duration, 0.0, 1.0);

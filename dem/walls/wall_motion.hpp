@@ -25,16 +25,16 @@ namespace pulvis::dem {
 inline constexpr double kForever = std::numeric_limits<double>::infinity();
 
 struct LinearMotion {
-  Vec3   velocity;      ///< [m/s]
-  double start = 0;     ///< [s]
+  Vec3   velocity;  ///< [m/s]
+  double start = 0; ///< [s]
   double stop  = kForever;
 };
 struct RotationMotion {
-  Vec3   axis{0, 1, 0}; ///< unit axis
-  Vec3   center;        ///< point on the axis, body frame [m]
+  Vec3   axis{0, 1, 0};        ///< unit axis
+  Vec3   center;               ///< point on the axis, body frame [m]
   double angular_velocity = 0; ///< [rad/s], right-handed about axis
-  double start = 0;
-  double stop  = kForever;
+  double start            = 0;
+  double stop             = kForever;
 };
 struct VibrationMotion {
   Vec3   direction{0, 0, 1}; ///< unit
@@ -53,16 +53,16 @@ using MotionComponent = std::variant<LinearMotion, RotationMotion, VibrationMoti
 
 /// Pose and rates of a wall at one time.
 struct WallPose {
-  Vec3   translation;       ///< T [m]
-  Vec3   velocity;          ///< dT/dt [m/s]
-  Vec3   axis{0, 0, 1};     ///< rotation axis (unit)
-  Vec3   center;            ///< rotation centre, body frame
-  double angle = 0;         ///< theta [rad]
+  Vec3   translation;          ///< T [m]
+  Vec3   velocity;             ///< dT/dt [m/s]
+  Vec3   axis{0, 0, 1};        ///< rotation axis (unit)
+  Vec3   center;               ///< rotation centre, body frame
+  double angle            = 0; ///< theta [rad]
   double angular_velocity = 0; ///< d theta/dt [rad/s]
   double cos_a = 1, sin_a = 0; ///< cos(theta), sin(theta), cached
 
   [[nodiscard]] bool rotated() const { return angle != 0; }
-  [[nodiscard]] Vec3 turn(const Vec3& v, double s) const {  // rotation by +-theta (s = sin)
+  [[nodiscard]] Vec3 turn(const Vec3& v, double s) const { // rotation by +-theta (s = sin)
     return v * cos_a + cross(axis, v) * s + axis * (dot(axis, v) * (1 - cos_a));
   }
   [[nodiscard]] Vec3 to_world(const Vec3& body) const {
@@ -88,7 +88,7 @@ public:
   /// Largest speed of any wall point within `reach` of the rotation centre, for time-step checks.
   [[nodiscard]] double max_speed(double reach) const;
   /// Time after which the wall no longer moves (infinity if never).
-  [[nodiscard]] double end_time() const;
+  [[nodiscard]] double                              end_time() const;
   [[nodiscard]] const std::vector<MotionComponent>& parts() const { return parts_; }
 
 private:

@@ -17,8 +17,8 @@
 // held at 350 K, specific heat 840 J/(kg K), k = 1 W/(m K)), alternating with the runs without
 // heat, and prints `heat cost: +X %` (the extra time per step with heat, best run against best).
 #include "dem/contact/pair_params.hpp"
-#include "dem/engine/solver.hpp"
 #include "dem/contact/time_step.hpp"
+#include "dem/engine/solver.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -40,31 +40,31 @@ using namespace pulvis::dem;
 namespace {
 
 struct Options {
-  long        n        = 20000;  ///< particles
-  long        steps    = 4000;   ///< measured steps
-  int         repeats  = 2;      ///< measured runs per code (best is reported)
-  double      v0       = 0.005;   ///< random velocity kick, components uniform in [-v0, v0] [m/s]
-  unsigned    seed     = 1;
-  std::string packing;           ///< packing cache file (default: in workdir)
-  std::string workdir  = ".";
-  std::string liggghts = "liggghts";
-  double      youngs   = 1e7;    ///< [Pa]
-  double      skin_frac = 0.25;  ///< skin as a fraction of the small radius
+  long        n       = 20000; ///< particles
+  long        steps   = 4000;  ///< measured steps
+  int         repeats = 2;     ///< measured runs per code (best is reported)
+  double      v0      = 0.005; ///< random velocity kick, components uniform in [-v0, v0] [m/s]
+  unsigned    seed    = 1;
+  std::string packing; ///< packing cache file (default: in workdir)
+  std::string workdir           = ".";
+  std::string liggghts          = "liggghts";
+  double      youngs            = 1e7;  ///< [Pa]
+  double      skin_frac         = 0.25; ///< skin as a fraction of the small radius
   double      rayleigh_fraction = 0.15;
-  bool        settle_only = false;
-  bool        heat        = false;  ///< also time Pulvis with heat on
+  bool        settle_only       = false;
+  bool        heat              = false; ///< also time Pulvis with heat on
 };
 
 // The scene's fixed physics.
-constexpr double kRSmall      = 30e-6;  // [m]
-constexpr double kRLarge      = 45e-6;  // [m]
-constexpr double kDensity     = 2500;   // [kg/m^3]
+constexpr double kRSmall      = 30e-6; // [m]
+constexpr double kRLarge      = 45e-6; // [m]
+constexpr double kDensity     = 2500;  // [kg/m^3]
 constexpr double kPoisson     = 0.3;
 constexpr double kRestitution = 0.5;
 constexpr double kFriction    = 0.5;
-constexpr double kG           = 9.81;   // [m/s^2]
-constexpr double kAspect      = 3;      // box side / settled bed height (about)
-constexpr double kSettlePhi   = 0.6;    // assumed packing fraction, for the box size only
+constexpr double kG           = 9.81; // [m/s^2]
+constexpr double kAspect      = 3;    // box side / settled bed height (about)
+constexpr double kSettlePhi   = 0.6;  // assumed packing fraction, for the box size only
 
 struct Grain {
   std::uint32_t id = 0;
@@ -73,8 +73,8 @@ struct Grain {
 };
 
 struct Bed {
-  double             side = 0;  ///< periodic length in x and y [m]
-  double             ztop = 0;  ///< top of the box [m]
+  double             side = 0; ///< periodic length in x and y [m]
+  double             ztop = 0; ///< top of the box [m]
   std::vector<Grain> grains;
 };
 
@@ -93,19 +93,21 @@ Material material(double youngs, double restitution) {
 double time_step(const Options& o) {
   return o.rayleigh_fraction * rayleigh_time(kRSmall, kDensity, o.youngs, kPoisson);
 }
-double skin(const Options& o) { return o.skin_frac * kRSmall; }
+double skin(const Options& o) {
+  return o.skin_frac * kRSmall;
+}
 
 SolverSettings settings(const Options& o, const Bed& bed, double g, double restitution) {
   SolverSettings s;
-  s.domain.lower    = {0, 0, -4 * kRLarge};
-  s.domain.upper    = {bed.side, bed.side, bed.ztop};
-  s.domain.periodic = {true, true, false};
-  s.gravity         = {0, 0, -g};
-  s.dt              = time_step(o);
-  s.skin            = skin(o);
-  s.contact        = choose<Hertz, RestitutionDamping>();
+  s.domain.lower               = {0, 0, -4 * kRLarge};
+  s.domain.upper               = {bed.side, bed.side, bed.ztop};
+  s.domain.periodic            = {true, true, false};
+  s.gravity                    = {0, 0, -g};
+  s.dt                         = time_step(o);
+  s.skin                       = skin(o);
+  s.contact                    = choose<Hertz, RestitutionDamping>();
   s.contact.get<RollingRole>() = RollingChoice::of<NoRolling>();
-  s.materials       = {material(o.youngs, restitution)};
+  s.materials                  = {material(o.youngs, restitution)};
   return s;
 }
 
@@ -123,9 +125,9 @@ std::vector<Wall> floor_wall(double temperature = 0) {
 }
 
 // Heat for --heat: conduction only (no gas, no radiation, no softening).
-constexpr double kHeatCapacity = 840;  // [J/(kg K)]
-constexpr double kConductivity = 1;    // [W/(m K)]
-constexpr double kBedTemperature = 300, kFloorTemperature = 350;  // [K]
+constexpr double kHeatCapacity   = 840;                          // [J/(kg K)]
+constexpr double kConductivity   = 1;                            // [W/(m K)]
+constexpr double kBedTemperature = 300, kFloorTemperature = 350; // [K]
 
 SolverSettings with_heat(SolverSettings s) {
   s.heat.enabled = true;
@@ -143,14 +145,15 @@ ParticleStore store_of(const Bed& bed, bool heat = false) {
     p.add(q.x, q.v, q.r, kDensity, 0, q.id);
     p.omega.back() = q.w;
   }
-  if (heat) p.enable_heat(std::vector<double>(p.n_local, kBedTemperature), {kHeatCapacity});
+  if (heat)
+    p.enable_heat(std::vector<double>(p.n_local, kBedTemperature), {kHeatCapacity});
   return p;
 }
 
 Bed bed_of(const Solver& s, const Bed& like) {
   Bed b;
-  b.side       = like.side;
-  b.ztop       = like.ztop;
+  b.side        = like.side;
+  b.ztop        = like.ztop;
   const auto& p = s.particles();
   for (std::size_t i = 0; i < p.n_local; ++i)
     b.grains.push_back({p.id[i], p.radius[i], p.x[i], p.v[i], p.omega[i]});
@@ -160,24 +163,26 @@ Bed bed_of(const Solver& s, const Bed& like) {
 double v_rms(const Solver& s) {
   const auto& p = s.particles();
   double      m = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i) m += p.mass(i);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    m += p.mass(i);
   return std::sqrt(2 * s.energies().translational / m);
 }
 
 std::string cache_key(const Options& o) {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "n=%ld seed=%u E=%.6g rs=%.6g rl=%.6g rho=%.6g dt_frac=%.6g skin=%.6g v2",
-                o.n, o.seed, o.youngs, kRSmall, kRLarge, kDensity, o.rayleigh_fraction, o.skin_frac);
+  std::snprintf(buf, sizeof buf,
+                "n=%ld seed=%u E=%.6g rs=%.6g rl=%.6g rho=%.6g dt_frac=%.6g skin=%.6g v2", o.n,
+                o.seed, o.youngs, kRSmall, kRLarge, kDensity, o.rayleigh_fraction, o.skin_frac);
   return buf;
 }
 
 /// Jittered loose lattice, settled by Pulvis: boosted gravity first, then 1 g with quenches.
 Bed settle(const Options& o) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto      t0 = std::chrono::steady_clock::now();
   std::mt19937_64 rng(o.seed);
-  const double v_mean = 4.0 / 3.0 * std::numbers::pi *
-                        0.5 * (std::pow(kRSmall, 3) + std::pow(kRLarge, 3));
-  const double volume = double(o.n) * v_mean / kSettlePhi;  // settled bed, about
+  const double    v_mean =
+      4.0 / 3.0 * std::numbers::pi * 0.5 * (std::pow(kRSmall, 3) + std::pow(kRLarge, 3));
+  const double volume = double(o.n) * v_mean / kSettlePhi; // settled bed, about
   Bed          bed;
   bed.side            = std::cbrt(volume * kAspect);
   const double a_min  = 2 * kRLarge * 1.04;
@@ -200,8 +205,9 @@ Bed settle(const Options& o) {
             1.2 * kRLarge + iz * a + jitter * u(rng)};
     bed.grains.push_back(g);
   }
-  std::fprintf(stderr, "settle: %ld spheres, lattice %d x %d x %ld, spacing %.3g m, box side %.4g m\n",
-               o.n, nx, nx, layers, a, bed.side);
+  std::fprintf(stderr,
+               "settle: %ld spheres, lattice %d x %d x %ld, spacing %.3g m, box side %.4g m\n", o.n,
+               nx, nx, layers, a, bed.side);
 
   // Phase 1: boosted gravity, stronger damping.
   constexpr double kBoost = 25, kSettleRestitution = 0.3;
@@ -211,19 +217,22 @@ Bed settle(const Options& o) {
       s.run_steps(1000);
       const double v = v_rms(s);
       std::fprintf(stderr, "settle: %5ld steps at %g g, v_rms %.3e m/s\n", s.steps(), kBoost, v);
-      if (s.steps() >= 6000 && v < 2e-3) break;
+      if (s.steps() >= 6000 && v < 2e-3)
+        break;
     }
     bed = bed_of(s, bed);
   }
   // Phase 2: 1 g, quench velocities at the start of every chunk.
   for (int chunk = 0; chunk < 30; ++chunk) {
-    for (auto& g : bed.grains) g.v = g.w = Vec3{};
+    for (auto& g : bed.grains)
+      g.v = g.w = Vec3{};
     Solver s(settings(o, bed, kG, kSettleRestitution), store_of(bed), floor_wall());
     s.run_steps(1000);
     const double v = v_rms(s);
     std::fprintf(stderr, "settle: chunk %d at 1 g, v_rms %.3e m/s\n", chunk, v);
     bed = bed_of(s, bed);
-    if (chunk >= 2 && v < 2e-4) break;
+    if (chunk >= 2 && v < 2e-4)
+      break;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "settle: done in %.1f s\n", secs);
@@ -242,15 +251,18 @@ void write_packing(const std::string& path, const Options& o, const Bed& bed) {
                   g.x.x, g.x.y, g.x.z, g.v.x, g.v.y, g.v.z, g.w.x, g.w.y, g.w.z);
     f << buf;
   }
-  if (!f) throw std::runtime_error("cannot write " + path);
+  if (!f)
+    throw std::runtime_error("cannot write " + path);
 }
 
 bool read_packing(const std::string& path, const Options& o, Bed& bed) {
   std::ifstream f(path);
-  if (!f) return false;
+  if (!f)
+    return false;
   std::string header;
   std::getline(f, header);
-  if (header != "# pulvis dense_bed packing: " + cache_key(o)) return false;
+  if (header != "# pulvis dense_bed packing: " + cache_key(o))
+    return false;
   std::size_t n = 0;
   f >> bed.side >> bed.ztop >> n;
   bed.grains.resize(n);
@@ -265,20 +277,21 @@ bool read_packing(const std::string& path, const Options& o, Bed& bed) {
 
 struct Figures {
   long   atoms        = 0;
-  double ke_trans     = 0;  ///< [J]
-  double ke_rot       = 0;  ///< [J]
-  double mean_z       = 0;  ///< [m]
-  double coordination = 0;  ///< particle-particle contacts per particle, each counted twice
+  double ke_trans     = 0; ///< [J]
+  double ke_rot       = 0; ///< [J]
+  double mean_z       = 0; ///< [m]
+  double coordination = 0; ///< particle-particle contacts per particle, each counted twice
 };
 
 Figures figures(const Solver& s) {
   const auto& p = s.particles();
   Figures     f;
-  f.atoms        = long(p.n_local);
-  const auto e   = s.energies();
-  f.ke_trans     = e.translational;
-  f.ke_rot       = e.rotational;
-  for (std::size_t i = 0; i < p.n_local; ++i) f.mean_z += p.x[i].z;
+  f.atoms      = long(p.n_local);
+  const auto e = s.energies();
+  f.ke_trans   = e.translational;
+  f.ke_rot     = e.rotational;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    f.mean_z += p.x[i].z;
   f.mean_z /= double(p.n_local);
   const auto& nl    = s.neighbors();
   long        pairs = 0;
@@ -286,7 +299,8 @@ Figures figures(const Solver& s) {
     for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
       const auto   j    = nl.partner(k);
       const double rsum = p.radius[i] + p.radius[j];
-      if (norm2(p.x[i] - p.x[j]) < rsum * rsum) ++pairs;
+      if (norm2(p.x[i] - p.x[j]) < rsum * rsum)
+        ++pairs;
     }
   f.coordination = 2.0 * double(pairs) / double(p.n_local);
   return f;
@@ -323,11 +337,14 @@ void write_liggghts(const std::string& dir, const Options& o, const Bed& bed, do
                     g.v.y, g.v.z, g.w.x, g.w.y, g.w.z);
       f << buf;
     }
-    if (!f) throw std::runtime_error("cannot write the LIGGGHTS data file");
+    if (!f)
+      throw std::runtime_error("cannot write the LIGGGHTS data file");
   }
   std::ofstream f(dir + "/dense_bed.in");
   char          buf[4096];
-  std::snprintf(buf, sizeof buf, R"(# Dense-bed benchmark, written by bench_dense_bed: the LIGGGHTS twin of the Pulvis run.
+  std::snprintf(
+      buf, sizeof buf,
+      R"(# Dense-bed benchmark, written by bench_dense_bed: the LIGGGHTS twin of the Pulvis run.
 units           si
 atom_style      granular
 atom_modify     map array
@@ -363,8 +380,7 @@ thermo_modify   lost error norm no format float %%.10g
 thermo          %ld
 run             %ld
 )",
-                skin(o), o.youngs, kPoisson, e_liggghts, kFriction, time_step(o), kG, o.steps,
-                o.steps);
+      skin(o), o.youngs, kPoisson, e_liggghts, kFriction, time_step(o), kG, o.steps, o.steps);
   f << buf;
 }
 
@@ -385,16 +401,18 @@ LiggghtsRun run_liggghts(const Options& o, const std::string& dir, int k) {
                           "' > /dev/null 2>&1";
   const int   rc = std::system(cmd.c_str());
   LiggghtsRun r;
-  if (rc != 0) r.problems += "liggghts exited with status " + std::to_string(rc) + "; ";
+  if (rc != 0)
+    r.problems += "liggghts exited with status " + std::to_string(rc) + "; ";
   std::ifstream f(log);
   if (!f) {
     r.problems += "no log " + log + "; ";
     return r;
   }
-  std::string line;
-  bool        thermo = false;
+  std::string         line;
+  bool                thermo = false;
   std::vector<double> last;
-  const std::regex loop(R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms)");
+  const std::regex    loop(
+         R"(Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms)");
   const std::regex mem(R"(Memory usage per processor = ([0-9.eE+-]+) Mbytes)");
   const std::regex builds(R"(Neighbor list builds = (\d+))");
   const std::regex danger(R"(Dangerous builds = (\d+))");
@@ -422,8 +440,10 @@ LiggghtsRun run_liggghts(const Options& o, const std::string& dir, int k) {
       std::istringstream  is(line);
       std::vector<double> vals;
       double              v;
-      while (is >> v) vals.push_back(v);
-      if (vals.size() == 6) last = vals;
+      while (is >> v)
+        vals.push_back(v);
+      if (vals.size() == 6)
+        last = vals;
     }
   }
   if (last.size() == 6) {
@@ -435,32 +455,48 @@ LiggghtsRun run_liggghts(const Options& o, const std::string& dir, int k) {
   } else {
     r.problems += "no thermo output; ";
   }
-  if (r.loop_time < 0) r.problems += "no loop time; ";
-  if (r.dangerous > 0) r.problems += std::to_string(r.dangerous) + " dangerous builds; ";
+  if (r.loop_time < 0)
+    r.problems += "no loop time; ";
+  if (r.dangerous > 0)
+    r.problems += std::to_string(r.dangerous) + " dangerous builds; ";
   return r;
 }
 
 Options parse(int argc, char** argv) {
   Options o;
   for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) throw std::runtime_error("missing value after " + a);
+    const std::string a    = argv[k];
+    auto              next = [&]() -> std::string {
+      if (k + 1 >= argc)
+        throw std::runtime_error("missing value after " + a);
       return argv[++k];
     };
-    if (a == "--n") o.n = std::stol(next());
-    else if (a == "--steps") o.steps = std::stol(next());
-    else if (a == "--repeats") o.repeats = std::stoi(next());
-    else if (a == "--v0") o.v0 = std::stod(next());
-    else if (a == "--seed") o.seed = unsigned(std::stoul(next()));
-    else if (a == "--packing") o.packing = next();
-    else if (a == "--workdir") o.workdir = next();
-    else if (a == "--liggghts") o.liggghts = next();
-    else if (a == "--youngs") o.youngs = std::stod(next());
-    else if (a == "--skin-frac") o.skin_frac = std::stod(next());
-    else if (a == "--rayleigh-fraction") o.rayleigh_fraction = std::stod(next());
-    else if (a == "--settle-only") o.settle_only = true;
-    else if (a == "--heat") o.heat = true;
+    if (a == "--n")
+      o.n = std::stol(next());
+    else if (a == "--steps")
+      o.steps = std::stol(next());
+    else if (a == "--repeats")
+      o.repeats = std::stoi(next());
+    else if (a == "--v0")
+      o.v0 = std::stod(next());
+    else if (a == "--seed")
+      o.seed = unsigned(std::stoul(next()));
+    else if (a == "--packing")
+      o.packing = next();
+    else if (a == "--workdir")
+      o.workdir = next();
+    else if (a == "--liggghts")
+      o.liggghts = next();
+    else if (a == "--youngs")
+      o.youngs = std::stod(next());
+    else if (a == "--skin-frac")
+      o.skin_frac = std::stod(next());
+    else if (a == "--rayleigh-fraction")
+      o.rayleigh_fraction = std::stod(next());
+    else if (a == "--settle-only")
+      o.settle_only = true;
+    else if (a == "--heat")
+      o.heat = true;
     else if (a == "--help" || a == "-h") {
       std::puts("bench_dense_bed [--n N] [--steps S] [--repeats R] [--v0 V] [--seed K] "
                 "[--packing FILE] [--workdir DIR] [--liggghts EXE|none] [--youngs E] "
@@ -469,7 +505,8 @@ Options parse(int argc, char** argv) {
     } else
       throw std::runtime_error("unknown option " + a);
   }
-  if (o.n < 100 || o.steps < 1 || o.repeats < 1) throw std::runtime_error("bad sizes");
+  if (o.n < 100 || o.steps < 1 || o.repeats < 1)
+    throw std::runtime_error("bad sizes");
   if (o.packing.empty())
     o.packing = o.workdir + "/dense_bed_packing_n" + std::to_string(o.n) + "_s" +
                 std::to_string(o.seed) + ".txt";
@@ -490,19 +527,22 @@ int main(int argc, char** argv) try {
     write_packing(o.packing, o, bed);
     std::printf("packing: %s (settled now)\n", o.packing.c_str());
   }
-  if (o.settle_only) return 0;
+  if (o.settle_only)
+    return 0;
 
   // The measured run's start: the packing plus a seeded random kick, the same for both codes.
   {
     std::mt19937_64                        rng(o.seed + 1000);
     std::uniform_real_distribution<double> u(-o.v0, o.v0);
-    for (auto& g : bed.grains) g.v = {u(rng), u(rng), u(rng)};
+    for (auto& g : bed.grains)
+      g.v = {u(rng), u(rng), u(rng)};
   }
-  const SolverSettings ss = settings(o, bed, kG, kRestitution);
-  const PairParams     pp = PairTable(ss.materials, ss.contact)(0, 0);
-  const double         e_l = liggghts_restitution(pp.eta);
+  const SolverSettings ss    = settings(o, bed, kG, kRestitution);
+  const PairParams     pp    = PairTable(ss.materials, ss.contact)(0, 0);
+  const double         e_l   = liggghts_restitution(pp.eta);
   double               z_top = 0;
-  for (const auto& g : bed.grains) z_top = std::max(z_top, g.x.z + g.r);
+  for (const auto& g : bed.grains)
+    z_top = std::max(z_top, g.x.z + g.r);
 
   std::printf("scene: %zu spheres, r = %g / %g um (50/50 by number), box %.4g x %.4g mm periodic "
               "x y, floor z = 0, bed top %.4g mm\n",
@@ -515,23 +555,23 @@ int main(int argc, char** argv) try {
               kDensity, kRestitution);
   std::printf("run: dt = %.6g s (%.3g Rayleigh of r = %g um), %ld steps, skin %.4g um, kick "
               "|v_i| <= %g m/s per component, best of %d\n",
-              ss.dt, o.rayleigh_fraction, kRSmall * 1e6, o.steps, ss.skin * 1e6, o.v0,
-              o.repeats);
+              ss.dt, o.rayleigh_fraction, kRSmall * 1e6, o.steps, ss.skin * 1e6, o.v0, o.repeats);
 
   // Runs alternate, Pulvis then LIGGGHTS, so that a change of machine load hits both alike.
   const bool        with_liggghts = o.liggghts != "none";
   const std::string dir           = std::filesystem::absolute(o.workdir).string();
-  if (with_liggghts) write_liggghts(dir, o, bed, e_l);
-  double      best_pulvis = 1e300, best_lig = 1e300, best_heat = 1e300;
-  const SolverSettings ss_heat = with_heat(ss);
+  if (with_liggghts)
+    write_liggghts(dir, o, bed, e_l);
+  double               best_pulvis = 1e300, best_lig = 1e300, best_heat = 1e300;
+  const SolverSettings ss_heat    = with_heat(ss);
   long                 heat_links = 0;
-  Figures     pf;
-  double      pulvis_bytes = 0, pulvis_contacts = 0;
-  long        pulvis_builds = 0;
-  double      pulvis_pairs  = 0;
-  std::string pulvis_mem_split;
-  LiggghtsRun lr;
-  bool        ok = true;
+  Figures              pf;
+  double               pulvis_bytes = 0, pulvis_contacts = 0;
+  long                 pulvis_builds = 0;
+  double               pulvis_pairs  = 0;
+  std::string          pulvis_mem_split;
+  LiggghtsRun          lr;
+  bool                 ok = true;
   for (int k = 0; k < o.repeats; ++k) {
     {
       Solver     s(ss, store_of(bed), floor_wall());
@@ -568,7 +608,7 @@ int main(int argc, char** argv) try {
       s.run_steps(o.steps);
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      best_heat = std::min(best_heat, secs);
+      best_heat  = std::min(best_heat, secs);
       heat_links = long(s.heat().links.size() + s.heat().wall_links.size());
       std::printf("pulvis+heat run %d: %.3f s, %.4g particle-steps/s (%ld thermal links, "
                   "%d sub-step)\n",
@@ -576,7 +616,8 @@ int main(int argc, char** argv) try {
                   s.heat().substeps());
       std::fflush(stdout);
     }
-    if (!with_liggghts) continue;
+    if (!with_liggghts)
+      continue;
     lr = run_liggghts(o, dir, k + 1);
     if (!lr.problems.empty()) {
       std::printf("liggghts run %d: PROBLEMS: %s\n", k + 1, lr.problems.c_str());
@@ -592,10 +633,11 @@ int main(int argc, char** argv) try {
     std::fflush(stdout);
   }
   const double pulvis_rate = double(o.n) * double(o.steps) / best_pulvis;
-  auto report_heat = [&] {
-    if (!o.heat) return;
+  auto         report_heat = [&] {
+    if (!o.heat)
+      return;
     std::printf("pulvis particle-steps/s with heat: %.4g (without: %.4g)\n",
-                double(o.n) * double(o.steps) / best_heat, pulvis_rate);
+                        double(o.n) * double(o.steps) / best_heat, pulvis_rate);
     std::printf("heat cost: %+.1f %%\n", 100 * (best_heat / best_pulvis - 1));
   };
 
@@ -625,14 +667,16 @@ int main(int argc, char** argv) try {
   std::printf("  coordination       %.4f | %.4f (particle-particle contacts per particle)\n",
               pf.coordination, lr.end.coordination);
   std::printf("  list builds        %ld | %ld\n", pulvis_builds, lr.builds);
-  std::printf("  listed pairs       %.4f | %.4f per particle (LIGGGHTS lists a pair across a periodic "
-              "face twice)\n",
-              pulvis_pairs, lr.neighs_per_atom);
+  std::printf(
+      "  listed pairs       %.4f | %.4f per particle (LIGGGHTS lists a pair across a periodic "
+      "face twice)\n",
+      pulvis_pairs, lr.neighs_per_atom);
   std::printf("\n");
   std::printf("pulvis particle-steps/s: %.4g\n", pulvis_rate);
   std::printf("liggghts particle-steps/s: %.4g\n", lig_rate);
-  std::printf("pulvis memory per particle: %.0f B (Solver::bytes() / n, contact history included)\n",
-              pulvis_bytes);
+  std::printf(
+      "pulvis memory per particle: %.0f B (Solver::bytes() / n, contact history included)\n",
+      pulvis_bytes);
   std::printf("  pulvis memory split [B/particle]: %s\n", pulvis_mem_split.c_str());
   if (lr.memory_mb > 0)
     std::printf("liggghts memory per particle: %.0f B (\"Memory usage per processor\" / n, at "
@@ -642,7 +686,8 @@ int main(int argc, char** argv) try {
               "contacts); coordination %.3f\n",
               pulvis_contacts, pf.coordination);
   report_heat();
-  if (!ok) std::printf("WARNING: the LIGGGHTS run had problems (see above)\n");
+  if (!ok)
+    std::printf("WARNING: the LIGGGHTS run had problems (see above)\n");
   std::printf("ratio: %.3f\n", pulvis_rate / lig_rate);
   return ok ? 0 : 1;
 } catch (const std::exception& e) {

@@ -26,6 +26,14 @@ case $? in
   2) grep -q "no substrate model" "$tmp/err" && echo "ok: substrate refused without deal.II" || { echo "FAIL: $(cat "$tmp/err")"; fail=1; } ;;
   *) echo "FAIL: substrate check exit code"; fail=1 ;;
 esac
+expect 0 "models" "$pulvis" models
+grep -q "contact.twisting" "$tmp/out" && grep -q "twisting_friction" "$tmp/out" \
+  || { echo "FAIL: models lacks the twisting role or its key"; fail=1; }
+expect 2 "unknown contact model" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set contact.twisting=frction
+grep -q "must be one of none, friction" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+expect 2 "a key of a model the scene does not use" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set materials.pa12.twisting_friction=0.3
+grep -q "twisting: friction" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+expect 2 "a refused combination of models" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set contact.normal=linear
 expect 2 "unknown subcommand" "$pulvis" frobnicate
 expect 2 "missing file" "$pulvis" check "$tmp/none.yaml"
 rm -rf "$tmp"

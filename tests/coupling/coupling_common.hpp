@@ -32,21 +32,21 @@ inline constexpr double kHeavy = 1e20; // [kg/m^3]
 /// DEM plane wall.
 struct PlateCase {
   // Spheres.
-  double              radius  = 1e-3;  ///< [m]
-  double              overlap = 1e-6;  ///< [m], held
-  double              k_particle   = 16;    ///< [W/(m K)]
-  double              capacity     = 1e20;  ///< C of each sphere [J/K]
-  std::vector<double> t_particle{400};      ///< initial temperatures [K], one per sphere
-  std::vector<Vec3>   centres_xy;           ///< (x, y) of each sphere; default: the plate centre
-  double              k_wall = -1;          ///< DEM wall material conductivity; < 0: the plate's
-  double              density = kHeavy;     ///< [kg/m^3]: heavy, so that the contact stays put
+  double              radius     = 1e-3; ///< [m]
+  double              overlap    = 1e-6; ///< [m], held
+  double              k_particle = 16;   ///< [W/(m K)]
+  double              capacity   = 1e20; ///< C of each sphere [J/K]
+  std::vector<double> t_particle{400};   ///< initial temperatures [K], one per sphere
+  std::vector<Vec3>   centres_xy;        ///< (x, y) of each sphere; default: the plate centre
+  double              k_wall  = -1;      ///< DEM wall material conductivity; < 0: the plate's
+  double              density = kHeavy;  ///< [kg/m^3]: heavy, so that the contact stays put
   // Plate.
-  double   width = 8e-3, thickness = 4e-3;                    ///< W, L [m]
+  double   width = 8e-3, thickness = 4e-3; ///< W, L [m]
   unsigned cells_xy = 8, cells_z = 4;
-  double   k_plate = 16, rho_plate = 8000, c_plate = 500;      ///< SI
-  double   t_plate = 300;                                      ///< initial [K]
-  bool     bottom_held = true;                                 ///< Dirichlet bottom at t_plate
-  bool     lumped      = false;
+  double   k_plate = 16, rho_plate = 8000, c_plate = 500; ///< SI
+  double   t_plate          = 300;                        ///< initial [K]
+  bool     bottom_held      = true;                       ///< Dirichlet bottom at t_plate
+  bool     lumped           = false;
   double   solver_tolerance = 1e-12;
   // Steps.
   double dem_dt = 1e-3; ///< [s]
@@ -56,15 +56,15 @@ struct PlateCase {
 inline fem::SubstrateSettings substrate_settings(const PlateCase& c) {
   fem::SubstrateSettings s;
   fem::Material          m;
-  m.name          = "plate";
-  m.conductivity  = c.k_plate;
-  m.density       = c.rho_plate;
-  m.heat_capacity = c.c_plate;
-  s.materials     = {m};
-  s.mesh.lower    = {0, 0, -c.thickness};
-  s.mesh.upper    = {c.width, c.width, 0};
-  s.mesh.cells    = {c.cells_xy, c.cells_xy, c.cells_z};
-  s.mesh.material = "plate";
+  m.name                = "plate";
+  m.conductivity        = c.k_plate;
+  m.density             = c.rho_plate;
+  m.heat_capacity       = c.c_plate;
+  s.materials           = {m};
+  s.mesh.lower          = {0, 0, -c.thickness};
+  s.mesh.upper          = {c.width, c.width, 0};
+  s.mesh.cells          = {c.cells_xy, c.cells_xy, c.cells_z};
+  s.mesh.material       = "plate";
   s.initial_temperature = c.t_plate;
   s.lumped_mass         = c.lumped;
   s.solver_tolerance    = c.solver_tolerance;
@@ -94,15 +94,17 @@ inline dem::Solver make_solver(const PlateCase& c) {
   SolverSettings s  = heat_settings({mp, mw}, c.dem_dt, 0.1 * c.radius);
   s.domain.lower    = {-c.width, -c.width, -c.width};
   s.domain.upper    = {2 * c.width, 2 * c.width, 2 * c.width};
-  ParticleStore p;
+  ParticleStore     p;
   std::vector<Vec3> xy = c.centres_xy;
-  if (xy.empty()) xy = {{0.5 * c.width, 0.5 * c.width, 0}};
+  if (xy.empty())
+    xy = {{0.5 * c.width, 0.5 * c.width, 0}};
   for (std::size_t k = 0; k < xy.size(); ++k)
     p.add({xy[k].x, xy[k].y, c.radius - c.overlap}, {}, c.radius, c.density, 0, std::uint32_t(k));
   std::vector<double> t = c.t_particle;
   t.resize(xy.size(), c.t_particle.back());
   enable_heat(p, t, s.materials);
-  for (auto& cap : p.heat_capacity) cap = c.capacity;
+  for (auto& cap : p.heat_capacity)
+    cap = c.capacity;
   PlaneGeometry floor;
   floor.normal = {0, 0, 1};
   return Solver(s, std::move(p), {Wall("plate", floor, 1)});
@@ -110,16 +112,16 @@ inline dem::Solver make_solver(const PlateCase& c) {
 
 /// A whole coupled case, built directly (bypassing the scene reader and resolve_coupling).
 struct Coupled {
-  fem::SubstrateSettings               settings;
-  dem::Solver                          solver;
-  fem::Substrate                       substrate;
-  std::unique_ptr<PlateExchange>       exchange;
-  double                               particle_energy0 = 0; ///< sum C T at the start [J]
+  fem::SubstrateSettings         settings;
+  dem::Solver                    solver;
+  fem::Substrate                 substrate;
+  std::unique_ptr<PlateExchange> exchange;
+  double                         particle_energy0 = 0; ///< sum C T at the start [J]
 
   Coupled(const PlateCase& c, CouplingOptions options)
       : settings(substrate_settings(c)), solver(make_solver(c)),
         substrate(settings, MPI_COMM_WORLD) {
-    exchange = std::make_unique<PlateExchange>(solver, 0, substrate, settings, options);
+    exchange         = std::make_unique<PlateExchange>(solver, 0, substrate, settings, options);
     particle_energy0 = dem::verification::thermal_energy(solver);
   }
   Coupled(const Coupled&)            = delete; // the exchange holds references to the members
@@ -153,20 +155,21 @@ struct Coupled {
 /// the contact law already contains. Insulated sides with the source in the middle are a square
 /// lattice of period W of sources; its surface temperature is
 ///   T(rho) = Q/(k W^2) [ L + sum_{K != 0} e^{i K.rho} tanh(|K| L) / |K| ],  K = 2 pi (p, q) / W,
-/// and with tanh = 1 - (1 - tanh), the lattice sum of 1/|K| is 1/(2 pi rho) + Z/(2 pi W) + O(rho^2),
-/// Z = 4 zeta(1/2) beta(1/2) = -3.900264920 (the square-lattice Epstein zeta at s = 1/2, checked
-/// by Ewald summation). Hence
+/// and with tanh = 1 - (1 - tanh), the lattice sum of 1/|K| is 1/(2 pi rho) + Z/(2 pi W) +
+/// O(rho^2), Z = 4 zeta(1/2) beta(1/2) = -3.900264920 (the square-lattice Epstein zeta at s = 1/2,
+/// checked by Ewald summation). Hence
 ///   k R_box = L/W^2 + Z/(2 pi W) - (1/W^2) sum_{K != 0} (1 - tanh(|K| L)) / |K|,
 /// the last sum converging like e^{-2|K| L}.
 inline double box_resistance(double k, double width, double thickness) {
-  constexpr double kZ = -3.900264920001956;
-  const double     pi = std::numbers::pi;
+  constexpr double kZ   = -3.900264920001956;
+  const double     pi   = std::numbers::pi;
   double           tail = 0;
   for (int p = -60; p <= 60; ++p)
     for (int q = -60; q <= 60; ++q) {
-      if (p == 0 && q == 0) continue;
+      if (p == 0 && q == 0)
+        continue;
       const double kk = 2 * pi * std::hypot(double(p), double(q)) / width;
-      tail += 2 / (std::exp(2 * kk * thickness) + 1) / kk;  // 1 - tanh, without cancellation
+      tail += 2 / (std::exp(2 * kk * thickness) + 1) / kk; // 1 - tanh, without cancellation
     }
   return (thickness / (width * width) + kZ / (2 * pi * width) - tail / (width * width)) / k;
 }

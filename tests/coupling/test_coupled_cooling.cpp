@@ -1,6 +1,6 @@
 // A lumped sphere cooling on a substrate of finite heat capacity, everything insulated
-// (docs/verification.md, "Coupled exchange": lumped bodies in contact with the plate as the second body), through the explicit and the
-// implicit exchange.
+// (docs/verification.md, "Coupled exchange": lumped bodies in contact with the plate as the second
+// body), through the explicit and the implicit exchange.
 //
 // Set-up: a sphere (R = 0.25 mm, C_p = 4e-3 J/K, T_p0 = 500 K, k_p = 16 W/(m K)) held at an
 // overlap with contact radius a = 0.1 um on a 2 x 2 x 0.5 mm plate (k = 160 W/(m K), rho c = 4e6
@@ -61,13 +61,13 @@ using namespace pulvis::coupling::verification;
 namespace {
 
 constexpr double kTp0 = 500, kTs0 = 300;
-constexpr long   kStepsPerTau = 1280;  // DEM steps per tau
+constexpr long   kStepsPerTau = 1280; // DEM steps per tau
 
 PlateCase cooling_case(unsigned n = 4, unsigned nz = 1) {
   PlateCase c;
   c.radius      = 2.5e-4;
-  c.overlap     = 4e-11;  // a = sqrt(R xi) = 0.1 um
-  c.density     = 1e26;   // Hertz period ~ 1e8 s: the overlap moves by < 1e-6 of itself
+  c.overlap     = 4e-11; // a = sqrt(R xi) = 0.1 um
+  c.density     = 1e26;  // Hertz period ~ 1e8 s: the overlap moves by < 1e-6 of itself
   c.k_particle  = 16;
   c.k_plate     = 160;
   c.capacity    = 4e-3;
@@ -90,26 +90,27 @@ struct Lumps {
   /// First-order explicit error T_p(t; D) - T_p(t; D_ref), (c).
   [[nodiscard]] double explicit_error(double t, double d, double d_ref) const {
     const double r = cp / cs, x = t / tau;
-    return -cs / (cp + cs) * (kTp0 - kTs0) * x * std::exp(-x) * (d - d_ref) / (2 * tau) * r / (1 + r);
+    return -cs / (cp + cs) * (kTp0 - kTs0) * x * std::exp(-x) * (d - d_ref) / (2 * tau) * r /
+           (1 + r);
   }
 };
 Lumps lumps(const PlateCase& c) {
   Lumps        l;
   const double a = std::sqrt(c.radius * c.overlap);
-  l.h    = 4 * a * c.k_particle * c.k_plate / (c.k_particle + c.k_plate);
-  l.cp   = c.capacity;
-  l.cs   = c.rho_plate * c.c_plate * c.width * c.width * c.thickness;
-  l.tau  = l.cp * l.cs / (l.h * (l.cp + l.cs));
-  l.t_eq = (l.cp * kTp0 + l.cs * kTs0) / (l.cp + l.cs);
+  l.h            = 4 * a * c.k_particle * c.k_plate / (c.k_particle + c.k_plate);
+  l.cp           = c.capacity;
+  l.cs           = c.rho_plate * c.c_plate * c.width * c.width * c.thickness;
+  l.tau          = l.cp * l.cs / (l.h * (l.cp + l.cs));
+  l.t_eq         = (l.cp * kTp0 + l.cs * kTs0) / (l.cp + l.cs);
   return l;
 }
 
 struct History {
-  std::vector<double> t_p, heat;  // at the sample times
-  double max_imbalance = 0;       // max over windows of |dE_p + dE_s| / (C_p |T_p0 - T_eq|)
-  int    max_iterations = 0;
-  long   unconverged = 0;
-  double t_end = 0, s_min = 0, s_max = 0, t_p_end = 0;
+  std::vector<double> t_p, heat;          // at the sample times
+  double              max_imbalance  = 0; // max over windows of |dE_p + dE_s| / (C_p |T_p0 - T_eq|)
+  int                 max_iterations = 0;
+  long                unconverged    = 0;
+  double              t_end = 0, s_min = 0, s_max = 0, t_p_end = 0;
 };
 
 /// Runs `windows` macro steps of `per_window` DEM steps; samples at the given DEM step counts.
@@ -122,7 +123,7 @@ History run_history(PlateCase c, CouplingOptions o, long per_window, long window
   const double scale = l.cp * std::abs(kTp0 - l.t_eq);
   for (long w = 1; w <= windows; ++w) {
     run.window(per_window);
-    const double e = run.particle_change() + run.substrate.account().stored_change;
+    const double e    = run.particle_change() + run.substrate.account().stored_change;
     out.max_imbalance = std::max(out.max_imbalance, std::abs(e) / scale);
     for (long s : sample_steps)
       if (s == w * per_window) {
@@ -149,9 +150,9 @@ TEST(CoupledCooling, EnergyIsConservedAndTheCommonTemperatureIsReached) {
   const Lumps     l = lumps(c);
   for (auto scheme : {CouplingScheme::explicit_staggered, CouplingScheme::implicit}) {
     CouplingOptions o;
-    o.scheme        = scheme;
-    const long    per = kStepsPerTau / 20;  // D = tau/20, 400 windows: 20 tau
-    const History h   = run_history(c, o, per, 20 * kStepsPerTau / per, {});
+    o.scheme            = scheme;
+    const long    per   = kStepsPerTau / 20; // D = tau/20, 400 windows: 20 tau
+    const History h     = run_history(c, o, per, 20 * kStepsPerTau / per, {});
     const double  bound = std::abs(kTp0 - l.t_eq) * std::exp(-h.t_end / (1.1 * l.tau));
     std::printf("  %s: t = %.2f tau, max energy imbalance %.2e, T_p - T_eq = %.3e K, plate "
                 "[%.3e, %.3e] K (bound %.1e K)\n",
@@ -171,7 +172,7 @@ struct Runs {
 const Runs& runs() {
   static const Runs r = [] {
     CouplingOptions ex, im;
-    im.scheme       = CouplingScheme::implicit;
+    im.scheme         = CouplingScheme::implicit;
     const PlateCase c = cooling_case();
     Runs            out;
     out.ref = run_history(cooling_case(8, 2), ex, kStepsPerTau / 160, 320, kSamples);
@@ -187,17 +188,18 @@ const Runs& runs() {
 }
 
 TEST(CoupledCooling, ExplicitHistoryConvergesAtFirstOrderInTheMacroStep) {
-  const Lumps l = lumps(cooling_case());
-  const Runs& r = runs();
+  const Lumps  l     = lumps(cooling_case());
+  const Runs&  r     = runs();
   const double d_ref = l.tau / 160;
   for (std::size_t k = 0; k < kSamples.size(); ++k) {
     const double t = l.tau * double(kSamples[k]) / kStepsPerTau;
     for (auto [h, div] : {std::pair{&r.e10, 10}, {&r.e20, 20}, {&r.e40, 40}}) {
-      const double d     = l.tau / div;
-      const double err   = h->t_p[k] - r.ref.t_p[k];
-      const double pred  = l.explicit_error(t, d, d_ref);
+      const double d    = l.tau / div;
+      const double err  = h->t_p[k] - r.ref.t_p[k];
+      const double pred = l.explicit_error(t, d, d_ref);
       std::printf("  explicit D = tau/%d, t = %.1f tau: T_p - T_ref = %+.5f K, predicted %+.5f K, "
-                  "ratio %.4f\n", div, t / l.tau, err, pred, err / pred);
+                  "ratio %.4f\n",
+                  div, t / l.tau, err, pred, err / pred);
       EXPECT_NEAR(err / pred, 1.0, 0.6 * d / l.tau + 0.03);
     }
     const double order = std::log2((r.e10.t_p[k] - r.e20.t_p[k]) / (r.e20.t_p[k] - r.e40.t_p[k]));
@@ -217,16 +219,18 @@ TEST(CoupledCooling, ImplicitConvergesAndAgreesWithExplicitToFirstOrder) {
   }
   std::printf("  implicit: at most %d, %d, %d substrate solves per window (D = tau/10, /20, /40)\n",
               r.i10.max_iterations, r.i20.max_iterations, r.i40.max_iterations);
-  const std::size_t k = 1;  // t = tau
-  const double      t = l.tau;
+  const std::size_t k       = 1; // t = tau
+  const double      t       = l.tau;
   double            dt_prev = 0, dq_prev = 0;
-  for (auto [pe, pi, div] : {std::tuple{&r.e10, &r.i10, 10}, {&r.e20, &r.i20, 20}, {&r.e40, &r.i40, 40}}) {
-    const double d  = l.tau / div;
-    const double dt = pi->t_p[k] - pe->t_p[k];
-    const double dq = pe->heat[k] - pi->heat[k];
+  for (auto [pe, pi, div] :
+       {std::tuple{&r.e10, &r.i10, 10}, {&r.e20, &r.i20, 20}, {&r.e40, &r.i40, 40}}) {
+    const double d    = l.tau / div;
+    const double dt   = pi->t_p[k] - pe->t_p[k];
+    const double dq   = pe->heat[k] - pi->heat[k];
     const double pred = -l.explicit_error(t, d, 0);
     std::printf("  D = tau/%d: T_implicit - T_explicit = %+.5f K (first-order bound %.5f K), heat "
-                "difference %+.4e J\n", div, dt, pred, dq);
+                "difference %+.4e J\n",
+                div, dt, pred, dq);
     EXPECT_GT(dt, 0.0);
     EXPECT_LT(dt, 1.15 * pred);
     EXPECT_NEAR(dq, l.cp * dt, 1e-9 * l.cp * std::abs(kTp0 - l.t_eq));
@@ -242,15 +246,15 @@ TEST(CoupledCooling, ImplicitConvergesAndAgreesWithExplicitToFirstOrder) {
   // (f) second order against first order.
   const double e_imp = std::abs(r.i10.t_p[k] - l.exact(t));
   const double e_exp = std::abs(r.e10.t_p[k] - l.exact(t));
-  std::printf("  D = tau/10 against the two-lump solution: implicit %.5f K, explicit %.5f K\n", e_imp,
-              e_exp);
+  std::printf("  D = tau/10 against the two-lump solution: implicit %.5f K, explicit %.5f K\n",
+              e_imp, e_exp);
   EXPECT_LT(e_imp, 0.1 * e_exp);
 }
 
 } // namespace
 
 int main(int argc, char** argv) {
-  pulvis::fem::ParallelSession parallel(argc, argv);  // MPI and PETSc for the substrate
+  pulvis::fem::ParallelSession parallel(argc, argv); // MPI and PETSc for the substrate
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

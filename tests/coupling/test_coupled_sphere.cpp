@@ -1,5 +1,6 @@
 // A sphere resting on the FEM substrate, steady heat flow through the coupled exchange
-// (docs/coupling.md, "The interface": the sub-grid closure; docs/verification.md, "Coupled exchange").
+// (docs/coupling.md, "The interface": the sub-grid closure; docs/verification.md, "Coupled
+// exchange").
 //
 // Set-up: one sphere (R = 1 mm) at a held overlap xi on the centre of the top face of a plate
 // [0, W]^2 x [-L, 0], W = 8 mm, L = 4 mm, k = 16 W/(m K) for sphere, wall material and plate, the
@@ -12,8 +13,8 @@
 // 10-12 windows the flow has converged to < 2e-9 (checked: the last two windows agree to 1e-8).
 //
 // The model's answer, continuum: the contact's constriction on both sides, 1/(4 a k_p) +
-// 1/(4 a k_w) = 1/H (the conductance law of dem/heat/heat.hpp, a = sqrt(R xi)), in series with what the
-// finite plate adds to a half-space, R_box (box_resistance(), a lattice sum; -0.96 K/W here
+// 1/(4 a k_w) = 1/H (the conductance law of dem/heat/heat.hpp, a = sqrt(R xi)), in series with what
+// the finite plate adds to a half-space, R_box (box_resistance(), a lattice sum; -0.96 K/W here
 // against 1/H = 988 K/W):
 //     Q_ref = (T_p - T_0) / (1/H + R_box).
 // The FE plate cannot resolve the contact (h >> a): the exchange deposits the heat at a node and
@@ -52,13 +53,13 @@ constexpr double kTp = 400, kT0 = 300;
 
 PlateCase sphere_case(unsigned n, double overlap = 1e-6, double k_plate = 16) {
   PlateCase c;
-  c.density    = 1e28;   // Hertz spring period ~ 5e8 s: the overlap stays put over 1e4 s
-  c.dem_dt     = 1e3;    // one DEM step per window
+  c.density    = 1e28; // Hertz spring period ~ 5e8 s: the overlap stays put over 1e4 s
+  c.dem_dt     = 1e3;  // one DEM step per window
   c.overlap    = overlap;
   c.k_particle = 16;
   c.k_plate    = k_plate;
   c.cells_xy   = n;
-  c.cells_z    = n / 2;  // cubic cells, h = W/n
+  c.cells_z    = n / 2; // cubic cells, h = W/n
   c.t_particle = {kTp};
   c.t_plate    = kT0;
   return c;
@@ -96,7 +97,7 @@ double plate_point_resistance(const PlateCase& c) {
   fem::Substrate plate(settings, MPI_COMM_WORLD);
   const Vec3     centre{0.5 * c.width, 0.5 * c.width, 0};
   const double   dt = 1e3;
-  for (int k = 0; k < 6; ++k) {  // 1 W; backward Euler steps of 250 diffusion times
+  for (int k = 0; k < 6; ++k) { // 1 W; backward Euler steps of 250 diffusion times
     plate.deposit({centre}, {dt});
     plate.advance(dt);
   }
@@ -137,8 +138,9 @@ TEST(CoupledSphere, SteadyFlowApproachesSeriesResistanceAsAOverH) {
   EXPECT_NEAR(k16 / k8, 1.0, 0.02);
   const double slope_coarse = std::log(c8.x / c4.x) / std::log(c8.h / c4.h);
   const double slope_fine   = std::log(c16.x / c8.x) / std::log(c16.h / c8.h);
-  std::printf("  log-log slope of the excess against h: %.4f (h = W/4 -> W/8), %.4f (W/8 -> W/16)\n",
-              slope_coarse, slope_fine);
+  std::printf(
+      "  log-log slope of the excess against h: %.4f (h = W/4 -> W/8), %.4f (W/8 -> W/16)\n",
+      slope_coarse, slope_fine);
   EXPECT_NEAR(slope_coarse, -1.0, 0.02);
   EXPECT_NEAR(slope_fine, -1.0, 0.02);
   // (4) Small when a/h is small; the constant is O(1).
@@ -148,15 +150,16 @@ TEST(CoupledSphere, SteadyFlowApproachesSeriesResistanceAsAOverH) {
   EXPECT_LT(k16, 3.0);
   // (3) At fixed h the excess is proportional to a: overlap x4 = a x2.
   const Closure c8a = closure(8, 4e-6, 12);
-  std::printf("  a doubled at h = W/8: excess ratio %.5f (a ratio %.5f)\n", c8a.x / c8.x, c8a.a / c8.a);
+  std::printf("  a doubled at h = W/8: excess ratio %.5f (a ratio %.5f)\n", c8a.x / c8.x,
+              c8a.a / c8.a);
   EXPECT_NEAR(c8a.a / c8.a, 2.0, 1e-6);
   EXPECT_NEAR(c8a.x / c8.x, 2.0, 0.02);
 }
 
 TEST(CoupledSphere, VeryConductiveSubstrateIsAnIsothermalWall) {
   // k_s = 1e4 k_p: the plate is a heat sink at T_0 up to 1e-5 of the contact resistance.
-  const PlateCase c = sphere_case(4, 1e-6, 1.6e5);
-  const Steady    s = run_steady(c, 12);
+  const PlateCase c     = sphere_case(4, 1e-6, 1.6e5);
+  const Steady    s     = run_steady(c, 12);
   const double    h_iso = 4 * s.a * c.k_particle * c.k_plate / (c.k_particle + c.k_plate);
   std::printf("  k_s/k_p = 1e4: Q / (H (T_p - T_0)) = %.8f\n", s.q / (h_iso * (kTp - kT0)));
   EXPECT_NEAR(s.q / (h_iso * (kTp - kT0)), 1.0, 0.01);
@@ -167,7 +170,7 @@ TEST(CoupledSphere, VeryConductiveSubstrateIsAnIsothermalWall) {
 } // namespace
 
 int main(int argc, char** argv) {
-  pulvis::fem::ParallelSession parallel(argc, argv);  // MPI and PETSc for the substrate
+  pulvis::fem::ParallelSession parallel(argc, argv); // MPI and PETSc for the substrate
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -1,4 +1,5 @@
-// Stability of the powder-substrate exchange (docs/coupling.md, "Stability"; coupling/stability.hpp).
+// Stability of the powder-substrate exchange (docs/coupling.md, "Stability";
+// coupling/stability.hpp).
 //
 // (1) slab_admittance, the substrate side Y_N of the Dirichlet-Neumann factor, against the exact
 //     admittance of the semi-infinite P1 chain (backward Euler, cells h, s = rho c h^2/(k dt)):
@@ -6,11 +7,12 @@
 //       consistent mass:  Y = (2 A + B) + (A - B) lambda, A = rho c h/(6 dt), B = k/h, lambda the
 //                         root of modulus < 1 of lambda + 1/lambda = 2 (2 A + B)/(B - A),
 //     to 1e-9 (a Thomas sweep over 1000 cells: round-off; the slab is 158 decay lengths deep), and
-//     the limits of docs/coupling.md, "Stability" with the tolerances of the next term of the expansions:
-//     resolved (s -> 0) e/sqrt(dt), relative s/8 (lumped) and s/24 (consistent); under-resolved
-//     (s -> inf) rho c h/(2 dt) (lumped, 2/s) and rho c h/(2 sqrt(3) dt) (consistent, 6/s); steady
-//     with the far end held k/L (P1 is exact for linear profiles; the mass term is 1e-11);
-//     insulated at large dt rho c L/dt tanh(mL)/(mL) (to the next term of the series).
+//     the limits of docs/coupling.md, "Stability" with the tolerances of the next term of the
+//     expansions: resolved (s -> 0) e/sqrt(dt), relative s/8 (lumped) and s/24 (consistent);
+//     under-resolved (s -> inf) rho c h/(2 dt) (lumped, 2/s) and rho c h/(2 sqrt(3) dt)
+//     (consistent, 6/s); steady with the far end held k/L (P1 is exact for linear profiles; the
+//     mass term is 1e-11); insulated at large dt rho c L/dt tanh(mL)/(mL) (to the next term of the
+//     series).
 // (2) The scene estimate: a powder of k = 20 W/(m K) on a substrate of rho = 1, c = 1000,
 //     k = 2 (macro step 1e-3 s; the contacts conduct with the substrate's k) has the factor
 //     Y_D/Y_N >= 1 (2.48), and coupling::load_scene refuses it for the explicit scheme with
@@ -81,11 +83,14 @@ TEST(CoupledStability, SlabAdmittanceMatchesItsClosedForms) {
   const double e = std::sqrt(k * rho_c);
   for (double dt : {1e-9, 1e-7, 1e-5, 1e-3}) {
     for (bool held : {true, false}) {
-      EXPECT_NEAR(slab_admittance(k, rho_c, h, deep, dt, 1.0, true, held) / chain_lumped(k, rho_c, h, dt),
-                  1.0, 1e-9) << "lumped, dt = " << dt;
+      EXPECT_NEAR(slab_admittance(k, rho_c, h, deep, dt, 1.0, true, held) /
+                      chain_lumped(k, rho_c, h, dt),
+                  1.0, 1e-9)
+          << "lumped, dt = " << dt;
       EXPECT_NEAR(slab_admittance(k, rho_c, h, deep, dt, 1.0, false, held) /
                       chain_consistent(k, rho_c, h, dt),
-                  1.0, 1e-9) << "consistent, dt = " << dt;
+                  1.0, 1e-9)
+          << "consistent, dt = " << dt;
     }
   }
   // Resolved transient, s = 0.025: the effusivity limit.
@@ -110,7 +115,8 @@ TEST(CoupledStability, SlabAdmittanceMatchesItsClosedForms) {
   {
     const double thickness = 5e-3;
     for (bool lumped : {true, false})
-      EXPECT_NEAR(slab_admittance(k, rho_c, h, thickness, 1e12, 1.0, lumped, true) / (k / thickness),
+      EXPECT_NEAR(slab_admittance(k, rho_c, h, thickness, 1e12, 1.0, lumped, true) /
+                      (k / thickness),
                   1.0, 1e-9);
   }
   // Large dt, insulated: the whole slab's capacity, rho c L/dt, times tanh(mL)/(mL) =
@@ -167,10 +173,9 @@ time: {end: 0.02}
   return file;
 }
 
-const std::vector<std::string> kFluffy{"materials.powder.thermal_conductivity=20",
-                                       "substrate.materials.base.conductivity=2",
-                                       "substrate.materials.base.density=1",
-                                       "substrate.materials.base.heat_capacity=1000"};
+const std::vector<std::string> kFluffy{
+    "materials.powder.thermal_conductivity=20", "substrate.materials.base.conductivity=2",
+    "substrate.materials.base.density=1", "substrate.materials.base.heat_capacity=1000"};
 
 /// The reported numbers follow their definitions.
 void check_definitions(const Scene& scene) {
@@ -179,7 +184,8 @@ void check_definitions(const Scene& scene) {
   const auto&  pm   = scene.dem.settings.materials.at(0);
   const auto&  base = scene.substrate->materials.at(0);
   EXPECT_NEAR(r, 20e-6, 1e-12);
-  EXPECT_NEAR(s.contacts_per_area, 0.9069 / (std::numbers::pi * r * r), 1e-12 * s.contacts_per_area);
+  EXPECT_NEAR(s.contacts_per_area, 0.9069 / (std::numbers::pi * r * r),
+              1e-12 * s.contacts_per_area);
   const double cap = pm.density * 4.0 / 3.0 * std::numbers::pi * r * r * r * pm.heat_capacity;
   EXPECT_NEAR(s.particle_capacity, cap, 1e-12 * cap);
   EXPECT_NEAR(s.powder_admittance,
@@ -187,12 +193,13 @@ void check_definitions(const Scene& scene) {
               1e-12 * s.powder_admittance);
   const double top_h = fem::substrate_info(*scene.substrate).top_mesh_size;
   EXPECT_NEAR(top_h, 0.1e-3, 1e-12);
-  const double yn = slab_admittance(base.conductivity, base.volumetric_heat_capacity(), top_h, 0.5e-3,
-                                    scene.macro_step, 1.0, false, true);
+  const double yn = slab_admittance(base.conductivity, base.volumetric_heat_capacity(), top_h,
+                                    0.5e-3, scene.macro_step, 1.0, false, true);
   EXPECT_NEAR(s.substrate_admittance, yn, 1e-12 * yn);
   EXPECT_NEAR(s.factor() * s.reversed_factor(), 1.0, 1e-14);
   EXPECT_NEAR(s.optimal_relaxation(), 1 / (1 + s.factor()), 1e-15);
-  const auto again = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, top_h, scene.macro_step);
+  const auto again =
+      exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, top_h, scene.macro_step);
   EXPECT_EQ(again.factor(), s.factor());
 }
 
@@ -219,7 +226,7 @@ TEST(CoupledStability, EstimateFlagsTheFluffySubstrateAndTheSceneIsRefused) {
     EXPECT_NE(what.find("coupling.macro_step"), std::string::npos) << what;
   }
   // ... and accepted for the implicit one, with the same estimate.
-  auto        overrides = kFluffy;
+  auto overrides = kFluffy;
   overrides.push_back("coupling.scheme=implicit");
   const Scene fluffy = load_scene(file, overrides, false);
   check_definitions(fluffy);
@@ -236,17 +243,18 @@ TEST(CoupledStability, EstimateFlagsTheFluffySubstrateAndTheSceneIsRefused) {
 TEST(CoupledStability, ExplicitStableCaseKeepsTheMaximumPrincipleFor1e4Windows) {
   PlateCase c;
   c.radius     = 2.5e-4;
-  c.overlap    = 1.6e-8;   // a = 2 um, H = 6.4e-5 W/K
-  c.capacity   = 2.6e-4;   // steel sphere: C/H = 4 s
+  c.overlap    = 1.6e-8; // a = 2 um, H = 6.4e-5 W/K
+  c.capacity   = 2.6e-4; // steel sphere: C/H = 4 s
   c.t_particle = {300, 320, 340, 360};
-  c.centres_xy = {{0.5e-3, 0.5e-3, 0}, {1.5e-3, 0.5e-3, 0}, {0.5e-3, 1.5e-3, 0}, {1.5e-3, 1.5e-3, 0}};
-  c.width      = 2e-3;
-  c.thickness  = 1e-3;
-  c.cells_xy   = 2;
-  c.cells_z    = 1;        // cubic cells of 1 mm
-  c.t_plate    = 450;      // and the bottom held there: the heater
-  c.lumped     = true;
-  c.dem_dt     = 1e-3;     // 2 DEM steps per window: 10^4 windows = 20 s = 5 C/H
+  c.centres_xy = {
+      {0.5e-3, 0.5e-3, 0}, {1.5e-3, 0.5e-3, 0}, {0.5e-3, 1.5e-3, 0}, {1.5e-3, 1.5e-3, 0}};
+  c.width     = 2e-3;
+  c.thickness = 1e-3;
+  c.cells_xy  = 2;
+  c.cells_z   = 1;   // cubic cells of 1 mm
+  c.t_plate   = 450; // and the bottom held there: the heater
+  c.lumped    = true;
+  c.dem_dt    = 1e-3; // 2 DEM steps per window: 10^4 windows = 20 s = 5 C/H
   Coupled      run(c, {});
   const double lo = 300 - 1e-9, hi = 450 + 1e-9;
   double       t_min = INFINITY, t_max = -INFINITY, worst = 0;
@@ -261,11 +269,13 @@ TEST(CoupledStability, ExplicitStableCaseKeepsTheMaximumPrincipleFor1e4Windows) 
     }
     t_min = std::min(t_min, wmin);
     t_max = std::max(t_max, wmax);
-    if (!(wmin >= lo && wmax <= hi)) ++bad;
+    if (!(wmin >= lo && wmax <= hi))
+      ++bad;
     const auto   acc      = run.substrate.account();
     const double turnover = std::abs(acc.heat_in.dirichlet) + run.solver.heat_ledger().turnover;
-    worst = std::max(worst, std::abs(run.particle_change() + acc.stored_change - acc.heat_in.dirichlet) /
-                                turnover);
+    worst                 = std::max(worst,
+                                     std::abs(run.particle_change() + acc.stored_change - acc.heat_in.dirichlet) /
+                                         turnover);
   }
   std::printf("  10^4 windows: temperatures within [%.6f, %.9f] K, worst ledger imbalance %.2e, "
               "final particles %.3f %.3f %.3f %.3f K\n",
@@ -275,7 +285,8 @@ TEST(CoupledStability, ExplicitStableCaseKeepsTheMaximumPrincipleFor1e4Windows) 
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(run.exchange->windows(), 10000);
   EXPECT_EQ(run.exchange->solves(), 10000);
-  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_GT(run.t_particle(k), 440.0) << "heated by the plate";
+  for (std::uint32_t k = 0; k < 4; ++k)
+    EXPECT_GT(run.t_particle(k), 440.0) << "heated by the plate";
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -283,24 +294,27 @@ TEST(CoupledStability, ExplicitStableCaseKeepsTheMaximumPrincipleFor1e4Windows) 
 
 PlateCase sphere_on(bool fluffy, double t_p, double t_s, bool held) {
   PlateCase c;
-  c.radius      = 50e-6;
-  c.overlap     = 3.125e-6;  // a = 12.5 um
-  c.density     = 1e20;
-  c.k_particle  = 20;
-  c.capacity    = 1000 * 1200 * 4.0 / 3.0 * std::numbers::pi * std::pow(c.radius, 3);
-  c.t_particle  = {t_p};
-  c.width       = 0.6e-3;
-  c.thickness   = 0.5e-3;
-  c.cells_xy    = 6;
-  c.cells_z     = 5;         // cubic cells of 0.1 mm
-  for (int j = 0; j < 6; ++j)  // a dense monolayer: one sphere over the centre of every cell
-    for (int i = 0; i < 6; ++i) c.centres_xy.push_back({(i + 0.5) * 1e-4, (j + 0.5) * 1e-4, 0});
+  c.radius     = 50e-6;
+  c.overlap    = 3.125e-6; // a = 12.5 um
+  c.density    = 1e20;
+  c.k_particle = 20;
+  c.capacity   = 1000 * 1200 * 4.0 / 3.0 * std::numbers::pi * std::pow(c.radius, 3);
+  c.t_particle = {t_p};
+  c.width      = 0.6e-3;
+  c.thickness  = 0.5e-3;
+  c.cells_xy   = 6;
+  c.cells_z    = 5;           // cubic cells of 0.1 mm
+  for (int j = 0; j < 6; ++j) // a dense monolayer: one sphere over the centre of every cell
+    for (int i = 0; i < 6; ++i)
+      c.centres_xy.push_back({(i + 0.5) * 1e-4, (j + 0.5) * 1e-4, 0});
   c.t_plate     = t_s;
   c.bottom_held = held;
   c.lumped      = true;
-  c.dem_dt      = 1e-4;      // 10 DEM steps per 1e-3 s window
-  if (fluffy) c.k_plate = 2, c.rho_plate = 1, c.c_plate = 1000;
-  else        c.k_plate = 16, c.rho_plate = 8000, c.c_plate = 500;
+  c.dem_dt      = 1e-4; // 10 DEM steps per 1e-3 s window
+  if (fluffy)
+    c.k_plate = 2, c.rho_plate = 1, c.c_plate = 1000;
+  else
+    c.k_plate = 16, c.rho_plate = 8000, c.c_plate = 500;
   return c;
 }
 constexpr long kPerWindow = 10;
@@ -314,24 +328,27 @@ double single_contact_factor(const PlateCase& c) {
   fem::Substrate    plate(settings, MPI_COMM_WORLD);
   const std::size_t n = c.centres_xy.size();
   std::vector<Vec3> points;
-  for (const auto& xy : c.centres_xy) points.push_back({xy.x, xy.y, 0});
+  for (const auto& xy : c.centres_xy)
+    points.push_back({xy.x, xy.y, 0});
   plate.deposit(points, std::vector<double>(n, 1.0 / double(n)));
   plate.advance(double(kPerWindow) * c.dem_dt);
   double response = 0;
-  for (double t : plate.temperature_at(points)) response += (t - c.t_plate) / double(n);
+  for (double t : plate.temperature_at(points))
+    response += (t - c.t_plate) / double(n);
   const double a = std::sqrt(c.radius * c.overlap);
   const double h = 4 * a * c.k_particle * c.k_plate / (c.k_particle + c.k_plate);
-  return double(n) * c.capacity * (1 - std::pow(1 - c.dem_dt * h / c.capacity, double(kPerWindow))) * response;
+  return double(n) * c.capacity *
+         (1 - std::pow(1 - c.dem_dt * h / c.capacity, double(kPerWindow))) * response;
 }
 
 TEST(CoupledStability, ExplicitUnstableCaseGrowsAnOscillationAndTheStableOneDecays) {
   for (bool fluffy : {true, false}) {
-    const PlateCase c   = sphere_on(fluffy, 400, 400.01, true);
-    const double    rho = single_contact_factor(c);
-    Coupled         run(c, {});
-    const double    x = c.centres_xy[0].x;  // under sphere 0
+    const PlateCase     c   = sphere_on(fluffy, 400, 400.01, true);
+    const double        rho = single_contact_factor(c);
+    Coupled             run(c, {});
+    const double        x = c.centres_xy[0].x; // under sphere 0
     std::vector<double> d{run.t_plate_at(x, x) - run.t_particle()};
-    bool stopped = false;
+    bool                stopped = false;
     for (int w = 1; w <= 40 && !stopped; ++w) {
       try {
         run.window(kPerWindow);
@@ -341,14 +358,17 @@ TEST(CoupledStability, ExplicitUnstableCaseGrowsAnOscillationAndTheStableOneDeca
         stopped = true;
       }
     }
-    std::printf("  %s: rho_1 = %.4f; T_plate - T_particle over the windows:", fluffy ? "fluffy" : "steel", rho);
-    for (std::size_t k = 0; k < std::min<std::size_t>(d.size(), 8); ++k) std::printf(" %+.3e", d[k]);
+    std::printf("  %s: rho_1 = %.4f; T_plate - T_particle over the windows:",
+                fluffy ? "fluffy" : "steel", rho);
+    for (std::size_t k = 0; k < std::min<std::size_t>(d.size(), 8); ++k)
+      std::printf(" %+.3e", d[k]);
     std::printf("\n");
     if (fluffy) {
       EXPECT_GT(rho, 1.0);
       EXPECT_TRUE(stopped) << "the exchange detects the blow-up";
       ASSERT_GE(d.size(), 5u);
-      for (std::size_t k = 1; k < d.size(); ++k) EXPECT_LT(d[k] * d[k - 1], 0.0) << "alternates, window " << k;
+      for (std::size_t k = 1; k < d.size(); ++k)
+        EXPECT_LT(d[k] * d[k - 1], 0.0) << "alternates, window " << k;
       // The first windows mix in the plate's faster modes; from the fifth on the uniform mode
       // dominates and grows by rho_1 per window.
       for (std::size_t k = 5; k < d.size(); ++k)
@@ -368,7 +388,8 @@ TEST(CoupledStability, ExplicitUnstableCaseGrowsAnOscillationAndTheStableOneDeca
 }
 
 TEST(CoupledStability, ImplicitConvergesOnTheUnstableCaseAndConservesEnergy) {
-  const PlateCase c     = sphere_on(true, 300, 400, false);  // insulated: both models' energy is constant
+  const PlateCase c =
+      sphere_on(true, 300, 400, false); // insulated: both models' energy is constant
   const double    rho   = single_contact_factor(c);
   const double    c_s   = c.rho_plate * c.c_plate * c.width * c.width * c.thickness;
   const double    scale = c_s * 100;
@@ -383,16 +404,18 @@ TEST(CoupledStability, ImplicitConvergesOnTheUnstableCaseAndConservesEnergy) {
     const WindowReport rep = run.window(kPerWindow);
     EXPECT_TRUE(rep.converged) << "window " << w << ": residual " << rep.residual;
     iterations += rep.iterations;
-    worst = std::max(worst, std::abs(run.particle_change() + run.substrate.account().stored_change) / scale);
+    worst = std::max(
+        worst, std::abs(run.particle_change() + run.substrate.account().stored_change) / scale);
     const double d = run.t_plate_at(x, x) - run.t_particle();
-    if (w == 1) d_first = d, s_min_first = run.substrate.min_temperature();
+    if (w == 1)
+      d_first = d, s_min_first = run.substrate.min_temperature();
     d_last = d;
   }
-  std::printf("  implicit, aitken: %ld substrate solves in 20 windows (at most %d per window; rho_1 = "
-              "%.2f), energy imbalance %.2e of C_s x 100 K, T_plate - T_particle %+.3f K (window 1) "
-              "-> %+.3f K (window 20); lowest plate temperature after window 1: %.2f K\n",
-              iterations, run.exchange->max_iterations_used(), rho, worst, d_first, d_last,
-              s_min_first);
+  std::printf(
+      "  implicit, aitken: %ld substrate solves in 20 windows (at most %d per window; rho_1 = "
+      "%.2f), energy imbalance %.2e of C_s x 100 K, T_plate - T_particle %+.3f K (window 1) "
+      "-> %+.3f K (window 20); lowest plate temperature after window 1: %.2f K\n",
+      iterations, run.exchange->max_iterations_used(), rho, worst, d_first, d_last, s_min_first);
   EXPECT_EQ(run.exchange->unconverged(), 0);
   EXPECT_LE(run.exchange->max_iterations_used(), o.max_iterations);
   EXPECT_LT(worst, 1e-10);
@@ -409,7 +432,8 @@ TEST(CoupledStability, ImplicitConvergesOnTheUnstableCaseAndConservesEnergy) {
   Coupled explicit_run(c, {});
   EXPECT_THROW(
       {
-        for (int w = 0; w < 40; ++w) explicit_run.window(kPerWindow);
+        for (int w = 0; w < 40; ++w)
+          explicit_run.window(kPerWindow);
       },
       RunError);
 }
@@ -417,7 +441,7 @@ TEST(CoupledStability, ImplicitConvergesOnTheUnstableCaseAndConservesEnergy) {
 } // namespace
 
 int main(int argc, char** argv) {
-  pulvis::fem::ParallelSession parallel(argc, argv);  // MPI and PETSc for the substrate
+  pulvis::fem::ParallelSession parallel(argc, argv); // MPI and PETSc for the substrate
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -2,8 +2,8 @@
 // manufactured solutions with fitted spatial (Q1, Q2) and temporal (backward Euler,
 // Crank–Nicolson) rates, a half-space with a surface temperature step and with a constant surface
 // flux, two materials brought into contact, and a radiation-cooled slab against a fine 1D
-// finite-difference reference. Formulas: docs/verification.md, "Substrate" (Carslaw & Jaeger, Conduction of Heat in
-// Solids, 2nd ed., §2.4–2.5 and §2.9 for the two half-spaces).
+// finite-difference reference. Formulas: docs/verification.md, "Substrate" (Carslaw & Jaeger,
+// Conduction of Heat in Solids, 2nd ed., §2.4–2.5 and §2.9 for the two half-spaces).
 
 #include "fem/heat_solver.hpp"
 
@@ -155,7 +155,8 @@ TEST(HeatSolverMms, TemporalRatesBackwardEulerAndCrankNicolson) {
   }
 }
 
-// Plate steel (docs/verification.md, "Substrate"): k = 16, ρ = 8000, c = 500, α = 4e-6 m²/s, e = 8000.
+// Plate steel (docs/verification.md, "Substrate"): k = 16, ρ = 8000, c = 500, α = 4e-6 m²/s, e =
+// 8000.
 const Material kSteel = material("steel", 16.0, 8000.0, 500.0);
 
 TEST(HeatSolverHalfSpace, StepInSurfaceTemperature) {
@@ -186,7 +187,8 @@ TEST(HeatSolverHalfSpace, StepInSurfaceTemperature) {
     const double exact = t_s + (t_i - t_s) * std::erf(x / (2 * std::sqrt(alpha * t_end)));
     EXPECT_NEAR(temps[i], exact, 0.01 * (t_s - t_i)) << "x = " << x;
   }
-  // Closed form (Carslaw & Jaeger, semi-infinite solid, surface step): erf = 0.1769 at 20 µm, t = 1e-3 s.
+  // Closed form (Carslaw & Jaeger, semi-infinite solid, surface step): erf = 0.1769 at 20 µm, t =
+  // 1e-3 s.
   EXPECT_NEAR((temps[1] - t_s) / (t_i - t_s), 0.1769, 0.0018);
   EXPECT_LT(std::abs(account.imbalance), 1e-8 * std::abs(account.stored_change));
 }
@@ -201,7 +203,8 @@ TEST(HeatSolverHalfSpace, ConstantSurfaceFlux) {
   s.boundaries = {top};
   HeatSolver<2> solver(s, MPI_COMM_WORLD);
   const double  e = kSteel.effusivity();
-  // Surface rise 2 q √(t/π)/e: 0.1410 K at 1e-4 s and 0.4460 K at 1e-3 s (Carslaw & Jaeger, constant surface flux).
+  // Surface rise 2 q √(t/π)/e: 0.1410 K at 1e-4 s and 0.4460 K at 1e-3 s (Carslaw & Jaeger,
+  // constant surface flux).
   for (double t_check : {1e-4, 1e-3}) {
     while (solver.time() < t_check * (1 - 1e-9))
       solver.advance(dt);

@@ -17,7 +17,8 @@ using namespace pulvis;
 TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
   const auto out = std::filesystem::temp_directory_path() / "pulvis_coupled";
   // On 2 ranks (regression_coupled_np2) rank 0 clears the folder before anyone writes.
-  if (fem::ParallelSession::this_rank() == 0) std::filesystem::remove_all(out);
+  if (fem::ParallelSession::this_rank() == 0)
+    std::filesystem::remove_all(out);
   MPI_Barrier(MPI_COMM_WORLD);
   auto scene = coupling::load_scene("tests/scenes/coupled_settle.yaml", {}, true);
   ASSERT_TRUE(scene.has_particles && scene.has_substrate);
@@ -31,13 +32,17 @@ TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
   std::getline(in, line);
   std::vector<std::string> h;
   std::stringstream        hs(line);
-  for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
-  auto col = [&](const std::string& n) { return std::size_t(std::find(h.begin(), h.end(), n) - h.begin()); };
+  for (std::string c; std::getline(hs, c, ',');)
+    h.push_back(c);
+  auto col = [&](const std::string& n) {
+    return std::size_t(std::find(h.begin(), h.end(), n) - h.begin());
+  };
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::stringstream   ss(line);
     std::vector<double> r;
-    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::stod(c));
+    for (std::string c; std::getline(ss, c, ',');)
+      r.push_back(std::stod(c));
     rows.push_back(r);
   }
   ASSERT_GT(rows.size(), 5u);
@@ -54,7 +59,7 @@ TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
 }
 
 int main(int argc, char** argv) {
-  pulvis::fem::ParallelSession parallel(argc, argv);  // MPI and PETSc for the substrate
+  pulvis::fem::ParallelSession parallel(argc, argv); // MPI and PETSc for the substrate
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

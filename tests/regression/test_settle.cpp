@@ -15,17 +15,20 @@
 using namespace pulvis;
 
 namespace {
-std::vector<std::vector<double>> read_csv(const std::filesystem::path& p, std::vector<std::string>& header) {
+std::vector<std::vector<double>> read_csv(const std::filesystem::path& p,
+                                          std::vector<std::string>&    header) {
   std::ifstream in(p);
   std::string   line;
   std::getline(in, line);
   std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) header.push_back(c);
+  for (std::string c; std::getline(hs, c, ',');)
+    header.push_back(c);
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     std::stringstream   ss(line);
     std::vector<double> r;
-    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::stod(c));
+    for (std::string c; std::getline(ss, c, ',');)
+      r.push_back(std::stod(c));
     rows.push_back(r);
   }
   return rows;
@@ -37,17 +40,20 @@ TEST(Regression, SettledBedCarriesItsWeight) {
   std::filesystem::remove_all(out);
   auto scene = coupling::load_scene("tests/scenes/settle_box.yaml", {}, true);
   // Weight of what was inserted.
-  double weight = 0;
-  const auto& p = scene.dem.particles;
-  for (std::size_t i = 0; i < p.n_local; ++i) weight += p.mass(i) * 9.81;
+  double      weight = 0;
+  const auto& p      = scene.dem.particles;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    weight += p.mass(i) * 9.81;
   coupling::RunOptions opt;
   opt.out_dir = out;
   coupling::run_scene(scene, opt);
 
   std::vector<std::string> h;
-  const auto rows = read_csv(out / "series.csv", h);
+  const auto               rows = read_csv(out / "series.csv", h);
   ASSERT_GT(rows.size(), 10u);
-  auto col = [&](const std::string& n) { return std::size_t(std::find(h.begin(), h.end(), n) - h.begin()); };
+  auto col = [&](const std::string& n) {
+    return std::size_t(std::find(h.begin(), h.end(), n) - h.begin());
+  };
   const auto& last = rows.back();
   EXPECT_EQ(last[col("particles")], 300);
   EXPECT_EQ(last[col("removed")], 0);
@@ -55,6 +61,7 @@ TEST(Regression, SettledBedCarriesItsWeight) {
   // gravity; the residual is the still-decaying motion, below 1 %.
   EXPECT_NEAR(-last[col("plate_fz")], weight, 0.01 * weight);
   EXPECT_NEAR(last[col("plate_fx")], 0.0, 0.01 * weight);
-  for (const char* f : {"summary.json", "particles.pvd", "wall_plate.pvd", "open_in_paraview.py", "final_particles.csv"})
+  for (const char* f : {"summary.json", "particles.pvd", "wall_plate.pvd", "open_in_paraview.py",
+                        "final_particles.csv"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
 }

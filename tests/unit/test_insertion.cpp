@@ -21,7 +21,8 @@ namespace {
 std::vector<double> draw(const DiameterSampler& s, int n, std::uint64_t seed = 3) {
   std::mt19937_64     rng(seed);
   std::vector<double> d(n);
-  for (auto& x : d) x = s.sample(rng);
+  for (auto& x : d)
+    x = s.sample(rng);
   return d;
 }
 double quantile(std::vector<double> d, double q) {
@@ -32,9 +33,9 @@ double quantile(std::vector<double> d, double q) {
 
 TEST(SizeDistribution, LognormalMedianAndSpread) {
   SizeDistribution s;
-  s.kind   = SizeDistribution::Kind::lognormal;
-  s.median = 50e-6;
-  s.sigma  = 0.3;
+  s.kind       = SizeDistribution::Kind::lognormal;
+  s.median     = 50e-6;
+  s.sigma      = 0.3;
   const auto d = draw(DiameterSampler(s), 40000);
   // Standard error of a sample median of ln d: 1.2533 sigma / sqrt(n) = 0.0019; allow 4 of them.
   EXPECT_NEAR(std::log(quantile(d, 0.5) / 50e-6), 0.0, 0.008);
@@ -66,16 +67,18 @@ TEST(SizeDistribution, VolumeTableReproducesItsVolumeFractions) {
   SizeDistribution s;
   s.kind = SizeDistribution::Kind::table;
   read_size_table(path.string(), s, true);
-  const auto d = draw(DiameterSampler(s), 200000);
+  const auto d     = draw(DiameterSampler(s), 200000);
   double     below = 0, total = 0;
   for (double x : d) {
     const double v = x * x * x;
     total += v;
-    if (x < 40e-6) below += v;
+    if (x < 40e-6)
+      below += v;
   }
   EXPECT_NEAR(below / total, 0.5, 0.01);
   // By number most particles are small: the number fraction below 40 um is far above 0.5.
-  const double n_below = double(std::count_if(d.begin(), d.end(), [](double x) { return x < 40e-6; }));
+  const double n_below =
+      double(std::count_if(d.begin(), d.end(), [](double x) { return x < 40e-6; }));
   EXPECT_GT(n_below / double(d.size()), 0.8);
 }
 
@@ -105,7 +108,7 @@ TEST(Insertion, BulkVolumeWithoutOverlapsAcrossPeriodicFaces) {
   fill.lower       = {0, 0, 0};
   fill.upper       = {0.5e-3, 0.5e-3, 1.5e-3};
   fill.density     = 1000;
-  fill.bulk_volume = 0.08e-9;  // solid fraction ~0.21
+  fill.bulk_volume = 0.08e-9; // solid fraction ~0.21
   std::vector<Wall> walls;
   walls.emplace_back("floor", PlaneGeometry{{0, 0, 0}, {0, 0, 1}, {}, {}, {}}, 0);
   ParticleStore p;
@@ -120,7 +123,7 @@ TEST(Insertion, BulkVolumeWithoutOverlapsAcrossPeriodicFaces) {
     EXPECT_GE(p.x[i].z - p.radius[i], 0.0);
     for (std::size_t j = i + 1; j < p.n_local; ++j) {
       Vec3 d = p.x[i] - p.x[j];
-      d.x -= L * std::round(d.x / L);  // nearest periodic image
+      d.x -= L * std::round(d.x / L); // nearest periodic image
       d.y -= L * std::round(d.y / L);
       EXPECT_GE(norm(d), p.radius[i] + p.radius[j]) << i << " " << j;
     }
@@ -137,7 +140,7 @@ TEST(Insertion, TooMuchForTheRegionIsAnInputError) {
   fill.lower    = {0, 0, 0};
   fill.upper    = {1e-3, 1e-3, 1e-3};
   fill.density  = 1000;
-  fill.count    = 1000;  // solid fraction 0.52: beyond random insertion
+  fill.count    = 1000; // solid fraction 0.52: beyond random insertion
   fill.attempts = 200;
   ParticleStore p;
   std::uint32_t next = 0;

@@ -29,20 +29,25 @@ TEST(Packing, SimpleCubicMonolayer) {
   ParticleStore p;
   std::uint32_t id = 0;
   for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) p.add({(i + 0.5) * a, (j + 0.5) * a, r}, {}, r, 1000, 0, id++);
+    for (int i = 0; i < nx; ++i)
+      p.add({(i + 0.5) * a, (j + 0.5) * a, r}, {}, r, 1000, 0, id++);
   const double width = ny * a;
   const auto   full  = packing_profile(p, 0, nx * a, 8, 0, 2 * r, width);
   ASSERT_EQ(full.density.size(), 8u);
-  for (double d : full.density) EXPECT_NEAR(d, pi / 6, 1e-12);
+  for (double d : full.density)
+    EXPECT_NEAR(d, pi / 6, 1e-12);
   EXPECT_NEAR(full.mean, pi / 6, 1e-12);
   EXPECT_NEAR(full.x.front(), 0.5 * nx * a / 8, 1e-15);
   const auto half = packing_profile(p, 0, nx * a, 4, r, r, width);
-  for (double d : half.density) EXPECT_NEAR(d, pi / 6, 1e-12);
-  const double h    = 0.5 * r;  // slab [3r/2, 2r + ...]: the top caps of height r/2 only
+  for (double d : half.density)
+    EXPECT_NEAR(d, pi / 6, 1e-12);
+  const double h    = 0.5 * r; // slab [3r/2, 2r + ...]: the top caps of height r/2 only
   const auto   caps = packing_profile(p, 0, nx * a, 5, 2 * r - h, 4 * r, width);
   const double cap  = pi * h * h * (3 * r - h) / 3;
-  for (double d : caps.density) EXPECT_NEAR(d, cap / (a * a * 4 * r), 1e-12);
+  for (double d : caps.density)
+    EXPECT_NEAR(d, cap / (a * a * 4 * r), 1e-12);
   // Spheres outside [x0, x1) are not counted.
   const auto part = packing_profile(p, 0, 10 * a, 10, 0, 2 * r, width);
-  for (double d : part.density) EXPECT_NEAR(d, pi / 6, 1e-12);
+  for (double d : part.density)
+    EXPECT_NEAR(d, pi / 6, 1e-12);
 }

@@ -4,9 +4,9 @@
 // open and close. (The reference calls the same ContactLaw::evaluate; that the branch-free laws
 // match the branched ones of 108f0c8 was checked against that build, bit for bit, see
 // docs/performance.md.)
+#include "dem/contact/time_step.hpp"
 #include "dem/engine/pair_kernel.hpp"
 #include "dem/engine/solver.hpp"
-#include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 
@@ -70,7 +70,9 @@ PairStats reference_pair_forces(ParticleStore& p, NeighborList& list, const Pair
   return st;
 }
 
-bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 template <class Law> void check_law(int n_materials) {
   std::vector<Material> mats;
@@ -158,12 +160,14 @@ template <class Law> void check_law(int n_materials) {
 
 template <class Law> struct PairKernel : testing::Test {};
 template <class V> struct AsTypes;
-template <class... L> struct AsTypes<std::variant<L...>> {
-  using type = testing::Types<L...>;
-};
+template <class... L> struct AsTypes<std::variant<L...>> { using type = testing::Types<L...>; };
 TYPED_TEST_SUITE(PairKernel, AsTypes<AnyContactLaw>::type);
 
-TYPED_TEST(PairKernel, MatchesScalarLoopOneMaterial) { check_law<TypeParam>(1); }
-TYPED_TEST(PairKernel, MatchesScalarLoopTwoMaterials) { check_law<TypeParam>(2); }
+TYPED_TEST(PairKernel, MatchesScalarLoopOneMaterial) {
+  check_law<TypeParam>(1);
+}
+TYPED_TEST(PairKernel, MatchesScalarLoopTwoMaterials) {
+  check_law<TypeParam>(2);
+}
 
 } // namespace

@@ -1,8 +1,8 @@
 // Restitution of single collisions against theory: the Padé form for viscoelastic Hertz, the
 // prescribed target for restitution-based damping, and the Hertz contact duration.
 #include "dem/contact/restitution.hpp"
-#include "dem/engine/solver.hpp"
 #include "dem/contact/time_step.hpp"
+#include "dem/engine/solver.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,21 +18,22 @@ struct Collision {
 };
 
 /// Head-on collision of two free spheres (radii r1, r2) at relative speed v, no gravity.
-Collision collide(const ContactModels& law, const Material& m, double r1, double r2, double v, int steps_per_contact = 2000) {
+Collision collide(const ContactModels& law, const Material& m, double r1, double r2, double v,
+                  int steps_per_contact = 2000) {
   SolverSettings s;
-  s.domain.lower = {-1, -1, -1};
-  s.domain.upper = {1, 1, 1};
-  s.gravity      = {};
-  s.contact      = law;
-  s.materials    = {m};
-  s.skin         = 0.1 * std::min(r1, r2);
+  s.domain.lower  = {-1, -1, -1};
+  s.domain.upper  = {1, 1, 1};
+  s.gravity       = {};
+  s.contact       = law;
+  s.materials     = {m};
+  s.skin          = 0.1 * std::min(r1, r2);
   const double m1 = m.density * 4.0 / 3.0 * M_PI * r1 * r1 * r1;
   const double m2 = m.density * 4.0 / 3.0 * M_PI * r2 * r2 * r2;
   const double ms = m1 * m2 / (m1 + m2), rs = r1 * r2 / (r1 + r2);
   const double es = effective_youngs(m, m);
   const double tc = law.uses<LinearSpring>() ? linear_contact_time(ms, 0.5 * m.normal_stiffness)
                                              : hertz_contact_time(ms, rs, es, v);
-  s.dt = tc / steps_per_contact;
+  s.dt            = tc / steps_per_contact;
   ParticleStore p;
   const double  gap = 0.01 * std::min(r1, r2);
   p.add({-(r1 + 0.5 * gap), 0, 0}, {0.5 * v, 0, 0}, r1, m.density, 0, 0);
@@ -42,13 +43,16 @@ Collision collide(const ContactModels& law, const Material& m, double r1, double
   for (long k = 0; k < 100L * steps_per_contact && t_out < 0; ++k) {
     solver.step();
     const bool touching = solver.n_contacts() > 0;
-    if (touching && t_in < 0) t_in = solver.time();
-    if (!touching && t_in >= 0) t_out = solver.time();
+    if (touching && t_in < 0)
+      t_in = solver.time();
+    if (!touching && t_in >= 0)
+      t_out = solver.time();
   }
   const auto& q = solver.particles();
   // particles are sorted by the solver: find them by id
   Vec3 v1, v2;
-  for (std::size_t i = 0; i < q.n_local; ++i) (q.id[i] == 0 ? v1 : v2) = q.v[i];
+  for (std::size_t i = 0; i < q.n_local; ++i)
+    (q.id[i] == 0 ? v1 : v2) = q.v[i];
   return {(v2.x - v1.x) / v, t_out - t_in};
 }
 
@@ -64,7 +68,8 @@ Material pa12(double e) {
 } // namespace
 
 TEST(Restitution, PadeMatchesPublishedTable) {
-  // Padé form of Müller & Pöschel, PRE 84, 021302 (2011): values for x = 0.122, 0.345, 0.548, 0.690, 1.090.
+  // Padé form of Müller & Pöschel, PRE 84, 021302 (2011): values for x = 0.122, 0.345, 0.548,
+  // 0.690, 1.090.
   EXPECT_NEAR(pade_restitution(0.122474), 0.98288, 2e-5);
   EXPECT_NEAR(pade_restitution(0.547723 * std::pow(1.0, 0.1)), 0.72274, 2e-4);
 }
@@ -72,7 +77,7 @@ TEST(Restitution, PadeMatchesPublishedTable) {
 TEST(Restitution, ViscoelasticHertzFollowsPade) {
   // A fixed by eps = 0.8 at 0.1 m/s for 60 um spheres; then over five speeds and two size ratios
   // the collision must return the Padé value within 1 % (the Padé error itself is < 0.1 % here).
-  Material m                  = pa12(1e6);
+  Material m                   = pa12(1e6);
   m.damping.restitution        = 0.8;
   m.damping.reference_speed    = 0.1;
   m.damping.reference_diameter = 60e-6;
@@ -111,9 +116,9 @@ TEST(Restitution, LinearReturnsTarget) {
 TEST(Restitution, ElasticHertzDuration) {
   Material m = pa12(1e6);
   for (double v : {0.01, 0.1, 1.0}) {
-    const double r = 30e-6, mass = m.density * 4.0 / 3.0 * M_PI * r * r * r;
-    const double tc = hertz_contact_time(mass / 2, r / 2, effective_youngs(m, m), v);
-    const Collision c = collide(choose<Hertz, ViscoelasticDamping>(), m, r, r, v);
+    const double    r = 30e-6, mass = m.density * 4.0 / 3.0 * M_PI * r * r * r;
+    const double    tc = hertz_contact_time(mass / 2, r / 2, effective_youngs(m, m), v);
+    const Collision c  = collide(choose<Hertz, ViscoelasticDamping>(), m, r, r, v);
     EXPECT_NEAR(c.restitution, 1.0, 1e-4);
     // 2.87 approximates 2 * 1.4716 = 2.9432 * (15/16)^(2/5) = 2.868; exact to 0.1 %.
     EXPECT_NEAR(c.duration, tc, 0.01 * tc) << "v = " << v;

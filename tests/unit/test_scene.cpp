@@ -81,34 +81,38 @@ TEST(Scene, WrongTypeAndRange) {
 }
 
 TEST(Scene, EmptyAndOverlappingRegions) {
-  auto msg = error_of(replace(kGood, "upper: [1.0e-3, 1.0e-3, 1.9e-3]", "upper: [1.0e-3, 1.0e-3, 0.1e-3]"));
+  auto msg = error_of(
+      replace(kGood, "upper: [1.0e-3, 1.0e-3, 1.9e-3]", "upper: [1.0e-3, 1.0e-3, 0.1e-3]"));
   EXPECT_NE(msg.find("region is empty"), std::string::npos) << msg;
   const std::string two = replace(kGood, "walls:", R"(  - material: powder
     region: {lower: [0, 0, 1.0e-3], upper: [1.0e-3, 1.0e-3, 1.5e-3]}
     count: 5
     diameter: {distribution: constant, value: 50e-6}
 walls:)");
-  msg = error_of(two);
+  msg                   = error_of(two);
   EXPECT_NE(msg.find("overlaps the region of an earlier"), std::string::npos) << msg;
   msg = error_of(replace(kGood, "point: [0, 0, 0]", "point: [0, 0, 0.5e-3]"));
   EXPECT_NE(msg.find("behind the plane wall 'floor'"), std::string::npos) << msg;
 }
 
 TEST(Scene, TimeStepAboveBoundIsRefusedWithTheBound) {
-  const auto scene = coupling::load_scene(write_scene(kGood), {}, false);
+  const auto   scene = coupling::load_scene(write_scene(kGood), {}, false);
   const double bound = scene.dem.time_step.bound;
   const auto   msg   = error_of(kGood, {fmt::format("time.step={:g}", 1.5 * bound)});
   EXPECT_NE(msg.find("above the stable bound"), std::string::npos) << msg;
   EXPECT_NE(msg.find("(set on the command line)"), std::string::npos) << msg;
   EXPECT_NE(msg.find(fmt::format("{:.4g}", bound)), std::string::npos) << msg;
-  EXPECT_NO_THROW((void)coupling::load_scene(write_scene(kGood), {fmt::format("time.step={:g}", 0.5 * bound)}, false));
+  EXPECT_NO_THROW((void)coupling::load_scene(write_scene(kGood),
+                                             {fmt::format("time.step={:g}", 0.5 * bound)}, false));
 }
 
 TEST(Scene, UnknownMaterialAndChoice) {
   auto msg = error_of(replace(kGood, "- material: powder", "- material: powdr"));
   EXPECT_NE(msg.find("did you mean 'powder'"), std::string::npos) << msg;
   msg = error_of(replace(kGood, "type: plane", "type: plain"));
-  EXPECT_NE(msg.find("must be one of plane, box, cylinder, mesh (did you mean 'plane'?)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("must be one of plane, box, cylinder, mesh (did you mean 'plane'?)"),
+            std::string::npos)
+      << msg;
 }
 
 TEST(Scene, OverrideOfMissingPathAndBadSyntax) {

@@ -32,7 +32,8 @@ std::vector<Facet> unit_cube() {
   std::vector<std::array<std::uint32_t, 3>> tris;
   wall_surface(BoxGeometry{{0, 0, 0}, {1, 1, 1}}, pts, tris);
   std::vector<Facet> out;
-  for (const auto& t : tris) out.push_back({pts[t[0]], pts[t[1]], pts[t[2]]});
+  for (const auto& t : tris)
+    out.push_back({pts[t[0]], pts[t[1]], pts[t[2]]});
   return out;
 }
 

@@ -36,13 +36,14 @@ class VtkOutput : public ::testing::Test {
 protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir = fs::temp_directory_path() /
+    dir              = fs::temp_directory_path() /
           ("pulvis_vtk_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir);
   }
   void TearDown() override {
     std::error_code ec;
-    if (!HasFailure()) fs::remove_all(dir, ec);
+    if (!HasFailure())
+      fs::remove_all(dir, ec);
   }
   fs::path dir;
 };
@@ -63,15 +64,17 @@ std::string read_text(const fs::path& path) {
 /// (timestep, file) of each <DataSet> of a .pvd, in file order.
 std::vector<std::pair<double, std::string>> read_pvd(const fs::path& path) {
   std::vector<std::pair<double, std::string>> out;
-  vtkSmartPointer<vtkXMLDataElement> root;
+  vtkSmartPointer<vtkXMLDataElement>          root;
   root.TakeReference(vtkXMLUtilities::ReadElementFromFile(path.c_str()));
   EXPECT_TRUE(root) << path;
-  if (!root) return out;
+  if (!root)
+    return out;
   EXPECT_STREQ(root->GetName(), "VTKFile");
   EXPECT_STREQ(root->GetAttribute("type"), "Collection");
   vtkXMLDataElement* collection = root->FindNestedElementWithName("Collection");
   EXPECT_NE(collection, nullptr);
-  if (!collection) return out;
+  if (!collection)
+    return out;
   for (int k = 0; k < collection->GetNumberOfNestedElements(); ++k) {
     vtkXMLDataElement* e = collection->GetNestedElement(k);
     EXPECT_STREQ(e->GetName(), "DataSet");
@@ -141,8 +144,8 @@ TEST_F(VtkOutput, ParticlesAreOwnedVerticesWithState) {
   }
 
   vtkPointData* pd = data->GetPointData();
-  for (const char* name : {"radius", "diameter", "velocity", "angular_velocity", "force", "id",
-                           "material", "speed"})
+  for (const char* name :
+       {"radius", "diameter", "velocity", "angular_velocity", "force", "id", "material", "speed"})
     EXPECT_NE(pd->GetArray(name), nullptr) << name;
   EXPECT_EQ(pd->GetArray("temperature"), nullptr);
   EXPECT_EQ(pd->GetArray("velocity")->GetNumberOfComponents(), 3);
@@ -152,7 +155,7 @@ TEST_F(VtkOutput, ParticlesAreOwnedVerticesWithState) {
 
   for (vtkIdType i = 0; i < 3; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    double x[3];
+    double     x[3];
     data->GetPoint(i, x);
     EXPECT_EQ(Vec3(x[0], x[1], x[2]), p.x[k]);
     EXPECT_EQ(pd->GetArray("radius")->GetComponent(i, 0), p.radius[k]);
@@ -178,7 +181,8 @@ TEST_F(VtkOutput, ParticlesAreOwnedVerticesWithState) {
   EXPECT_EQ(listed[1].first, 2.5e-4);
   EXPECT_EQ(listed[0].second, "particles/particles_000000.vtp");
   EXPECT_EQ(listed[1].second, "particles/particles_000001.vtp");
-  for (const auto& [t, file] : listed) EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
+  for (const auto& [t, file] : listed)
+    EXPECT_TRUE(fs::is_regular_file(dir / file)) << file;
   EXPECT_FALSE(fs::exists(dir / "particles.pvd.tmp"));
 }
 
@@ -189,8 +193,8 @@ TEST_F(VtkOutput, TemperatureIsWrittenWhenTheStoreHasHeat) {
   p.temperature = {300, 450.5};
   VtkSeries series(dir, "hot");
   write_particles(series, 1.0, p);
-  auto data = read_vtp(series.frame_path(0));
-  vtkDataArray* t = data->GetPointData()->GetArray("temperature");
+  auto          data = read_vtp(series.frame_path(0));
+  vtkDataArray* t    = data->GetPointData()->GetArray("temperature");
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->GetComponent(0, 0), 300);
   EXPECT_EQ(t->GetComponent(1, 0), 450.5);
@@ -207,8 +211,8 @@ TEST_F(VtkOutput, EmptyStoreGivesAnEmptyReadableFrame) {
 TEST_F(VtkOutput, MovedBoxWallHasWorldCornersVelocityAndLoads) {
   // A blade translating at 0.2 m/s along x from t = 0: at t = 0.5 s it has moved 0.1 m.
   const Vec3 lower{0, 0, 1e-3}, upper{1e-3, 4e-3, 3e-3};
-  Wall blade("blade", BoxGeometry{lower, upper}, 0,
-             WallMotion({LinearMotion{{0.2, 0, 0}, 0, kForever}}));
+  Wall       blade("blade", BoxGeometry{lower, upper}, 0,
+                   WallMotion({LinearMotion{{0.2, 0, 0}, 0, kForever}}));
   blade.force  = {1, 2, 3};
   blade.torque = {-4, -5, -6};
 
@@ -229,22 +233,26 @@ TEST_F(VtkOutput, MovedBoxWallHasWorldCornersVelocityAndLoads) {
   std::vector<Vec3> expected;
   for (const double x : {lower.x, upper.x})
     for (const double y : {lower.y, upper.y})
-      for (const double z : {lower.z, upper.z}) expected.push_back({x + 0.1, y, z});
+      for (const double z : {lower.z, upper.z})
+        expected.push_back({x + 0.1, y, z});
   std::vector<bool> seen(expected.size(), false);
   for (vtkIdType i = 0; i < 8; ++i) {
     double x[3];
     data->GetPoint(i, x);
     bool match = false;
     for (std::size_t k = 0; k < expected.size(); ++k)
-      if (norm(Vec3(x[0], x[1], x[2]) - expected[k]) < 1e-12) match = seen[k] = true;
+      if (norm(Vec3(x[0], x[1], x[2]) - expected[k]) < 1e-12)
+        match = seen[k] = true;
     EXPECT_TRUE(match) << "point " << i << " = (" << x[0] << ", " << x[1] << ", " << x[2] << ")";
   }
-  for (std::size_t k = 0; k < seen.size(); ++k) EXPECT_TRUE(seen[k]) << "corner " << k;
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    EXPECT_TRUE(seen[k]) << "corner " << k;
 
   vtkDataArray* v = data->GetPointData()->GetArray("velocity");
   ASSERT_NE(v, nullptr);
   ASSERT_EQ(v->GetNumberOfComponents(), 3);
-  for (vtkIdType i = 0; i < 8; ++i) expect_vec_near(tuple3(v, i), {0.2, 0, 0}, 1e-15);
+  for (vtkIdType i = 0; i < 8; ++i)
+    expect_vec_near(tuple3(v, i), {0.2, 0, 0}, 1e-15);
 
   vtkFieldData* fd = data->GetFieldData();
   ASSERT_NE(fd->GetArray("force"), nullptr);
@@ -256,7 +264,7 @@ TEST_F(VtkOutput, MovedBoxWallHasWorldCornersVelocityAndLoads) {
   EXPECT_EQ(name->GetValue(0), "blade");
 
   // The frame at t = 0 is the unmoved box.
-  auto first = read_vtp(series.frame_path(0));
+  auto   first = read_vtp(series.frame_path(0));
   double b[6];
   first->GetBounds(b);
   EXPECT_NEAR(b[0], lower.x, 1e-15);
@@ -276,14 +284,14 @@ TEST_F(VtkOutput, RotatingRollerVelocityIsThatOfTheWallMaterial) {
   // A roller turning about its own axis while translating: point velocities differ and equal
   // v + w x (p - c) of the pose.
   CylinderGeometry roller{{0, 0, 1e-3}, {0, 1, 0}, 0.5e-3, 2e-3};
-  Wall w("roller", roller, 0,
-         WallMotion({LinearMotion{{0.1, 0, 0}, 0, kForever},
-                     RotationMotion{{0, 1, 0}, {0, 0, 1e-3}, -50, 0, kForever}}));
+  Wall             w("roller", roller, 0,
+                     WallMotion({LinearMotion{{0.1, 0, 0}, 0, kForever},
+                                 RotationMotion{{0, 1, 0}, {0, 0, 1e-3}, -50, 0, kForever}}));
   w.set_time(1e-3, true);
   VtkSeries series(dir, "roller");
   write_wall(series, 1e-3, w);
-  auto data = read_vtp(series.frame_path(0));
-  vtkDataArray* v = data->GetPointData()->GetArray("velocity");
+  auto          data = read_vtp(series.frame_path(0));
+  vtkDataArray* v    = data->GetPointData()->GetArray("velocity");
   ASSERT_NE(v, nullptr);
   ASSERT_GT(data->GetNumberOfPoints(), 8);
   double spread = 0;

@@ -11,13 +11,14 @@ using namespace pulvis;
 using namespace pulvis::dem;
 
 TEST(WallMotion, VelocityIsTheDerivativeOfThePose) {
-  WallMotion m({LinearMotion{{0.05, 0, 0}, 0.0, 0.1}, RotationMotion{{0, 1, 0}, {0, 0, 1e-3}, -30.0, 0.0, 1.0},
+  WallMotion m({LinearMotion{{0.05, 0, 0}, 0.0, 0.1},
+                RotationMotion{{0, 1, 0}, {0, 0, 1e-3}, -30.0, 0.0, 1.0},
                 VibrationMotion{{0, 0, 1}, 10e-6, 1000.0, 0.0, 1.0}});
   const Vec3 body{0.5e-3, 0, 0.2e-3};
   for (double t : {0.013, 0.05, 0.0777}) {
     const double h  = 1e-7;
     const Vec3   x1 = m.pose(t + h).to_world(body), x0 = m.pose(t - h).to_world(body);
-    const Vec3   fd = (x1 - x0) / (2 * h);
+    const Vec3   fd   = (x1 - x0) / (2 * h);
     const auto   pose = m.pose(t);
     const Vec3   v    = pose.velocity_at(pose.to_world(body));
     EXPECT_NEAR(norm(fd - v), 0.0, 1e-6 * norm(v)) << t;

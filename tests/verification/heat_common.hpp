@@ -2,8 +2,8 @@
 // Helpers shared by the thermal verification tests (tests/verification/test_heat_*.cpp).
 #include "verification_common.hpp"
 
-#include "dem/heat/heat.hpp"
 #include "dem/contact/time_step.hpp"
+#include "dem/heat/heat.hpp"
 
 #include <cmath>
 #include <random>
@@ -24,14 +24,14 @@ inline Material thermal_material(double youngs, double density, double poisson, 
 /// (no convection, no radiation, no softening unless the test turns them on).
 inline SolverSettings heat_settings(std::vector<Material> materials, double dt, double skin) {
   SolverSettings s;
-  s.domain.lower = {-10, -10, -10};
-  s.domain.upper = {10, 10, 10};
-  s.gravity      = {0, 0, 0};
-  s.contact     = choose<Hertz, RestitutionDamping>();
+  s.domain.lower               = {-10, -10, -10};
+  s.domain.upper               = {10, 10, 10};
+  s.gravity                    = {0, 0, 0};
+  s.contact                    = choose<Hertz, RestitutionDamping>();
   s.contact.get<RollingRole>() = RollingChoice::of<NoRolling>();
-  s.dt           = dt;
-  s.skin         = skin;
-  s.heat.enabled = true;
+  s.dt                         = dt;
+  s.skin                       = skin;
+  s.heat.enabled               = true;
   s.heat.emissivity_by_material.assign(materials.size(), 0.0);
   for (std::size_t k = 0; k < materials.size(); ++k)
     s.heat.emissivity_by_material[k] = materials[k].emissivity;
@@ -43,7 +43,8 @@ inline SolverSettings heat_settings(std::vector<Material> materials, double dt, 
 inline void enable_heat(ParticleStore& p, const std::vector<double>& t,
                         const std::vector<Material>& materials) {
   std::vector<double> c;
-  for (const auto& m : materials) c.push_back(m.heat_capacity);
+  for (const auto& m : materials)
+    c.push_back(m.heat_capacity);
   p.enable_heat(t, c);
 }
 
@@ -59,7 +60,8 @@ inline double capacity_of(const Solver& s, std::uint32_t pid) {
 inline double thermal_energy(const Solver& s) {
   const auto& p = s.particles();
   double      e = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i) e += p.heat_capacity[i] * p.temperature[i];
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    e += p.heat_capacity[i] * p.temperature[i];
   return e;
 }
 
@@ -83,18 +85,18 @@ struct Bed {
 };
 inline Bed make_bed(bool heat, int nx = 6, int layers = 9, double v0 = 0.05, unsigned seed = 7) {
   const double rs = 30e-6, rl = 45e-6, rho = 2500, e = 1e7, nu = 0.3;
-  const double a  = 2 * rl * 1.02, side = nx * a;
+  const double a = 2 * rl * 1.02, side = nx * a;
   const double dt = 0.15 * rayleigh_time(rs, rho, e, nu);
   // Specific heat: C/H = 300 dt for a small sphere at an overlap of 1 % of its radius.
   const double k  = 1;
   const double hs = 2 * k * std::sqrt(0.5 * rs * 0.01 * rs);
   const double c  = 300 * dt * hs / sphere_mass(rs, rho);
   Bed          b;
-  b.settings = heat_settings({thermal_material(e, rho, nu, c, k, 0.5)}, dt, 0.25 * rs);
-  b.settings.heat.enabled    = heat;
-  b.settings.gravity         = {0, 0, -9.81};
-  b.settings.domain.lower    = {0, 0, -4 * rl};
-  b.settings.domain.upper    = {side, side, 2 * layers * a + 0.01};
+  b.settings              = heat_settings({thermal_material(e, rho, nu, c, k, 0.5)}, dt, 0.25 * rs);
+  b.settings.heat.enabled = heat;
+  b.settings.gravity      = {0, 0, -9.81};
+  b.settings.domain.lower = {0, 0, -4 * rl};
+  b.settings.domain.upper = {side, side, 2 * layers * a + 0.01};
   b.settings.domain.periodic = {true, true, false};
   std::mt19937_64                        rng(seed);
   std::uniform_real_distribution<double> u(-1, 1), temp(300, 500);
@@ -110,7 +112,8 @@ inline Bed make_bed(bool heat, int nx = 6, int layers = 9, double v0 = 0.05, uns
                         {v0 * u(rng), v0 * u(rng), v0 * u(rng)}, r, rho, 0, id);
         t.push_back(temp(rng));
       }
-  if (heat) enable_heat(b.particles, t, b.settings.materials);
+  if (heat)
+    enable_heat(b.particles, t, b.settings.materials);
   PlaneGeometry floor;
   floor.normal = {0, 0, 1};
   b.walls.emplace_back("floor", floor, std::uint16_t(0));

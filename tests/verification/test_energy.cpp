@@ -49,30 +49,30 @@ using namespace pulvis::dem::verification;
 
 namespace {
 
-constexpr double kR       = 1e-3;   // radius [m]
-constexpr double kRho     = 2500;   // [kg/m^3]
-constexpr double kYoungs  = 2e8;    // [Pa]
+constexpr double kR       = 1e-3; // radius [m]
+constexpr double kRho     = 2500; // [kg/m^3]
+constexpr double kYoungs  = 2e8;  // [Pa]
 constexpr double kPoisson = 0.3;
-constexpr double kVrms    = 1.0;    // [m/s], per component
+constexpr double kVrms    = 1.0; // [m/s], per component
 
 struct Gas {
   ParticleStore p;
-  double        box    = 0;
-  double        v_max  = 0; ///< largest particle speed
+  double        box   = 0;
+  double        v_max = 0; ///< largest particle speed
 };
 
 /// n equal spheres on a jittered cubic lattice in a periodic cube at packing fraction phi, with
 /// Gaussian velocities (zero total momentum) and random spins.
 Gas make_gas(int per_side, double phi, unsigned seed) {
   Gas          g;
-  const int    n   = per_side * per_side * per_side;
-  const double vol = n * 4.0 / 3.0 * kPi * kR * kR * kR / phi;
-  g.box            = std::cbrt(vol);
-  const double a   = g.box / per_side;
-  std::mt19937_64                  rng(seed);
-  std::normal_distribution<double> gauss(0, kVrms);
+  const int    n                           = per_side * per_side * per_side;
+  const double vol                         = n * 4.0 / 3.0 * kPi * kR * kR * kR / phi;
+  g.box                                    = std::cbrt(vol);
+  const double                           a = g.box / per_side;
+  std::mt19937_64                        rng(seed);
+  std::normal_distribution<double>       gauss(0, kVrms);
   std::uniform_real_distribution<double> jitter(-0.5 * (a - 2.02 * kR), 0.5 * (a - 2.02 * kR));
-  std::vector<Vec3> x, v;
+  std::vector<Vec3>                      x, v;
   for (int i = 0; i < per_side; ++i)
     for (int j = 0; j < per_side; ++j)
       for (int k = 0; k < per_side; ++k) {
@@ -81,7 +81,8 @@ Gas make_gas(int per_side, double phi, unsigned seed) {
         v.push_back({gauss(rng), gauss(rng), gauss(rng)});
       }
   Vec3 mean;
-  for (const auto& u : v) mean += u / double(n);
+  for (const auto& u : v)
+    mean += u / double(n);
   for (std::size_t q = 0; q < x.size(); ++q) {
     v[q] -= mean;
     g.v_max = std::max(g.v_max, norm(v[q]));
@@ -93,7 +94,7 @@ Gas make_gas(int per_side, double phi, unsigned seed) {
 
 /// Contact duration of two equal spheres at relative speed v (Hertz, elastic).
 double contact_time(double v) {
-  const Material m = make_material(kYoungs, kRho, kPoisson, 0);
+  const Material m  = make_material(kYoungs, kRho, kPoisson, 0);
   const double   ms = 0.5 * sphere_mass(kR, kRho), rs = 0.5 * kR;
   return hertz_contact_time(ms, rs, effective_youngs(m, m), v);
 }
@@ -107,7 +108,7 @@ std::vector<double> run(const Gas& g, double dt, long n_steps, int stride) {
   s.gravity         = {};
   s.dt              = dt;
   s.skin            = 0.2 * kR;
-  s.contact        = choose<Hertz, ViscoelasticDamping>();
+  s.contact         = choose<Hertz, ViscoelasticDamping>();
   s.materials       = {make_material(kYoungs, kRho, kPoisson, /*friction*/ 0)};
   Solver solver(s, g.p, {});
   EXPECT_EQ(solver.pairs()(0, 0).a_visc, 0.0);
@@ -116,19 +117,22 @@ std::vector<double> run(const Gas& g, double dt, long n_steps, int stride) {
   std::vector<double> err;
   for (long k = 1; k <= n_steps; ++k) {
     solver.step();
-    if (k % stride == 0) err.push_back((solver.energies().total() - e0) / e0);
+    if (k % stride == 0)
+      err.push_back((solver.energies().total() - e0) / e0);
   }
   return err;
 }
 
 double max_abs(const std::vector<double>& a, std::size_t from, std::size_t to) {
   double m = 0;
-  for (std::size_t k = from; k < to; ++k) m = std::max(m, std::abs(a[k]));
+  for (std::size_t k = from; k < to; ++k)
+    m = std::max(m, std::abs(a[k]));
   return m;
 }
 double mean(const std::vector<double>& a, std::size_t from, std::size_t to) {
   double s = 0;
-  for (std::size_t k = from; k < to; ++k) s += a[k];
+  for (std::size_t k = from; k < to; ++k)
+    s += a[k];
   return s / double(to - from);
 }
 
@@ -137,20 +141,21 @@ double mean(const std::vector<double>& a, std::size_t from, std::size_t to) {
 TEST(Energy, ElasticHertzGasConservesEnergyAtSecondOrderWithoutDrift) {
   // 512 spheres at packing fraction 0.2 (about 25 collisions under way at any time), each sphere
   // colliding ~10 times over the run.
-  const Gas    g      = make_gas(8, 0.2, 2024);
+  const Gas g = make_gas(8, 0.2, 2024);
   // Largest relative speed <= 2 v_max: the shortest contact, the one the bound is based on.
   const double tc_min = contact_time(2 * g.v_max);
   const double t_end  = 8e-3;
   // Three steps, tc/50 (a usual DEM step), tc/100, tc/200; errors compared at the common times.
-  const double dt0 = tc_min / 50;
-  const long   n0  = std::lround(t_end / dt0);
+  const double                     dt0 = tc_min / 50;
+  const long                       n0  = std::lround(t_end / dt0);
   std::vector<std::vector<double>> err;
   for (int lvl = 0; lvl < 3; ++lvl) {
     const int sub = 1 << lvl;
     err.push_back(run(g, dt0 / sub, n0 * sub, sub));
   }
   const std::size_t n = err[0].size();
-  for (const auto& e : err) ASSERT_EQ(e.size(), n);
+  for (const auto& e : err)
+    ASSERT_EQ(e.size(), n);
   for (int lvl = 0; lvl < 3; ++lvl) {
     const auto&  e     = err[lvl];
     const double ratio = dt0 / (1 << lvl) / tc_min;

@@ -1,4 +1,5 @@
-// Energy conservation of conduction in a jostling bed (docs/verification.md, "Particle heat"; heat_integrator.hpp).
+// Energy conservation of conduction in a jostling bed (docs/verification.md, "Particle heat";
+// heat_integrator.hpp).
 //
 // A few hundred spheres with random temperatures settle and jostle in a box periodic in x and y
 // over an adiabatic floor (no wall temperature), with no gas and no radiation: no heat enters or
@@ -27,7 +28,8 @@ namespace {
 /// lower it (d/dt = -2 sum_links H (T_i - T_j)^2 / sum C).
 double spread(const ParticleStore& p) {
   double c = 0, e = 0, v = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i) c += p.heat_capacity[i], e += p.heat_capacity[i] * p.temperature[i];
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    c += p.heat_capacity[i], e += p.heat_capacity[i] * p.temperature[i];
   const double mean = e / c;
   for (std::size_t i = 0; i < p.n_local; ++i)
     v += p.heat_capacity[i] * (p.temperature[i] - mean) * (p.temperature[i] - mean);
@@ -37,8 +39,10 @@ double spread(const ParticleStore& p) {
 TEST(HeatBed, InsulatedBedConservesThermalEnergy) {
   Bed          bed = make_bed(true);
   const auto   n   = bed.particles.n_local;
-  const double t_lo = *std::min_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
-  const double t_hi = *std::max_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
+  const double t_lo =
+      *std::min_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
+  const double t_hi =
+      *std::max_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
   ASSERT_TRUE(bed.walls[0].thermal.mode == WallThermal::Mode::adiabatic);
   Solver       solver(bed.settings, std::move(bed.particles), std::move(bed.walls));
   const double e0 = thermal_energy(solver), s0 = spread(solver.particles());
@@ -50,10 +54,11 @@ TEST(HeatBed, InsulatedBedConservesThermalEnergy) {
     max_links = std::max(max_links, solver.heat().links.size());
     if (k % 50 == 0) {
       drift = std::max(drift, std::abs(thermal_energy(solver) - e0) / e0);
-      worst_imbalance = std::max(worst_imbalance, solver.heat_ledger().imbalance(solver.particles()));
+      worst_imbalance =
+          std::max(worst_imbalance, solver.heat_ledger().imbalance(solver.particles()));
       const double sp = spread(solver.particles());
       ASSERT_LE(sp, last_spread * (1 + 1e-12)) << "step " << k;
-      last_spread     = sp;
+      last_spread   = sp;
       const auto& t = solver.particles().temperature;
       for (std::size_t i = 0; i < solver.particles().n_local; ++i) {
         ASSERT_GE(t[i], t_lo - 1e-9) << "step " << k;
@@ -62,7 +67,8 @@ TEST(HeatBed, InsulatedBedConservesThermalEnergy) {
     }
   }
   ASSERT_EQ(solver.particles().n_local, n) << "no particle left the box";
-  EXPECT_GT(solver.neighbors().n_builds(), builds0 + 2) << "the bed moved: lists rebuilt, particles reordered";
+  EXPECT_GT(solver.neighbors().n_builds(), builds0 + 2)
+      << "the bed moved: lists rebuilt, particles reordered";
   EXPECT_GT(max_links, n / 2) << "conducting contacts";
   EXPECT_TRUE(solver.heat().wall_links.empty()) << "an adiabatic floor conducts nothing";
   EXPECT_LT(spread(solver.particles()), 0.5 * s0) << "heat flowed";

@@ -1,4 +1,5 @@
-// Heat exchange of a free sphere with its surroundings (docs/verification.md, "Particle heat"), against closed forms.
+// Heat exchange of a free sphere with its surroundings (docs/verification.md, "Particle heat"),
+// against closed forms.
 //
 // (1) Radiation only: C dT/dt = -eps sigma A (T^4 - T_b^4). Separating,
 //       1/(T^4 - b^4) = 1/(2 b^2) [1/(T^2 - b^2) - 1/(T^2 + b^2)],
@@ -25,8 +26,12 @@ namespace {
 
 constexpr double kR = 1e-3, kRho = 2500, kC = 500;
 
-double area() { return 4 * kPi * kR * kR; }
-double capacity() { return sphere_mass(kR, kRho) * kC; }
+double area() {
+  return 4 * kPi * kR * kR;
+}
+double capacity() {
+  return sphere_mass(kR, kRho) * kC;
+}
 
 /// A lone sphere (no walls, no partners, no gravity) moving at v, in a box it does not leave.
 Solver lone(SolverSettings s, double t0, Vec3 v = {}) {
@@ -47,36 +52,40 @@ double radiation_exact(double t0, double b, double k, double t) {
   double lo = std::min(t0, b), hi = std::max(t0, b);
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    const double tm  = (f_rad(t0, b) - f_rad(mid, b)) / k;  // time to reach mid
+    const double tm  = (f_rad(t0, b) - f_rad(mid, b)) / k; // time to reach mid
     // Cooling: T falls with time; reaching mid takes longer as mid nears b.
-    if ((tm < t) == (t0 > b)) hi = mid; else lo = mid;
+    if ((tm < t) == (t0 > b))
+      hi = mid;
+    else
+      lo = mid;
   }
   return 0.5 * (lo + hi);
 }
 
 void radiation(double t0, double tb) {
-  Material m   = thermal_material(1e8, kRho, 0.3, kC, 1);
-  m.emissivity = 0.8;
-  const double k   = m.emissivity * kStefanBoltzmann * area() / capacity();
-  const double tmx = std::max(t0, tb);
-  const double tau = 1 / (4 * k * tmx * tmx * tmx);
-  SolverSettings s = heat_settings({m}, tau / 2000, 0.1 * kR);
+  Material m                    = thermal_material(1e8, kRho, 0.3, kC, 1);
+  m.emissivity                  = 0.8;
+  const double   k              = m.emissivity * kStefanBoltzmann * area() / capacity();
+  const double   tmx            = std::max(t0, tb);
+  const double   tau            = 1 / (4 * k * tmx * tmx * tmx);
+  SolverSettings s              = heat_settings({m}, tau / 2000, 0.1 * kR);
   s.heat.radiation              = true;
   s.heat.background_temperature = tb;
-  Solver solver = lone(s, t0);
-  double worst  = 0;
-  for (long n = 1; n <= 12000; ++n) {  // 6 tau
+  Solver solver                 = lone(s, t0);
+  double worst                  = 0;
+  for (long n = 1; n <= 12000; ++n) { // 6 tau
     solver.step();
     if (n % 500 == 0) {
       const double exact = radiation_exact(t0, tb, k, solver.time());
       const double got   = solver.particles().temperature[0];
-      worst = std::max(worst, std::abs((got - tb) / (exact - tb) - 1));
+      worst              = std::max(worst, std::abs((got - tb) / (exact - tb) - 1));
     }
   }
   EXPECT_LT(worst, 5e-3) << "largest relative error of T - T_b";
   // The exact solution itself: the integrand check dF/dT = 1/(T^4 - b^4) at one point.
   const double tt = 0.5 * (t0 + tb), e = 1e-4 * tt;
-  EXPECT_NEAR((f_rad(tt + e, tb) - f_rad(tt - e, tb)) / (2 * e) * (std::pow(tt, 4) - std::pow(tb, 4)),
+  EXPECT_NEAR((f_rad(tt + e, tb) - f_rad(tt - e, tb)) / (2 * e) *
+                  (std::pow(tt, 4) - std::pow(tb, 4)),
               1.0, 1e-6);
   // The ledger: all the change came by radiation.
   const auto&  led    = solver.heat_ledger();
@@ -85,16 +94,20 @@ void radiation(double t0, double tb) {
   EXPECT_LT(led.imbalance(solver.particles()), 1e-12);
 }
 
-TEST(HeatExchange, RadiativeCooling) { radiation(900, 300); }
-TEST(HeatExchange, RadiativeHeating) { radiation(300, 700); }
+TEST(HeatExchange, RadiativeCooling) {
+  radiation(900, 300);
+}
+TEST(HeatExchange, RadiativeHeating) {
+  radiation(300, 700);
+}
 
 /// Fitted time constant of the convective decay of a sphere moving at v through gas at u.
 double convection_tau(SolverSettings s, double tau_expected, Vec3 v) {
   const double t0 = 400, tg = 300;
-  s.dt            = tau_expected / 2000;
+  s.dt                   = tau_expected / 2000;
   s.heat.convection      = true;
   s.heat.gas_temperature = tg;
-  Solver solver = lone(s, t0, v);
+  Solver solver          = lone(s, t0, v);
   solver.run_steps(6000);
   EXPECT_EQ(solver.particles().n_local, 1u);
   const double d = solver.particles().temperature[0] - tg;
@@ -116,15 +129,15 @@ TEST(HeatExchange, ConvectionWithGivenCoefficient) {
 TEST(HeatExchange, RanzMarshall) {
   // Air at about 300 K.
   const double k_f = 0.026, rho_f = 1.18, mu_f = 1.85e-5, c_f = 1005, d = 2 * kR;
-  auto h_of = [&](double speed) {
+  auto         h_of = [&](double speed) {
     const double re = rho_f * d * speed / mu_f, pr = c_f * mu_f / k_f;
     return (2 + 0.6 * std::pow(re, 0.5) * std::pow(pr, 1.0 / 3.0)) * k_f / d;
   };
   for (double speed : {0.0, 0.01, 0.3, 2.0, 15.0})
     EXPECT_NEAR(ranz_marshall_h(d, k_f, rho_f, mu_f, c_f, speed) / h_of(speed), 1.0, 1e-12);
-  EXPECT_NEAR(h_of(0), 2 * k_f / d, 1e-15);  // Nu = 2 in stagnant gas
+  EXPECT_NEAR(h_of(0), 2 * k_f / d, 1e-15); // Nu = 2 in stagnant gas
 
-  SolverSettings s = heat_settings({thermal_material(1e8, kRho, 0.3, kC, 1)}, 1, 0.1 * kR);
+  SolverSettings s         = heat_settings({thermal_material(1e8, kRho, 0.3, kC, 1)}, 1, 0.1 * kR);
   s.heat.ranz_marshall     = true;
   s.heat.gas_conductivity  = k_f;
   s.heat.gas_density       = rho_f;
@@ -132,9 +145,9 @@ TEST(HeatExchange, RanzMarshall) {
   s.heat.gas_heat_capacity = c_f;
   s.heat.gas_velocity      = {1.5, 0, 0.5};
   // The sphere moves at v through the gas (no drag in the engine): relative speed |u - v|.
-  const Vec3   v     = {-0.5, 0.2, 0.5};
-  const double rel   = norm(s.heat.gas_velocity - v);
-  const double tau   = capacity() / (h_of(rel) * area());
+  const Vec3   v   = {-0.5, 0.2, 0.5};
+  const double rel = norm(s.heat.gas_velocity - v);
+  const double tau = capacity() / (h_of(rel) * area());
   EXPECT_NEAR(convection_tau(s, tau, v) / tau, 1.0, 5e-3) << "moving through the gas";
   const double tau_0 = capacity() / (h_of(0) * area());
   EXPECT_NEAR(convection_tau(s, tau_0, s.heat.gas_velocity) / tau_0, 1.0, 5e-3)

@@ -41,8 +41,10 @@ Window state(const Solver& s) {
                        s.particles().temperature.begin() + long(s.particles().n_local));
   w.ledger     = s.heat_ledger();
   w.into_floor = s.walls()[0].heat.into_powder;
-  for (const auto& d : s.walls()[0].heat.deposits) w.deposited += d.energy;
-  for (const auto& d : s.walls()[0].heat.orphans) w.deposited += d.energy;
+  for (const auto& d : s.walls()[0].heat.deposits)
+    w.deposited += d.energy;
+  for (const auto& d : s.walls()[0].heat.orphans)
+    w.deposited += d.energy;
   return w;
 }
 
@@ -56,13 +58,14 @@ TEST(HeatReplay, ReproducesTheWindowAndIsLinearInTheWallTemperature) {
   // 1.7 mm above during the window's 2500 steps.
   bed.settings.domain.upper.z = top + 1.7e-3;
   for (std::size_t i = 0; i < bed.particles.n_local; ++i)
-    if (bed.particles.x[i].z > top - 4e-5) bed.particles.v[i].z = 1.0;
-  auto& th    = bed.walls[0].thermal;
-  th.mode     = WallThermal::Mode::callback;
+    if (bed.particles.x[i].z > top - 4e-5)
+      bed.particles.v[i].z = 1.0;
+  auto& th      = bed.walls[0].thermal;
+  th.mode       = WallThermal::Mode::callback;
   double offset = 0;
-  th.at_point = [&offset](const Vec3& p, double t) { return floor_temperature(p, t, offset); };
+  th.at_point   = [&offset](const Vec3& p, double t) { return floor_temperature(p, t, offset); };
   Solver solver(bed.settings, std::move(bed.particles), std::move(bed.walls));
-  solver.run_steps(3000);  // contacts with the floor established
+  solver.run_steps(3000); // contacts with the floor established
 
   const std::size_t n0      = solver.particles().n_local;
   const auto        builds0 = solver.neighbors().n_builds();
@@ -98,13 +101,13 @@ TEST(HeatReplay, ReproducesTheWindowAndIsLinearInTheWallTemperature) {
   // Each step rounds every temperature (~500 K) once, relative 1.1e-16: over the 2500 steps at
   // most 2500 x 500 x 1.1e-16 = 1.4e-10 K apart, whatever the wall temperature.
   constexpr double kRoundOff = 2e-10;
-  double largest = 0;
+  double           largest   = 0;
   for (std::size_t i = 0; i < first.temperature.size(); ++i) {
     const double d1 = one.temperature[i] - first.temperature[i];
     const double d2 = two.temperature[i] - first.temperature[i];
     largest         = std::max(largest, d1);
     EXPECT_NEAR(d2, 2 * d1, 1e-9 * std::abs(d1) + kRoundOff) << "particle " << i;
-    EXPECT_GE(d1, -kRoundOff);  // a warmer floor never cools a particle
+    EXPECT_GE(d1, -kRoundOff); // a warmer floor never cools a particle
   }
   EXPECT_GT(largest, 1e-6) << "the floor must have reached some particles";
   const double q1 = one.ledger.wall_in[0] - first.ledger.wall_in[0];

@@ -43,7 +43,7 @@ HeatSettings law(double alpha) {
 
 TEST(HeatSoftening, Limits) {
   for (double alpha : {0.5, 1.0, 1.5, 2.0, 20.0, 50.0}) {
-    const HeatSettings h = law(alpha);
+    const HeatSettings h  = law(alpha);
     const double       tm = h.melt_temperature, w = h.melt_width;
     EXPECT_NEAR(softening_factor(tm - 40 * w, alpha, tm, w), 1.0, 1e-14) << alpha;
     EXPECT_NEAR(softening_factor(tm, alpha, tm, w), 1 / alpha, 1e-14) << alpha;
@@ -72,7 +72,8 @@ TEST(HeatSoftening, FloorTemperature) {
     const HeatSettings h = law(alpha);
     EXPECT_TRUE(std::isinf(h.floor_temperature())) << alpha;
     bool floored = false;
-    for (double t = 200; t < 2000; t += 1) (void)h.stiffness_factor(t, floored);
+    for (double t = 200; t < 2000; t += 1)
+      (void)h.stiffness_factor(t, floored);
     EXPECT_FALSE(floored) << alpha;
   }
   for (double alpha : {2.0, 20.0, 50.0}) {
@@ -80,7 +81,8 @@ TEST(HeatSoftening, FloorTemperature) {
     const double       u  = (alpha * h.minimum_fraction - 1) / (alpha - 1);
     const double       tf = h.melt_temperature - h.melt_width / 2 * std::log((1 + u) / (1 - u));
     EXPECT_NEAR(h.floor_temperature(), tf, 1e-10 * tf) << alpha;
-    EXPECT_NEAR(softening_factor(tf, alpha, h.melt_temperature, h.melt_width), h.minimum_fraction, 1e-12);
+    EXPECT_NEAR(softening_factor(tf, alpha, h.melt_temperature, h.melt_width), h.minimum_fraction,
+                1e-12);
     bool floored = false;
     EXPECT_GT(h.stiffness_factor(tf - 1e-6 * h.melt_width, floored), h.minimum_fraction);
     EXPECT_FALSE(floored);
@@ -104,24 +106,24 @@ TEST(HeatSoftening, FloorTemperature) {
 void heated_column(double alpha) {
   const double r = 1e-3, rho = 1000, e = 5e5, nu = 0.3, g = 9.81, kp = 1, kw = 50;
   const double mass = sphere_mass(r, rho), mg = mass * g;
-  const double es   = e_star(e, nu, e, nu);
-  const double dt   = 0.1 * rayleigh_time(r, rho, e, nu);
+  const double es = e_star(e, nu, e, nu);
+  const double dt = 0.1 * rayleigh_time(r, rho, e, nu);
   // Cold start at the static overlaps; the specific heat gives C/H_wall = 300 dt there.
   const double xw = hertz_overlap(3 * mg, es, r), x12 = hertz_overlap(2 * mg, es, r / 2),
-               x23 = hertz_overlap(mg, es, r / 2);
-  const double h_w = 4 * std::sqrt(r * xw) * kp * kw / (kp + kw);
-  SolverSettings s = heat_settings({thermal_material(e, rho, nu, 300 * dt * h_w / mass, kp, 0.5),
-                                    thermal_material(e, rho, nu, 500, kw, 0.5)},
-                                   dt, 0.2 * r);
-  s.gravity = {0, 0, -g};
-  s.heat.softening        = true;
-  s.heat.alpha            = alpha;
+               x23   = hertz_overlap(mg, es, r / 2);
+  const double   h_w = 4 * std::sqrt(r * xw) * kp * kw / (kp + kw);
+  SolverSettings s   = heat_settings({thermal_material(e, rho, nu, 300 * dt * h_w / mass, kp, 0.5),
+                                      thermal_material(e, rho, nu, 500, kw, 0.5)},
+                                     dt, 0.2 * r);
+  s.gravity          = {0, 0, -g};
+  s.heat.softening   = true;
+  s.heat.alpha       = alpha;
   s.heat.melt_temperature = 451;
   s.heat.melt_width       = 20;
   s.heat.minimum_fraction = 0.01;
-  const double t_cold = 351, t_hot = 451 + 3 * 20;
+  const double  t_cold = 351, t_hot = 451 + 3 * 20;
   ParticleStore p;
-  const double z1 = r - xw, z2 = z1 + 2 * r - x12, z3 = z2 + 2 * r - x23;
+  const double  z1 = r - xw, z2 = z1 + 2 * r - x12, z3 = z2 + 2 * r - x23;
   p.add({0, 0, z1}, {}, r, rho, 0, 0);
   p.add({0, 0, z2}, {}, r, rho, 0, 1);
   p.add({0, 0, z3}, {}, r, rho, 0, 2);
@@ -132,11 +134,11 @@ void heated_column(double alpha) {
   w.thermal.temperature = t_hot;
   testing::internal::CaptureStderr();
   Solver solver(s, std::move(p), {w});
-  double max_ov = 0;
+  double max_ov    = 0;
   bool   passed_tm = false;
   for (long n = 1; n <= 12000; ++n) {
     ASSERT_NO_THROW(solver.step()) << "step " << n;
-    const auto& q = solver.particles();
+    const auto&       q = solver.particles();
     const std::size_t a = index_of(q, 0), b = index_of(q, 1), c = index_of(q, 2);
     for (std::size_t i = 0; i < 3; ++i) {
       ASSERT_TRUE(std::isfinite(q.x[i].z + q.v[i].z + q.force[i].z + q.temperature[i])) << n;
@@ -150,13 +152,14 @@ void heated_column(double alpha) {
     ASSERT_LT(q.x[b].z, q.x[c].z);
     max_ov = std::max(max_ov, solver.max_overlap_fraction());
     ASSERT_LT(solver.max_overlap_fraction(), s.max_overlap_fraction);
-    if (q.temperature[c] > 451) passed_tm = true;
+    if (q.temperature[c] > 451)
+      passed_tm = true;
   }
   const std::string err = testing::internal::GetCapturedStderr();
   EXPECT_TRUE(passed_tm);
   std::size_t warnings = 0;
   for (auto at = err.find("reached its floor"); at != std::string::npos;
-       at = err.find("reached its floor", at + 1))
+       at      = err.find("reached its floor", at + 1))
     ++warnings;
   EXPECT_EQ(warnings, 1u) << "the floor warning, once";
   // Uniformly hot and at rest: the floored static overlaps.
@@ -165,7 +168,8 @@ void heated_column(double alpha) {
   const double fw_ = hertz_overlap(3 * mg, ef, r), f12 = hertz_overlap(2 * mg, ef, r / 2),
                f23 = hertz_overlap(mg, ef, r / 2);
   const double za = q.x[index_of(q, 0)].z, zb = q.x[index_of(q, 1)].z, zc = q.x[index_of(q, 2)].z;
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(q.temperature[i], t_hot, 1e-3);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(q.temperature[i], t_hot, 1e-3);
   EXPECT_NEAR((r - za) / fw_, 1.0, 1e-2) << "plate contact";
   EXPECT_NEAR((2 * r - (zb - za)) / f12, 1.0, 1e-2) << "lower pair";
   EXPECT_NEAR((2 * r - (zc - zb)) / f23, 1.0, 1e-2) << "upper pair";
@@ -174,7 +178,11 @@ void heated_column(double alpha) {
   EXPECT_LT(solver.heat_ledger().imbalance(solver.particles()), 1e-12);
 }
 
-TEST(HeatSoftening, HeatedColumnAlpha20) { heated_column(20); }
-TEST(HeatSoftening, HeatedColumnAlpha50) { heated_column(50); }
+TEST(HeatSoftening, HeatedColumnAlpha20) {
+  heated_column(20);
+}
+TEST(HeatSoftening, HeatedColumnAlpha50) {
+  heated_column(50);
+}
 
 } // namespace

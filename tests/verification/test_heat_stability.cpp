@@ -29,19 +29,19 @@ using namespace pulvis::dem::verification;
 
 namespace {
 
-constexpr double kHeavy = 1e20;  // [kg/m^3]: spheres that do not move (see test_heat_conduction)
+constexpr double kHeavy = 1e20; // [kg/m^3]: spheres that do not move (see test_heat_conduction)
 
 /// Two heavy spheres in contact, C_2 = ratio C_1, with dt = steps_per_tau_min x tau_min.
 void fast_pair(double ratio, double dt_over_tau_min) {
-  const double r = 1e-3, xi = 1e-7, k = 5, dt = 1e-6;
-  const double h  = 4 * k * k / (k + k) * std::sqrt(0.5 * r * xi);
-  const double c1 = h * dt / dt_over_tau_min;  // tau_min = C_1 / H (C_1 the smaller)
-  const double c2 = ratio * c1;
-  const double m  = sphere_mass(r, kHeavy);
-  const Material ma = thermal_material(1e8, kHeavy, 0.3, c1 / m, k);
-  const Material mb = thermal_material(1e8, kHeavy, 0.3, c2 / m, k);
-  const SolverSettings s = heat_settings({ma, mb}, dt, 0.1 * r);
-  ParticleStore p;
+  const double         r = 1e-3, xi = 1e-7, k = 5, dt = 1e-6;
+  const double         h  = 4 * k * k / (k + k) * std::sqrt(0.5 * r * xi);
+  const double         c1 = h * dt / dt_over_tau_min; // tau_min = C_1 / H (C_1 the smaller)
+  const double         c2 = ratio * c1;
+  const double         m  = sphere_mass(r, kHeavy);
+  const Material       ma = thermal_material(1e8, kHeavy, 0.3, c1 / m, k);
+  const Material       mb = thermal_material(1e8, kHeavy, 0.3, c2 / m, k);
+  const SolverSettings s  = heat_settings({ma, mb}, dt, 0.1 * r);
+  ParticleStore        p;
   p.add({0, 0, 0}, {}, r, kHeavy, 0, 0);
   p.add({2 * r - xi, 0, 0}, {}, r, kHeavy, 1, 1);
   const double t1 = 500, t2 = 300;
@@ -59,29 +59,38 @@ void fast_pair(double ratio, double dt_over_tau_min) {
     ASSERT_GE(a, common - eps) << "the hot sphere overshot the common temperature, step " << n;
     ASSERT_LE(b, common + eps) << "the cold sphere overshot the common temperature, step " << n;
     ASSERT_LE(d, last + eps) << "step " << n;
-    ASSERT_LE(d, (t1 - t2) * std::exp(-solver.time() / tau) + eps) << "slower than exact, step " << n;
+    ASSERT_LE(d, (t1 - t2) * std::exp(-solver.time() / tau) + eps)
+        << "slower than exact, step " << n;
     EXPECT_LT(std::abs(thermal_energy(solver) - e0) / e0, 1e-13);
     last = d;
   }
   EXPECT_NEAR(temperature_of(solver, 0), common, eps);
 }
 
-TEST(HeatStability, EqualPairThreeTauPerStep) { fast_pair(1, 2.99); }
-TEST(HeatStability, EqualPairFourTauPerStep) { fast_pair(1, 3.99); }
-TEST(HeatStability, UnequalPair) { fast_pair(3, 4.5); }
-TEST(HeatStability, EqualPairFarBeyond) { fast_pair(1, 137.3); }
+TEST(HeatStability, EqualPairThreeTauPerStep) {
+  fast_pair(1, 2.99);
+}
+TEST(HeatStability, EqualPairFourTauPerStep) {
+  fast_pair(1, 3.99);
+}
+TEST(HeatStability, UnequalPair) {
+  fast_pair(3, 4.5);
+}
+TEST(HeatStability, EqualPairFarBeyond) {
+  fast_pair(1, 137.3);
+}
 
 TEST(HeatStability, SphereOnHotWall) {
-  const double r = 1e-3, rho = 2500, e = 1e8, nu = 0.3, g = 9.81, kp = 2, kw = 50;
-  const double mass = sphere_mass(r, rho);
-  const double xi   = hertz_overlap(mass * g, e_star(e, nu, e, nu), r);
-  const double h    = 4 * std::sqrt(r * xi) * kp * kw / (kp + kw);
-  const double dt   = 0.1 * rayleigh_time(r, rho, e, nu);
-  const double tau  = dt / 7.5;
-  SolverSettings s  = heat_settings({thermal_material(e, rho, nu, tau * h / mass, kp, 0.5),
-                                     thermal_material(e, rho, nu, 500, kw, 0.5)},
-                                    dt, 0.1 * r);
-  s.gravity = {0, 0, -g};
+  const double   r = 1e-3, rho = 2500, e = 1e8, nu = 0.3, g = 9.81, kp = 2, kw = 50;
+  const double   mass = sphere_mass(r, rho);
+  const double   xi   = hertz_overlap(mass * g, e_star(e, nu, e, nu), r);
+  const double   h    = 4 * std::sqrt(r * xi) * kp * kw / (kp + kw);
+  const double   dt   = 0.1 * rayleigh_time(r, rho, e, nu);
+  const double   tau  = dt / 7.5;
+  SolverSettings s    = heat_settings({thermal_material(e, rho, nu, tau * h / mass, kp, 0.5),
+                                       thermal_material(e, rho, nu, 500, kw, 0.5)},
+                                      dt, 0.1 * r);
+  s.gravity           = {0, 0, -g};
   ParticleStore p;
   p.add({0, 0, r - xi}, {}, r, rho, 0, 0);
   const double t0 = 300, tw = 450;
@@ -111,9 +120,9 @@ TEST(HeatStability, FastRadiation) {
   m.emissivity   = 0.9;
   // tau of the linearised exchange at T_0: C / (4 eps sigma A T_0^3) = dt / 10.
   const double area = 4 * kPi * r * r;
-  m.heat_capacity = dt / 10 * 4 * m.emissivity * kStefanBoltzmann * area * t0 * t0 * t0 /
-                    sphere_mass(r, rho);
-  SolverSettings s = heat_settings({m}, dt, 0.1 * r);
+  m.heat_capacity =
+      dt / 10 * 4 * m.emissivity * kStefanBoltzmann * area * t0 * t0 * t0 / sphere_mass(r, rho);
+  SolverSettings s              = heat_settings({m}, dt, 0.1 * r);
   s.heat.radiation              = true;
   s.heat.background_temperature = tb;
   ParticleStore p;
@@ -137,11 +146,14 @@ TEST(HeatStability, FastRadiation) {
 TEST(HeatStability, FastBed) {
   // The jostling bed of test_heat_bed with heat 1e4 times faster: C/H ~ 0.03 dt.
   Bed bed = make_bed(true);
-  for (auto& c : bed.particles.heat_capacity) c *= 1e-4;
-  const double t_lo = *std::min_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
-  const double t_hi = *std::max_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
+  for (auto& c : bed.particles.heat_capacity)
+    c *= 1e-4;
+  const double t_lo =
+      *std::min_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
+  const double t_hi =
+      *std::max_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
   Solver       solver(bed.settings, std::move(bed.particles), std::move(bed.walls));
-  const double e0 = thermal_energy(solver);
+  const double e0      = thermal_energy(solver);
   int          max_sub = 0;
   for (long k = 1; k <= 12000; ++k) {
     solver.step();

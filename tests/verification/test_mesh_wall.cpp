@@ -5,8 +5,8 @@
 // rebounds like BoxGeometry on faces, edges and corners; a concave crease (floor and wall in one
 // mesh) gives exactly two contacts, each the plane's. Friction, the tangential spring and elastic-
 // plastic rolling resistance are active, so the contact history must carry over as well.
-#include "dem/engine/solver.hpp"
 #include "dem/contact/time_step.hpp"
+#include "dem/engine/solver.hpp"
 #include "dem/walls/wall_geometry.hpp"
 
 #include <gtest/gtest.h>
@@ -59,15 +59,15 @@ Shot towards(const Vec3& p, const Vec3& n, const Vec3& vt = {}, const Vec3& w = 
 Outcome run(const std::vector<WallGeometry>& walls, const Shot& s) {
   const Material m = glass();
   SolverSettings st;
-  st.domain.lower   = {-0.05, -0.05, -0.05};
-  st.domain.upper   = {0.05, 0.05, 0.05};
-  st.gravity        = {};
-  st.contact       = choose<Hertz, RestitutionDamping>();
+  st.domain.lower               = {-0.05, -0.05, -0.05};
+  st.domain.upper               = {0.05, 0.05, 0.05};
+  st.gravity                    = {};
+  st.contact                    = choose<Hertz, RestitutionDamping>();
   st.contact.get<RollingRole>() = RollingChoice::of<ElasticPlasticRolling>();
-  st.materials      = {m};
-  st.skin           = 0.1 * kR;
-  const double mass = m.density * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;
-  st.dt             = hertz_contact_time(mass, kR, effective_youngs(m, m), kSpeed) / 400;
+  st.materials                  = {m};
+  st.skin                       = 0.1 * kR;
+  const double mass             = m.density * 4.0 / 3.0 * std::numbers::pi * kR * kR * kR;
+  st.dt = hertz_contact_time(mass, kR, effective_youngs(m, m), kSpeed) / 400;
   ParticleStore p;
   p.add(s.x, s.v, kR, m.density, 0, 0);
   p.omega[0] = s.w;

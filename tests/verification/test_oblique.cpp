@@ -4,10 +4,11 @@
 // Theory (Maw, Barber & Fawcett, Wear 38, 101 (1976); Thornton, Cummins & Cleary, Powder Technol.
 // 233, 30 (2013)). A solid sphere (I = 2/5 m R^2) without spin hits a plane with normal speed v_n
 // and tangential speed v_t, tangent of incidence psi = v_t / v_n. While the contact slides, the
-// tangential force is mu F_n, so the tangential impulse is mu times the normal one, J_n = m (1+e) v_n:
+// tangential force is mu F_n, so the tangential impulse is mu times the normal one, J_n = m (1+e)
+// v_n:
 //   dv_t = -mu (1+e) v_n,     dw = (5/2) mu (1+e) v_n / R     (torque R mu F_n, I = 2/5 m R^2).
-// The contact-point slip speed u = v_t - R w falls by (7/2) times dv_t, so sliding lasts through the
-// whole impact iff psi >= psi_c = (7/2) mu (1+e). With the Mindlin tangential spring this limit
+// The contact-point slip speed u = v_t - R w falls by (7/2) times dv_t, so sliding lasts through
+// the whole impact iff psi >= psi_c = (7/2) mu (1+e). With the Mindlin tangential spring this limit
 // is the same (during loading the spring would have to stretch at mu (E*/6G*) xi_dot, below the
 // slip speed whenever psi > 3.5 mu; during unloading the admissible spring force shrinks, so the
 // contact sticks only once u reaches 0, which happens before separation only for psi < psi_c).
@@ -55,37 +56,42 @@ struct Rebound {
 /// `linear`: linear spring-dashpot law with a tangential spring 50 times stiffer than the normal
 /// one (a nearly rigid tangential contact, the Coulomb limit of the theory).
 Rebound impact(double v_n, double v_t, double restitution, bool linear = false) {
-  Material m = make_material(kYoungs, kRho, 0.3, kMu, 0, restitution);
-  m.normal_stiffness           = 2e7;  // pair (sphere-wall) k_n = 1e7 N/m: xi_max ~ 1e-3 R at 1 m/s
+  Material m                   = make_material(kYoungs, kRho, 0.3, kMu, 0, restitution);
+  m.normal_stiffness           = 2e7; // pair (sphere-wall) k_n = 1e7 N/m: xi_max ~ 1e-3 R at 1 m/s
   m.tangential_stiffness_ratio = 50;
   SolverSettings s;
   s.domain.lower = {-1, -1, -1};
   s.domain.upper = {1, 1, 1};
   s.gravity      = {};
-  s.contact      = restitution < 1 ? choose<Hertz, RestitutionDamping>() : choose<Hertz, ViscoelasticDamping>();
-  s.materials    = {m};
-  s.skin         = 0.05 * kR;
+  s.contact =
+      restitution < 1 ? choose<Hertz, RestitutionDamping>() : choose<Hertz, ViscoelasticDamping>();
+  s.materials       = {m};
+  s.skin            = 0.05 * kR;
   const double mass = sphere_mass(kR, kRho);
-  s.dt = linear ? linear_contact_time(mass, 1e7) / 4000
-              : hertz_contact_time(mass, kR, effective_youngs(m, m), v_n) / 400;
-  if (linear) s.contact = choose<LinearSpring, RestitutionDamping>();
+  s.dt              = linear ? linear_contact_time(mass, 1e7) / 4000
+                             : hertz_contact_time(mass, kR, effective_youngs(m, m), v_n) / 400;
+  if (linear)
+    s.contact = choose<LinearSpring, RestitutionDamping>();
   ParticleStore p;
   p.add({0, 0, kR * 1.0001}, {v_t, 0, -v_n}, kR, kRho, 0, 0);
   PlaneGeometry floor;
   floor.point  = {0, 0, 0};
   floor.normal = {0, 0, 1};
-  Solver  solver(s, std::move(p), {Wall("floor", floor, 0)});
-  bool    touched = false;
-  double  xi_max  = 0;
-  bool    stuck   = false;
+  Solver solver(s, std::move(p), {Wall("floor", floor, 0)});
+  bool   touched = false;
+  double xi_max  = 0;
+  bool   stuck   = false;
   for (long k = 0; k < 100000; ++k) {
     solver.step();
-    xi_max = std::max(xi_max, solver.max_overlap_fraction());
-    const Vec3   f   = -solver.walls()[0].force;  // on the sphere
+    xi_max           = std::max(xi_max, solver.max_overlap_fraction());
+    const Vec3   f   = -solver.walls()[0].force; // on the sphere
     const double f_t = std::hypot(f.x, f.y);
-    if (f.z > 0 && f_t < (1 - 1e-9) * kMu * f.z) stuck = true;
-    if (solver.n_contacts() > 0) touched = true;
-    if (touched && solver.n_contacts() == 0) break;
+    if (f.z > 0 && f_t < (1 - 1e-9) * kMu * f.z)
+      stuck = true;
+    if (solver.n_contacts() > 0)
+      touched = true;
+    if (touched && solver.n_contacts() == 0)
+      break;
   }
   EXPECT_TRUE(touched);
   const auto& q = solver.particles();
@@ -99,9 +105,11 @@ TEST(Oblique, GrossSlidingReboundMatchesCoulombImpulse) {
     const double psi_c = 3.5 * kMu * (1 + restitution);
     for (double factor : {1.05, 1.5, 3.0, 6.0}) {
       const double  v_n = 1.0, v_t = factor * psi_c * v_n;
-      const Rebound r   = impact(v_n, v_t, restitution);
-      if (restitution < 1) EXPECT_NEAR(r.e, restitution, 0.01 * restitution);
-      else EXPECT_NEAR(r.e, 1.0, 1e-3);
+      const Rebound r = impact(v_n, v_t, restitution);
+      if (restitution < 1)
+        EXPECT_NEAR(r.e, restitution, 0.01 * restitution);
+      else
+        EXPECT_NEAR(r.e, 1.0, 1e-3);
       const double dv_expected = kMu * (1 + r.e) * v_n;
       const double w_expected  = 2.5 * kMu * (1 + r.e) * v_n / kR;
       EXPECT_NEAR(r.dv_t, dv_expected, 0.01 * dv_expected) << "psi/psi_c " << factor;
@@ -159,28 +167,30 @@ TEST(Oblique, SlidingStickingTransitionAtTheoreticalIncidence) {
       if (c.linear) {
         EXPECT_NEAR(fs, factor, 0.03 * factor) << "e " << c.restitution;
       }
-      std::printf("%s, e %.1f, psi/psi_c %.2f: sticks, impulse / (mu J_n) %.4f (rigid %.4f)\n",
-                  law, c.restitution, factor, fs, factor);
+      std::printf("%s, e %.1f, psi/psi_c %.2f: sticks, impulse / (mu J_n) %.4f (rigid %.4f)\n", law,
+                  c.restitution, factor, fs, factor);
     }
   }
 }
 
 TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
   const Material m = make_material(kYoungs * 1e-3, kRho, 0.3, kMu, 0.05, 0.7);
-  for (RollingChoice rolling : {RollingChoice::of<NoRolling>(), RollingChoice::of<ConstantTorqueRolling>(),
-                             RollingChoice::of<ElasticPlasticRolling>()}) {
+  for (RollingChoice rolling :
+       {RollingChoice::of<NoRolling>(), RollingChoice::of<ConstantTorqueRolling>(),
+        RollingChoice::of<ElasticPlasticRolling>()}) {
     SolverSettings s;
-    s.domain.lower = {-0.1, -0.1, -0.1};
-    s.domain.upper = {0.1, 0.1, 0.1};
-    s.gravity      = {};
-    s.contact     = choose<Hertz, RestitutionDamping>();
+    s.domain.lower               = {-0.1, -0.1, -0.1};
+    s.domain.upper               = {0.1, 0.1, 0.1};
+    s.gravity                    = {};
+    s.contact                    = choose<Hertz, RestitutionDamping>();
     s.contact.get<RollingRole>() = rolling;
-    s.materials    = {m};
-    s.skin         = 0.05 * kR;
+    s.materials                  = {m};
+    s.skin                       = 0.05 * kR;
     const double r1 = kR, r2 = 1.7 * kR;
     const double m1 = sphere_mass(r1, kRho), m2 = sphere_mass(r2, kRho);
-    s.dt = hertz_contact_time(m1 * m2 / (m1 + m2), r1 * r2 / (r1 + r2), effective_youngs(m, m),
-                              1.0) / 200;
+    s.dt =
+        hertz_contact_time(m1 * m2 / (m1 + m2), r1 * r2 / (r1 + r2), effective_youngs(m, m), 1.0) /
+        200;
     ParticleStore p;
     // Oblique: offset 0.6 (r1 + r2) sideways, spins on both.
     p.add({-2 * kR, 0.6 * (r1 + r2), 0.1 * kR}, {0.8, -0.1, 0.05}, r1, kRho, 0, 0);
@@ -192,7 +202,8 @@ TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
       const auto& q = solver.particles();
       Vec3        com;
       double      mt = 0;
-      for (std::size_t i = 0; i < q.n_local; ++i) com += q.x[i] * q.mass(i), mt += q.mass(i);
+      for (std::size_t i = 0; i < q.n_local; ++i)
+        com += q.x[i] * q.mass(i), mt += q.mass(i);
       com       = com / mt;
       mom       = {};
       ang       = {};
@@ -216,7 +227,8 @@ TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
       totals(pk, lk, psk, lsk);
       ASSERT_LT(norm(pk - p0), 1e-12 * ps) << "step " << k;
       ASSERT_LT(norm(lk - l0), 1e-12 * ls) << "step " << k;
-      if (solver.n_contacts() > 0) touched = true;
+      if (solver.n_contacts() > 0)
+        touched = true;
       done = touched && solver.n_contacts() == 0;
     }
     ASSERT_TRUE(done);
@@ -225,6 +237,7 @@ TEST(Oblique, SphereSphereConservesMomentumAndAngularMomentum) {
     w_change      = norm(q.omega[index_of(q, 0)] - Vec3{300, -100, 500});
     EXPECT_GT(w_change, 10.0);
     std::printf("rolling %s: |dP|/scale %.2e, |dL|/scale %.2e, spin change %.1f rad/s\n",
-                std::string(rolling.name()).c_str(), norm(pk - p0) / ps, norm(lk - l0) / ls, w_change);
+                std::string(rolling.name()).c_str(), norm(pk - p0) / ps, norm(lk - l0) / ls,
+                w_change);
   }
 }

@@ -42,27 +42,27 @@ constexpr double kRho    = 2500;
 constexpr double kYoungs = 2e8;
 
 struct Scene {
-  std::vector<Vec3> x, v, w;
+  std::vector<Vec3>   x, v, w;
   std::vector<double> r;
-  double box = 0;
-  double dt  = 0;
+  double              box = 0;
+  double              dt  = 0;
 };
 
 Material gas_material() {
   return make_material(kYoungs, kRho, 0.3, /*friction*/ 0.5, /*rolling*/ 0.1, /*restitution*/ 0.7);
 }
 
-/// 512 spheres at packing fraction 0.3, placed by random sequential insertion (big ones first) in the periodic
-/// cube: 90 % with radii 0.8 R .. 1.2 R, 10 % with radius 2 R (the big ones make the cells hold
-/// several spheres, so that the memory order within a cell matters). Gaussian velocities
+/// 512 spheres at packing fraction 0.3, placed by random sequential insertion (big ones first) in
+/// the periodic cube: 90 % with radii 0.8 R .. 1.2 R, 10 % with radius 2 R (the big ones make the
+/// cells hold several spheres, so that the memory order within a cell matters). Gaussian velocities
 /// (1 m/s per component, zero total momentum) and spins (1/R per component).
 Scene make_scene() {
-  Scene        s;
-  const int    n = 512;
+  Scene                                  s;
+  const int                              n = 512;
   std::mt19937_64                        rng(7);
   std::normal_distribution<double>       gauss(0, 1.0);
   std::uniform_real_distribution<double> uni(0, 1);
-  double vol = 0;
+  double                                 vol = 0;
   for (int q = 0; q < n; ++q) {
     s.r.push_back(q < n / 10 ? 2 * kR : (0.8 + 0.4 * uni(rng)) * kR);
     vol += 4.0 / 3.0 * kPi * s.r.back() * s.r.back() * s.r.back();
@@ -74,7 +74,8 @@ Scene make_scene() {
       bool       free = true;
       for (int o = 0; o < q && free; ++o) {
         Vec3 d = x - s.x[o];
-        for (int k = 0; k < 3; ++k) d[k] -= s.box * std::round(d[k] / s.box);
+        for (int k = 0; k < 3; ++k)
+          d[k] -= s.box * std::round(d[k] / s.box);
         free = norm(d) > 1.01 * (s.r[q] + s.r[o]);
       }
       if (free) {
@@ -92,7 +93,8 @@ Scene make_scene() {
     mean += s.v[q] * m;
     mtot += m;
   }
-  for (auto& u : s.v) u -= mean / mtot;
+  for (auto& u : s.v)
+    u -= mean / mtot;
   // Step: 1/50 of the shortest contact (two small spheres at 6 m/s).
   const Material mat = gas_material();
   const double   rs = 0.4 * kR, ms = 0.5 * sphere_mass(0.8 * kR, kRho);
@@ -107,10 +109,10 @@ SolverSettings settings(const Scene& s, const Vec3& lower) {
   st.domain.periodic = {true, true, true};
   st.gravity         = {};
   st.dt              = s.dt;
-  st.skin            = 0.1 * kR;  // small: many rebuilds, so contact history is carried often
-  st.contact        = choose<Hertz, RestitutionDamping>();
+  st.skin            = 0.1 * kR; // small: many rebuilds, so contact history is carried often
+  st.contact         = choose<Hertz, RestitutionDamping>();
   st.contact.get<RollingRole>() = RollingChoice::of<ElasticPlasticRolling>();
-  st.materials       = {gas_material()};
+  st.materials                  = {gas_material()};
   return st;
 }
 
@@ -126,11 +128,12 @@ ParticleStore store(const Scene& s, const std::vector<std::uint32_t>& order, con
 
 std::vector<std::uint32_t> identity(std::size_t n) {
   std::vector<std::uint32_t> o(n);
-  for (std::uint32_t q = 0; q < n; ++q) o[q] = q;
+  for (std::uint32_t q = 0; q < n; ++q)
+    o[q] = q;
   return o;
 }
 
-constexpr long kSteps = 800;  // ~0.5 R of travel per sphere, ~1-2 collisions each
+constexpr long kSteps = 800; // ~0.5 R of travel per sphere, ~1-2 collisions each
 
 /// Largest |a - b| over ids, positions compared modulo the box.
 double max_position_difference(const ById& a, const ById& b, double box) {
@@ -145,14 +148,17 @@ double max_position_difference(const ById& a, const ById& b, double box) {
 }
 double max_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   double m = 0;
-  for (std::size_t q = 0; q < a.size(); ++q) m = std::max(m, norm(a[q] - b[q]));
+  for (std::size_t q = 0; q < a.size(); ++q)
+    m = std::max(m, norm(a[q] - b[q]));
   return m;
 }
 
 /// Velocities follow positions through the contacts: a position difference dx changes a contact
 /// force by k dx, hence a velocity by ~w_c dx with w_c = pi/t_c the contact frequency; spins by
 /// ~(5/2) of that over R (I = (2/5) m R^2, lever arm R). Allowed: 1e-9 R w_c, t_c = 50 dt.
-double dv_tolerance(const Scene& s) { return 1e-9 * kR * kPi / (50 * s.dt); }
+double dv_tolerance(const Scene& s) {
+  return 1e-9 * kR * kPi / (50 * s.dt);
+}
 
 ById run(const Scene& s, const std::vector<std::uint32_t>& order, const Vec3& shift,
          const Vec3& lower) {
@@ -166,7 +172,7 @@ ById run(const Scene& s, const std::vector<std::uint32_t>& order, const Vec3& sh
 TEST(Periodic, MomentumConservedToRoundOff) {
   const Scene s = make_scene();
   Solver      solver(settings(s, {0, 0, 0}), store(s, identity(s.x.size()), {}), {});
-  auto momentum = [&](double& abs_sum) {
+  auto        momentum = [&](double& abs_sum) {
     const auto& p = solver.particles();
     Vec3        tot;
     abs_sum = 0;
@@ -176,11 +182,11 @@ TEST(Periodic, MomentumConservedToRoundOff) {
     }
     return tot;
   };
-  double     scale0 = 0;
-  const Vec3 p0     = momentum(scale0);
-  ById       prev   = by_id(solver.particles());
+  double     scale0    = 0;
+  const Vec3 p0        = momentum(scale0);
+  ById       prev      = by_id(solver.particles());
   long       crossings = 0, contacts = 0;
-  double     worst     = 0;
+  double     worst = 0;
   for (long k = 0; k < kSteps; ++k) {
     solver.step();
     double     scale = 0;
@@ -192,25 +198,27 @@ TEST(Periodic, MomentumConservedToRoundOff) {
       const ById now = by_id(solver.particles());
       for (std::size_t q = 0; q < now.x.size(); ++q)
         for (int d = 0; d < 3; ++d)
-          if (std::abs(now.x[q][d] - prev.x[q][d]) > 0.5 * s.box) ++crossings;
+          if (std::abs(now.x[q][d] - prev.x[q][d]) > 0.5 * s.box)
+            ++crossings;
       prev = now;
     }
   }
   // The scene does what it is meant to: particles cross the faces, and collide.
   EXPECT_GT(crossings, 20);
   EXPECT_GT(contacts / kSteps, 10);
-  std::printf("max |dP| / sum|p| = %.3e, %ld boundary crossings, %.1f contacts per step, %zu builds, dt %.3e\n", worst,
-              crossings, double(contacts) / kSteps, solver.neighbors().n_builds(), s.dt);
+  std::printf("max |dP| / sum|p| = %.3e, %ld boundary crossings, %.1f contacts per step, %zu "
+              "builds, dt %.3e\n",
+              worst, crossings, double(contacts) / kSteps, solver.neighbors().n_builds(), s.dt);
 }
 
 TEST(Periodic, IndependentOfInsertionOrder) {
-  const Scene s     = make_scene();
-  const auto  order = identity(s.x.size());
-  auto        shuffled = order;
+  const Scene  s        = make_scene();
+  const auto   order    = identity(s.x.size());
+  auto         shuffled = order;
   std::mt19937 rng(3);
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
-  const ById a = run(s, order, {}, {0, 0, 0});
-  const ById b = run(s, shuffled, {}, {0, 0, 0});
+  const ById   a  = run(s, order, {}, {0, 0, 0});
+  const ById   b  = run(s, shuffled, {}, {0, 0, 0});
   const double dx = max_position_difference(a, b, s.box), dv = max_difference(a.v, b.v),
                dw = max_difference(a.w, b.w);
   EXPECT_LT(dx, 1e-9 * kR);
@@ -242,23 +250,27 @@ TEST(Periodic, IndependentOfPeriodicImage) {
 
 namespace {
 /// Two spheres in frictional contact at `centre` (overlap 1 % of R, sliding and spinning), in a
-/// periodic box [0, 12R)^3; returns the solver.
-Solver pair_at(const Vec3& centre, double skin) {
+/// periodic box [0, 12R)^3, with twisting friction if `twisting`, the second sphere spinning
+/// `twist` rad/s faster than the first about the line of centres; returns the solver.
+Solver pair_at(const Vec3& centre, double skin, bool twisting = false, double twist = 0) {
   Scene s;
-  s.box = 12 * kR;
+  s.box              = 12 * kR;
   const Material mat = gas_material();
-  s.dt  = hertz_contact_time(0.5 * sphere_mass(kR, kRho), 0.5 * kR, effective_youngs(mat, mat),
-                             1.0) / 200;
+  s.dt =
+      hertz_contact_time(0.5 * sphere_mass(kR, kRho), 0.5 * kR, effective_youngs(mat, mat), 1.0) /
+      200;
   SolverSettings st = settings(s, {0, 0, 0});
   st.skin           = skin;
-  const Vec3   axis = normalized(Vec3{1, 0.6, -0.4});
-  const double half = kR - 0.005 * kR;
+  if (twisting)
+    st.contact.set<TwistingFriction>();
+  const Vec3    axis = normalized(Vec3{1, 0.6, -0.4});
+  const double  half = kR - 0.005 * kR;
   ParticleStore p;
   // Id 1 at the lower coordinates, so that the memory order (by cell) and the id order differ.
   p.add(centre + axis * half, {-0.3, 0.5, 0.2}, kR, kRho, 0, 0);
   p.omega.back() = Vec3{100, -200, 300};
   p.add(centre - axis * half, {0.3, -0.4, 0.1}, kR, kRho, 0, 1);
-  p.omega.back() = Vec3{-50, 400, 10};
+  p.omega.back() = twisting ? Vec3{100, -200, 300} + axis * twist : Vec3{-50, 400, 10};
   ParticleStore wrapped;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     wrapped.add(st.domain.wrap(p.x[i]), p.v[i], kR, kRho, 0, p.id[i]);
@@ -269,8 +281,8 @@ Solver pair_at(const Vec3& centre, double skin) {
 } // namespace
 
 TEST(Periodic, StraddlingPairFeelsTheSameForce) {
-  const Vec3 middle{6 * kR, 6 * kR, 6 * kR};
-  const Vec3 corner{0, 12 * kR, 1e-4 * kR};  // the pair straddles all three faces
+  const Vec3   middle{6 * kR, 6 * kR, 6 * kR};
+  const Vec3   corner{0, 12 * kR, 1e-4 * kR}; // the pair straddles all three faces
   const Solver a = pair_at(middle, 0.1 * kR), b = pair_at(corner, 0.1 * kR);
   ASSERT_EQ(a.n_contacts(), 1u);
   ASSERT_EQ(b.n_contacts(), 1u);
@@ -304,4 +316,33 @@ TEST(Periodic, CollisionAcrossTheBoundaryMatchesTheMiddle) {
   std::printf("collision: |dv| = %.3e m/s, |dw| R = %.3e m/s, %zu builds\n",
               max_difference(ra.v, rb.v), max_difference(ra.w, rb.w) * kR,
               b.neighbors().n_builds());
+}
+
+TEST(Periodic, TwistHistoryIsCarriedAcrossRebuildsAndImages) {
+  // The collision above with twisting friction: the twist angle is contact history too, carried
+  // by pair id through the rebuilds of the pair crossing the corner (listed through ghosts); the
+  // reference is the pair in the middle with a skin so large that the list is never rebuilt
+  // during the contact. (A pair listed the other way round after a rebuild:
+  // verification_twisting, TwistHistorySurvivesListRebuildsInEitherOrientation.)
+  // The spins differ by 5 rad/s about the line of centres only: the twist sticks, so its spring's
+  // history matters (a slipping twist would be reset to its limit every step).
+  Solver a = pair_at({6 * kR, 6 * kR, 6 * kR}, kR, true, 5);
+  Solver b = pair_at({0, 12 * kR, 1e-4 * kR}, 0.002 * kR, true, 5);
+  Solver c = pair_at({6 * kR, 6 * kR, 6 * kR}, kR, false, 5);
+  for (long k = 0; k < 2000; ++k) {
+    a.step();
+    b.step();
+    c.step();
+  }
+  EXPECT_EQ(a.neighbors().n_builds(), 1u);
+  EXPECT_GT(b.neighbors().n_builds(), 20u);
+  const ById ra = by_id(a.particles()), rb = by_id(b.particles()), rc = by_id(c.particles());
+  EXPECT_LT(max_difference(ra.v, rb.v), 1e-9);
+  EXPECT_LT(max_difference(ra.w, rb.w), 1e-9 / kR);
+  // The twisting torque acted: without it the spins end elsewhere.
+  EXPECT_GT(max_difference(ra.w, rc.w), 1e-3 / kR);
+  std::printf("twisting collision: |dw| R = %.3e m/s across the corner (%zu builds), %.3e m/s "
+              "against no twisting\n",
+              max_difference(ra.w, rb.w) * kR, b.neighbors().n_builds(),
+              max_difference(ra.w, rc.w) * kR);
 }

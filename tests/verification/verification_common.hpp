@@ -26,7 +26,7 @@ inline Material make_material(double youngs, double density, double poisson, dou
     m.damping.restitution = restitution;
   } else {
     m.damping.restitution = -1;
-    m.damping.constant_a  = 0;  // elastic: A = 0 (viscoelastic law), eta = 0 (others)
+    m.damping.constant_a  = 0; // elastic: A = 0 (viscoelastic law), eta = 0 (others)
   }
   return m;
 }
@@ -38,7 +38,8 @@ inline double sphere_mass(double r, double density) {
 /// Index of the owned particle with global id `pid` (the solver sorts particles in memory).
 inline std::size_t index_of(const ParticleStore& p, std::uint32_t pid) {
   for (std::size_t i = 0; i < p.n_local; ++i)
-    if (p.id[i] == pid) return i;
+    if (p.id[i] == pid)
+      return i;
   return p.n_local;
 }
 
@@ -48,7 +49,8 @@ struct ById {
 };
 inline ById by_id(const ParticleStore& p) {
   std::uint32_t n = 0;
-  for (std::size_t i = 0; i < p.n_local; ++i) n = std::max(n, p.id[i] + 1);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    n = std::max(n, p.id[i] + 1);
   ById out;
   out.x.resize(n);
   out.v.resize(n);

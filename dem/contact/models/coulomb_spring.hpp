@@ -25,9 +25,8 @@ struct CoulombSpring {
   static constexpr std::string_view description = "spring with history, Coulomb limit mu F_n";
 
   template <class P>
-  [[nodiscard, gnu::always_inline]] static Vec3 force(const P& p, const ContactState& c,
-                                                      const NormalForce& nf, Vec3& spring,
-                                                      double dt) {
+  [[nodiscard, gnu::always_inline]] static Vec3
+  force(const P& p, const ContactState& c, const NormalForce& nf, Vec3& spring, double dt) {
     const Vec3 v_t = c.v_rel - c.n * dot(c.v_rel, c.n);
     spring         = rotate_into_plane(spring, c.n);
     spring += v_t * dt;

@@ -14,10 +14,11 @@
 namespace pulvis::dem {
 
 struct ElasticPlasticRolling : RollingFriction {
-  static constexpr std::string_view name        = "elastic_plastic";
-  static constexpr std::string_view description = "elastic-plastic spring-dashpot (Ai et al. 2011, C)";
-  static constexpr bool             active      = true;
-  static constexpr bool             history     = true;
+  static constexpr std::string_view name = "elastic_plastic";
+  static constexpr std::string_view description =
+      "elastic-plastic spring-dashpot (Ai et al. 2011, C)";
+  static constexpr bool active  = true;
+  static constexpr bool history = true;
   /// Critical damping ratio of the rolling spring while it is elastic (Ai et al. 2011 use 0.3);
   /// without it the elastic rolling mode of a resting sphere never decays.
   static constexpr double kDampingRatio = 0.3;

@@ -20,9 +20,9 @@
 namespace pulvis::dem {
 
 struct LinearSpring {
-  static constexpr std::string_view name        = "linear";
-  static constexpr std::string_view description = "linear spring k_n, tangential k_t";
-  static constexpr ElasticExponent  exponent    = ElasticExponent::linear;
+  static constexpr std::string_view name             = "linear";
+  static constexpr std::string_view description      = "linear spring k_n, tangential k_t";
+  static constexpr ElasticExponent  exponent         = ElasticExponent::linear;
   static constexpr bool             rayleigh_limited = false;
 
   struct Params {
@@ -70,8 +70,7 @@ struct LinearSpring {
     return damping_ratio_for(exponent, e);
   }
   [[nodiscard]] static double contact_time(const Material& a, const Material& b, double m_star,
-                                           double /*r_star*/, double /*speed*/,
-                                           double stiffening) {
+                                           double /*r_star*/, double /*speed*/, double stiffening) {
     return linear_contact_time(m_star,
                                stiffening / (1.0 / a.normal_stiffness + 1.0 / b.normal_stiffness));
   }

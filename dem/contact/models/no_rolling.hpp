@@ -13,7 +13,7 @@ struct NoRolling {
   static constexpr std::string_view name        = "none";
   static constexpr std::string_view description = "no rolling resistance";
   /// The model adds no torque (the law skips it at compile time).
-  static constexpr bool active = false;
+  static constexpr bool active  = false;
   static constexpr bool history = false;
 
   template <class P>

@@ -32,8 +32,7 @@ struct RestitutionDamping {
     p.eta = Law::normal_type::restitution_damping_ratio(p.restitution);
   }
 
-  template <class P>
-  [[nodiscard]] static double coefficient(const P& p, double k, double m_star) {
+  template <class P> [[nodiscard]] static double coefficient(const P& p, double k, double m_star) {
     return p.eta * std::sqrt(m_star * k);
   }
 

@@ -28,9 +28,10 @@
 namespace pulvis::dem {
 
 struct TwistingFriction {
-  static constexpr std::string_view name        = "friction";
-  static constexpr std::string_view description = "torsional spring-slider, M <= (3 pi/16) mu a F_n";
-  static constexpr bool             active      = true;
+  static constexpr std::string_view name = "friction";
+  static constexpr std::string_view description =
+      "torsional spring-slider, M <= (3 pi/16) mu a F_n";
+  static constexpr bool active = true;
 
   struct Params {
     double g_twist  = 0; ///< G_tw of K = (16/3) G_tw a^3 [Pa]
@@ -43,7 +44,9 @@ struct TwistingFriction {
   };
 
   template <class Law, class P> static void mix(const Material& a, const Material& b, P& p) {
-    const auto shear = [](const Material& m) { return m.youngs_modulus / (2 * (1 + m.poisson_ratio)); };
+    const auto shear = [](const Material& m) {
+      return m.youngs_modulus / (2 * (1 + m.poisson_ratio));
+    };
     p.g_twist  = 1.0 / (1.0 / shear(a) + 1.0 / shear(b));
     p.mu_twist = 0.5 * (a.property("twisting_friction", a.friction) +
                         b.property("twisting_friction", b.friction));

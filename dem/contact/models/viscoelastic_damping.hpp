@@ -14,8 +14,8 @@
 /// (the theory is Hertzian).
 
 #include "dem/contact/effective_moduli.hpp"
-#include "dem/contact/models/hertz.hpp"
 #include "dem/contact/material_key.hpp"
+#include "dem/contact/models/hertz.hpp"
 #include "dem/contact/restitution.hpp"
 
 #include "base/error.hpp"
@@ -63,9 +63,12 @@ struct ViscoelasticDamping {
 
   [[nodiscard]] static double pair_constant(const Material& a, const Material& b) {
     const bool given_a = a.damping.constant_a >= 0, given_b = b.damping.constant_a >= 0;
-    if (given_a && given_b) return 0.5 * (a.damping.constant_a + b.damping.constant_a);
-    if (given_a || given_b) return given_a ? a.damping.constant_a : b.damping.constant_a;
-    if (a.damping.restitution <= 0 && b.damping.restitution <= 0) return 0;
+    if (given_a && given_b)
+      return 0.5 * (a.damping.constant_a + b.damping.constant_a);
+    if (given_a || given_b)
+      return given_a ? a.damping.constant_a : b.damping.constant_a;
+    if (a.damping.restitution <= 0 && b.damping.restitution <= 0)
+      return 0;
     const double e = 0.5 * ((a.damping.restitution > 0 ? a.damping.restitution : 1.0) +
                             (b.damping.restitution > 0 ? b.damping.restitution : 1.0));
     const double d = std::max(a.damping.reference_diameter, b.damping.reference_diameter);
