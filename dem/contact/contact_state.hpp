@@ -25,11 +25,20 @@ struct ContactState {
   double inv_inertia_sum = 0; ///< 1/I_i + 1/I_j [1/(kg m^2)] (1/I_i for a wall)
 };
 
-/// History of one contact, one entry per role that keeps one (zero while unused).
+/// History of one contact as the contact law sees it, one entry per role that keeps one (zero
+/// while unused). Walls store it as it is; a pair list stores the PairHistory part for every
+/// listed pair and the twist apart, only for a law with twisting (NeighborList::keep_twist), so
+/// that a scene without it does not carry the 8 bytes per pair.
 struct ContactHistory {
   Vec3   spring;    ///< tangential spring s [m]
   Vec3   rolling;   ///< elastic-plastic rolling torque [N m]
   double twist = 0; ///< twisting spring: relative spin angle about n [rad]
+};
+
+/// The part of ContactHistory a pair list keeps for every listed pair (48 bytes).
+struct PairHistory {
+  Vec3 spring;  ///< tangential spring s [m]
+  Vec3 rolling; ///< elastic-plastic rolling torque [N m]
 };
 
 /// The elastic part of the normal force (the normal role's result).

@@ -158,12 +158,12 @@ private:
       const Vec3 wi = p_.omega[i], wj = p_.omega[j];
       b.wix[c] = wi.x, b.wiy[c] = wi.y, b.wiz[c] = wi.z;
       b.wjx[c] = wj.x, b.wjy[c] = wj.y, b.wjz[c] = wj.z;
-      const ContactHistory& h = list_.history(b.k[c]);
+      const PairHistory& h = list_.history(b.k[c]);
       b.sx[c] = h.spring.x, b.sy[c] = h.spring.y, b.sz[c] = h.spring.z;
       if constexpr (Law::rolling_type::history)
         b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
       if constexpr (Law::twisting_type::active)
-        b.tw[c] = h.twist;
+        b.tw[c] = list_.twist(b.k[c]);
       const PairParams* pp = &pairs_(p_.material[i], p_.material[j]);
       same                 = same && pp == first_;
       prm_[c]              = pp;
@@ -194,12 +194,12 @@ private:
       ti_ += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
       p_.force[j] -= f;
       p_.torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
-      ContactHistory& h = list_.history(b.k[c]);
-      h.spring          = {b.sx[c], b.sy[c], b.sz[c]};
+      PairHistory& h = list_.history(b.k[c]);
+      h.spring       = {b.sx[c], b.sy[c], b.sz[c]};
       if constexpr (Law::rolling_type::history)
         h.rolling = {b.mx[c], b.my[c], b.mz[c]};
       if constexpr (Law::twisting_type::active)
-        h.twist = b.tw[c];
+        list_.twist(b.k[c]) = b.tw[c];
       stats.max_overlap = std::max(stats.max_overlap, b.ovf[c]);
       if (heat_ && prm_[c]->conduction > 0)
         heat_->links->push_back(
@@ -233,7 +233,8 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
   const std::uint32_t* offsets  = list.offsets().data();
   const std::uint32_t* partner  = list.partners().data();
   std::uint8_t*        touching = list.touching_flags().data();
-  ContactHistory*      history  = list.histories().data();
+  PairHistory*         history  = list.histories().data();
+  double*              twist    = Law::twisting_type::active ? list.twists().data() : nullptr;
   std::size_t          n        = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const Vec3   xi = x[i];
@@ -246,8 +247,11 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
       const std::uint8_t  touch = !(d2 >= rsum * rsum);
       if (touch != touching[k]) { // the contact starts, or it ends and forgets its history
         touching[k] = touch;
-        if (!touch)
-          history[k] = ContactHistory{};
+        if (!touch) {
+          history[k] = PairHistory{};
+          if constexpr (Law::twisting_type::active)
+            twist[k] = 0;
+        }
       }
       b.k[n] = k, b.i[n] = std::uint32_t(i), b.j[n] = j;
       b.dx[n] = d.x, b.dy[n] = d.y, b.dz[n] = d.z, b.d2[n] = d2;

@@ -43,6 +43,9 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
     ledger_.stored_initial        = ledger_.stored(particles_);
     ledger_.wall_in.assign(walls_.size(), 0.0);
   }
+  // A law with twisting keeps each pair's twist angle; the others do not carry it.
+  std::visit([&]<class Law>(const Law&) { neighbors_.keep_twist(Law::twisting_type::active); },
+             law_);
   rebuild();
   compute_forces();
 }

@@ -686,9 +686,11 @@ double estimate_memory(const DemScene& scene, double n) {
   // pairs (index + history), the cell scratch, per-wall history, ~15 % ghosts in thin periodic
   // layers; measured sizes, see docs/performance.md.
   const double fields = ParticleStore{}.bytes() + sizeof(Vec3);
-  const double pairs  = 8.0 * (sizeof(std::uint32_t) + sizeof(ContactHistory));
-  const double cells  = 3.0 * sizeof(std::uint32_t);
-  double       walls  = 0;
+  const double pairs =
+      8.0 * (sizeof(std::uint32_t) + sizeof(PairHistory) +
+             (scene.settings.contact.uses<TwistingFriction>() ? sizeof(double) : 0));
+  const double cells = 3.0 * sizeof(std::uint32_t);
+  double       walls = 0;
   for (const auto& w : scene.walls)
     walls += w.multi() ? sizeof(WallSlots) : sizeof(ContactHistory);
   // Heat: temperature and capacity per particle, a thermal link per contact (~2 per particle).

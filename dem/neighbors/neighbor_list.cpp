@@ -63,8 +63,8 @@ void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells,
     items[fill[cell_of[b]]++] = b;
 }
 
-bool is_zero(const ContactHistory& h) {
-  return norm2(h.spring) == 0 && norm2(h.rolling) == 0 && h.twist == 0;
+bool is_zero(const PairHistory& h) {
+  return norm2(h.spring) == 0 && norm2(h.rolling) == 0;
 }
 
 /// Fix (verification, tests/verification/test_periodic.cpp): a pair's history is stored as seen
@@ -74,23 +74,39 @@ bool is_zero(const ContactHistory& h) {
 /// reorders particles at every build, so the same pair can be listed the other way round after a
 /// rebuild. The saved history is therefore kept in a canonical orientation (that of the lower id)
 /// and turned back to the orientation of the new list on restore. The twist angle, the integral
-/// of (w_i - w_j).n, is the same seen from either side (both factors change sign).
-ContactHistory oriented(const ContactHistory& h, std::uint32_t id_first, std::uint32_t id_second) {
-  return id_first < id_second ? h : ContactHistory{-h.spring, -h.rolling, h.twist};
+/// of (w_i - w_j).n, is the same seen from either side (both factors change sign): it is carried
+/// as it is.
+PairHistory oriented(const PairHistory& h, std::uint32_t id_first, std::uint32_t id_second) {
+  return id_first < id_second ? h : PairHistory{-h.spring, -h.rolling};
+}
+
+template <class S> const S* find_saved(const std::vector<S>& saved, std::uint64_t key) {
+  auto it = std::lower_bound(saved.begin(), saved.end(), key,
+                             [](const S& s, std::uint64_t v) { return s.key < v; });
+  return it != saved.end() && it->key == key ? &*it : nullptr;
 }
 } // namespace
 
 void NeighborList::save_history(const ParticleStore& p) {
   saved_.clear();
+  saved_twist_.clear();
   if (offsets_.size() != p.n_local + 1)
     return;
+  const bool twist = keep_twist_ && twist_.size() == history_.size();
   for (std::size_t i = 0; i < p.n_local; ++i)
-    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
-      if (touching_[k] && !is_zero(history_[k]))
-        saved_.push_back({pair_key(p.id[i], p.id[partner_[k]]),
-                          oriented(history_[k], p.id[i], p.id[partner_[k]])});
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
+      if (!touching_[k])
+        continue;
+      const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
+      if (!is_zero(history_[k]))
+        saved_.push_back({key, oriented(history_[k], p.id[i], p.id[partner_[k]])});
+      if (twist && twist_[k] != 0)
+        saved_twist_.push_back({key, twist_[k]});
+    }
   std::sort(saved_.begin(), saved_.end(),
             [](const Saved& a, const Saved& b) { return a.key < b.key; });
+  std::sort(saved_twist_.begin(), saved_twist_.end(),
+            [](const SavedTwist& a, const SavedTwist& b) { return a.key < b.key; });
 }
 
 std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
@@ -181,16 +197,22 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   offsets_[n] = std::uint32_t(partner_.size());
 
   // 4. Carry contact history over by pair id.
-  history_.assign(partner_.size(), ContactHistory{});
+  history_.assign(partner_.size(), PairHistory{});
   touching_.assign(partner_.size(), 0);
-  if (!saved_.empty())
+  if (keep_twist_)
+    twist_.assign(partner_.size(), 0.0);
+  else
+    twist_.clear();
+  if (!saved_.empty() || !saved_twist_.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
         const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
-        auto                it  = std::lower_bound(saved_.begin(), saved_.end(), key,
-                                                   [](const Saved& s, std::uint64_t v) { return s.key < v; });
-        if (it != saved_.end() && it->key == key) {
-          history_[k]  = oriented(it->h, p.id[i], p.id[partner_[k]]);
+        if (const Saved* s = find_saved(saved_, key)) {
+          history_[k]  = oriented(s->h, p.id[i], p.id[partner_[k]]);
+          touching_[k] = 1;
+        }
+        if (const SavedTwist* s = keep_twist_ ? find_saved(saved_twist_, key) : nullptr) {
+          twist_[k]    = s->twist;
           touching_[k] = 1;
         }
       }
@@ -212,9 +234,9 @@ bool NeighborList::needs_rebuild(const ParticleStore& p) const {
 
 std::size_t NeighborList::bytes() const {
   return touching_.capacity() + offsets_.capacity() * sizeof(std::uint32_t) +
-         partner_.capacity() * sizeof(std::uint32_t) +
-         history_.capacity() * sizeof(ContactHistory) + x_at_build_.capacity() * sizeof(Vec3) +
-         saved_.capacity() * sizeof(Saved) +
+         partner_.capacity() * sizeof(std::uint32_t) + history_.capacity() * sizeof(PairHistory) +
+         twist_.capacity() * sizeof(double) + saved_twist_.capacity() * sizeof(SavedTwist) +
+         x_at_build_.capacity() * sizeof(Vec3) + saved_.capacity() * sizeof(Saved) +
          (cell_start_.capacity() + cell_items_.capacity() + cell_of_.capacity()) *
              sizeof(std::uint32_t);
 }

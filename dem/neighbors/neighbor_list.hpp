@@ -39,16 +39,23 @@ public:
   [[nodiscard]] double      skin() const { return skin_; }
 
   /// Pairs of owned particle i: partner(k) for k in [begin(i), end(i)).
-  [[nodiscard]] std::uint32_t   begin(std::size_t i) const { return offsets_[i]; }
-  [[nodiscard]] std::uint32_t   end(std::size_t i) const { return offsets_[i + 1]; }
-  [[nodiscard]] std::uint32_t   partner(std::size_t k) const { return partner_[k]; }
-  [[nodiscard]] ContactHistory& history(std::size_t k) { return history_[k]; }
+  [[nodiscard]] std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
+  [[nodiscard]] std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
+  [[nodiscard]] std::uint32_t partner(std::size_t k) const { return partner_[k]; }
+  [[nodiscard]] PairHistory&  history(std::size_t k) { return history_[k]; }
   /// 1 while pair k is in contact (its history is live), 0 otherwise; the force loop keeps it.
-  [[nodiscard]] std::uint8_t&         touching(std::size_t k) { return touching_[k]; }
-  [[nodiscard]] const ContactHistory& history(std::size_t k) const { return history_[k]; }
+  [[nodiscard]] std::uint8_t&      touching(std::size_t k) { return touching_[k]; }
+  [[nodiscard]] const PairHistory& history(std::size_t k) const { return history_[k]; }
+  /// Keep each pair's twist angle too (a contact law with twisting); call before build().
+  void               keep_twist(bool keep) { keep_twist_ = keep; }
+  [[nodiscard]] bool keeps_twist() const { return keep_twist_; }
+  /// Twist angle of pair k [rad] (only with keep_twist).
+  [[nodiscard]] double&              twist(std::size_t k) { return twist_[k]; }
+  [[nodiscard]] double               twist(std::size_t k) const { return twist_[k]; }
+  [[nodiscard]] std::vector<double>& twists() { return twist_; }
 
   [[nodiscard]] const std::vector<std::uint32_t>& partners() const { return partner_; }
-  [[nodiscard]] std::vector<ContactHistory>&      histories() { return history_; }
+  [[nodiscard]] std::vector<PairHistory>&         histories() { return history_; }
   [[nodiscard]] std::vector<std::uint8_t>&        touching_flags() { return touching_; }
   [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
 
@@ -57,17 +64,24 @@ public:
 
 private:
   struct Saved {
-    std::uint64_t  key;
-    ContactHistory h;
+    std::uint64_t key;
+    PairHistory   h;
+  };
+  struct SavedTwist {
+    std::uint64_t key;
+    double        twist;
   };
   void save_history(const ParticleStore& p);
 
-  std::vector<std::uint32_t>  offsets_;
-  std::vector<std::uint32_t>  partner_;
-  std::vector<ContactHistory> history_;
-  std::vector<std::uint8_t>   touching_;
-  std::vector<Vec3>           x_at_build_;
-  std::vector<Saved>          saved_;
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> partner_;
+  std::vector<PairHistory>   history_;
+  std::vector<double>        twist_; // with keep_twist_
+  bool                       keep_twist_ = false;
+  std::vector<std::uint8_t>  touching_;
+  std::vector<Vec3>          x_at_build_;
+  std::vector<Saved>         saved_;
+  std::vector<SavedTwist>    saved_twist_; // with keep_twist_
   // Cell scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   double                     skin_     = 0;

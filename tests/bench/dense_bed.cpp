@@ -593,7 +593,7 @@ int main(int argc, char** argv) try {
         const double n_l  = double(s.particles().n_local);
         const double part = double(s.particles().bytes() * s.particles().x.capacity()) / n_l;
         const double nl   = double(s.neighbors().bytes()) / n_l;
-        const double hist = double(s.neighbors().n_pairs() * sizeof(ContactHistory)) / n_l;
+        const double hist = double(s.neighbors().n_pairs() * sizeof(PairHistory)) / n_l;
         char         b[256];
         std::snprintf(b, sizeof b,
                       "particle arrays (ghosts, capacity) %.0f, neighbour list %.0f (of which "

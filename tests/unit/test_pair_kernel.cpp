@@ -37,8 +37,10 @@ PairStats reference_pair_forces(ParticleStore& p, NeighborList& list, const Pair
       std::uint8_t&       touch = list.touching(k);
       if (d2 >= rsum * rsum) {
         if (touch) {
-          list.history(k) = ContactHistory{};
-          touch           = 0;
+          list.history(k) = PairHistory{};
+          if constexpr (Law::twisting_type::active)
+            list.twist(k) = 0;
+          touch = 0;
         }
         continue;
       }
@@ -55,8 +57,13 @@ PairStats reference_pair_forces(ParticleStore& p, NeighborList& list, const Pair
       c.v_rel           = vi - p.v[j] - cross(wi * c.arm_i + p.omega[j] * c.arm_j, c.n);
       c.omega_rel       = wi - p.omega[j];
       c.inv_inertia_sum = ii + p.inv_inertia[j];
-      const ContactResult r =
-          Law::evaluate(pairs(p.material[i], p.material[j]), c, list.history(k), dt);
+      // The law's view of the history: the list's pair part, and its twist for a law with one.
+      constexpr bool kTwist = Law::twisting_type::active;
+      ContactHistory h{list.history(k).spring, list.history(k).rolling, kTwist ? list.twist(k) : 0};
+      const ContactResult r = Law::evaluate(pairs(p.material[i], p.material[j]), c, h, dt);
+      list.history(k)       = {h.spring, h.rolling};
+      if constexpr (kTwist)
+        list.twist(k) = h.twist;
       fi += r.force;
       ti += r.torque_i;
       p.force[j] -= r.force;
@@ -114,6 +121,7 @@ template <class Law> void check_law(int n_materials) {
   for (std::size_t i = 0; i < p.n_local; ++i)
     p.omega[i] = {4000 * u(rng), 4000 * u(rng), 4000 * u(rng)};
   NeighborList list;
+  list.keep_twist(Law::twisting_type::active);
   list.build(p, dom, 10e-6);
 
   std::size_t opened = 0, closed = 0, sliding_or_rolling = 0;
@@ -137,6 +145,9 @@ template <class Law> void check_law(int n_materials) {
       ASSERT_EQ(list.touching(k), lq.touching(k));
       ASSERT_TRUE(same_bits(list.history(k).spring, lq.history(k).spring)) << "pair " << k;
       ASSERT_TRUE(same_bits(list.history(k).rolling, lq.history(k).rolling)) << "pair " << k;
+      if constexpr (Law::twisting_type::active) {
+        ASSERT_EQ(std::memcmp(&list.twist(k), &lq.twist(k), sizeof(double)), 0) << "pair " << k;
+      }
       opened += !before[k] && list.touching(k);
       closed += before[k] && !list.touching(k);
       sliding_or_rolling += list.touching(k) && norm2(list.history(k).spring) > 0;

@@ -159,20 +159,21 @@ TEST(Twisting, TwistHistorySurvivesListRebuildsInEitherOrientation) {
     dom.lower = {-1, -1, -1};
     dom.upper = {1, 1, 1};
     NeighborList list;
+    list.keep_twist(true);
     list.build(p, dom, 0.1 * r);
     ASSERT_EQ(list.n_pairs(), 1u);
     list.touching(0)       = 1;
     list.history(0).spring = {0, 1e-9, 0};
-    list.history(0).twist  = 0.123;
+    list.twist(0)          = 0.123;
     list.build(p, dom, 0.1 * r);
     ASSERT_EQ(list.n_pairs(), 1u);
     EXPECT_EQ(list.touching(0), 1);
-    EXPECT_EQ(list.history(0).twist, 0.123) << (reversed ? "ids against memory order" : "");
+    EXPECT_EQ(list.twist(0), 0.123) << (reversed ? "ids against memory order" : "");
     EXPECT_EQ(std::abs(list.history(0).spring.y), 1e-9);
     // A history with nothing but a twist is still live.
-    list.history(0)       = ContactHistory{};
-    list.history(0).twist = -0.5;
+    list.history(0) = PairHistory{};
+    list.twist(0)   = -0.5;
     list.build(p, dom, 0.1 * r);
-    EXPECT_EQ(list.history(0).twist, -0.5);
+    EXPECT_EQ(list.twist(0), -0.5);
   }
 }
