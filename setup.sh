@@ -47,7 +47,6 @@ fi
 
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPULVIS_SANITIZE=ON \
-    -DPULVIS_WERROR="${PULVIS_WERROR:-OFF}" \
     -DPULVIS_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_deal.II=ON >/dev/null
   cmake --build build-asan -j "$JOBS"
   cd build-asan

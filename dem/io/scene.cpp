@@ -64,6 +64,14 @@ Material read_material(const SceneNode& n, const std::string& name, const Contac
   return m;
 }
 
+/// A direction: any non-zero vector, normalised.
+Vec3 direction(const SceneNode& n, const std::string& key) {
+  const Vec3 v = n.vector(key);
+  if (norm(v) == 0)
+    n.fail(key, "must not be the zero vector");
+  return normalized(v);
+}
+
 std::vector<MotionComponent> read_motion(const SceneNode& wall) {
   std::vector<MotionComponent> parts;
   if (!wall.has("motion"))
@@ -77,16 +85,11 @@ std::vector<MotionComponent> read_motion(const SceneNode& wall) {
     if (type == "linear") {
       parts.push_back(LinearMotion{m.vector("velocity"), start, stop});
     } else if (type == "rotation") {
-      const Vec3 axis = m.vector("axis");
-      if (norm(axis) == 0)
-        m.fail("axis", "must not be the zero vector");
-      parts.push_back(RotationMotion{normalized(axis), m.vector("center"),
+      parts.push_back(RotationMotion{direction(m, "axis"), m.vector("center"),
                                      m.number("angular_velocity"), start, stop});
     } else if (type == "vibration") {
-      const Vec3 dir = m.vector("direction");
-      if (norm(dir) == 0)
-        m.fail("direction", "must not be the zero vector");
-      parts.push_back(VibrationMotion{normalized(dir), m.number("amplitude", Range::positive()),
+      parts.push_back(VibrationMotion{direction(m, "direction"),
+                                      m.number("amplitude", Range::positive()),
                                       m.number("frequency", Range::positive()), start, stop});
     } else {
       parts.push_back(LoweringMotion{m.number("depth", Range::positive()), start,
@@ -145,11 +148,8 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
   WallGeometry      geom;
   if (type == "plane") {
     PlaneGeometry g;
-    g.point           = n.vector("point");
-    const Vec3 normal = n.vector("normal");
-    if (norm(normal) == 0)
-      n.fail("normal", "must not be the zero vector");
-    g.normal = normalized(normal);
+    g.point  = n.vector("point");
+    g.normal = direction(n, "normal");
     geom     = plane_display(g, d);
   } else if (type == "box") {
     BoxGeometry g{n.vector("lower"), n.vector("upper")};
@@ -159,11 +159,8 @@ Wall read_wall(const SceneNode& n, std::size_t index, const MaterialIndex& mats,
     geom = g;
   } else if (type == "cylinder") {
     CylinderGeometry g;
-    g.base          = n.vector("base");
-    const Vec3 axis = n.vector("axis");
-    if (norm(axis) == 0)
-      n.fail("axis", "must not be the zero vector");
-    g.axis   = normalized(axis);
+    g.base   = n.vector("base");
+    g.axis   = direction(n, "axis");
     g.radius = n.number("radius", Range::positive());
     g.length = n.number("length", Range::positive());
     geom     = g;
