@@ -152,12 +152,12 @@ std::string coupling_report(const Scene& scene) {
 } // namespace
 
 std::string substrate_lines(const Scene& scene) {
+  std::string out;
 #ifdef PULVIS_HAVE_DEALII
   if (scene.has_substrate)
-    return fem::substrate_check_report(*scene.substrate) + coupling_report(scene);
+    out = fem::substrate_check_report(*scene.substrate);
 #endif
-  (void)scene;
-  return {};
+  return out + coupling_report(scene); // empty unless a substrate's coupling was resolved
 }
 
 std::string check_report_json(const Scene& scene) {
