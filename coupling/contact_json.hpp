@@ -1,6 +1,7 @@
 #pragma once
 /// @file contact_json.hpp
-/// @brief The scene's contact models as JSON, {role: model}, for `pulvis check` and summary.json.
+/// @brief The scene's contact models as JSON, {role: model} in role order, for `pulvis check` and
+/// summary.json.
 
 #include "dem/contact/contact_laws.hpp"
 
@@ -10,8 +11,8 @@
 
 namespace pulvis::coupling {
 
-[[nodiscard]] inline nlohmann::json contact_law_json(const dem::ContactModels& models) {
-  nlohmann::json j = nlohmann::json::object();
+[[nodiscard]] inline nlohmann::ordered_json contact_law_json(const dem::ContactModels& models) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
   models.for_each_chosen(
       [&]<class Role, class M>() { j[std::string(Role::key)] = std::string(M::name); });
   return j;
