@@ -13,7 +13,8 @@ namespace pulvis::coupling {
 Run::Run(Scene& scene, RunOptions options)
     : scene_(scene), ds_(scene.dem), options_(std::move(options)),
       started_(std::chrono::steady_clock::now()),
-      solver_(ds_.settings, std::move(scene.dem.particles), std::move(scene.dem.walls)),
+      solver_(ds_.settings, std::move(scene.dem.particles), std::move(scene.dem.walls),
+              std::move(scene.dem.bodies)),
       progress_(ds_.t_end) {
   const double dt = solver_.dt();
   log_info("pulvis: {} particles, {} walls, dt = {:.4g} s, {} steps to t = {:g} s",
@@ -150,7 +151,7 @@ void Run::snapshot() {
   if (!vtk_)
     return;
   if (writer_) {
-    dem::write_particles(*vtk_particles_, solver_.time(), solver_.particles());
+    dem::write_particles(*vtk_particles_, solver_.time(), solver_.particles(), &solver_.bodies());
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
       dem::write_wall(vtk_walls_[k], solver_.time(), solver_.walls()[k]);
   }

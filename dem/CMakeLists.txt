@@ -10,11 +10,13 @@ endfunction()
 
 pulvis_dem_library(particles)
 pulvis_dem_library(contact)
+pulvis_dem_library(clumps DEPS pulvis_dem_particles Eigen3::Eigen)
 pulvis_dem_library(walls DEPS pulvis_dem_contact pulvis_dem_particles)
 pulvis_dem_library(neighbors DEPS pulvis_dem_contact pulvis_dem_particles)
 pulvis_dem_library(heat DEPS pulvis_dem_contact pulvis_dem_particles pulvis_dem_walls)
-pulvis_dem_library(engine DEPS pulvis_dem_heat pulvis_dem_neighbors)
-pulvis_dem_library(io DEPS pulvis_dem_engine)
+pulvis_dem_library(engine DEPS pulvis_dem_heat pulvis_dem_neighbors pulvis_dem_clumps)
+pulvis_dem_library(shapes DEPS pulvis_dem_clumps pulvis_dem_walls)
+pulvis_dem_library(io DEPS pulvis_dem_engine pulvis_dem_shapes)
 pulvis_dem_library(analysis DEPS pulvis_dem_particles)
 target_link_libraries(pulvis_dem_io PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
@@ -32,7 +34,7 @@ target_include_directories(pulvis_dem_contact PUBLIC ${PROJECT_BINARY_DIR}/gener
 
 add_library(pulvis_dem INTERFACE)
 add_library(pulvis::dem ALIAS pulvis_dem)
-target_link_libraries(pulvis_dem INTERFACE pulvis_dem_io pulvis_dem_analysis)
+target_link_libraries(pulvis_dem INTERFACE pulvis_dem_io pulvis_dem_analysis pulvis_dem_shapes)
 
 # The vectorised pair kernel: sqrt without the errno branch, and selects instead of branches need
 # no FP-exception semantics; NaN/Inf behave as before (no -ffast-math). No FMA contraction in the

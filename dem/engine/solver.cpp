@@ -9,10 +9,11 @@
 
 namespace pulvis::dem {
 
-Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls)
+Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls,
+               BodyStore bodies)
     : settings_(std::move(settings)), particles_(std::move(particles)), walls_(std::move(walls)),
-      pairs_(settings_.materials, settings_.contact,
-             ConductionOptions{settings_.heat.radius_exponent}),
+      bodies_(std::move(bodies)), pairs_(settings_.materials, settings_.contact,
+                                         ConductionOptions{settings_.heat.radius_exponent}),
       law_(make_contact_law(settings_.contact)) {
   PULVIS_CHECK(settings_.dt > 0, "time step must be positive, got {}", settings_.dt);
   PULVIS_CHECK(settings_.skin > 0, "Verlet skin must be positive, got {}", settings_.skin);
@@ -20,6 +21,14 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
     PULVIS_CHECK(particles_.material[i] < settings_.materials.size(),
                  "particle {} has material index {} of {}", particles_.id[i],
                  particles_.material[i], settings_.materials.size());
+  PULVIS_CHECK(bodies_.empty() || particles_.has_clumps(), "{} bodies without sub-spheres",
+               bodies_.size());
+  if (particles_.has_clumps())
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      PULVIS_CHECK(particles_.body[i] == ParticleStore::kFree ||
+                       particles_.body[i] < bodies_.size(),
+                   "particle {} belongs to body {} of {}", particles_.id[i], particles_.body[i],
+                   bodies_.size());
   for (auto& w : walls_) {
     PULVIS_CHECK(w.material() < settings_.materials.size(), "wall '{}' has an unknown material",
                  w.name());
@@ -57,23 +66,54 @@ void Solver::start_motion() {
   motion_origin_  = t_;
 }
 
-void Solver::rebuild() {
-  auto&             p = particles_;
-  std::vector<char> remove;
-  std::size_t       n_out = 0;
+void Solver::remove_outside(std::vector<char>& remove, std::size_t& n_out) {
+  auto& p = particles_;
   for (std::size_t i = 0; i < p.n_local; ++i)
     if (!settings_.domain.contains(p.x[i])) {
       if (remove.empty())
         remove.assign(p.n_local, 0);
       remove[i] = 1;
-      ++n_out;
     }
+  if (!remove.empty() && !bodies_.empty()) {
+    // A body leaves with all its sub-spheres as soon as one of them is out.
+    std::vector<char> gone(bodies_.size(), 0);
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (remove[i] && p.body[i] != ParticleStore::kFree)
+        gone[p.body[i]] = 1;
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (p.body[i] != ParticleStore::kFree && gone[p.body[i]])
+        remove[i] = 1;
+    bodies_.remove_if(gone, p);
+  }
+  for (char r : remove)
+    n_out += r != 0;
+}
+
+void Solver::rebuild() {
+  auto&             p = particles_;
+  std::vector<char> remove;
+  std::size_t       n_out = 0;
+  remove_outside(remove, n_out);
   if (settings_.heat.enabled && n_out > 0)
     for (std::size_t i = 0; i < p.n_local; ++i)
       if (remove[i])
         ledger_.removed_out +=
             p.heat_capacity[i] * (p.temperature[i] - ledger_.reference_temperature);
+  if (!bodies_.empty()) {
+    // Bodies' centres into the periodic box, their sub-spheres placed without images; the list
+    // then wraps the sub-spheres, and the images it chose are kept for the steps until the next
+    // build (a sub-sphere stays on its side of the boundary while its body moves).
+    for (auto& x : bodies_.x)
+      x = settings_.domain.wrap(x);
+    place_members(bodies_, p, {});
+  }
   const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
+  if (!bodies_.empty()) {
+    Vec3 lengths;
+    for (int a = 0; a < 3; ++a)
+      lengths[a] = settings_.domain.periodic[a] ? settings_.domain.length()[a] : 0;
+    member_images(bodies_, p, lengths, images_);
+  }
   for (auto& w : walls_)
     w.reorder(order);
   if (record_)
@@ -84,10 +124,15 @@ void Solver::rebuild() {
 void Solver::step() {
   auto&        p  = particles_;
   const double dt = settings_.dt, half = 0.5 * dt;
-  for (std::size_t i = 0; i < p.n_local; ++i) {
+  for_free([&](std::size_t i) {
     p.v[i] += p.force[i] * (half * p.inv_mass[i]);
     p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
     p.x[i] += p.v[i] * dt;
+  });
+  if (!bodies_.empty()) {
+    kick_bodies(bodies_, half);
+    drift_bodies(bodies_, dt);
+    place_members(bodies_, p, images_);
   }
   t_ += dt;
   ++steps_;
@@ -100,9 +145,13 @@ void Solver::step() {
     p.update_ghosts();
   }
   compute_forces();
-  for (std::size_t i = 0; i < p.n_local; ++i) {
+  for_free([&](std::size_t i) {
     p.v[i] += p.force[i] * (half * p.inv_mass[i]);
     p.omega[i] += p.torque[i] * (half * p.inv_inertia[i]);
+  });
+  if (!bodies_.empty()) {
+    kick_bodies(bodies_, half);
+    update_member_velocities(bodies_, p);
   }
   if (settings_.heat.enabled) {
     if (record_)
@@ -166,8 +215,7 @@ void Solver::compute_forces() {
   auto& p = particles_;
   std::fill(p.force.begin(), p.force.end(), Vec3{});
   std::fill(p.torque.begin(), p.torque.end(), Vec3{});
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    p.force[i] = settings_.gravity * p.mass(i);
+  for_free([&](std::size_t i) { p.force[i] = settings_.gravity * p.mass(i); });
   max_overlap_ = 0;
   n_contacts_  = 0;
   heat_.links.clear();
@@ -183,6 +231,8 @@ void Solver::compute_forces() {
     p.fold_ghost_forces();
     std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
   }
+  if (!bodies_.empty())
+    gather_loads(bodies_, p, settings_.gravity);
 }
 
 template <bool Heat> void Solver::pair_forces() {
@@ -311,11 +361,17 @@ Energies Solver::energies() const {
   const auto& p = particles_;
   Energies    e;
   for (std::size_t i = 0; i < p.n_local; ++i) {
+    if (p.is_member(i))
+      continue;
     const double m = p.mass(i);
     e.translational += 0.5 * m * norm2(p.v[i]);
     e.rotational += 0.5 / p.inv_inertia[i] * norm2(p.omega[i]);
     e.gravitational -= m * dot(settings_.gravity, p.x[i]);
   }
+  const BodyEnergies be = body_energies(bodies_, settings_.gravity);
+  e.translational += be.translational;
+  e.rotational += be.rotational;
+  e.gravitational += be.gravitational;
   std::visit(
       [&]<class Law>(const Law&) {
         using N = typename Law::normal_type;
@@ -346,6 +402,7 @@ std::size_t Solver::bytes() const {
   std::size_t b = particles_.bytes() * particles_.x.capacity() + neighbors_.bytes();
   for (const auto& w : walls_)
     b += w.bytes();
+  b += bodies_.size() * BodyStore::bytes_per_body() + images_.capacity() * sizeof(Vec3);
   return b;
 }
 

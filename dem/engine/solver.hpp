@@ -11,10 +11,17 @@
 /// Translation and rotation of spheres are both second order; without damping the energy error
 /// is O(dt^2) and bounded (symplectic).
 ///
+/// Clumps (dem/clumps/bodies.hpp) take the same step on their bodies: the kick and drift move the
+/// bodies (translation as above, rotation by the splitting integrator of the Euler equations,
+/// dem/clumps/rigid_rotation.hpp), the sub-spheres are placed from them, and the forces on the
+/// sub-spheres are summed into the bodies' forces and torques before the second kick. A scene of
+/// spheres only has no bodies and runs the sphere loops alone.
+///
 /// The contact law is chosen once per scene and resolved at compile time: the solver holds the
 /// std::variant of the registry's laws (dem/contact/contact_laws.hpp) and visits it once per
 /// step, outside the loops.
 
+#include "dem/clumps/bodies.hpp"
 #include "dem/contact/contact_laws.hpp"
 #include "dem/contact/pair_params.hpp"
 #include "dem/heat/heat.hpp"
@@ -55,7 +62,9 @@ struct Energies {
 
 class Solver {
 public:
-  Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls);
+  /// `bodies`: the clumps whose sub-spheres are among `particles` (none: spheres only).
+  Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls,
+         BodyStore bodies = {});
 
   /// Advances one time step.
   void step();
@@ -72,6 +81,7 @@ public:
 
   [[nodiscard]] const ParticleStore&     particles() const { return particles_; }
   [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+  [[nodiscard]] const BodyStore&         bodies() const { return bodies_; }
   [[nodiscard]] const SolverSettings&    settings() const { return settings_; }
   [[nodiscard]] const NeighborList&      neighbors() const { return neighbors_; }
   [[nodiscard]] const PairTable&         pairs() const { return pairs_; }
@@ -105,10 +115,24 @@ private:
   template <class Law, bool Heat, class Geometry>
   void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
   void check_state() const;
+  void remove_outside(std::vector<char>& remove, std::size_t& n_out);
+
+  template <class F> void for_free(F&& f) {
+    const auto& p = particles_;
+    if (!p.has_clumps())
+      for (std::size_t i = 0; i < p.n_local; ++i)
+        f(i);
+    else
+      for (std::size_t i = 0; i < p.n_local; ++i)
+        if (p.body[i] == ParticleStore::kFree)
+          f(i);
+  }
 
   SolverSettings    settings_;
   ParticleStore     particles_;
   std::vector<Wall> walls_;
+  BodyStore         bodies_;
+  std::vector<Vec3> images_; // periodic image of each sub-sphere relative to its body
   PairTable         pairs_;
   AnyContactLaw     law_;
   NeighborList      neighbors_;

@@ -107,6 +107,24 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
       }
     return r;
   };
+  // Clumps: one temperature per body, the capacity-weighted mean of its sub-spheres'.
+  std::size_t n_bodies = 0;
+  if (p.has_clumps())
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.body[i] != ParticleStore::kFree)
+        n_bodies = std::max<std::size_t>(n_bodies, p.body[i] + 1);
+  auto equalize_bodies = [&] {
+    body_ct_.assign(n_bodies, 0.0);
+    body_c_.assign(n_bodies, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (const auto b = p.body[i]; b != ParticleStore::kFree) {
+        body_ct_[b] += p.heat_capacity[i] * p.temperature[i];
+        body_c_[b] += p.heat_capacity[i];
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      if (const auto b = p.body[i]; b != ParticleStore::kFree)
+        p.temperature[i] = body_ct_[b] / body_c_[b];
+  };
   // Applies the rates over ds: temperatures, wall deposits and the ledger.
   auto apply = [&](const Rates& r, double ds) {
     for (const auto& l : step_wall_links) {
@@ -120,6 +138,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     ledger.turnover += r.turnover * ds;
     for (std::size_t i = 0; i < n; ++i)
       p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
+    if (n_bodies > 0)
+      equalize_bodies();
   };
 
   q_.resize(n);
@@ -130,9 +150,27 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   // (monotone decay, no overshoot). ds <= tau_min would only keep it in [-1, 1]: two equal spheres
   // would swap temperatures. The usual case, dt far below, costs one comparison per particle.
   double c_min = 1, g_min = 0; // tau_min = c_min / g_min, compared without dividing
-  for (std::size_t i = 0; i < n; ++i)
-    if (g_[i] * c_min > g_min * p.heat_capacity[i])
-      c_min = p.heat_capacity[i], g_min = g_[i];
+  if (n_bodies == 0) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (g_[i] * c_min > g_min * p.heat_capacity[i])
+        c_min = p.heat_capacity[i], g_min = g_[i];
+  } else { // a clump's time constant is its body's: C_b over the sum of its conductances
+    body_c_.assign(n_bodies, 0.0);
+    body_g_.assign(n_bodies, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto b = p.body[i];
+      if (b == ParticleStore::kFree) {
+        if (g_[i] * c_min > g_min * p.heat_capacity[i])
+          c_min = p.heat_capacity[i], g_min = g_[i];
+        continue;
+      }
+      body_c_[b] += p.heat_capacity[i];
+      body_g_[b] += g_[i];
+    }
+    for (std::size_t b = 0; b < n_bodies; ++b)
+      if (body_g_[b] * c_min > g_min * body_c_[b])
+        c_min = body_c_[b], g_min = body_g_[b];
+  }
   tau_min_        = g_min > 0 ? c_min / g_min : INFINITY;
   substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
   const double ds = dt / substeps_;

@@ -13,6 +13,12 @@
 /// mode decays monotonically, with no overshoot past the common temperature (<= tau would only
 /// keep it bounded: two equal spheres would swap temperatures). In practice tau (ms to s) is
 /// orders of magnitude above the mechanical step (ns to us), so n = 1.
+///
+/// A clump has one temperature: its sub-spheres' links, wall links and exposed surfaces all feed
+/// the body's balance C_b dT_b/dt = sum over its sub-spheres. Each sub-step updates the
+/// sub-spheres as above and then gives every body's sub-spheres their heat-capacity-weighted
+/// mean, T_b = sum C_i T_i / C_b, which is exactly that balance (and keeps sum C_i T_i to
+/// round-off); tau is then the body's C_b over the body's summed conductances.
 
 #include "dem/heat/heat.hpp"
 #include "dem/particles/particles.hpp"
@@ -73,14 +79,16 @@ public:
 
 private:
   std::vector<double>    q_, g_;
-  std::vector<WallHeat*> wall_heat_; // &walls[k].heat of the solver's walls
+  std::vector<double>    body_ct_, body_c_, body_g_; // clumps: per-body sums
+  std::vector<WallHeat*> wall_heat_;                 // &walls[k].heat of the solver's walls
   double                 tau_min_  = 0;
   int                    substeps_ = 1;
 };
 
-/// Exposed surface of particle i [m^2] (a sphere: 4 pi r^2).
+/// Exposed surface of particle i [m^2]: a sphere's 4 pi r^2, or the part of a clump's sub-sphere
+/// outside the body's other sub-spheres (the parts sum to the union's surface).
 [[nodiscard]] inline double exposed_area(const ParticleStore& p, std::size_t i) {
-  return 4 * std::numbers::pi * p.radius[i] * p.radius[i];
+  return p.area.empty() ? 4 * std::numbers::pi * p.radius[i] * p.radius[i] : p.area[i];
 }
 
 } // namespace pulvis::dem

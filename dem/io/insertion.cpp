@@ -1,5 +1,7 @@
 #include "dem/io/insertion.hpp"
 
+#include "dem/io/placement.hpp"
+
 #include "base/error.hpp"
 
 #include <algorithm>
@@ -7,44 +9,10 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
-#include <unordered_map>
 
 namespace pulvis::dem {
 
 namespace {
-/// Sparse cell hash of particle indices, for overlap tests during insertion.
-class CellHash {
-public:
-  explicit CellHash(double h) : inv_h_(1.0 / h) {}
-  void                    add(const Vec3& x, std::uint32_t i) { cells_[key(x)].push_back(i); }
-  template <class F> bool any_near(const Vec3& x, F&& hit) const {
-    const long cx = coord(x.x), cy = coord(x.y), cz = coord(x.z);
-    for (long z = cz - 1; z <= cz + 1; ++z)
-      for (long y = cy - 1; y <= cy + 1; ++y)
-        for (long xx = cx - 1; xx <= cx + 1; ++xx) {
-          auto it = cells_.find(pack(xx, y, z));
-          if (it == cells_.end())
-            continue;
-          for (auto i : it->second)
-            if (hit(i))
-              return true;
-        }
-    return false;
-  }
-
-private:
-  [[nodiscard]] long   coord(double v) const { return long(std::floor(v * inv_h_)); }
-  static std::uint64_t pack(long x, long y, long z) {
-    return (std::uint64_t(x & 0x1FFFFF) << 42) | (std::uint64_t(y & 0x1FFFFF) << 21) |
-           std::uint64_t(z & 0x1FFFFF);
-  }
-  [[nodiscard]] std::uint64_t key(const Vec3& x) const {
-    return pack(coord(x.x), coord(x.y), coord(x.z));
-  }
-  double                                                        inv_h_;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
-};
-
 double sphere_volume(double d) {
   return std::numbers::pi / 6 * d * d * d;
 }
@@ -72,35 +40,7 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
   }
   std::sort(diameters.begin(), diameters.end(), std::greater<>());
 
-  double d_max = sizes.largest();
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    d_max = std::max(d_max, 2 * p.radius[i]);
-  CellHash hash(d_max);
-  for (std::uint32_t i = 0; i < p.n_local; ++i)
-    hash.add(p.x[i], i);
-
-  // Periodic images of a candidate that may reach across a periodic face.
-  auto images = [&](const Vec3& x, double r, Vec3* out) {
-    int n    = 0;
-    out[n++] = x;
-    for (int d = 0; d < 3; ++d) {
-      if (!domain.periodic[d])
-        continue;
-      const double l = domain.upper[d] - domain.lower[d];
-      const int    m = n;
-      for (int k = 0; k < m; ++k) {
-        if (out[k][d] - domain.lower[d] < d_max + r) {
-          out[n] = out[k];
-          out[n++][d] += l;
-        }
-        if (domain.upper[d] - out[k][d] < d_max + r) {
-          out[n] = out[k];
-          out[n++][d] -= l;
-        }
-      }
-    }
-    return n;
-  };
+  Placement place(p, walls, domain, sizes.largest());
 
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   FillResult                             res;
@@ -117,23 +57,11 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
         x[k] = spec.lower[k] + r + u01(rng) * (len[k] - d);
       if (!domain.contains(x))
         continue;
-      Vec3      img[27];
-      const int n_img   = images(x, r, img);
-      bool      overlap = false;
-      for (int k = 0; k < n_img && !overlap; ++k)
-        overlap = hash.any_near(img[k], [&](std::uint32_t j) {
-          const double rs = r + p.radius[j];
-          return norm2(img[k] - p.x[j]) < rs * rs;
-        });
-      for (std::size_t w = 0; w < walls.size() && !overlap; ++w) {
-        WallContact c[kMaxWallContacts];
-        overlap = wall_contacts(walls[w].geometry(), walls[w].pose().to_body(x), r, c) > 0;
-      }
-      if (overlap)
+      if (place.overlaps(x, r))
         continue;
       const auto idx = std::uint32_t(p.n_local);
       p.add(domain.wrap(x), spec.velocity, r, spec.density, spec.material, next_id++);
-      hash.add(p.x[idx], idx);
+      place.add(idx);
       placed = true;
     }
     if (!placed) {

@@ -1,5 +1,8 @@
 #include "dem/io/scene.hpp"
 
+#include "dem/io/clump_insertion.hpp"
+#include "dem/io/clump_scene.hpp"
+
 #include "dem/contact/contact_scene.hpp"
 #include "dem/contact/time_step.hpp"
 #include "dem/heat/heat.hpp"
@@ -467,6 +470,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     }
     return n.number("temperature", Range::positive());
   };
+  scene.shapes     = read_templates(root);
   const auto plist = root.list("particles");
   for (std::size_t k = 0; k < plist.size(); ++k) {
     const auto&  n    = plist[k];
@@ -478,6 +482,43 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     rep.material = st.materials[mat].name;
     ParticleSource source;
     source.material = mat;
+    if (n.has("templates"))
+      read_template_choice(n, scene.shapes, source.shapes, source.fractions);
+    // Per sub-sphere diameter relative to the body's volume-equivalent one, over the templates
+    // used: the time step and the cells need the smallest and largest sub-spheres.
+    double rel_small = 1, rel_large = 1, mean_spheres = 1;
+    if (source.clumps()) {
+      rel_small = INFINITY, rel_large = 0, mean_spheres = 0;
+      for (std::size_t c = 0; c < source.shapes.size(); ++c) {
+        const auto& sh = scene.shapes[source.shapes[c]];
+        for (double r : sh.spheres.radius) {
+          rel_small = std::min(rel_small, 2 * r / sh.equivalent_diameter());
+          rel_large = std::max(rel_large, 2 * r / sh.equivalent_diameter());
+        }
+        mean_spheres += source.fractions[c] * double(sh.spheres.size());
+      }
+    }
+    if (source.clumps() && n.has("file")) {
+      source.body_file   = n.file_path("file");
+      source.temperature = read_temperature(n);
+      n.finish();
+      ParticleStore tmp;
+      BodyStore     tmp_bodies;
+      std::uint32_t tmp_id = 0, tmp_body = 0;
+      read_body_file(tmp, tmp_bodies, scene.shapes, source.body_file, rho, mat, tmp_id, tmp_body);
+      for (std::size_t i = 0; i < tmp.n_local; ++i) {
+        d_min = std::min(d_min, 2 * tmp.radius[i]);
+        d_max = std::max(d_max, 2 * tmp.radius[i]);
+      }
+      for (std::size_t b = 0; b < tmp_bodies.size(); ++b) {
+        v_insert = std::max(v_insert, norm(tmp_bodies.v[b]));
+        rep.volume += tmp_bodies.mass(b) / rho;
+      }
+      rep.estimated_count = double(tmp.n_local);
+      scene.insertions.push_back(rep);
+      description.sources.push_back(std::move(source));
+      continue;
+    }
     if (n.has("file")) {
       const std::string file = n.file_path("file");
       source.temperature     = read_temperature(n);
@@ -537,30 +578,46 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     }
     if (n.has("count") == n.has("bulk_volume"))
       n.fail("count", "give exactly one of count and bulk_volume");
-    fill.count                               = n.integer("count", -1, 1, 100000000);
-    fill.bulk_volume                         = n.number("bulk_volume", -1.0, Range::positive());
-    fill.velocity                            = n.vector("velocity", Vec3{});
-    fill.seed                                = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
-    source.temperature                       = read_temperature(n);
-    fill.attempts                            = int(n.integer("attempts", 5000, 1, 10000000));
-    const auto                     dist_node = n.child("diameter");
+    fill.count         = n.integer("count", -1, 1, 100000000);
+    fill.bulk_volume   = n.number("bulk_volume", -1.0, Range::positive());
+    fill.velocity      = n.vector("velocity", Vec3{});
+    fill.seed          = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
+    source.temperature = read_temperature(n);
+    fill.attempts      = int(n.integer("attempts", 5000, 1, 10000000));
     std::optional<DiameterSampler> sampler;
-    try {
-      sampler.emplace(read_distribution(dist_node));
-    } catch (const InputError& e) {
-      if (std::string(e.what()).find(':') != std::string::npos &&
-          std::string(e.what()).rfind(dist_node.file(), 0) == 0)
-        throw;
-      dist_node.fail("distribution", e.what());
+    if (!source.clumps() || n.has("diameter")) { // clumps without one keep the templates' sizes
+      const auto dist_node = n.child("diameter");
+      try {
+        sampler.emplace(read_distribution(dist_node));
+      } catch (const InputError& e) {
+        if (std::string(e.what()).find(':') != std::string::npos &&
+            std::string(e.what()).rfind(dist_node.file(), 0) == 0)
+          throw;
+        dist_node.fail("distribution", e.what());
+      }
     }
     n.finish();
-    d_min               = std::min(d_min, sampler->smallest());
-    d_max               = std::max(d_max, sampler->largest());
-    v_insert            = std::max(v_insert, norm(fill.velocity));
-    const double mean_v = sampler->mean_volume();
-    rep.estimated_count = fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v;
-    rep.volume          = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
-    source.sizes.emplace(std::move(*sampler));
+    double mean_v = 0, small = INFINITY, large = 0;
+    if (sampler) {
+      mean_v = sampler->mean_volume();
+      small  = sampler->smallest() * rel_small;
+      large  = sampler->largest() * rel_large;
+    } else { // clumps at their templates' sizes
+      for (std::size_t c = 0; c < source.shapes.size(); ++c) {
+        const auto& sh = scene.shapes[source.shapes[c]];
+        mean_v += source.fractions[c] * sh.properties.volume;
+        for (double r : sh.spheres.radius)
+          small = std::min(small, 2 * r), large = std::max(large, 2 * r);
+      }
+    }
+    d_min    = std::min(d_min, small);
+    d_max    = std::max(d_max, large);
+    v_insert = std::max(v_insert, norm(fill.velocity));
+    rep.estimated_count =
+        (fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v) * mean_spheres;
+    rep.volume = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
+    if (sampler)
+      source.sizes.emplace(std::move(*sampler));
     scene.insertions.push_back(rep);
     description.sources.push_back(std::move(source));
   }
@@ -633,11 +690,28 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
 DemScene build_dem_scene(DemSceneDescription description) {
   DemScene&           scene   = description.scene;
   const auto&         st      = scene.settings;
-  std::uint32_t       next_id = 0;
+  std::uint32_t       next_id = 0, next_body = 0;
   std::vector<double> initial_temperature;
   for (std::size_t k = 0; k < description.sources.size(); ++k) {
     const ParticleSource& source = description.sources[k];
     InsertionReport&      rep    = scene.insertions[k];
+    if (source.clumps()) {
+      const double rho   = st.materials[source.material].density;
+      const auto   first = scene.bodies.size();
+      if (!source.body_file.empty()) {
+        read_body_file(scene.particles, scene.bodies, scene.shapes, source.body_file, rho,
+                       source.material, next_id, next_body);
+        rep.result.placed = scene.bodies.size() - first;
+      } else {
+        ClumpFill fill{source.fill, source.shapes, source.fractions};
+        rep.result = fill_region_clumps(scene.particles, scene.bodies, fill, scene.shapes,
+                                        source.sizes ? &*source.sizes : nullptr, next_id, next_body,
+                                        scene.walls, st.domain);
+        rep.volume = rep.result.volume;
+      }
+      initial_temperature.resize(scene.particles.n_local, source.temperature);
+      continue;
+    }
     if (source.file_particles) {
       const ParticleStore& file = *source.file_particles;
       const double         rho  = st.materials[source.material].density;

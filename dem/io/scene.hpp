@@ -6,6 +6,7 @@
 /// phases and output (documented key by key in docs/scene-format.md). Every key is validated
 /// when read; errors name file, line, key, value and what is allowed (InputError, exit code 2).
 
+#include "dem/clumps/clump_shape.hpp"
 #include "dem/engine/solver.hpp"
 #include "dem/io/insertion.hpp"
 
@@ -65,6 +66,8 @@ struct DemScene {
   std::string                  title;
   SolverSettings               settings;
   ParticleStore                particles;
+  BodyStore                    bodies; ///< clumps (their sub-spheres are among `particles`)
+  std::vector<ClumpShape>      shapes; ///< the scene's templates, in its order
   std::vector<Wall>            walls;
   double                       t_end = 0;
   Phases                       phases;
@@ -83,7 +86,13 @@ struct ParticleSource {
   double                         temperature = 0; ///< [K]
   std::optional<ParticleStore>   file_particles;  ///< a file entry
   RegionFill                     fill;            ///< a region entry
-  std::optional<DiameterSampler> sizes;           ///< a region entry
+  std::optional<DiameterSampler> sizes;           ///< a region entry (clumps: optional)
+  /// Clumps: the templates and their number fractions (empty: spheres), and for a file entry
+  /// the bodies to read (write_body_file's format).
+  std::vector<std::uint16_t> shapes;
+  std::vector<double>        fractions;
+  std::string                body_file;
+  [[nodiscard]] bool         clumps() const { return !shapes.empty(); }
 };
 
 /// The DEM sections of a scene as read and validated, nothing inserted: `scene` complete but for

@@ -11,6 +11,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt16Array.h>
 #include <vtkTypeUInt32Array.h>
 #include <vtkXMLPolyDataWriter.h>
@@ -200,7 +201,8 @@ void VtkSeries::write_pvd() const {
 // ---------------------------------------------------------------------------------------------
 // Particles
 
-void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
+void write_particles(VtkSeries& series, double time, const ParticleStore& p,
+                     const BodyStore* bodies) {
   const std::size_t n = p.n_local;
   PULVIS_CHECK(n <= p.size() && p.radius.size() >= n && p.v.size() >= n && p.omega.size() >= n &&
                    p.force.size() >= n && p.id.size() >= n && p.material.size() >= n,
@@ -264,6 +266,21 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p) {
     for (std::size_t i = 0; i < n; ++i)
       temperature->SetValue(static_cast<vtkIdType>(i), p.temperature[i]);
     pd->AddArray(temperature);
+  }
+  if (bodies && p.has_clumps()) {
+    vtkNew<vtkTypeInt32Array> body;
+    body->SetName("body");
+    body->SetNumberOfTuples(static_cast<vtkIdType>(n));
+    auto body_speed = scalar_array("body_speed", n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto k    = static_cast<vtkIdType>(i);
+      const auto b    = p.body[i];
+      const bool free = b == ParticleStore::kFree;
+      body->SetValue(k, free ? -1 : std::int32_t(bodies->id[b]));
+      body_speed->SetValue(k, free ? norm(p.v[i]) : norm(bodies->v[b]));
+    }
+    pd->AddArray(body);
+    pd->AddArray(body_speed);
   }
   pd->SetActiveScalars("speed");
   pd->SetActiveVectors("velocity");

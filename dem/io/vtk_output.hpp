@@ -26,6 +26,7 @@
 /// The header does not include VTK: code that only calls write_particles()/write_wall() needs
 /// neither VTK's headers nor its libraries beyond those pulvis_dem links.
 
+#include "dem/clumps/bodies.hpp"
 #include "dem/particles/particles.hpp"
 #include "dem/walls/wall.hpp"
 
@@ -78,8 +79,11 @@ private:
 /// Writes the owned particles [0, n_local) of `p` as the next frame of `series`. Point data:
 ///   radius, diameter [m]; velocity [m/s] (3); speed = |velocity| [m/s]; angular_velocity
 ///   [rad/s] (3); force [N] (3); id (uint32); material (uint16); temperature [K] when the store
-///   has heat.
-void write_particles(VtkSeries& series, double time, const ParticleStore& p);
+///   has heat. With clumps (`bodies`), each sub-sphere is a point and also carries body (the body
+///   id, int32, -1 for a free sphere) and body_speed = |V| of its body's centre [m/s]; its
+///   temperature is its body's. Glyphs of radius `radius` show the shapes.
+void write_particles(VtkSeries& series, double time, const ParticleStore& p,
+                     const BodyStore* bodies = nullptr);
 
 /// Writes the surface of `wall` at its current pose (Wall::set_time() must have been called for
 /// `time`) as the next frame of `series`: triangles in world coordinates, point data "velocity"

@@ -178,6 +178,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     const double ri = p.radius[i] + skin;
     const int    cx = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
     const auto   id_i = p.id[i];
+    // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
+    const std::uint32_t body_i = p.has_clumps() ? p.body[i] : ParticleStore::kFree;
     for (int z = std::max(0, cz - 1); z <= std::min(grid.n[2] - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(grid.n[0] - 1, cx + 1); ++x) {
@@ -187,7 +189,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
             if (b < n ? b <= i : p.id[b] <= id_i)
               continue;
             const double rc = ri + p.radius[b];
-            if (norm2(xi - p.x[b]) < rc * rc)
+            if (norm2(xi - p.x[b]) < rc * rc &&
+                (body_i == ParticleStore::kFree || p.body[b] != body_i))
               partner_.push_back(b);
           }
         }

@@ -8,7 +8,8 @@
 /// each periodic face (corner images included); bin owned and ghost particles into cells of edge
 /// >= 2 r_max + skin; list each pair (i, b), i owned, with |x_i - x_b| < r_i + r_b + skin, once:
 /// b owned with b > i, or b a ghost whose owner id is larger than id_i. The image pair (j, ghost of
-/// i) is then never listed twice. The same rule serves MPI halos, whose ghosts also carry ids.
+/// i) is then never listed twice. Two sub-spheres of one clump (ParticleStore::body) are never
+/// listed. The same rule serves MPI halos, whose ghosts also carry ids.
 ///
 /// The list stays valid while no particle has moved more than skin/2 since the build (two
 /// particles closing in from both sides need at most a skin). History of pairs that were in

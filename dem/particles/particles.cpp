@@ -22,6 +22,43 @@ void ParticleStore::add(const Vec3& pos, const Vec3& vel, double r, double densi
   inv_inertia.push_back(1.0 / (0.4 * m * r * r));
   id.push_back(pid);
   material.push_back(mat);
+  if (has_clumps()) {
+    body.push_back(kFree);
+    body_offset.push_back({});
+    share.push_back(1.0);
+    area.push_back(4 * std::numbers::pi * r * r);
+  }
+  ++n_local;
+}
+
+void ParticleStore::add_member(const Vec3& pos, const Vec3& vel, double r, double body_mass,
+                               double body_inv_inertia, std::uint16_t mat, std::uint32_t pid,
+                               std::uint32_t b, const Vec3& offset, double share_of_body,
+                               double exposed) {
+  PULVIS_ASSERT(n_ghost() == 0, "add_member() with ghosts present");
+  PULVIS_ASSERT(temperature.empty(), "add_member() after enable_heat()");
+  if (!has_clumps()) { // the free spheres added so far
+    body.assign(n_local, kFree);
+    body_offset.assign(n_local, Vec3{});
+    share.assign(n_local, 1.0);
+    area.resize(n_local);
+    for (std::size_t i = 0; i < n_local; ++i)
+      area[i] = 4 * std::numbers::pi * radius[i] * radius[i];
+  }
+  x.push_back(pos);
+  v.push_back(vel);
+  omega.push_back({});
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(r);
+  inv_mass.push_back(1.0 / body_mass);
+  inv_inertia.push_back(body_inv_inertia);
+  id.push_back(pid);
+  material.push_back(mat);
+  body.push_back(b);
+  body_offset.push_back(offset);
+  share.push_back(share_of_body);
+  area.push_back(exposed);
   ++n_local;
 }
 
@@ -32,7 +69,7 @@ void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
   heat_capacity.resize(n_local);
   inv_heat_capacity.resize(n_local);
   for (std::size_t i = 0; i < n_local; ++i) {
-    heat_capacity[i]     = mass(i) * specific_heat[material[i]];
+    heat_capacity[i]     = mass(i) * specific_heat[material[i]] * (share.empty() ? 1.0 : share[i]);
     inv_heat_capacity[i] = 1.0 / heat_capacity[i];
   }
 }
@@ -48,6 +85,8 @@ void ParticleStore::clear_ghosts() {
   material.resize(n);
   if (!temperature.empty())
     temperature.resize(n);
+  if (!body.empty())
+    body.resize(n);
   ghost_owner.clear();
   ghost_shift.clear();
 }
@@ -71,6 +110,8 @@ void ParticleStore::add_ghost(std::uint32_t owner, const Vec3& shift) {
   material.push_back(material[owner]);
   if (!temperature.empty())
     temperature.push_back(temperature[owner]);
+  if (!body.empty()) // contacts inside a body are skipped, images included
+    body.push_back(body[owner]);
   ghost_owner.push_back(owner);
   ghost_shift.push_back(total);
 }
@@ -123,6 +164,10 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   apply_order(temperature, order);
   apply_order(heat_capacity, order);
   apply_order(inv_heat_capacity, order);
+  apply_order(body, order);
+  apply_order(body_offset, order);
+  apply_order(share, order);
+  apply_order(area, order);
 }
 
 void ParticleStore::remove_if(const std::vector<char>& remove) {
@@ -140,12 +185,18 @@ void ParticleStore::remove_if(const std::vector<char>& remove) {
   apply_keep(temperature, remove);
   apply_keep(heat_capacity, remove);
   apply_keep(inv_heat_capacity, remove);
+  apply_keep(body, remove);
+  apply_keep(body_offset, remove);
+  apply_keep(share, remove);
+  apply_keep(area, remove);
   n_local = x.size();
 }
 
 std::size_t ParticleStore::bytes() const {
-  const std::size_t per = 5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) +
-                          sizeof(std::uint16_t) + (has_heat() ? 3 * sizeof(double) : 0);
+  const std::size_t per =
+      5 * sizeof(Vec3) + 3 * sizeof(double) + sizeof(std::uint32_t) + sizeof(std::uint16_t) +
+      (has_heat() ? 3 * sizeof(double) : 0) +
+      (has_clumps() ? sizeof(std::uint32_t) + sizeof(Vec3) + 2 * sizeof(double) : 0);
   return per;
 }
 

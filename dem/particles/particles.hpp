@@ -6,8 +6,11 @@
 /// (periodic images now, MPI halo copies later). A ghost carries the id of its owner, so that a
 /// pair is identified by ids and each pair is computed once (see NeighborList).
 ///
-/// Later physics adds fields without changing the layout: `temperature` (empty in a scene without
-/// heat) and `body` (the rigid clump a sub-sphere belongs to; empty while all are free spheres).
+/// Physics adds fields without changing the layout: `temperature` (empty in a scene without heat)
+/// and the clump fields `body`, `body_offset`, `share`, `area` (empty in a scene of spheres only;
+/// dem/clumps/bodies.hpp). A clump's sub-sphere is a particle like a sphere for contacts and walls;
+/// its `inv_mass` and `inv_inertia` are those of its body (the effective mass of a contact is the
+/// bodies'), and it moves with its body instead of integrating itself.
 
 #include "base/vec3.hpp"
 
@@ -32,6 +35,16 @@ struct ParticleStore {
   std::vector<double> heat_capacity;      ///< C = m c [J/K] of owned particles; empty without heat
   std::vector<double> inv_heat_capacity;  ///< 1/C [K/J], kept with heat_capacity
 
+  // Clumps (empty while every particle is a free sphere).
+  static constexpr std::uint32_t kFree = 0xffffffffu; ///< `body` of a free sphere
+  std::vector<std::uint32_t>     body;        ///< index of the body in the BodyStore, or kFree
+  std::vector<Vec3>              body_offset; ///< centre in the body's principal frame [m]
+  /// Fraction of its body's mass and heat capacity the sub-sphere carries (sum 1 over a body;
+  /// 1 for a free sphere). Any positive split gives the same body balance, since the body's
+  /// sub-spheres share one temperature.
+  std::vector<double> share;
+  std::vector<double> area; ///< exposed surface [m^2]: the part outside the body's other spheres
+
   std::size_t n_local = 0; ///< owned particles come first
 
   /// Ghost bookkeeping: ghost g = n_local + k is an image of owner[k], shifted by shift[k].
@@ -44,6 +57,15 @@ struct ParticleStore {
   /// Appends an owned particle (only while there are no ghosts).
   void add(const Vec3& pos, const Vec3& vel, double r, double density, std::uint16_t mat,
            std::uint32_t pid);
+  /// Appends an owned sub-sphere of body `b`: `body_mass` and `body_inv_inertia` are its body's
+  /// (see the file comment), `offset` its centre in the body frame, `share` and `exposed` as the
+  /// fields. The first call turns the clump fields on (free spheres get kFree).
+  void               add_member(const Vec3& pos, const Vec3& vel, double r, double body_mass,
+                                double body_inv_inertia, std::uint16_t mat, std::uint32_t pid, std::uint32_t b,
+                                const Vec3& offset, double share_of_body, double exposed);
+  [[nodiscard]] bool has_clumps() const { return !body.empty(); }
+  /// True if particle i (owned or ghost) moves with a body.
+  [[nodiscard]] bool is_member(std::size_t i) const { return !body.empty() && body[i] != kFree; }
   /// Drops all ghosts.
   void clear_ghosts();
   /// Appends a ghost image of owned particle `owner`, shifted by `shift`.

@@ -21,8 +21,10 @@ LAYERS = {
     "walls": {"contact", "particles"},
     "neighbors": {"contact", "particles"},
     "heat": {"contact", "particles", "walls"},
-    "engine": {"contact", "particles", "walls", "neighbors", "heat"},
-    "io": {"contact", "particles", "walls", "neighbors", "heat", "engine"},
+    "clumps": {"particles"},
+    "shapes": {"clumps", "particles", "walls", "contact"},
+    "engine": {"contact", "particles", "walls", "neighbors", "heat", "clumps"},
+    "io": {"contact", "particles", "walls", "neighbors", "heat", "engine", "clumps", "shapes"},
     "analysis": {"particles"},
 }
 GENERATED = {"dem/contact/model_headers.hpp"}  # written by dem/CMakeLists.txt

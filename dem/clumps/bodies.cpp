@@ -1,0 +1,167 @@
+#include "dem/clumps/bodies.hpp"
+
+#include "dem/clumps/rigid_rotation.hpp"
+
+#include "base/error.hpp"
+
+#include <cmath>
+
+namespace pulvis::dem {
+
+namespace {
+Vec3 apply(const Eigen::Matrix3d& r, const Vec3& a) {
+  return {r(0, 0) * a.x + r(0, 1) * a.y + r(0, 2) * a.z,
+          r(1, 0) * a.x + r(1, 1) * a.y + r(1, 2) * a.z,
+          r(2, 0) * a.x + r(2, 1) * a.y + r(2, 2) * a.z};
+}
+} // namespace
+
+std::uint32_t BodyStore::add(const Vec3& com, const Vec3& vel,
+                             const Eigen::Quaterniond& orientation, const Vec3& w, double mass,
+                             const Vec3& principal_moments, std::uint32_t bid,
+                             std::uint16_t shape_index, double shape_scale) {
+  PULVIS_ASSERT(mass > 0 && principal_moments.x > 0 && principal_moments.y > 0 &&
+                    principal_moments.z > 0,
+                "body mass and moments must be positive");
+  const Eigen::Quaterniond qn = orientation.normalized();
+  const Eigen::Matrix3d    r  = qn.toRotationMatrix();
+  const Vec3 inv{1 / principal_moments.x, 1 / principal_moments.y, 1 / principal_moments.z};
+  // L = R I R^T w
+  const Eigen::Vector3d wb = r.transpose() * to_eigen(w);
+  const Eigen::Vector3d lb{wb.x() * principal_moments.x, wb.y() * principal_moments.y,
+                           wb.z() * principal_moments.z};
+  x.push_back(com);
+  v.push_back(vel);
+  q.push_back(qn);
+  rot.push_back(r);
+  l.push_back(to_vec3(r * lb));
+  omega.push_back(w);
+  inv_inertia.push_back(inv);
+  inv_mass.push_back(1 / mass);
+  force.push_back({});
+  torque.push_back({});
+  id.push_back(bid);
+  shape.push_back(shape_index);
+  scale.push_back(shape_scale);
+  return std::uint32_t(x.size() - 1);
+}
+
+void BodyStore::remove_if(const std::vector<char>& remove, ParticleStore& p) {
+  PULVIS_ASSERT(remove.size() == size(), "BodyStore::remove_if sizes");
+  std::vector<std::uint32_t> renumber(size(), ParticleStore::kFree);
+  std::size_t                k = 0;
+  for (std::size_t b = 0; b < size(); ++b) {
+    if (remove[b])
+      continue;
+    renumber[b]    = std::uint32_t(k);
+    x[k]           = x[b];
+    v[k]           = v[b];
+    q[k]           = q[b];
+    rot[k]         = rot[b];
+    l[k]           = l[b];
+    omega[k]       = omega[b];
+    inv_inertia[k] = inv_inertia[b];
+    inv_mass[k]    = inv_mass[b];
+    force[k]       = force[b];
+    torque[k]      = torque[b];
+    id[k]          = id[b];
+    shape[k]       = shape[b];
+    scale[k]       = scale[b];
+    ++k;
+  }
+  x.resize(k), v.resize(k), q.resize(k), rot.resize(k), l.resize(k), omega.resize(k);
+  inv_inertia.resize(k), inv_mass.resize(k), force.resize(k), torque.resize(k), id.resize(k);
+  shape.resize(k), scale.resize(k);
+  for (std::size_t i = 0; i < p.body.size(); ++i)
+    if (p.body[i] != ParticleStore::kFree)
+      p.body[i] = renumber[p.body[i]];
+}
+
+void kick_bodies(BodyStore& b, double h) {
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    b.v[k] += b.force[k] * (h * b.inv_mass[k]);
+    b.l[k] += b.torque[k] * h;
+  }
+}
+
+void drift_bodies(BodyStore& b, double dt) {
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    b.x[k] += b.v[k] * dt;
+    const Eigen::Vector3d l   = to_eigen(b.l[k]);
+    const Eigen::Vector3d inv = to_eigen(b.inv_inertia[k]);
+    free_rotation(b.q[k], l, inv, dt);
+    b.rot[k] = b.q[k].toRotationMatrix();
+  }
+  // w after the drift, for the sub-spheres' velocities
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const Eigen::Matrix3d& r  = b.rot[k];
+    const Eigen::Vector3d  pi = r.transpose() * to_eigen(b.l[k]);
+    b.omega[k]                = to_vec3(r * pi.cwiseProduct(to_eigen(b.inv_inertia[k])));
+  }
+}
+
+void place_members(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& image) {
+  const bool images = !image.empty();
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const std::uint32_t k = p.body[i];
+    if (k == ParticleStore::kFree)
+      continue;
+    const Vec3 arm = apply(b.rot[k], p.body_offset[i]);
+    p.x[i]         = b.x[k] + arm;
+    if (images)
+      p.x[i] += image[i];
+    p.v[i]     = b.v[k] + cross(b.omega[k], arm);
+    p.omega[i] = b.omega[k];
+  }
+}
+
+void update_member_velocities(const BodyStore& b, ParticleStore& p) {
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const std::uint32_t k = p.body[i];
+    if (k == ParticleStore::kFree)
+      continue;
+    p.v[i]     = b.v[k] + cross(b.omega[k], apply(b.rot[k], p.body_offset[i]));
+    p.omega[i] = b.omega[k];
+  }
+}
+
+void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity) {
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    b.force[k]  = gravity * b.mass(k);
+    b.torque[k] = {};
+  }
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const std::uint32_t k = p.body[i];
+    if (k == ParticleStore::kFree)
+      continue;
+    b.force[k] += p.force[i];
+    b.torque[k] += cross(apply(b.rot[k], p.body_offset[i]), p.force[i]) + p.torque[i];
+  }
+}
+
+void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& periodic_length,
+                   std::vector<Vec3>& image) {
+  image.assign(p.n_local, Vec3{});
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const std::uint32_t k = p.body[i];
+    if (k == ParticleStore::kFree)
+      continue;
+    const Vec3 d = p.x[i] - (b.x[k] + apply(b.rot[k], p.body_offset[i]));
+    for (int a = 0; a < 3; ++a)
+      if (periodic_length[a] > 0)
+        image[i][a] = periodic_length[a] * std::round(d[a] / periodic_length[a]);
+  }
+}
+
+BodyEnergies body_energies(const BodyStore& b, const Vec3& gravity) {
+  BodyEnergies e;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const double m = b.mass(k);
+    e.translational += 0.5 * m * norm2(b.v[k]);
+    e.rotational += rotational_energy(b.q[k], to_eigen(b.l[k]), to_eigen(b.inv_inertia[k]));
+    e.gravitational -= m * dot(gravity, b.x[k]);
+  }
+  return e;
+}
+
+} // namespace pulvis::dem

@@ -1,0 +1,50 @@
+#include "dem/clumps/clump_shape.hpp"
+
+#include <cmath>
+
+namespace pulvis::dem {
+
+ClumpShape make_clump_shape(const ClumpTemplate& t, const UnionIntegration& how) {
+  validate_template(t);
+  const UnionProperties u = union_properties(t, how);
+  ClumpShape            s;
+  s.descriptors         = shape_descriptors(t, u);
+  s.spheres             = to_principal_frame(t, u);
+  s.properties          = u;
+  s.properties.centroid = {};
+  s.properties.axes     = {Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, 0, 1}};
+  return s;
+}
+
+std::uint32_t add_clump(ParticleStore& p, BodyStore& bodies, const ClumpShape& shape,
+                        std::uint16_t shape_index, const ClumpPlacement& where, double density,
+                        std::uint16_t mat, std::uint32_t& next_id, std::uint32_t body_id) {
+  const double        s  = where.scale;
+  const double        s2 = s * s, s3 = s2 * s, s5 = s3 * s2;
+  const auto&         u = shape.properties;
+  const double        m = density * u.volume * s3;
+  const Vec3          moments{density * u.principal[0] * s5, density * u.principal[1] * s5,
+                     density * u.principal[2] * s5};
+  const std::uint32_t b = bodies.add(where.centre, where.velocity, where.orientation,
+                                     where.angular_velocity, m, moments, body_id, shape_index, s);
+  // A sub-sphere's own 1/I enters only the damping of rolling and twisting resistance, where the
+  // body's mean moment stands for it.
+  const double inv_i = 3.0 / (moments.x + moments.y + moments.z);
+  double       r3    = 0;
+  for (double r : shape.spheres.radius)
+    r3 += r * r * r;
+  const Eigen::Matrix3d& rot = bodies.rot[b];
+  for (std::size_t k = 0; k < shape.spheres.size(); ++k) {
+    const Vec3   offset = shape.spheres.center[k] * s;
+    const double r      = shape.spheres.radius[k] * s;
+    const Vec3   arm    = to_vec3(rot * to_eigen(offset));
+    const Vec3   x      = where.centre + arm;
+    const Vec3   v      = where.velocity + cross(where.angular_velocity, arm);
+    p.add_member(x, v, r, m, inv_i, mat, next_id++, b, offset,
+                 std::pow(shape.spheres.radius[k], 3) / r3, u.exposed_area[k] * s2);
+    p.omega.back() = where.angular_velocity;
+  }
+  return b;
+}
+
+} // namespace pulvis::dem

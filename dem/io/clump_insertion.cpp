@@ -1,0 +1,216 @@
+#include "dem/io/clump_insertion.hpp"
+
+#include "dem/io/placement.hpp"
+
+#include "base/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace pulvis::dem {
+
+namespace {
+struct Draw {
+  std::uint16_t shape;
+  double        scale;
+  double        volume; ///< union volume at this scale [m^3]
+  double        reach;  ///< largest |s_k| + r_k at this scale [m]
+};
+
+double reach_of(const ClumpShape& s) {
+  double r = 0;
+  for (std::size_t k = 0; k < s.spheres.size(); ++k)
+    r = std::max(r, norm(s.spheres.center[k]) + s.spheres.radius[k]);
+  return r;
+}
+
+Eigen::Quaterniond random_orientation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Quaterniond               q(g(rng), g(rng), g(rng), g(rng));
+  return q.normalized();
+}
+} // namespace
+
+FillResult fill_region_clumps(ParticleStore& p, BodyStore& bodies, const ClumpFill& spec,
+                              const std::vector<ClumpShape>& shapes, const DiameterSampler* sizes,
+                              std::uint32_t& next_id, std::uint32_t& next_body,
+                              const std::vector<Wall>& walls, const Domain& domain) {
+  const RegionFill& reg = spec.region;
+  PULVIS_ASSERT(!spec.shapes.empty() && spec.shapes.size() == spec.fractions.size(),
+                "clump fill without templates");
+  std::mt19937_64                 rng(reg.seed);
+  std::discrete_distribution<int> pick(spec.fractions.begin(), spec.fractions.end());
+  const Vec3                      len           = reg.upper - reg.lower;
+  const double                    region_volume = len.x * len.y * len.z;
+  std::vector<Draw>               draws;
+  double                          volume = 0;
+  auto                            draw   = [&] {
+    const std::uint16_t s     = spec.shapes[std::size_t(pick(rng))];
+    const ClumpShape&   shape = shapes[s];
+    const double        scale = sizes ? sizes->sample(rng) / shape.equivalent_diameter() : 1.0;
+    draws.push_back(
+                                     {s, scale, shape.properties.volume * scale * scale * scale, reach_of(shape) * scale});
+    volume += draws.back().volume;
+  };
+  if (reg.count >= 0) {
+    for (long k = 0; k < reg.count; ++k)
+      draw();
+  } else {
+    PULVIS_INPUT_CHECK(reg.bulk_volume < 0.6 * region_volume,
+                       "{}: bulk particle volume {:g} m^3 cannot fit into a region of {:g} m^3",
+                       reg.name, reg.bulk_volume, region_volume);
+    while (volume < reg.bulk_volume)
+      draw();
+  }
+  std::sort(draws.begin(), draws.end(),
+            [](const Draw& a, const Draw& b) { return a.volume > b.volume; });
+  double reach_max = 0;
+  for (const auto& d : draws)
+    reach_max = std::max(reach_max, d.reach);
+  // Cells as large as a body: a sub-sphere of a body whose centre was wrapped into the box may
+  // stick out of it by up to `reach`, and the periodic images of candidates must still meet it.
+  Placement place(p, walls, domain, 2 * reach_max);
+
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  FillResult                             res;
+  std::vector<Vec3>                      xs;
+  for (const Draw& d : draws) {
+    const ClumpShape& shape = shapes[d.shape];
+    PULVIS_INPUT_CHECK(len.x > 2 * d.reach && len.y > 2 * d.reach && len.z > 2 * d.reach,
+                       "{}: region {:g} x {:g} x {:g} m is smaller than a body of template '{}' "
+                       "reaching {:g} m from its centre",
+                       reg.name, len.x, len.y, len.z, shape.name(), d.reach);
+    bool placed = false;
+    for (int attempt = 0; attempt < reg.attempts && !placed; ++attempt) {
+      Vec3 c;
+      for (int k = 0; k < 3; ++k)
+        c[k] = reg.lower[k] + d.reach + u01(rng) * (len[k] - 2 * d.reach);
+      const Eigen::Quaterniond q   = random_orientation(rng);
+      const Eigen::Matrix3d    rot = q.toRotationMatrix();
+      xs.clear();
+      bool clear = true;
+      for (std::size_t k = 0; k < shape.spheres.size() && clear; ++k) {
+        const Vec3   x = c + to_vec3(rot * to_eigen(shape.spheres.center[k] * d.scale));
+        const double r = shape.spheres.radius[k] * d.scale;
+        clear          = domain.contains(x) && !place.overlaps(x, r);
+        xs.push_back(x);
+      }
+      if (!clear)
+        continue;
+      ClumpPlacement where;
+      where.scale       = d.scale;
+      where.centre      = domain.wrap(c);
+      where.orientation = q;
+      where.velocity    = reg.velocity;
+      const auto first  = std::uint32_t(p.n_local);
+      add_clump(p, bodies, shape, d.shape, where, reg.density, reg.material, next_id, next_body++);
+      for (auto i = first; i < p.n_local; ++i)
+        place.add(i);
+      placed = true;
+    }
+    if (!placed) {
+      const double fraction = res.volume / region_volume;
+      throw InputError(fmt::format(
+          "{}: could place only {} of {} bodies (solid fraction {:.3f} of the region; random "
+          "insertion of clumps jams below 0.35). Enlarge the region to at least {:.3g} m^3 or "
+          "ask for less.",
+          reg.name, res.placed, draws.size(), fraction,
+          (reg.bulk_volume > 0 ? reg.bulk_volume : volume) / 0.25));
+    }
+    ++res.placed;
+    res.volume += d.volume;
+  }
+  res.solid_fraction = res.volume / region_volume;
+  return res;
+}
+
+void write_body_file(const BodyStore& bodies, const std::vector<ClumpShape>& shapes,
+                     const std::string& path) {
+  std::ofstream out(path);
+  if (!out)
+    throw RunError(fmt::format("{}: cannot write the body file", path));
+  out << "id,template,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,scale\n";
+  out.precision(17);
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const auto& s = shapes[bodies.shape[b]];
+    const auto& q = bodies.q[b];
+    out << bodies.id[b] << ',' << s.name() << ',' << bodies.x[b].x << ',' << bodies.x[b].y << ','
+        << bodies.x[b].z << ',' << q.w() << ',' << q.x() << ',' << q.y() << ',' << q.z() << ','
+        << bodies.v[b].x << ',' << bodies.v[b].y << ',' << bodies.v[b].z << ',' << bodies.omega[b].x
+        << ',' << bodies.omega[b].y << ',' << bodies.omega[b].z << ',' << bodies.scale[b] << '\n';
+  }
+}
+
+std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
+                           const std::vector<ClumpShape>& shapes, const std::string& path,
+                           double density, std::uint16_t material, std::uint32_t& next_id,
+                           std::uint32_t& next_body) {
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open the body file", path));
+  static const char* const columns[] = {"id", "template", "x",  "y",  "z",  "qw", "qx", "qy",
+                                        "qz", "vx",       "vy", "vz", "wx", "wy", "wz", "scale"};
+  std::string              line;
+  int                      line_no = 0;
+  std::size_t              n       = 0;
+  bool                     header  = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
+      continue;
+    std::vector<std::string> cells;
+    std::stringstream        ss(line);
+    for (std::string c; std::getline(ss, c, ',');) {
+      c.erase(0, c.find_first_not_of(" \t"));
+      c.erase(c.find_last_not_of(" \t\r") + 1);
+      cells.push_back(c);
+    }
+    if (!header) {
+      header  = true;
+      bool ok = cells.size() == std::size(columns);
+      for (std::size_t k = 0; ok && k < cells.size(); ++k)
+        ok = cells[k] == columns[k];
+      PULVIS_INPUT_CHECK(ok,
+                         "{}:{}: the header must be "
+                         "id,template,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,scale",
+                         path, line_no);
+      continue;
+    }
+    PULVIS_INPUT_CHECK(cells.size() == std::size(columns), "{}:{}: expected {} columns, got {}",
+                       path, line_no, std::size(columns), cells.size());
+    auto it = std::find_if(shapes.begin(), shapes.end(),
+                           [&](const ClumpShape& s) { return s.name() == cells[1]; });
+    PULVIS_INPUT_CHECK(it != shapes.end(), "{}:{}: template '{}' is not among the scene's", path,
+                       line_no, cells[1]);
+    double v[16];
+    for (std::size_t k = 2; k < cells.size(); ++k) {
+      try {
+        v[k] = std::stod(cells[k]);
+      } catch (...) {
+        throw InputError(fmt::format("{}:{}: '{}' is not a number", path, line_no, cells[k]));
+      }
+      PULVIS_INPUT_CHECK(std::isfinite(v[k]), "{}:{}: '{}' is not finite", path, line_no, cells[k]);
+    }
+    const Eigen::Quaterniond q(v[5], v[6], v[7], v[8]);
+    PULVIS_INPUT_CHECK(std::abs(q.norm() - 1) < 1e-6,
+                       "{}:{}: the orientation quaternion has norm {:g}, not 1", path, line_no,
+                       q.norm());
+    PULVIS_INPUT_CHECK(v[15] > 0, "{}:{}: scale {:g} must be > 0", path, line_no, v[15]);
+    ClumpPlacement where;
+    where.scale            = v[15];
+    where.centre           = {v[2], v[3], v[4]};
+    where.orientation      = q;
+    where.velocity         = {v[9], v[10], v[11]};
+    where.angular_velocity = {v[12], v[13], v[14]};
+    add_clump(p, bodies, *it, std::uint16_t(it - shapes.begin()), where, density, material, next_id,
+              next_body++);
+    ++n;
+  }
+  PULVIS_INPUT_CHECK(n > 0, "{}: no bodies in the file", path);
+  return n;
+}
+
+} // namespace pulvis::dem

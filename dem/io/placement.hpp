@@ -1,0 +1,39 @@
+#pragma once
+/// @file placement.hpp
+/// @brief Overlap tests for random sequential insertion: the spheres placed so far (periodic
+/// images included) and the walls. Shared by the sphere and the clump fills (insertion.hpp,
+/// clump_insertion.hpp).
+
+#include "dem/particles/domain.hpp"
+#include "dem/particles/particles.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace pulvis::dem {
+
+class Placement {
+public:
+  /// `d_max`: the largest diameter that will be tested or added.
+  Placement(const ParticleStore& p, const std::vector<Wall>& walls, const Domain& domain,
+            double d_max);
+  /// True if a sphere (x, r) overlaps an indexed particle (or its periodic image) or a wall.
+  [[nodiscard]] bool overlaps(const Vec3& x, double r) const;
+  /// Indexes particle i of the store (after it was added).
+  void add(std::uint32_t i);
+
+private:
+  [[nodiscard]] long          coord(double v) const;
+  [[nodiscard]] std::uint64_t key(long x, long y, long z) const;
+  int                         images(const Vec3& x, double r, Vec3* out) const;
+
+  const ParticleStore&                                          p_;
+  const std::vector<Wall>&                                      walls_;
+  Domain                                                        domain_;
+  double                                                        d_max_, inv_h_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+};
+
+} // namespace pulvis::dem
