@@ -2,10 +2,12 @@
 //
 //   pulvis run SCENE.yaml [--out DIR] [--set key.path=value ...] [--no-vtk] [--quiet]
 //   pulvis check SCENE.yaml [--json] [--set key.path=value ...]
+//   pulvis clump (--stl FILE | --ellipsoid a,b,c | --superquadric a,b,c,e1,e2) [options]
 //
 // Exit codes: 0 ok, 2 bad input (scene or command line), 1 failure during the run.
 
 #include "coupling/check.hpp"
+#include "coupling/clump_command.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
 #include "dem/contact/contact_laws.hpp"
@@ -55,6 +57,9 @@ int pulvis_main(int argc, char** argv) {
   auto* models = app.add_subcommand(
       "models", "List the contact models by role, with the material keys each reads");
 
+  coupling::ClumpCommand clump_options;
+  auto*                  clump = coupling::add_clump_subcommand(app, clump_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,6 +76,10 @@ int pulvis_main(int argc, char** argv) {
 #endif
     if (*models) {
       std::cout << dem::registry_report();
+      return 0;
+    }
+    if (*clump) {
+      coupling::run_clump_command(clump_options, std::cout);
       return 0;
     }
     if (*check) {

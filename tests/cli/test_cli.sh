@@ -36,5 +36,12 @@ grep -q "twisting: friction" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/er
 expect 2 "a refused combination of models" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" --set contact.normal=linear
 expect 2 "unknown subcommand" "$pulvis" frobnicate
 expect 2 "missing file" "$pulvis" check "$tmp/none.yaml"
+expect 0 "clump of an ellipsoid" "$pulvis" clump --ellipsoid 2e-5,1.4e-5,1e-5 --spheres 5 --divisions 20 --out "$tmp/e.txt" --vtk "$tmp/e.vtp"
+{ [ -s "$tmp/e.vtp" ] && grep -q "^# command: pulvis clump --ellipsoid" "$tmp/e.txt" && [ "$(grep -vc '^#' "$tmp/e.txt")" = 5 ]; } \
+  || { echo "FAIL: clump files"; fail=1; }
+printf 'solid open\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid open\n' > "$tmp/open.stl"
+expect 2 "clump of an open STL" "$pulvis" clump --stl "$tmp/open.stl"
+grep -q "not closed: 3 of its edges" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+expect 2 "clump without a shape" "$pulvis" clump --spheres 3
 rm -rf "$tmp"
 exit $fail
