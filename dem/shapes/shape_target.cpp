@@ -63,16 +63,7 @@ template <class Points> void set_extents(ShapeTarget& t, const Points& points, d
 } // namespace
 
 ShapeDescriptors ShapeTarget::descriptors() const {
-  ShapeDescriptors d;
-  d.length     = extents[0];
-  d.width      = extents[1];
-  d.thickness  = extents[2];
-  d.elongation = d.width / d.length;
-  d.flatness   = d.thickness / d.width;
-  d.aspect     = d.thickness / d.length;
-  d.sphericity =
-      std::cbrt(std::numbers::pi) * std::pow(6 * volume, 2.0 / 3.0) / surface_area; // NaN if A is
-  return d;
+  return shape_descriptors(extents, volume, surface_area); // sphericity NaN where A is unknown
 }
 
 double ShapeTarget::equivalent_diameter() const {
