@@ -73,6 +73,25 @@ Json build(const Scene& scene) {
                    {"material", r.material},
                    {"estimated_count", std::round(r.estimated_count)},
                    {"bulk_volume_m3", r.volume}});
+  Json templates = Json::array();
+  for (const auto& t : ds.shapes) {
+    const auto& u = t.properties;
+    const auto& d = t.descriptors;
+    templates.push_back({{"name", t.name()},
+                         {"spheres", t.spheres.size()},
+                         {"volume_m3", u.volume},
+                         {"equivalent_diameter_m", t.equivalent_diameter()},
+                         {"surface_area_m2", u.surface_area},
+                         {"principal_moments_per_density_m5", u.principal},
+                         {"relative_error", u.relative_error},
+                         {"exact", u.exact},
+                         {"aspect_ratio", d.aspect},
+                         {"elongation_ratio", d.elongation},
+                         {"flatness_ratio", d.flatness},
+                         {"sphericity", d.sphericity}});
+  }
+  if (!templates.empty())
+    j["templates"] = templates;
   j["particles"] = {{"estimated_count", std::round(ds.estimated_particles)},
                     {"smallest_diameter_m", ds.time_step.smallest_diameter},
                     {"largest_diameter_m", ds.time_step.largest_diameter},
@@ -208,6 +227,19 @@ std::string check_report(const Scene& scene) {
     s += fmt::format("  {:<16} {:.0f} particles of {}, bulk volume {:.4g} m^3\n",
                      r["name"].get<std::string>(), r["estimated_count"].get<double>(),
                      r["material"].get<std::string>(), r["bulk_volume_m3"].get<double>());
+  if (j.contains("templates"))
+    for (const auto& t : j["templates"]) {
+      const auto& m = t["principal_moments_per_density_m5"];
+      s += fmt::format(
+          "  template {:<12} {} spheres, union volume {:.4g} m^3 ({}), d_eq {:.4g} m, "
+          "I/rho = {:.4g}, {:.4g}, {:.4g} m^5, aspect {:.3f}, elongation {:.3f}\n",
+          t["name"].get<std::string>(), t["spheres"].get<std::size_t>(),
+          t["volume_m3"].get<double>(),
+          t["exact"].get<bool>() ? std::string("exact")
+                                 : fmt::format("+-{:.1e}", t["relative_error"].get<double>()),
+          t["equivalent_diameter_m"].get<double>(), m[0].get<double>(), m[1].get<double>(),
+          m[2].get<double>(), t["aspect_ratio"].get<double>(), t["elongation_ratio"].get<double>());
+    }
   s += fmt::format("Rayleigh time    {:.4g} s (smallest particle)\n",
                    ts["rayleigh_time_s"].get<double>());
   s += fmt::format("Hertz contact    {:.4g} s at the largest expected speed {:.3g} m/s\n",

@@ -1,5 +1,7 @@
 #include "coupling/run.hpp"
 
+#include "dem/io/clump_insertion.hpp"
+
 #include "dem/io/insertion.hpp"
 
 #include "base/error.hpp"
@@ -171,6 +173,11 @@ void Run::report(const std::string& particle_file) {
   if (!writer_)
     return;
   dem::write_particle_file(solver_.particles(), particle_file);
+  if (!solver_.bodies().empty()) { // clumps: their bodies beside their sub-spheres
+    std::string bodies = particle_file;
+    bodies.replace(bodies.rfind("particles"), 9, "bodies");
+    dem::write_body_file(solver_.bodies(), ds_.shapes, bodies);
+  }
   std::ofstream(options_.out_dir / "summary.json") << summary.dump(2) << '\n';
 }
 

@@ -81,11 +81,19 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
 }
 
 double kinetic_per_particle(const dem::Solver& s) {
+  // A clump is one particle: its translational energy counts once, its sub-spheres' not at all.
   const auto& p = s.particles();
+  const auto& b = s.bodies();
   double      k = 0;
+  std::size_t n = b.size();
   for (std::size_t i = 0; i < p.n_local; ++i)
-    k += 0.5 * p.mass(i) * norm2(p.v[i]);
-  return p.n_local ? k / double(p.n_local) : 0.0;
+    if (!p.is_member(i)) {
+      k += 0.5 * p.mass(i) * norm2(p.v[i]);
+      ++n;
+    }
+  for (std::size_t j = 0; j < b.size(); ++j)
+    k += 0.5 * b.mass(j) * norm2(b.v[j]);
+  return n ? k / double(n) : 0.0;
 }
 
 } // namespace pulvis::coupling

@@ -166,7 +166,7 @@ void validate_template(const ClumpTemplate& t) {
     }
     throw InputError(fmt::format(
         "clump template '{}' is not one connected body: sub-sphere {}{} overlaps none of the "
-        "rest; its surface is {:.6g} from that of sub-sphere {} (spheres must overlap, "
+        "rest; its surface is {:.6g} m from that of sub-sphere {} (spheres must overlap, "
         "|c_i - c_j| < r_i + r_j; touching is not enough)",
         name, i, members > 1 ? fmt::format(" (with {} others in its group)", members - 1) : "", gap,
         nearest));

@@ -43,5 +43,23 @@ printf 'solid open\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n
 expect 2 "clump of an open STL" "$pulvis" clump --stl "$tmp/open.stl"
 grep -q "not closed: 3 of its edges" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
 expect 2 "clump without a shape" "$pulvis" clump --spheres 3
+# Clump templates in a scene: checked when read (exit 2 with the reason and the line).
+clump_scene() { # clump_scene SPHERES: the settle test scene with one template of these spheres
+  sed -e "s|^particles:|templates:\n  - {name: t, spheres: $1}\nparticles:|" \
+      -e "s|    material: powder|    material: powder\n    templates: [t]|" \
+      "$src/tests/scenes/settle_box.yaml" > "$tmp/clump.yaml"
+}
+clump_scene "[[0, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5]]"
+expect 0 "a clump template" "$pulvis" check "$tmp/clump.yaml"
+grep -q "template t .*2 spheres.*exact" "$tmp/out" || { echo "FAIL: check lacks the template: $(cat "$tmp/out")"; fail=1; }
+clump_scene "[]"
+expect 2 "a template with no spheres" "$pulvis" check "$tmp/clump.yaml"
+grep -q "has no sub-spheres" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+clump_scene "[[0, 0, 0, 2e-5], [3e-5, 0, 0, -2e-5]]"
+expect 2 "a template with a negative radius" "$pulvis" check "$tmp/clump.yaml"
+grep -q "clump.yaml:[0-9]*:[0-9]*:.*radius" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+clump_scene "[[0, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5], [3e-4, 0, 0, 2e-5]]"
+expect 2 "a disconnected template" "$pulvis" check "$tmp/clump.yaml"
+grep -q "connected" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
 rm -rf "$tmp"
 exit $fail

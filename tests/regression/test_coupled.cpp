@@ -1,6 +1,7 @@
 // A whole coupled run: spheres at 393 K settle on the FEM substrate whose bottom is held at 430 K.
 // Conservative exchange: the substrate receives exactly the joules the particles gain from it, and
-// one energy ledger over both models (particles, substrate, heater) closes to round-off.
+// one energy ledger over both models (particles, substrate, heater) closes to round-off; the same
+// with clumps (tests/scenes/coupled_clumps.yaml).
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
 #include "fem/substrate.hpp"
@@ -14,13 +15,14 @@
 
 using namespace pulvis;
 
-TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
-  const auto out = std::filesystem::temp_directory_path() / "pulvis_coupled";
+namespace {
+void check_coupled_ledger(const std::string& scene_file, const std::string& folder) {
+  const auto out = std::filesystem::temp_directory_path() / folder;
   // On 2 ranks (regression_coupled_np2) rank 0 clears the folder before anyone writes.
   if (fem::ParallelSession::this_rank() == 0)
     std::filesystem::remove_all(out);
   MPI_Barrier(MPI_COMM_WORLD);
-  auto scene = coupling::load_scene("tests/scenes/coupled_settle.yaml", {}, true);
+  auto scene = coupling::load_scene(scene_file, {}, true);
   ASSERT_TRUE(scene.has_particles && scene.has_substrate);
   coupling::RunOptions opt;
   opt.out_dir = out;
@@ -56,6 +58,18 @@ TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
   EXPECT_GT(rows.back()[col("heat_from_plate")], 0.0);
   EXPECT_GT(rows.back()[col("temperature_mean")], 393.0);
   EXPECT_LT(rows.back()[col("temperature_max")], 430.0);
+}
+
+} // namespace
+
+TEST(Coupled, LedgerClosesAndExchangeIsConservative) {
+  check_coupled_ledger("tests/scenes/coupled_settle.yaml", "pulvis_coupled");
+}
+
+// The same with clumps (one temperature per body, conduction through every sub-sphere contact
+// with the plate): the coupled ledger closes to the same 1e-9.
+TEST(Coupled, LedgerClosesWithClumps) {
+  check_coupled_ledger("tests/scenes/coupled_clumps.yaml", "pulvis_coupled_clumps");
 }
 
 int main(int argc, char** argv) {

@@ -372,7 +372,7 @@ TEST(ClumpTemplate, InvalidTemplatesAreRefused) {
   const std::string apart =
       message_of(make({{0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {3.5, 0, 0}}, {1, 0.5, 1, 1}, "apart"));
   EXPECT_NE(apart.find("sub-sphere 2 (with 1 others in its group)"), std::string::npos) << apart;
-  EXPECT_NE(apart.find("0.5 from that of sub-sphere 1"), std::string::npos) << apart;
+  EXPECT_NE(apart.find("0.5 m from that of sub-sphere 1"), std::string::npos) << apart;
   EXPECT_THROW((void)union_properties(make({{0, 0, 0}, {3, 0, 0}}, {1, 1})), InputError);
   EXPECT_NO_THROW(validate_template(pair(1, 1, 1.999)));
 }
