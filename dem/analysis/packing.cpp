@@ -16,7 +16,8 @@ double sphere_slab_volume(double zc, double r, double a, double b) {
 }
 
 PackingProfile packing_profile(const ParticleStore& p, double x0, double x1, int bins, double z0,
-                               double height, double width) {
+                               double height, double width,
+                               const std::vector<double>& volume_factor) {
   PackingProfile out;
   const double   dx = (x1 - x0) / bins;
   out.x.resize(std::size_t(bins));
@@ -27,7 +28,8 @@ PackingProfile packing_profile(const ParticleStore& p, double x0, double x1, int
   for (std::size_t i = 0; i < p.n_local; ++i) {
     if (p.x[i].x < x0 || p.x[i].x >= x1)
       continue;
-    const double v = sphere_slab_volume(p.x[i].z, p.radius[i], z0, z0 + height);
+    const double v = sphere_slab_volume(p.x[i].z, p.radius[i], z0, z0 + height) *
+                     (volume_factor.empty() ? 1.0 : volume_factor[i]);
     out.density[std::min(std::size_t((p.x[i].x - x0) / dx), std::size_t(bins - 1))] += v;
     total += v;
   }

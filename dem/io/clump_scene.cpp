@@ -78,6 +78,13 @@ void read_template_choice(const SceneNode& entry, const std::vector<ClumpShape>&
   }
   if (chosen.empty())
     entry.fail("templates", "names no template");
+  // Volume fractions become number fractions through the bodies' volumes. With a diameter
+  // distribution every template is scaled to the same distribution: the bodies' mean volumes are
+  // equal and the two bases agree.
+  if (entry.choice("fraction_basis", {"number", "volume"}, "number") == "volume" &&
+      !entry.has("diameter"))
+    for (std::size_t k = 0; k < chosen.size(); ++k)
+      fractions[k] /= shapes[chosen[k]].properties.volume;
   double sum = 0;
   for (double f : fractions)
     sum += f;

@@ -19,7 +19,8 @@ namespace pulvis::dem {
 [[nodiscard]] std::vector<ClumpShape> read_templates(const SceneNode& root);
 
 /// Which templates a `particles` entry uses and in what number fractions: `templates` is a list of
-/// names (equal fractions) or a map name -> fraction (normalised; each > 0).
+/// names (equal fractions) or a map name -> fraction (normalised; each > 0), counted by
+/// `fraction_basis`: `number` (default) or `volume` (of the bodies).
 void read_template_choice(const SceneNode& entry, const std::vector<ClumpShape>& shapes,
                           std::vector<std::uint16_t>& chosen, std::vector<double>& fractions);
 

@@ -51,3 +51,21 @@ TEST(Packing, SimpleCubicMonolayer) {
   for (double d : part.density)
     EXPECT_NEAR(d, pi / 6, 1e-12);
 }
+
+// A two-sphere clump (equal spheres r, centres d apart, in one bin of the slab): with the
+// template's factor V_union / (2 V_sphere) it counts its union volume once, 2 V - V_lens with the
+// lens pi (2r - d)^2 (d^2 + 4 d r) / (12 d); without, twice the lens.
+TEST(Packing, ClumpCountsItsUnionVolume) {
+  const double r = 2e-5, d = 2.4e-5, pi = std::numbers::pi;
+  const double v    = 4.0 / 3.0 * pi * r * r * r,
+               lens = pi * (2 * r - d) * (2 * r - d) * (d * d + 4 * d * r) / (12 * d);
+  ParticleStore p;
+  p.add({1e-4 - d / 2, 5e-5, 5e-5}, {}, r, 1000, 0, 0);
+  p.add({1e-4 + d / 2, 5e-5, 5e-5}, {}, r, 1000, 0, 1);
+  const double factor = (2 * v - lens) / (2 * v);
+  const double cell   = 2e-4 * 1e-4 * 1e-4;
+  const auto   naive  = packing_profile(p, 0, 2e-4, 1, 0, 1e-4, 1e-4);
+  const auto   clump  = packing_profile(p, 0, 2e-4, 1, 0, 1e-4, 1e-4, {factor, factor});
+  EXPECT_NEAR(naive.mean * cell, 2 * v, 1e-12 * v);
+  EXPECT_NEAR(clump.mean * cell, 2 * v - lens, 1e-12 * v);
+}
