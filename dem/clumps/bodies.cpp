@@ -100,32 +100,36 @@ void drift_bodies(BodyStore& b, double dt) {
   }
 }
 
-void place_members(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& image) {
+void place_members(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& image,
+                   std::vector<Vec3>& arm) {
   const bool images = !image.empty();
+  arm.resize(p.n_local);
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const std::uint32_t k = p.body[i];
     if (k == ParticleStore::kFree)
       continue;
-    const Vec3 arm = apply(b.rot[k], p.body_offset[i]);
-    p.x[i]         = b.x[k] + arm;
+    const Vec3 a = apply(b.rot[k], p.body_offset[i]);
+    arm[i]       = a;
+    p.x[i]       = b.x[k] + a;
     if (images)
       p.x[i] += image[i];
-    p.v[i]     = b.v[k] + cross(b.omega[k], arm);
+    p.v[i]     = b.v[k] + cross(b.omega[k], a);
     p.omega[i] = b.omega[k];
   }
 }
 
-void update_member_velocities(const BodyStore& b, ParticleStore& p) {
+void update_member_velocities(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& arm) {
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const std::uint32_t k = p.body[i];
     if (k == ParticleStore::kFree)
       continue;
-    p.v[i]     = b.v[k] + cross(b.omega[k], apply(b.rot[k], p.body_offset[i]));
+    p.v[i]     = b.v[k] + cross(b.omega[k], arm[i]);
     p.omega[i] = b.omega[k];
   }
 }
 
-void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity) {
+void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity,
+                  const std::vector<Vec3>& arm) {
   for (std::size_t k = 0; k < b.size(); ++k) {
     b.force[k]  = gravity * b.mass(k);
     b.torque[k] = {};
@@ -135,18 +139,20 @@ void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity) {
     if (k == ParticleStore::kFree)
       continue;
     b.force[k] += p.force[i];
-    b.torque[k] += cross(apply(b.rot[k], p.body_offset[i]), p.force[i]) + p.torque[i];
+    b.torque[k] += cross(arm[i], p.force[i]) + p.torque[i];
   }
 }
 
 void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& periodic_length,
-                   std::vector<Vec3>& image) {
+                   std::vector<Vec3>& image, std::vector<Vec3>& arm) {
   image.assign(p.n_local, Vec3{});
+  arm.assign(p.n_local, Vec3{});
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const std::uint32_t k = p.body[i];
     if (k == ParticleStore::kFree)
       continue;
-    const Vec3 d = p.x[i] - (b.x[k] + apply(b.rot[k], p.body_offset[i]));
+    arm[i]       = apply(b.rot[k], p.body_offset[i]);
+    const Vec3 d = p.x[i] - (b.x[k] + arm[i]);
     for (int a = 0; a < 3; ++a)
       if (periodic_length[a] > 0)
         image[i][a] = periodic_length[a] * std::round(d[a] / periodic_length[a]);

@@ -67,16 +67,20 @@ void kick_bodies(BodyStore& b, double h);
 /// X += dt V and the free rotation over dt; R and w follow.
 void drift_bodies(BodyStore& b, double dt);
 /// Places the sub-spheres (positions from `image`, velocities, angular velocities) from their
-/// bodies. `image` holds p_i per owned particle (empty: none).
-void place_members(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& image);
+/// bodies. `image` holds p_i per owned particle (empty: none). `arm` receives R s_i per owned
+/// particle (free spheres: 0), which the two functions below reuse until the bodies turn again.
+void place_members(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& image,
+                   std::vector<Vec3>& arm);
 /// Sets only the sub-spheres' velocities and angular velocities from their bodies.
-void update_member_velocities(const BodyStore& b, ParticleStore& p);
+void update_member_velocities(const BodyStore& b, ParticleStore& p, const std::vector<Vec3>& arm);
 /// F_b = M g + sum F_i and T_b = sum (R s_i) x F_i + T_i over the owned sub-spheres.
-void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity);
+void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity,
+                  const std::vector<Vec3>& arm);
 /// The periodic image p_i = x_i - (X + R s_i) of every owned sub-sphere, rounded to the
-/// lattice of the periodic lengths (after the neighbour list wrapped positions).
+/// lattice of the periodic lengths (after the neighbour list wrapped and sorted the positions),
+/// and `arm` in the new order.
 void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& periodic_length,
-                   std::vector<Vec3>& image);
+                   std::vector<Vec3>& image, std::vector<Vec3>& arm);
 
 /// Energies of the bodies.
 struct BodyEnergies {

@@ -45,6 +45,16 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
                    p.heat_capacity[i]);
       p.inv_heat_capacity[i] = 1.0 / p.heat_capacity[i];
     }
+    if (!bodies_.empty()) { // one temperature per body: its sub-spheres' capacity-weighted mean
+      std::vector<double> ct(bodies_.size(), 0.0), c(bodies_.size(), 0.0);
+      for (std::size_t i = 0; i < p.n_local; ++i)
+        if (p.is_member(i))
+          ct[p.body[i]] += p.heat_capacity[i] * p.temperature[i],
+              c[p.body[i]] += p.heat_capacity[i];
+      for (std::size_t i = 0; i < p.n_local; ++i)
+        if (p.is_member(i))
+          p.temperature[i] = ct[p.body[i]] / c[p.body[i]];
+    }
     double sum = 0;
     for (double t : particles_.temperature)
       sum += t;
@@ -105,14 +115,14 @@ void Solver::rebuild() {
     // build (a sub-sphere stays on its side of the boundary while its body moves).
     for (auto& x : bodies_.x)
       x = settings_.domain.wrap(x);
-    place_members(bodies_, p, {});
+    place_members(bodies_, p, {}, arms_);
   }
   const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
   if (!bodies_.empty()) {
     Vec3 lengths;
     for (int a = 0; a < 3; ++a)
       lengths[a] = settings_.domain.periodic[a] ? settings_.domain.length()[a] : 0;
-    member_images(bodies_, p, lengths, images_);
+    member_images(bodies_, p, lengths, images_, arms_);
   }
   for (auto& w : walls_)
     w.reorder(order);
@@ -132,7 +142,7 @@ void Solver::step() {
   if (!bodies_.empty()) {
     kick_bodies(bodies_, half);
     drift_bodies(bodies_, dt);
-    place_members(bodies_, p, images_);
+    place_members(bodies_, p, images_, arms_);
   }
   t_ += dt;
   ++steps_;
@@ -151,7 +161,7 @@ void Solver::step() {
   });
   if (!bodies_.empty()) {
     kick_bodies(bodies_, half);
-    update_member_velocities(bodies_, p);
+    update_member_velocities(bodies_, p, arms_);
   }
   if (settings_.heat.enabled) {
     if (record_)
@@ -232,7 +242,7 @@ void Solver::compute_forces() {
     std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
   }
   if (!bodies_.empty())
-    gather_loads(bodies_, p, settings_.gravity);
+    gather_loads(bodies_, p, settings_.gravity, arms_);
 }
 
 template <bool Heat> void Solver::pair_forces() {
@@ -402,7 +412,8 @@ std::size_t Solver::bytes() const {
   std::size_t b = particles_.bytes() * particles_.x.capacity() + neighbors_.bytes();
   for (const auto& w : walls_)
     b += w.bytes();
-  b += bodies_.size() * BodyStore::bytes_per_body() + images_.capacity() * sizeof(Vec3);
+  b += bodies_.size() * BodyStore::bytes_per_body() +
+       (images_.capacity() + arms_.capacity()) * sizeof(Vec3);
   return b;
 }
 

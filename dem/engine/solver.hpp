@@ -133,6 +133,7 @@ private:
   std::vector<Wall> walls_;
   BodyStore         bodies_;
   std::vector<Vec3> images_; // periodic image of each sub-sphere relative to its body
+  std::vector<Vec3> arms_;   // R s_i of each sub-sphere, from the last placement
   PairTable         pairs_;
   AnyContactLaw     law_;
   NeighborList      neighbors_;

@@ -113,17 +113,26 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     for (std::size_t i = 0; i < n; ++i)
       if (p.body[i] != ParticleStore::kFree)
         n_bodies = std::max<std::size_t>(n_bodies, p.body[i] + 1);
-  auto equalize_bodies = [&] {
+  // A body's sub-spheres share T_b; their rates add into the body's, T_b += ds Q_b / C_b, the
+  // same increment for each (so they stay bitwise equal). body_c_ holds 1/C_b (set below with the
+  // time constants; capacities do not change here), body_ct_ the rate Q_b.
+  auto update_temperatures = [&](double ds) {
+    if (n_bodies == 0) {
+      for (std::size_t i = 0; i < n; ++i)
+        p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
+      return;
+    }
     body_ct_.assign(n_bodies, 0.0);
-    body_c_.assign(n_bodies, 0.0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (const auto b = p.body[i]; b != ParticleStore::kFree) {
-        body_ct_[b] += p.heat_capacity[i] * p.temperature[i];
-        body_c_[b] += p.heat_capacity[i];
-      }
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto b = p.body[i];
+      if (b == ParticleStore::kFree)
+        p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
+      else
+        body_ct_[b] += q_[i];
+    }
     for (std::size_t i = 0; i < n; ++i)
       if (const auto b = p.body[i]; b != ParticleStore::kFree)
-        p.temperature[i] = body_ct_[b] / body_c_[b];
+        p.temperature[i] += body_ct_[b] * ds * body_c_[b];
   };
   // Applies the rates over ds: temperatures, wall deposits and the ledger.
   auto apply = [&](const Rates& r, double ds) {
@@ -136,10 +145,7 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     ledger.convection_in += r.convection * ds;
     ledger.radiation_in += r.radiation * ds;
     ledger.turnover += r.turnover * ds;
-    for (std::size_t i = 0; i < n; ++i)
-      p.temperature[i] += q_[i] * ds * p.inv_heat_capacity[i];
-    if (n_bodies > 0)
-      equalize_bodies();
+    update_temperatures(ds);
   };
 
   q_.resize(n);
@@ -167,9 +173,11 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
       body_c_[b] += p.heat_capacity[i];
       body_g_[b] += g_[i];
     }
-    for (std::size_t b = 0; b < n_bodies; ++b)
+    for (std::size_t b = 0; b < n_bodies; ++b) {
       if (body_g_[b] * c_min > g_min * body_c_[b])
         c_min = body_c_[b], g_min = body_g_[b];
+      body_c_[b] = 1.0 / body_c_[b];
+    }
   }
   tau_min_        = g_min > 0 ? c_min / g_min : INFINITY;
   substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;

@@ -15,10 +15,10 @@
 /// orders of magnitude above the mechanical step (ns to us), so n = 1.
 ///
 /// A clump has one temperature: its sub-spheres' links, wall links and exposed surfaces all feed
-/// the body's balance C_b dT_b/dt = sum over its sub-spheres. Each sub-step updates the
-/// sub-spheres as above and then gives every body's sub-spheres their heat-capacity-weighted
-/// mean, T_b = sum C_i T_i / C_b, which is exactly that balance (and keeps sum C_i T_i to
-/// round-off); tau is then the body's C_b over the body's summed conductances.
+/// the body's balance C_b dT_b/dt = sum over its sub-spheres: each sub-step adds the rates of a
+/// body's sub-spheres into Q_b and raises all of them by ds Q_b / C_b (they start equal and stay
+/// bitwise equal; sum C_i T_i changes by ds Q_b to round-off); tau is then the body's C_b over the
+/// body's summed conductances.
 
 #include "dem/heat/heat.hpp"
 #include "dem/particles/particles.hpp"
@@ -79,7 +79,7 @@ public:
 
 private:
   std::vector<double>    q_, g_;
-  std::vector<double>    body_ct_, body_c_, body_g_; // clumps: per-body sums
+  std::vector<double>    body_ct_, body_c_, body_g_; // clumps: per-body rate, 1/C, conductance
   std::vector<WallHeat*> wall_heat_;                 // &walls[k].heat of the solver's walls
   double                 tau_min_  = 0;
   int                    substeps_ = 1;

@@ -120,8 +120,8 @@ TEST(Clumps, OneSphereClumpsFollowTheSphereEngine) {
   Solver a(s, spheres, {Wall("floor", floor_plane(), 0)});
   Solver b(s, members, {Wall("floor", floor_plane(), 0)}, bodies);
   Solver c(s, nudged, {Wall("floor", floor_plane(), 0)});
-  auto   largest_gap = [](const Solver& u, const Solver& w) {
-    const ById pu = by_id(u.particles()), pw = by_id(w.particles());
+  auto   largest_gap = [](const Solver& s1, const Solver& s2) {
+    const ById pu = by_id(s1.particles()), pw = by_id(s2.particles());
     double     d = 0;
     for (std::size_t k = 0; k < pu.x.size(); ++k)
       d = std::max(d, norm(pu.x[k] - pw.x[k]));
