@@ -10,3 +10,5 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cp
   COMPILE_OPTIONS "-ffp-contract=off")
 pulvis_add_test(NAME unit_packing SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_packing.cpp
                 LIBS pulvis::dem LABELS unit)
+pulvis_add_test(NAME unit_clump_insertion SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_clump_insertion.cpp
+                LIBS pulvis::dem LABELS unit)
