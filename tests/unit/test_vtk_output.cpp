@@ -1,5 +1,6 @@
 // ParaView output: particles and walls written as .vtp frames and .pvd collections, read back
 // with VTK's own readers; the generated ParaView script must at least be valid Python.
+#include "dem/clumps/clump_shape.hpp"
 #include "dem/io/vtk_output.hpp"
 
 #include "base/error.hpp"
@@ -198,6 +199,39 @@ TEST_F(VtkOutput, TemperatureIsWrittenWhenTheStoreHasHeat) {
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->GetComponent(0, 0), 300);
   EXPECT_EQ(t->GetComponent(1, 0), 450.5);
+}
+
+// Clumps: each sub-sphere a point with its body's id and speed (-1 and its own speed for a free
+// sphere), so that ParaView shows the shapes and colours them by body.
+TEST_F(VtkOutput, SubSpheresCarryTheirBody) {
+  ClumpTemplate t;
+  t.name                 = "pair";
+  t.center               = {{-6e-6, 0, 0}, {6e-6, 0, 0}};
+  t.radius               = {10e-6, 10e-6};
+  const ClumpShape shape = make_clump_shape(t);
+  ParticleStore    p;
+  BodyStore        bodies;
+  p.add({1e-3, 0, 0}, {0, 0, -0.5}, 10e-6, 1000, 0, 0); // a free sphere
+  std::uint32_t  next = 1;
+  ClumpPlacement where;
+  where.centre           = {0, 0, 0};
+  where.velocity         = {0.3, 0.4, 0};
+  where.angular_velocity = {0, 0, 100};
+  add_clump(p, bodies, shape, 0, where, 1000, 0, next, 42);
+  VtkSeries series(dir, "clumps");
+  write_particles(series, 0.0, p, &bodies);
+  auto          data  = read_vtp(series.frame_path(0));
+  vtkDataArray* body  = data->GetPointData()->GetArray("body");
+  vtkDataArray* speed = data->GetPointData()->GetArray("body_speed");
+  ASSERT_NE(body, nullptr);
+  ASSERT_NE(speed, nullptr);
+  ASSERT_EQ(data->GetNumberOfPoints(), 3);
+  EXPECT_EQ(body->GetComponent(0, 0), -1);
+  EXPECT_DOUBLE_EQ(speed->GetComponent(0, 0), 0.5);
+  for (int i = 1; i < 3; ++i) {
+    EXPECT_EQ(body->GetComponent(i, 0), 42);
+    EXPECT_DOUBLE_EQ(speed->GetComponent(i, 0), 0.5); // the centre's |V|, not the sub-sphere's
+  }
 }
 
 TEST_F(VtkOutput, EmptyStoreGivesAnEmptyReadableFrame) {
