@@ -8,7 +8,11 @@
 # 0.7 mm^3 of union volumes, the ten templates of cases/shapes/pa12_mix/ (generated with
 # `pulvis clump` from the superquadrics in cases/shapes/README.md) in equal number fractions, each
 # body scaled to a volume-equivalent diameter drawn from the same PA2200-like distribution.
-# About 7000 bodies, 70000 sub-spheres: expect about ten times the run time of scene.yaml.
+# About 11000 bodies, 113000 sub-spheres, and the step is set by the smallest sub-sphere
+# (3.4e-7 s, 2.9e6 steps to t_max): measured 50 steps/s while the powder falls on a 2-core machine,
+# so the whole run takes about a day there (the chapter's runs were of that order too). For a
+# first look, end it early (--set time.end=0.1) or thin the powder (--set
+# particles.0.bulk_volume=0.2e-9); MPI decomposition of the particles is issue 13.
 #
 #   ./build/pulvis run cases/heated_plate_spreading/scene_clumps.yaml
 pulvis: 1

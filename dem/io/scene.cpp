@@ -767,7 +767,13 @@ double estimate_memory(const DemScene& scene, double n) {
   // Heat: temperature and capacity per particle, a thermal link per contact (~2 per particle).
   const double heat =
       scene.settings.heat.enabled ? 2 * sizeof(double) + 2.0 * sizeof(ThermalLink) : 0.0;
-  return n * (1.15 * fields + pairs + cells + walls + heat);
+  // Clumps: body, offset, share and area per sub-sphere, its image and arm, and the body state
+  // shared by its sub-spheres (n counts sub-spheres; ten per body as the chapter's).
+  const double clumps = scene.shapes.empty()
+                            ? 0.0
+                            : sizeof(std::uint32_t) + 3 * sizeof(Vec3) + 2 * sizeof(double) +
+                                  BodyStore::bytes_per_body() / 10.0;
+  return n * (1.15 * fields + pairs + cells + walls + heat + clumps);
 }
 
 } // namespace pulvis::dem
