@@ -2,6 +2,8 @@
 
 #include "dem/clumps/rigid_rotation.hpp"
 
+#include "dem/particles/reorder.hpp"
+
 #include "base/error.hpp"
 
 #include <cmath>
@@ -49,29 +51,13 @@ std::uint32_t BodyStore::add(const Vec3& com, const Vec3& vel,
 void BodyStore::remove_if(const std::vector<char>& remove, ParticleStore& p) {
   PULVIS_ASSERT(remove.size() == size(), "BodyStore::remove_if sizes");
   std::vector<std::uint32_t> renumber(size(), ParticleStore::kFree);
-  std::size_t                k = 0;
-  for (std::size_t b = 0; b < size(); ++b) {
-    if (remove[b])
-      continue;
-    renumber[b]    = std::uint32_t(k);
-    x[k]           = x[b];
-    v[k]           = v[b];
-    q[k]           = q[b];
-    rot[k]         = rot[b];
-    l[k]           = l[b];
-    omega[k]       = omega[b];
-    inv_inertia[k] = inv_inertia[b];
-    inv_mass[k]    = inv_mass[b];
-    force[k]       = force[b];
-    torque[k]      = torque[b];
-    id[k]          = id[b];
-    shape[k]       = shape[b];
-    scale[k]       = scale[b];
-    ++k;
-  }
-  x.resize(k), v.resize(k), q.resize(k), rot.resize(k), l.resize(k), omega.resize(k);
-  inv_inertia.resize(k), inv_mass.resize(k), force.resize(k), torque.resize(k), id.resize(k);
-  shape.resize(k), scale.resize(k);
+  for (std::size_t b = 0, k = 0; b < size(); ++b)
+    if (!remove[b])
+      renumber[b] = std::uint32_t(k++);
+  apply_keep(x, remove), apply_keep(v, remove), apply_keep(q, remove), apply_keep(rot, remove);
+  apply_keep(l, remove), apply_keep(omega, remove), apply_keep(inv_inertia, remove);
+  apply_keep(inv_mass, remove), apply_keep(force, remove), apply_keep(torque, remove);
+  apply_keep(id, remove), apply_keep(shape, remove), apply_keep(scale, remove);
   for (std::size_t i = 0; i < p.body.size(); ++i)
     if (p.body[i] != ParticleStore::kFree)
       p.body[i] = renumber[p.body[i]];

@@ -8,27 +8,32 @@
 
 namespace pulvis::dem {
 
-void ParticleStore::add(const Vec3& pos, const Vec3& vel, double r, double density,
-                        std::uint16_t mat, std::uint32_t pid) {
-  PULVIS_ASSERT(n_ghost() == 0, "add() with ghosts present");
-  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+void ParticleStore::push_fields(const Vec3& pos, const Vec3& vel, double r, double inv_m,
+                                double inv_i, std::uint16_t mat, std::uint32_t pid) {
   x.push_back(pos);
   v.push_back(vel);
   omega.push_back({});
   force.push_back({});
   torque.push_back({});
   radius.push_back(r);
-  inv_mass.push_back(1.0 / m);
-  inv_inertia.push_back(1.0 / (0.4 * m * r * r));
+  inv_mass.push_back(inv_m);
+  inv_inertia.push_back(inv_i);
   id.push_back(pid);
   material.push_back(mat);
+  ++n_local;
+}
+
+void ParticleStore::add(const Vec3& pos, const Vec3& vel, double r, double density,
+                        std::uint16_t mat, std::uint32_t pid) {
+  PULVIS_ASSERT(n_ghost() == 0, "add() with ghosts present");
+  const double m = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  push_fields(pos, vel, r, 1.0 / m, 1.0 / (0.4 * m * r * r), mat, pid);
   if (has_clumps()) {
     body.push_back(kFree);
     body_offset.push_back({});
     share.push_back(1.0);
     area.push_back(4 * std::numbers::pi * r * r);
   }
-  ++n_local;
 }
 
 void ParticleStore::add_member(const Vec3& pos, const Vec3& vel, double r, double body_mass,
@@ -45,21 +50,11 @@ void ParticleStore::add_member(const Vec3& pos, const Vec3& vel, double r, doubl
     for (std::size_t i = 0; i < n_local; ++i)
       area[i] = 4 * std::numbers::pi * radius[i] * radius[i];
   }
-  x.push_back(pos);
-  v.push_back(vel);
-  omega.push_back({});
-  force.push_back({});
-  torque.push_back({});
-  radius.push_back(r);
-  inv_mass.push_back(1.0 / body_mass);
-  inv_inertia.push_back(body_inv_inertia);
-  id.push_back(pid);
-  material.push_back(mat);
+  push_fields(pos, vel, r, 1.0 / body_mass, body_inv_inertia, mat, pid);
   body.push_back(b);
   body_offset.push_back(offset);
   share.push_back(share_of_body);
   area.push_back(exposed);
-  ++n_local;
 }
 
 void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
@@ -136,18 +131,6 @@ void ParticleStore::fold_ghost_forces() {
     torque[g] = {};
   }
 }
-
-namespace {
-template <class T> void apply_keep(std::vector<T>& a, const std::vector<char>& remove) {
-  if (a.empty())
-    return;
-  std::size_t w = 0;
-  for (std::size_t i = 0; i < remove.size(); ++i)
-    if (!remove[i])
-      a[w++] = a[i];
-  a.resize(w);
-}
-} // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& order) {
   PULVIS_ASSERT(n_ghost() == 0 && order.size() == n_local, "permute() needs owned particles only");

@@ -91,6 +91,11 @@ struct ParticleStore {
   }
   /// Bytes held per owned particle (capacity included).
   [[nodiscard]] std::size_t bytes() const;
+
+private:
+  /// Appends the fields every owned particle has (add and add_member set the rest).
+  void push_fields(const Vec3& pos, const Vec3& vel, double r, double inv_m, double inv_i,
+                   std::uint16_t mat, std::uint32_t pid);
 };
 
 } // namespace pulvis::dem

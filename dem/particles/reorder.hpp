@@ -18,4 +18,15 @@ template <class T> void apply_order(std::vector<T>& a, const std::vector<std::ui
   a.swap(out);
 }
 
+/// Keeps the entries whose flag in `remove` is 0, in order. An empty array stays empty.
+template <class T> void apply_keep(std::vector<T>& a, const std::vector<char>& remove) {
+  if (a.empty())
+    return;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < remove.size(); ++i)
+    if (!remove[i])
+      a[w++] = a[i];
+  a.resize(w);
+}
+
 } // namespace pulvis::dem

@@ -72,12 +72,6 @@ PlaneGeometry floor_plane() {
   return g;
 }
 
-Eigen::Quaterniond axis_along_x(const ClumpShape& s) {
-  // The dumbbell's long axis is its principal axis of the smallest moment: body x.
-  (void)s;
-  return Eigen::Quaterniond::Identity();
-}
-
 } // namespace
 
 TEST(Clumps, OneSphereClumpsFollowTheSphereEngine) {
@@ -165,8 +159,8 @@ Incline dumbbell_on_incline(double theta, double mu, double d_over_r) {
   BodyStore      bodies;
   std::uint32_t  next = 0;
   ClumpPlacement where;
-  where.centre      = {0, 0, kR * (1 - 1e-5)};
-  where.orientation = axis_along_x(shape);
+  where.centre = {0, 0, kR * (1 - 1e-5)};
+  // Identity: the long axis (the principal axis of the smallest moment, body x) down the slope.
   add_clump(p, bodies, shape, 0, where, kRho, 0, next, 0);
   Solver     solver(s, std::move(p), {Wall("floor", floor_plane(), 0)}, std::move(bodies));
   const long n  = 40000;
