@@ -17,7 +17,12 @@ pulvis_dem_library(heat DEPS pulvis_dem_contact pulvis_dem_particles pulvis_dem_
 pulvis_dem_library(engine DEPS pulvis_dem_heat pulvis_dem_neighbors pulvis_dem_clumps)
 pulvis_dem_library(shapes DEPS pulvis_dem_clumps pulvis_dem_walls)
 pulvis_dem_library(io DEPS pulvis_dem_engine pulvis_dem_shapes)
-pulvis_dem_library(analysis DEPS pulvis_dem_particles)
+pulvis_dem_library(analysis DEPS pulvis_dem_particles pulvis_dem_clumps)
+# voro++ (Debian voro++-dev) for the radical Voronoi tessellations of the layer analysis.
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
+target_include_directories(pulvis_dem_analysis SYSTEM PRIVATE ${VORO_INCLUDE_DIR})
+target_link_libraries(pulvis_dem_analysis PRIVATE ${VORO_LIBRARY})
 target_link_libraries(pulvis_dem_io PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
 # The registry's model headers (dem/contact/models.hpp includes them all through this list), so

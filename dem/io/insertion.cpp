@@ -80,7 +80,7 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
 }
 
 std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
-                               double density, std::uint32_t& next_id) {
+                               double density, std::uint32_t& next_id, bool skip_clump_members) {
   std::ifstream in(path);
   if (!in)
     throw InputError(fmt::format("{}: cannot open the particle file", path));
@@ -103,7 +103,7 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
     return it == names.end() ? -1 : int(it - names.begin());
   };
   const int cx = col("x"), cy = col("y"), cz = col("z"), cr = col("r"), cd = col("d");
-  const int cvx = col("vx"), cvy = col("vy"), cvz = col("vz");
+  const int cvx = col("vx"), cvy = col("vy"), cvz = col("vz"), cbody = col("body");
   PULVIS_INPUT_CHECK(cx >= 0 && cy >= 0 && cz >= 0 && (cr >= 0 || cd >= 0),
                      "{}:{}: the header must name columns x, y, z and r (or d)", path, line_no);
   std::size_t n = 0;
@@ -122,6 +122,8 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
     }
     PULVIS_INPUT_CHECK(v.size() >= names.size(), "{}:{}: expected {} columns, got {}", path,
                        line_no, names.size(), v.size());
+    if (skip_clump_members && cbody >= 0 && v[cbody] >= 0)
+      continue;
     const double r = cr >= 0 ? v[cr] : 0.5 * v[cd];
     PULVIS_INPUT_CHECK(r > 0 && std::isfinite(r), "{}:{}: radius {:g} must be > 0", path, line_no,
                        r);
@@ -129,7 +131,7 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
     p.add({v[cx], v[cy], v[cz]}, vel, r, density, material, next_id++);
     ++n;
   }
-  PULVIS_INPUT_CHECK(n > 0, "{}: no particles in the file", path);
+  PULVIS_INPUT_CHECK(n > 0 || skip_clump_members, "{}: no particles in the file", path);
   return n;
 }
 
@@ -137,11 +139,19 @@ void write_particle_file(const ParticleStore& p, const std::string& path) {
   std::ofstream out(path);
   if (!out)
     throw RunError(fmt::format("{}: cannot write the particle file", path));
-  out << "id,x,y,z,r,vx,vy,vz\n";
+  const bool clumps = p.has_clumps();
+  out << "id,x,y,z,r,vx,vy,vz" << (clumps ? ",body\n" : "\n");
   out.precision(17);
-  for (std::size_t i = 0; i < p.n_local; ++i)
+  for (std::size_t i = 0; i < p.n_local; ++i) {
     out << p.id[i] << ',' << p.x[i].x << ',' << p.x[i].y << ',' << p.x[i].z << ',' << p.radius[i]
-        << ',' << p.v[i].x << ',' << p.v[i].y << ',' << p.v[i].z << '\n';
+        << ',' << p.v[i].x << ',' << p.v[i].y << ',' << p.v[i].z;
+    if (clumps)
+      out << ',' << (p.body[i] == ParticleStore::kFree ? -1L : long(p.body[i]));
+    out << '\n';
+  }
+  out.close();
+  if (!out)
+    throw RunError(fmt::format("{}: writing the particle file failed (disk full?)", path));
 }
 
 } // namespace pulvis::dem

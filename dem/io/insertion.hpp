@@ -45,11 +45,15 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
                        const Domain& domain);
 
 /// Reads particles from CSV: a header naming columns x,y,z,r (or d for diameter) and optionally
-/// vx,vy,vz, in SI units. Throws InputError with file and line on malformed rows.
+/// vx,vy,vz, in SI units. Throws InputError with file and line on malformed rows. With
+/// `skip_clump_members`, rows whose `body` column is >= 0 (clumps' sub-spheres, which a bodies
+/// file restores) are left out, and a file of only such rows is no error.
 std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
-                               double density, std::uint32_t& next_id);
+                               double density, std::uint32_t& next_id,
+                               bool skip_clump_members = false);
 
-/// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id).
+/// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id, and with
+/// clumps `body`: the index of the sphere's body in the bodies file, -1 for a free sphere).
 void write_particle_file(const ParticleStore& p, const std::string& path);
 
 } // namespace pulvis::dem

@@ -201,6 +201,45 @@ void VtkSeries::write_pvd() const {
 // ---------------------------------------------------------------------------------------------
 // Particles
 
+namespace {
+/// The points of `data`, each its own vertex cell: offsets 0, 1, ..., n, connectivity 0, ..., n-1.
+void set_vertices(vtkPolyData* data, vtkPoints* points, std::size_t n) {
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(n) + 1);
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
+  for (vtkIdType k = 0; k <= static_cast<vtkIdType>(n); ++k)
+    offsets->SetValue(k, k);
+  for (vtkIdType k = 0; k < static_cast<vtkIdType>(n); ++k)
+    connectivity->SetValue(k, k);
+  vtkNew<vtkCellArray> verts;
+  verts->SetData(offsets, connectivity);
+  data->SetPoints(points);
+  data->SetVerts(verts);
+}
+} // namespace
+
+void write_points(VtkSeries& series, double time, const std::vector<Vec3>& x,
+                  const std::vector<PointArray>& arrays) {
+  const std::size_t n = x.size();
+  vtkNew<vtkPoints> points;
+  points->SetDataType(VTK_DOUBLE);
+  points->SetNumberOfPoints(static_cast<vtkIdType>(n));
+  for (std::size_t i = 0; i < n; ++i)
+    points->SetPoint(static_cast<vtkIdType>(i), x[i].x, x[i].y, x[i].z);
+  vtkNew<vtkPolyData> data;
+  set_vertices(data, points, n);
+  for (const auto& a : arrays) {
+    PULVIS_CHECK(a.values.size() == n, "write_points: array '{}' has {} values for {} points",
+                 a.name, a.values.size(), n);
+    auto v = scalar_array(a.name.c_str(), n);
+    for (std::size_t i = 0; i < n; ++i)
+      v->SetValue(static_cast<vtkIdType>(i), a.values[i]);
+    data->GetPointData()->AddArray(v);
+  }
+  add_time_field(data, time);
+  series.write(time, data);
+}
+
 void write_particles(VtkSeries& series, double time, const ParticleStore& p,
                      const BodyStore* bodies) {
   const std::size_t n = p.n_local;
@@ -241,20 +280,8 @@ void write_particles(VtkSeries& series, double time, const ParticleStore& p,
     material->SetValue(k, p.material[i]);
   }
 
-  // One vertex cell per point: offsets 0, 1, ..., n and connectivity 0, ..., n-1.
-  vtkNew<vtkIdTypeArray> offsets, connectivity;
-  offsets->SetNumberOfValues(static_cast<vtkIdType>(n) + 1);
-  connectivity->SetNumberOfValues(static_cast<vtkIdType>(n));
-  for (vtkIdType k = 0; k <= static_cast<vtkIdType>(n); ++k)
-    offsets->SetValue(k, k);
-  for (vtkIdType k = 0; k < static_cast<vtkIdType>(n); ++k)
-    connectivity->SetValue(k, k);
-  vtkNew<vtkCellArray> verts;
-  verts->SetData(offsets, connectivity);
-
   vtkNew<vtkPolyData> data;
-  data->SetPoints(points);
-  data->SetVerts(verts);
+  set_vertices(data, points, n);
   vtkPointData* pd = data->GetPointData();
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(radius), static_cast<vtkDataArray*>(diameter),
                           static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(speed),

@@ -85,6 +85,17 @@ private:
 void write_particles(VtkSeries& series, double time, const ParticleStore& p,
                      const BodyStore* bodies = nullptr);
 
+/// A named scalar per point.
+struct PointArray {
+  std::string         name;
+  std::vector<double> values;
+};
+
+/// Writes points (vertices) with scalar point data as the next frame of `series`, such as the
+/// layer analysis' per-grain values (coupling/layer_analysis.hpp).
+void write_points(VtkSeries& series, double time, const std::vector<Vec3>& x,
+                  const std::vector<PointArray>& arrays);
+
 /// Writes the surface of `wall` at its current pose (Wall::set_time() must have been called for
 /// `time`) as the next frame of `series`: triangles in world coordinates, point data "velocity"
 /// (of the wall material, pose().velocity_at()), field data "force" and "torque" (Wall::force,

@@ -25,9 +25,13 @@ LAYERS = {
     "shapes": {"clumps", "particles", "walls", "contact"},
     "engine": {"contact", "particles", "walls", "neighbors", "heat", "clumps"},
     "io": {"contact", "particles", "walls", "neighbors", "heat", "engine", "clumps", "shapes"},
-    "analysis": {"particles"},
+    "analysis": {"particles", "clumps"},
 }
-GENERATED = {"dem/contact/model_headers.hpp"}  # written by dem/CMakeLists.txt
+GENERATED = {  # written by dem/CMakeLists.txt and coupling/CMakeLists.txt
+    "dem/contact/model_headers.hpp",
+    "coupling/plot_layer_script.hpp",
+    "coupling/sweep_plot_script.hpp",
+}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 
