@@ -24,7 +24,7 @@ DEFAULT_CASE=cases/heated_plate_spreading
 PACKAGES=(
   build-essential cmake ninja-build pkg-config clang-format
   libfmt-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libvtk9-dev libeigen3-dev libhdf5-openmpi-dev
+  libvtk9-dev libeigen3-dev libhdf5-openmpi-dev voro++-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
   liggghts

@@ -371,6 +371,18 @@ std::string SceneNode::as_text() const {
   return node_.as<std::string>();
 }
 
+bool SceneNode::overridden(const std::string& key) const {
+  return ctx_->overridden.count(key_path(key)) > 0;
+}
+
+std::string SceneNode::as_yaml() const {
+  YAML::Emitter out;
+  out.SetMapFormat(YAML::Flow);
+  out.SetSeqFormat(YAML::Flow);
+  out << node_;
+  return out.c_str();
+}
+
 void SceneNode::finish() const {
   if (!node_.IsMap())
     return;

@@ -80,6 +80,11 @@ public:
   /// This node itself as a number / string (for list items).
   [[nodiscard]] double      as_number(Range r = {}) const;
   [[nodiscard]] std::string as_text() const;
+  /// This node as one line of YAML in flow style (for passing it on as a `--set` value).
+  [[nodiscard]] std::string as_yaml() const;
+
+  /// True if `key` of this node was set by apply_override (on the command line).
+  [[nodiscard]] bool overridden(const std::string& key) const;
 
   /// Rejects keys of this map that no reader asked for.
   void finish() const;

@@ -2,14 +2,19 @@
 //
 //   pulvis run SCENE.yaml [--out DIR] [--set key.path=value ...] [--no-vtk] [--quiet]
 //   pulvis check SCENE.yaml [--json] [--set key.path=value ...]
+//   pulvis analyze OUTDIR [--scene SCENE.yaml] [--set key.path=value ...]
+//   pulvis sweep STUDY.yaml [--jobs N] [--size NAME] [--dry-run] [--out DIR] [--retry-failed]
+//                [--set ...]
 //   pulvis clump (--stl FILE | --ellipsoid a,b,c | --superquadric a,b,c,e1,e2) [options]
 //
 // Exit codes: 0 ok, 2 bad input (scene or command line), 1 failure during the run.
 
+#include "coupling/analyze_command.hpp"
 #include "coupling/check.hpp"
 #include "coupling/clump_command.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
+#include "coupling/sweep_command.hpp"
 #include "dem/contact/contact_laws.hpp"
 
 #include "base/error.hpp"
@@ -54,6 +59,39 @@ int pulvis_main(int argc, char** argv) {
   check->add_option("--set,-s", overrides, "Override a scene key: key.path=value (repeatable)");
   check->add_flag("--json", json, "Print the report as JSON");
 
+  coupling::AnalyzeCommand analyze_options;
+  auto*                    analyze = app.add_subcommand(
+                         "analyze", "Analyse the deposited layer of a finished run (the scene's `analysis`)");
+  analyze->add_option("outdir", analyze_options.out_dir, "Output folder of the run")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  analyze
+      ->add_option("--scene", analyze_options.scene,
+                   "Scene file (default: the one in summary.json)")
+      ->check(CLI::ExistingFile);
+  analyze->add_option("--set,-s", analyze_options.overrides,
+                      "Override a scene key: key.path=value (repeatable), e.g. an analysis box");
+
+  coupling::SweepCommand sweep_options;
+  auto*                  sweep = app.add_subcommand(
+                       "sweep", "Run a parameter study: a base scene, parameters as lists, repeats (docs/studies)");
+  sweep->add_option("study", sweep_options.study, "Study file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep
+      ->add_option("--jobs,-j", sweep_options.jobs,
+                   "Runs at a time (default: the cores; 1 per rank under mpirun)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--out,-o", sweep_options.out, "Output folder (default: the study's `out`)");
+  sweep->add_option("--size", sweep_options.size,
+                    "Which of the study's `sizes` (default: the first, e.g. reduced)");
+  sweep->add_option("--set,-s", sweep_options.overrides,
+                    "Override a key of the study file: key.path=value (repeatable)");
+  sweep->add_flag("--dry-run", sweep_options.dry_run,
+                  "List the runs and their estimated cost (from pulvis check); run nothing");
+  sweep->add_flag("--retry-failed", sweep_options.retry_failed,
+                  "Run the runs that failed or were refused again");
+
   auto* models = app.add_subcommand(
       "models", "List the contact models by role, with the material keys each reads");
 
@@ -77,6 +115,14 @@ int pulvis_main(int argc, char** argv) {
     if (*models) {
       std::cout << dem::registry_report();
       return 0;
+    }
+    if (*analyze) {
+      coupling::run_analyze_command(analyze_options);
+      return 0;
+    }
+    if (*sweep) {
+      sweep_options.program = std::filesystem::read_symlink("/proc/self/exe").string();
+      return coupling::run_sweep_command(sweep_options);
     }
     if (*clump) {
       coupling::run_clump_command(clump_options, std::cout);

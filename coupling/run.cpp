@@ -1,5 +1,6 @@
 #include "coupling/run.hpp"
 
+#include "coupling/layer_analysis.hpp"
 #include "dem/io/clump_insertion.hpp"
 
 #include "dem/io/insertion.hpp"
@@ -169,9 +170,16 @@ void Run::close_window() {
 void Run::report(const std::string& particle_file) {
   record_.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  const auto summary = run_summary(scene_, solver_, *substrate_, record_);
+  auto summary = run_summary(scene_, solver_, *substrate_, record_);
   if (!writer_)
     return;
+  if (record_.status == "ok" && scene_.analysis.layer()) {
+    const auto& dom = ds_.settings.domain;
+    const auto  grains =
+        dem::grains_of(solver_.particles(), solver_.bodies(), ds_.shapes, dem::periods(dom));
+    summary["analysis"] =
+        analyze_layer(scene_.analysis, grains, dom, solver_.time(), options_.out_dir);
+  }
   dem::write_particle_file(solver_.particles(), particle_file);
   if (!solver_.bodies().empty()) { // clumps: their bodies beside their sub-spheres
     std::string bodies = particle_file;

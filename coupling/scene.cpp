@@ -65,24 +65,6 @@ void read_coupling(const SceneNode& root, Scene& scene) {
                  c.where(), key);
   c.finish();
 }
-/// The `analysis` section.
-void read_analysis(const SceneNode& root, Scene& scene) {
-  const auto a = root.child("analysis");
-  if (const auto pk = a.optional_child("packing")) {
-    PackingSettings ps;
-    const auto      x = pk->numbers("x");
-    if (x.size() != 2 || !(x[1] > x[0]))
-      pk->fail("x", "two numbers [x_start, x_end] with x_end > x_start [m]");
-    ps.x0     = x[0];
-    ps.x1     = x[1];
-    ps.bins   = int(pk->integer("bins", 20, 1, 100000));
-    ps.z0     = pk->number("bottom", 0.0);
-    ps.height = pk->number("height", Range::positive());
-    pk->finish();
-    scene.packing = ps;
-  }
-  a.finish();
-}
 } // namespace
 
 Scene load_scene(const std::string& file, const std::vector<std::string>& overrides, bool insert) {
@@ -92,7 +74,8 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   for (const auto& o : overrides)
     root.apply_override(o);
   Scene scene;
-  scene.file = file;
+  scene.file      = file;
+  scene.overrides = overrides;
   (void)root.integer("pulvis", 1, 1, 1); // format version
   scene.has_particles = root.has("particles");
   scene.has_substrate = root.has("substrate");
@@ -112,7 +95,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     if (scene.has_substrate)
       read_coupling(root, scene);
     if (root.has("analysis"))
-      read_analysis(root, scene);
+      scene.analysis = read_analysis(root.child("analysis"), scene.dem.settings.domain);
   } else {
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());

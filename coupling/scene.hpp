@@ -2,6 +2,7 @@
 /// @file scene.hpp
 /// @brief A whole scene file: the DEM sections now, the substrate and coupling sections later.
 
+#include "coupling/analysis_settings.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/io/scene.hpp"
 
@@ -17,22 +18,15 @@
 
 namespace pulvis::coupling {
 
-/// `analysis.packing`: the packing density of the final layer along x (dem/analysis/packing.hpp).
-struct PackingSettings {
-  double x0 = 0, x1 = 0; ///< [m]
-  int    bins   = 20;
-  double z0     = 0; ///< layer bottom [m] (the plate)
-  double height = 0; ///< layer height [m] (the gap)
-};
-
 /// A scene: particles (the DEM sections), a substrate (the `substrate` section, solved with
 /// deal.II), or, with the coupling, both.
 struct Scene {
-  std::string   file;
-  bool          has_particles = false;
-  bool          has_substrate = false;
-  dem::DemScene dem;
-  double        t_end = 0; ///< time.end, for a substrate-only scene
+  std::string              file;
+  std::vector<std::string> overrides; ///< the `--set` assignments it was read with
+  bool                     has_particles = false;
+  bool                     has_substrate = false;
+  dem::DemScene            dem;
+  double                   t_end = 0; ///< time.end, for a substrate-only scene
 #ifdef PULVIS_HAVE_DEALII
   std::optional<fem::SubstrateSettings> substrate;
 #endif
@@ -45,8 +39,8 @@ struct Scene {
   double            macro_step      = 0; ///< [s], a whole number of DEM steps (resolve_coupling)
   long              macro_steps_dem = 1; ///< DEM steps per macro step
   ExchangeStability stability;           ///< set by resolve_coupling
-  std::optional<PackingSettings> packing;
-  bool                           coupling_resolved = false;
+  AnalysisSettings  analysis;
+  bool              coupling_resolved = false;
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

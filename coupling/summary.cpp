@@ -28,6 +28,7 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
   Json        j;
   j["pulvis_version"] = std::string(kVersion);
   j["scene"]          = scene.file;
+  j["overrides"]      = scene.overrides;
   j["title"]          = ds.title;
   j["status"]         = record.status;
   if (!record.diagnosis.empty())
@@ -129,8 +130,8 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
         {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
   }
   substrate.summarize(j);
-  if (scene.packing) {
-    const auto& pk  = *scene.packing;
+  if (scene.analysis.packing) {
+    const auto& pk  = *scene.analysis.packing;
     const auto& dom = ds.settings.domain;
     // Clumps: V_union / sum V_spheres of each sub-sphere's template (its lenses count once).
     const auto&         p = solver.particles();

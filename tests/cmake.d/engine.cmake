@@ -14,3 +14,6 @@ pulvis_add_test(NAME unit_packing SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_
                 LIBS pulvis::dem LABELS unit)
 pulvis_add_test(NAME unit_clump_insertion SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_clump_insertion.cpp
                 LIBS pulvis::dem LABELS unit)
+pulvis_add_test(NAME unit_layer_analysis
+                SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_layer_analysis.cpp
+                LIBS pulvis::dem LABELS unit verification)

@@ -26,3 +26,23 @@ if(TARGET pulvis_fem)
                          PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   endif()
 endif()
+add_test(NAME regression_layer_analysis
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analysis.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(regression_layer_analysis PROPERTIES LABELS "regression;verification" TIMEOUT 300)
+if(TARGET pulvis_fem)
+  set_tests_properties(regression_layer_analysis PROPERTIES ENVIRONMENT PULVIS_SUBSTRATE=1)
+endif()
+add_test(NAME regression_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(regression_sweep PROPERTIES LABELS regression TIMEOUT 300 PROCESSORS 2)
+if(TARGET pulvis_fem) # MPI (the sweep's ranks) comes with the substrate's build
+  set_tests_properties(regression_sweep PROPERTIES ENVIRONMENT PULVIS_MPI=1)
+endif()
+pulvis_add_test(NAME unit_study SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_study.cpp
+                LIBS pulvis::coupling LABELS unit)
+if(TARGET pulvis_fem) # the studies' scenes have substrates
+  # Label `studies` only: the default test run has it, the sanitizer build (no deal.II) not.
+  add_test(NAME regression_studies
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_studies.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(regression_studies PROPERTIES LABELS studies TIMEOUT 900 PROCESSORS 2)
+endif()
