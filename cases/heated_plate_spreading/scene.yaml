@@ -165,6 +165,14 @@ analysis:
   # blade's start and the end of the bed at x = 5.0 mm (particles beyond are not analysed),
   # in 0.25 mm bins.
   packing: {x: [0.0, 5.0e-3], bins: 20, height: 100e-6}
+  # The layer's porosity over the fused block and beside it (as Nasato et al. 2021 measure it),
+  # its surface roughness, and its local structure (Q_k): summary.json's `analysis`, the files and
+  # pictures in analysis/ (docs/scene-format.md, `analysis`).
+  boxes:
+    - {name: over_part, lower: [2.0e-3, 0, 0], upper: [4.0e-3, 0.75e-3, 100e-6]}
+    - {name: beside_part, lower: [0.25e-3, 0, 0], upper: [1.75e-3, 0.75e-3, 100e-6]}
+  surface: {x: [0.25e-3, 4.75e-3]}
+  structure: {x: [0.25e-3, 4.75e-3], height: 100e-6}
 
 time:
   end: 1.0                         # t_max of the chapter; the run stops earlier once static
