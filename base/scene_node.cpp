@@ -24,6 +24,56 @@ std::string shown(const YAML::Node& n) {
   out << YAML::Flow << n;
   return out.c_str();
 }
+
+/// Throws InputError for a key that appears twice in one map: yaml-cpp keeps both and answers
+/// lookups with the first, so a second `density: -5` (or a second material of the same name)
+/// would be ignored without a word.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      refuse_duplicate_keys(n[i], file, fmt::format("{}[{}]", path, i));
+    return;
+  }
+  if (!n.IsMap())
+    return;
+  std::map<std::string, YAML::Mark> seen;
+  for (const auto& kv : n) {
+    const auto& mark = kv.first.Mark();
+    if (!kv.first.IsScalar())
+      throw InputError(fmt::format("{}:{}:{}: {}: a key must be a plain name, not {}", file,
+                                   mark.line + 1, mark.column + 1, path.empty() ? "<scene>" : path,
+                                   shown(kv.first)));
+    const std::string key  = kv.first.Scalar();
+    const std::string full = path.empty() ? key : path + "." + key;
+    const auto [it, fresh] = seen.emplace(key, mark);
+    if (!fresh)
+      throw InputError(fmt::format("{}:{}:{}: key '{}' appears twice in this map (first at line "
+                                   "{}); each key may be given once",
+                                   file, mark.line + 1, mark.column + 1, full,
+                                   it->second.line + 1));
+    refuse_duplicate_keys(kv.second, file, full);
+  }
+}
+
+/// The one YAML document of a scene; a second document (after `---`) is refused, not ignored.
+YAML::Node parse_document(std::istream& in, const std::string& file) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(in);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("{}:{}:{}: not valid YAML: {}", file, e.mark.line + 1,
+                                 e.mark.column + 1, e.msg));
+  }
+  if (docs.size() > 1 && !docs[1].IsNull()) {
+    const auto& mark = docs[1].Mark();
+    throw InputError(fmt::format("{}:{}: a second YAML document begins here; a scene file holds "
+                                 "one document (remove the `---` and what follows, or merge it)",
+                                 file, mark.line >= 0 ? mark.line + 1 : 0));
+  }
+  YAML::Node doc = docs.empty() ? YAML::Node() : docs.front();
+  refuse_duplicate_keys(doc, file, "");
+  return doc;
+}
 } // namespace
 
 bool Range::contains(double v) const {
@@ -79,23 +129,14 @@ SceneNode SceneNode::load_file(const std::string& path) {
   std::ifstream in(path);
   if (!in)
     throw InputError(fmt::format("{}: cannot open the scene file", path));
-  try {
-    return SceneNode(YAML::Load(in), ctx, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid YAML: {}", path, e.mark.line + 1,
-                                 e.mark.column + 1, e.msg));
-  }
+  return SceneNode(parse_document(in, path), ctx, "");
 }
 
 SceneNode SceneNode::load_string(const std::string& text, const std::string& name) {
   auto ctx  = std::make_shared<Context>();
   ctx->file = name;
-  try {
-    return SceneNode(YAML::Load(text), ctx, "");
-  } catch (const YAML::Exception& e) {
-    throw InputError(fmt::format("{}:{}:{}: not valid YAML: {}", name, e.mark.line + 1,
-                                 e.mark.column + 1, e.msg));
-  }
+  std::istringstream in(text);
+  return SceneNode(parse_document(in, name), ctx, "");
 }
 
 void SceneNode::apply_override(const std::string& assignment) {
@@ -109,39 +150,54 @@ void SceneNode::apply_override(const std::string& assignment) {
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("--set {}: value '{}' is not valid YAML: {}", key, value, e.msg));
   }
+  refuse_duplicate_keys(parsed, "--set " + key, key);
   std::vector<std::string> parts;
   std::stringstream        ss(key);
   for (std::string p; std::getline(ss, p, '.');)
     parts.push_back(p);
-  // Walk with yaml-cpp's reference semantics; create maps along the way for new keys.
-  std::vector<YAML::Node> chain{node_};
-  for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node cur = chain.back();
-    YAML::Node next;
+  if (key.back() == '.')
+    parts.emplace_back();
+  for (const auto& p : parts)
+    if (p.empty())
+      throw InputError(fmt::format("--set {}: a key path is names joined by single dots", key));
+  // Walk with yaml-cpp's reference semantics; maps are created along the way for new keys, a
+  // list is entered by index, and a plain value cannot be entered at all.
+  auto prefix = [&](std::size_t n) {
+    std::string out;
+    for (std::size_t k = 0; k < n; ++k)
+      out += (k ? "." : "") + parts[k];
+    return out;
+  };
+  auto index_of = [&](const YAML::Node& list, std::size_t i) {
+    const std::string& part = parts[i];
+    if (part.find_first_not_of("0123456789") != std::string::npos || part.size() > 9)
+      throw InputError(fmt::format("--set {}: '{}' is a list, so '{}' must be an index ({})", key,
+                                   prefix(i), part,
+                                   list.size() == 0 ? std::string("the list is empty")
+                                                    : fmt::format("0 to {}", list.size() - 1)));
+    const std::size_t idx = std::stoul(part);
+    if (idx >= list.size())
+      throw InputError(fmt::format("--set {}: index {} is past the end of '{}', a list of {}", key,
+                                   idx, prefix(i), list.size()));
+    return idx;
+  };
+  YAML::Node cur = node_;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (cur.IsDefined() && !cur.IsNull() && cur.IsScalar())
+      throw InputError(fmt::format("--set {}: '{}' is a value ({}), not a section with keys", key,
+                                   i == 0 ? std::string("<scene>") : prefix(i), shown(cur)));
+    const bool last = i + 1 == parts.size();
     if (cur.IsSequence()) {
-      size_t idx = 0;
-      try {
-        idx = std::stoul(parts[i]);
-      } catch (...) {
-        throw InputError(fmt::format("--set {}: '{}' must be a list index", key, parts[i]));
-      }
-      if (idx >= cur.size())
-        throw InputError(fmt::format("--set {}: index {} is past the end of a list of {}", key, idx,
-                                     cur.size()));
-      next = cur[idx];
+      const std::size_t idx = index_of(cur, i);
+      if (last)
+        cur[idx] = parsed;
+      else
+        cur.reset(cur[idx]);
+    } else if (last) {
+      cur[parts[i]] = parsed;
     } else {
-      next = cur[parts[i]];
+      cur.reset(cur[parts[i]]);
     }
-    chain.push_back(next);
-  }
-  YAML::Node parent = chain.back();
-  if (parent.IsSequence()) {
-    size_t idx = std::stoul(parts.back());
-    if (idx >= parent.size())
-      throw InputError(fmt::format("--set {}: index {} is past the end", key, idx));
-    parent[idx] = parsed;
-  } else {
-    parent[parts.back()] = parsed;
   }
   ctx_->overridden.insert(key);
 }
@@ -160,12 +216,34 @@ std::string SceneNode::where() const {
   return where_of(node_);
 }
 
+std::string SceneNode::origin(const std::string& path) const {
+  // The key itself or a section above it may have come from --set (its marks are those of the
+  // --set value, not of the file).
+  for (const auto& key : ctx_->overridden) {
+    // "particles.0.count" names the path "particles[0].count".
+    std::string o;
+    for (std::size_t start = 0; start <= key.size();) {
+      const std::size_t dot  = std::min(key.find('.', start), key.size());
+      const std::string part = key.substr(start, dot - start);
+      const bool index = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+      o += index ? "[" + part + "]" : (o.empty() ? "" : ".") + part;
+      start = dot + 1;
+    }
+    if (path == o || (path.size() > o.size() && path.compare(0, o.size(), o) == 0 &&
+                      (path[o.size()] == '.' || path[o.size()] == '[')))
+      return fmt::format(" (set on the command line: --set {}=...)", key);
+  }
+  return "";
+}
+
 void SceneNode::fail(const std::string& key, const std::string& what) const {
   const YAML::Node  n   = raw(key);
   const std::string kp  = key.empty() ? path_ : key_path(key);
-  const std::string src = ctx_->overridden.count(kp) ? " (set on the command line)" : "";
+  const std::string src = origin(kp);
+  // A value from --set has no place in the file: name the file alone.
   if (n && !key.empty())
-    throw InputError(fmt::format("{}: {} = {}{}: {}", where_of(n), kp, shown(n), src, what));
+    throw InputError(fmt::format("{}: {} = {}{}: {}", src.empty() ? where_of(n) : ctx_->file, kp,
+                                 shown(n), src, what));
   if (key.empty())
     throw InputError(fmt::format("{}: {} = {}: {}", where_of(node_), kp.empty() ? "<scene>" : kp,
                                  shown(node_), what));
@@ -178,10 +256,20 @@ YAML::Node SceneNode::raw(const std::string& key) const {
   if (!node_.IsMap())
     return YAML::Node(YAML::NodeType::Undefined);
   const YAML::Node& c = node_;
-  return c[key];
+  const YAML::Node  n = c[key];
+  // A missing key of a const map is an invalid ("zombie") node that throws on every question;
+  // an undefined node answers "not there".
+  return n.IsDefined() ? n : YAML::Node(YAML::NodeType::Undefined);
 }
 
 void SceneNode::mark_asked(const std::string& key) const {
+  // A reader asks for keys of a section: a list or a value written where the section belongs
+  // (`contact: [1, 2]`) must not read as "no keys given, take the defaults".
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
+    throw InputError(fmt::format("{}: {} = {}{}: expected a map of keys (such as '{}: ...'), not {}",
+                                 origin(path_).empty() ? where_of(node_) : ctx_->file,
+                                 path_.empty() ? "<scene>" : path_, shown(node_), origin(path_), key,
+                                 node_.IsSequence() ? "a list" : "a single value"));
   ctx_->asked[path_].insert(key);
 }
 
@@ -317,6 +405,8 @@ std::string SceneNode::choice(const std::string& key, const std::vector<std::str
 std::vector<double> SceneNode::numbers(const std::string& key) const {
   mark_asked(key);
   const YAML::Node n = raw(key);
+  if (!n.IsDefined() || n.IsNull())
+    fail(key, "required: a list of numbers");
   if (!n.IsSequence())
     fail(key, "expected a list of numbers");
   std::vector<double> out;

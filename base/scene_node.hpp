@@ -112,6 +112,7 @@ private:
   [[nodiscard]] YAML::Node           raw(const std::string& key) const;
   [[nodiscard]] std::string          key_path(const std::string& key) const;
   [[nodiscard]] std::string          where_of(const YAML::Node& n) const;
+  [[nodiscard]] std::string          origin(const std::string& path) const;
   void                               mark_asked(const std::string& key) const;
   template <class T> [[nodiscard]] T scalar_as(const std::string& key, const char* type) const;
 

@@ -3,8 +3,8 @@
 #include "dem/clumps/template_file.hpp"
 
 #include "base/error.hpp"
+#include "base/number_text.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,14 +30,10 @@ bool parse_numbers(const std::string& line, std::vector<double>& out) {
     while (j < line.size() && line[j] != ',' && line[j] != ' ' && line[j] != '\t' &&
            line[j] != '\r')
       ++j;
-    // from_chars does not take a leading '+', which some writers emit.
-    const char* first    = line.data() + i + (line[i] == '+' ? 1 : 0);
-    const char* last     = line.data() + j;
-    double      v        = 0;
-    const auto [end, ec] = std::from_chars(first, last, v);
-    if (ec != std::errc() || end != last || !std::isfinite(v))
+    const auto v = parse_number(std::string_view(line).substr(i, j - i));
+    if (!v)
       return false;
-    out.push_back(v);
+    out.push_back(*v);
     i = j;
   }
   return true;

@@ -2,6 +2,7 @@
 
 #include "dem/io/placement.hpp"
 
+#include "base/csv_table.hpp"
 #include "base/error.hpp"
 
 #include <algorithm>
@@ -148,52 +149,27 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
                            const std::vector<ClumpShape>& shapes, const std::string& path,
                            double density, std::uint16_t material, std::uint32_t& next_id,
                            std::uint32_t& next_body) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot open the body file", path));
   static const char* const columns[] = {"id", "template", "x",  "y",  "z",  "qw", "qx", "qy",
                                         "qz", "vx",       "vy", "vz", "wx", "wy", "wz", "scale"};
-  std::string              line;
-  int                      line_no = 0;
-  std::size_t              n       = 0;
-  bool                     header  = false;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
-      continue;
-    std::vector<std::string> cells;
-    std::stringstream        ss(line);
-    for (std::string c; std::getline(ss, c, ',');) {
-      c.erase(0, c.find_first_not_of(" \t"));
-      c.erase(c.find_last_not_of(" \t\r") + 1);
-      cells.push_back(c);
-    }
-    if (!header) {
-      header  = true;
-      bool ok = cells.size() == std::size(columns);
-      for (std::size_t k = 0; ok && k < cells.size(); ++k)
-        ok = cells[k] == columns[k];
-      PULVIS_INPUT_CHECK(ok,
-                         "{}:{}: the header must be "
-                         "id,template,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,scale",
-                         path, line_no);
-      continue;
-    }
-    PULVIS_INPUT_CHECK(cells.size() == std::size(columns), "{}:{}: expected {} columns, got {}",
-                       path, line_no, std::size(columns), cells.size());
-    auto it = std::find_if(shapes.begin(), shapes.end(),
-                           [&](const ClumpShape& s) { return s.name() == cells[1]; });
+  const auto               table   = CsvTable::read(path, "body file");
+  bool                     ok      = table.columns().size() == std::size(columns);
+  for (std::size_t k = 0; ok && k < std::size(columns); ++k)
+    ok = table.columns()[k] == columns[k];
+  PULVIS_INPUT_CHECK(ok,
+                     "{}:{}: the header must be "
+                     "id,template,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,scale",
+                     path, table.header_line());
+  std::size_t n = 0;
+  for (const auto& row : table.rows()) {
+    const int line_no = row.line;
+    auto      it      = std::find_if(shapes.begin(), shapes.end(),
+                                     [&](const ClumpShape& s) { return s.name() == row.cells[1]; });
     PULVIS_INPUT_CHECK(it != shapes.end(), "{}:{}: template '{}' is not among the scene's", path,
-                       line_no, cells[1]);
+                       line_no, row.cells[1]);
     double v[16];
-    for (std::size_t k = 2; k < cells.size(); ++k) {
-      try {
-        v[k] = std::stod(cells[k]);
-      } catch (...) {
-        throw InputError(fmt::format("{}:{}: '{}' is not a number", path, line_no, cells[k]));
-      }
-      PULVIS_INPUT_CHECK(std::isfinite(v[k]), "{}:{}: '{}' is not finite", path, line_no, cells[k]);
-    }
+    v[0] = table.number(row, 0);
+    for (int k = 2; k < int(std::size(columns)); ++k)
+      v[k] = table.number(row, k);
     const Eigen::Quaterniond q(v[5], v[6], v[7], v[8]);
     PULVIS_INPUT_CHECK(std::abs(q.norm() - 1) < 1e-6,
                        "{}:{}: the orientation quaternion has norm {:g}, not 1", path, line_no,

@@ -2,6 +2,7 @@
 
 #include "dem/io/placement.hpp"
 
+#include "base/csv_table.hpp"
 #include "base/error.hpp"
 
 #include <algorithm>
@@ -80,59 +81,79 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
 }
 
 std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
-                               double density, std::uint32_t& next_id, bool skip_clump_members) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(fmt::format("{}: cannot open the particle file", path));
-  std::string              line;
-  std::vector<std::string> names;
-  int                      line_no = 0;
-  while (names.empty() && std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#')
-      continue;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) {
-      c.erase(0, c.find_first_not_of(" \t"));
-      c.erase(c.find_last_not_of(" \t\r") + 1);
-      names.push_back(c);
-    }
-  }
-  auto col = [&](const std::string& n) {
-    auto it = std::find(names.begin(), names.end(), n);
-    return it == names.end() ? -1 : int(it - names.begin());
-  };
-  const int cx = col("x"), cy = col("y"), cz = col("z"), cr = col("r"), cd = col("d");
-  const int cvx = col("vx"), cvy = col("vy"), cvz = col("vz"), cbody = col("body");
+                               double density, std::uint32_t& next_id, bool skip_clump_members,
+                               std::vector<int>* lines) {
+  const auto table = CsvTable::read(path, "particle file");
+  const int  cx = table.column("x"), cy = table.column("y"), cz = table.column("z");
+  const int  cr = table.column("r"), cd = table.column("d");
+  const int  cvx = table.column("vx"), cvy = table.column("vy"), cvz = table.column("vz");
+  const int  cbody = table.column("body");
   PULVIS_INPUT_CHECK(cx >= 0 && cy >= 0 && cz >= 0 && (cr >= 0 || cd >= 0),
-                     "{}:{}: the header must name columns x, y, z and r (or d)", path, line_no);
+                     "{}:{}: the header must name columns x, y, z and r (or d)", path,
+                     table.header_line());
+  PULVIS_INPUT_CHECK(cr < 0 || cd < 0,
+                     "{}:{}: the header names both r and d; give the radius or the diameter",
+                     path, table.header_line());
   std::size_t n = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
+  for (const auto& row : table.rows()) {
+    // Every field is a number, the ones Pulvis does not use (id, a temperature) included: a
+    // malformed row is a sign of a damaged file.
+    for (int c = 0; c < int(row.cells.size()); ++c)
+      (void)table.number(row, c);
+    if (skip_clump_members && cbody >= 0 && table.number(row, cbody) >= 0)
       continue;
-    std::vector<double> v;
-    std::stringstream   ss(line);
-    for (std::string c; std::getline(ss, c, ',');) {
-      try {
-        v.push_back(std::stod(c));
-      } catch (...) {
-        throw InputError(fmt::format("{}:{}: '{}' is not a number", path, line_no, c));
-      }
-    }
-    PULVIS_INPUT_CHECK(v.size() >= names.size(), "{}:{}: expected {} columns, got {}", path,
-                       line_no, names.size(), v.size());
-    if (skip_clump_members && cbody >= 0 && v[cbody] >= 0)
-      continue;
-    const double r = cr >= 0 ? v[cr] : 0.5 * v[cd];
-    PULVIS_INPUT_CHECK(r > 0 && std::isfinite(r), "{}:{}: radius {:g} must be > 0", path, line_no,
-                       r);
-    const Vec3 vel{cvx >= 0 ? v[cvx] : 0, cvy >= 0 ? v[cvy] : 0, cvz >= 0 ? v[cvz] : 0};
-    p.add({v[cx], v[cy], v[cz]}, vel, r, density, material, next_id++);
+    const double r = cr >= 0 ? table.number(row, cr) : 0.5 * table.number(row, cd);
+    if (!(r > 0))
+      table.fail(row, fmt::format("radius {:g} must be > 0", r));
+    auto value = [&](int c) { return c >= 0 ? table.number(row, c) : 0.0; };
+    p.add({value(cx), value(cy), value(cz)}, {value(cvx), value(cvy), value(cvz)}, r, density,
+          material, next_id++);
+    if (lines)
+      lines->push_back(row.line);
     ++n;
   }
   PULVIS_INPUT_CHECK(n > 0 || skip_clump_members, "{}: no particles in the file", path);
   return n;
+}
+
+void check_file_particles(ParticleStore& p, const std::vector<int>& lines,
+                          const std::string& path, const std::vector<Wall>& walls,
+                          const Domain& domain, double max_overlap_fraction) {
+  PULVIS_ASSERT(lines.size() == p.n_local, "{} lines for {} particles", lines.size(), p.n_local);
+  double d_max = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    d_max = std::max(d_max, 2.0 * p.radius[i]);
+  ParticleStore placed;
+  Placement     place(placed, walls, domain, d_max);
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const Vec3   x = p.x[i];
+    const double r = p.radius[i];
+    for (int d = 0; d < 3; ++d)
+      PULVIS_INPUT_CHECK(domain.periodic[d] || (x[d] >= domain.lower[d] && x[d] <= domain.upper[d]),
+                         "{}:{}: the particle at ({:g}, {:g}, {:g}) lies outside the domain along "
+                         "{} ([{:g}, {:g}])",
+                         path, lines[i], x.x, x.y, x.z, "xyz"[d], domain.lower[d],
+                         domain.upper[d]);
+    p.x[i]            = domain.wrap(x);
+    const auto clash  = place.deepest(p.x[i], r);
+    const auto allowed = max_overlap_fraction;
+    if (clash.fraction > allowed) {
+      const std::string with =
+          clash.particle >= 0 ? fmt::format("the particle of line {}", lines[std::size_t(clash.particle)])
+                              : fmt::format("wall '{}'", walls[clash.wall].name());
+      const std::string how =
+          clash.particle < 0 && clash.fraction >= 1
+              ? fmt::format("has its centre inside or behind {}", with)
+              : fmt::format("overlaps {} by {:.3g} % of the smaller radius", with,
+                            100 * clash.fraction);
+      throw InputError(fmt::format(
+          "{}:{}: the particle at ({:g}, {:g}, {:g}) with radius {:g} {}; a contact deeper than "
+          "contact.max_overlap_fraction = {:g} % stops the run as unstable at its first step",
+          path, lines[i], x.x, x.y, x.z, r, how, 100 * allowed));
+    }
+    placed.add(p.x[i], p.v[i], r, 1.0, 0, p.id[i]); // only position and radius are tested
+    place.add(std::uint32_t(placed.n_local - 1));
+  }
 }
 
 void write_particle_file(const ParticleStore& p, const std::string& path) {

@@ -45,12 +45,23 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
                        const Domain& domain);
 
 /// Reads particles from CSV: a header naming columns x,y,z,r (or d for diameter) and optionally
-/// vx,vy,vz, in SI units. Throws InputError with file and line on malformed rows. With
-/// `skip_clump_members`, rows whose `body` column is >= 0 (clumps' sub-spheres, which a bodies
-/// file restores) are left out, and a file of only such rows is no error.
+/// vx,vy,vz, in SI units (other numeric columns, such as id, are allowed and not used). Throws
+/// InputError with file and line on a malformed row (base/csv_table.hpp: each row has the
+/// header's fields, every field one finite number). With `skip_clump_members`, rows whose `body`
+/// column is >= 0 (clumps' sub-spheres, which a bodies file restores) are left out, and a file
+/// of only such rows is no error. `lines`, if given, receives each added particle's line.
 std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::uint16_t material,
                                double density, std::uint32_t& next_id,
-                               bool skip_clump_members = false);
+                               bool skip_clump_members = false, std::vector<int>* lines = nullptr);
+
+/// Checks particles read from a file (`lines`: each one's line) before a run uses them: every
+/// centre inside the domain along its non-periodic axes (periodic ones are wrapped in place), and
+/// no contact with another particle of the file or a wall deeper than `max_overlap_fraction` of
+/// the smaller radius, which would stop the run at its first step. Throws InputError naming the
+/// file, the line and what it collides with.
+void check_file_particles(ParticleStore& p, const std::vector<int>& lines,
+                          const std::string& path, const std::vector<Wall>& walls,
+                          const Domain& domain, double max_overlap_fraction);
 
 /// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id, and with
 /// clumps `body`: the index of the sphere's body in the bodies file, -1 for a free sphere).

@@ -51,7 +51,7 @@ int Placement::images(const Vec3& x, double r, Vec3* out) const {
   return n;
 }
 
-bool Placement::overlaps(const Vec3& x, double r) const {
+template <class Visit> bool Placement::visit(const Vec3& x, double r, Visit&& f) const {
   Vec3      img[27];
   const int n_img = images(x, r, img);
   for (int k = 0; k < n_img; ++k) {
@@ -65,17 +65,40 @@ bool Placement::overlaps(const Vec3& x, double r) const {
             continue;
           for (auto j : it->second) {
             const double rs = r + p_.radius[j];
-            if (norm2(y - p_.x[j]) < rs * rs)
+            const double d2 = norm2(y - p_.x[j]);
+            if (d2 < rs * rs && f(long(j), rs - std::sqrt(d2)))
               return true;
           }
         }
   }
-  for (const auto& w : walls_) {
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
     WallContact c[kMaxWallContacts];
-    if (wall_contacts(w.geometry(), w.pose().to_body(x), r, c) > 0)
-      return true;
+    const int   n = wall_contacts(walls_[w].geometry(), walls_[w].pose().to_body(x), r, c);
+    for (int k = 0; k < n; ++k)
+      if (f(-1 - long(w), c[k].overlap))
+        return true;
   }
   return false;
+}
+
+bool Placement::overlaps(const Vec3& x, double r) const {
+  return visit(x, r, [](long, double) { return true; });
+}
+
+Placement::Clash Placement::deepest(const Vec3& x, double r) const {
+  Clash worst;
+  (void)visit(x, r, [&](long other, double overlap) {
+    // Relative to the smaller radius, as contact.max_overlap_fraction measures a contact.
+    const double smaller  = other >= 0 ? std::min(r, double(p_.radius[std::size_t(other)])) : r;
+    const double fraction = overlap / smaller;
+    if (fraction > worst.fraction) {
+      worst.fraction = fraction;
+      worst.particle = other >= 0 ? other : -1;
+      worst.wall     = other < 0 ? std::size_t(-1 - other) : 0;
+    }
+    return false;
+  });
+  return worst;
 }
 
 } // namespace pulvis::dem

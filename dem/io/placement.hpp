@@ -24,10 +24,22 @@ public:
   /// Indexes particle i of the store (after it was added).
   void add(std::uint32_t i);
 
+  /// The deepest overlap of a sphere (x, r) with the indexed particles and the walls, as a
+  /// fraction of the smaller radius (a centre inside a solid wall counts more than 1).
+  struct Clash {
+    double      fraction = 0;
+    long        particle = -1; ///< the other particle's index, or -1 for a wall
+    std::size_t wall     = 0;  ///< the wall's index when particle is -1
+  };
+  [[nodiscard]] Clash deepest(const Vec3& x, double r) const;
+
 private:
   [[nodiscard]] long          coord(double v) const;
   [[nodiscard]] std::uint64_t key(long x, long y, long z) const;
   int                         images(const Vec3& x, double r, Vec3* out) const;
+  /// Calls f(other, overlap) for each overlap (other: particle index, or -1 - wall index) until
+  /// f returns true; returns whether it did.
+  template <class Visit> bool visit(const Vec3& x, double r, Visit&& f) const;
 
   const ParticleStore&                                          p_;
   const std::vector<Wall>&                                      walls_;

@@ -541,7 +541,9 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       n.finish();
       ParticleStore& tmp    = source.file_particles.emplace();
       std::uint32_t  tmp_id = 0;
-      read_particle_file(tmp, file, mat, rho, tmp_id);
+      std::vector<int> lines;
+      read_particle_file(tmp, file, mat, rho, tmp_id, false, &lines);
+      check_file_particles(tmp, lines, file, scene.walls, st.domain, st.max_overlap_fraction);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min    = std::min(d_min, 2 * tmp.radius[i]);
         d_max    = std::max(d_max, 2 * tmp.radius[i]);

@@ -1,12 +1,14 @@
 #include "dem/particles/size_distribution.hpp"
 
 #include "base/error.hpp"
+#include "base/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 namespace pulvis::dem {
 
@@ -18,24 +20,25 @@ void read_size_table(const std::string& path, SizeDistribution& dist, bool micro
   dist.table_cumulative.clear();
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
+    const std::string written = line;
     if (const auto hash = line.find('#'); hash != std::string::npos)
       line.resize(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
     std::replace(line.begin(), line.end(), ';', ' ');
-    std::istringstream ss(line);
-    double             d = 0, q = 0;
-    if (!(ss >> d)) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos)
-        continue;
-      if (dist.table_diameter.empty())
-        continue; // a header line
-      throw InputError(
-          fmt::format("{}:{}: expected 'diameter, cumulative fraction'", path, line_no));
-    }
-    if (!(ss >> q))
-      throw InputError(fmt::format("{}:{}: missing cumulative fraction", path, line_no));
-    dist.table_diameter.push_back(micrometres ? d * 1e-6 : d);
-    dist.table_cumulative.push_back(q);
+    std::istringstream       ss(line);
+    std::vector<std::string> fields;
+    for (std::string f; ss >> f;)
+      fields.push_back(f);
+    if (fields.empty())
+      continue;
+    const auto d = parse_number(fields[0]);
+    if (!d && dist.table_diameter.empty())
+      continue; // a header line
+    PULVIS_INPUT_CHECK(fields.size() == 2 && d && parse_number(fields[1]),
+                       "{}:{}: expected two numbers 'diameter, cumulative fraction', got '{}'",
+                       path, line_no, written);
+    dist.table_diameter.push_back(micrometres ? *d * 1e-6 : *d);
+    dist.table_cumulative.push_back(*parse_number(fields[1]));
   }
   // Accept percentages.
   if (!dist.table_cumulative.empty() && dist.table_cumulative.back() > 1.0 + 1e-9 &&

@@ -18,12 +18,12 @@
 #include "dem/walls/mesh_geometry.hpp"
 
 #include "base/error.hpp"
+#include "base/number_text.hpp"
 
 #include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -156,16 +156,10 @@ public:
     std::string_view tok = next();
     if (tok.empty())
       error("expected a number, found the end of the file");
-    std::string_view digits = tok;
-    if (digits.starts_with('+'))
-      digits.remove_prefix(1);
-    double     x   = 0;
-    const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), x);
-    if (res.ec != std::errc{} || res.ptr != digits.data() + digits.size())
-      error(fmt::format("expected a number, found {}", shown(tok)));
-    if (!std::isfinite(x))
-      error(fmt::format("coordinate {} is not finite", shown(tok)));
-    return x;
+    const auto x = parse_number(tok);
+    if (!x)
+      error(fmt::format("expected a finite number, found {}", shown(tok)));
+    return *x;
   }
 
 private:

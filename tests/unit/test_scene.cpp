@@ -100,7 +100,7 @@ TEST(Scene, TimeStepAboveBoundIsRefusedWithTheBound) {
   const double bound = scene.dem.time_step.bound;
   const auto   msg   = error_of(kGood, {fmt::format("time.step={:g}", 1.5 * bound)});
   EXPECT_NE(msg.find("above the stable bound"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("(set on the command line)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("(set on the command line: --set time.step="), std::string::npos) << msg;
   EXPECT_NE(msg.find(fmt::format("{:.4g}", bound)), std::string::npos) << msg;
   EXPECT_NO_THROW((void)coupling::load_scene(write_scene(kGood),
                                              {fmt::format("time.step={:g}", 0.5 * bound)}, false));

@@ -273,7 +273,7 @@ TEST_F(StlReader, BadAsciiNumberThrowsWithLine) {
   for (int k = 0; k < 4; ++k)
     at = s.find("vertex", at + 1); // lines 4, 5, 6, 11
   s.replace(at, 6, "vertex 1.0.0");
-  expect_input_error(write("number.stl", s), "line 11: expected a number, found '1.0.0'");
+  expect_input_error(write("number.stl", s), "line 11: expected a finite number, found '1.0.0'");
 }
 
 TEST_F(StlReader, TruncatedAsciiThrows) {
@@ -293,7 +293,7 @@ TEST_F(StlReader, OtherMalformedInputsThrow) {
                      "non-zero area");
   expect_input_error(write("nan.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex nan 0 0\n"
                                       "vertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n"),
-                     "line 4: coordinate 'nan' is not finite");
+                     "line 4: expected a finite number, found 'nan'");
 }
 
 TEST_F(StlReader, MissingOrUnreadableFileThrows) {
