@@ -16,7 +16,7 @@ std::vector<std::string> split_fields(const std::string& line) {
   std::size_t              start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    std::string       cell  = line.substr(start, comma == std::string::npos ? comma : comma - start);
+    std::string       cell = line.substr(start, comma == std::string::npos ? comma : comma - start);
     cell.erase(0, cell.find_first_not_of(" \t"));
     cell.erase(cell.find_last_not_of(" \t\r") + 1);
     out.push_back(std::move(cell));

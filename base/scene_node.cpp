@@ -266,10 +266,10 @@ void SceneNode::mark_asked(const std::string& key) const {
   // A reader asks for keys of a section: a list or a value written where the section belongs
   // (`contact: [1, 2]`) must not read as "no keys given, take the defaults".
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
-    throw InputError(fmt::format("{}: {} = {}{}: expected a map of keys (such as '{}: ...'), not {}",
-                                 origin(path_).empty() ? where_of(node_) : ctx_->file,
-                                 path_.empty() ? "<scene>" : path_, shown(node_), origin(path_), key,
-                                 node_.IsSequence() ? "a list" : "a single value"));
+    throw InputError(fmt::format(
+        "{}: {} = {}{}: expected a map of keys (such as '{}: ...'), not {}",
+        origin(path_).empty() ? where_of(node_) : ctx_->file, path_.empty() ? "<scene>" : path_,
+        shown(node_), origin(path_), key, node_.IsSequence() ? "a list" : "a single value"));
   ctx_->asked[path_].insert(key);
 }
 

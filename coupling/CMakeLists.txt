@@ -4,7 +4,7 @@
 find_package(nlohmann_json REQUIRED)
 add_library(pulvis_coupling scene.cpp series.cpp series_rows.cpp summary.cpp run.cpp check.cpp cohesion_json.cpp
                             clump_command.cpp analysis_settings.cpp layer_analysis.cpp
-                            analyze_command.cpp sweep_study.cpp sweep_command.cpp plot_script.cpp)
+                            analyze_command.cpp sweep_study.cpp sweep_command.cpp plot_script.cpp interrupt.cpp)
 # The layer analysis' plot script, embedded so that the program writes it beside its output.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plot_layer.py plot_layer_text)
 file(CONFIGURE OUTPUT ${PROJECT_BINARY_DIR}/generated/coupling/plot_layer_script.hpp

@@ -8,7 +8,22 @@
 /// time loop polls it. A second signal of the same kind ends the process at once (the default
 /// action), for a user who does not want to wait for the step to finish.
 
+#include "base/error.hpp"
+
+#include <string>
+
 namespace pulvis::coupling {
+
+/// A run stopped by SIGINT or SIGTERM after writing its output; `pulvis` exits with 128 + the
+/// signal's number, as a shell reports a process ended by that signal.
+class Interrupted : public RunError {
+public:
+  Interrupted(int signal, const std::string& what) : RunError(what), signal_(signal) {}
+  [[nodiscard]] int signal() const { return signal_; }
+
+private:
+  int signal_;
+};
 
 /// Installs the handlers for SIGINT and SIGTERM (idempotent).
 void catch_interrupts();

@@ -7,11 +7,13 @@
 //                [--set ...]
 //   pulvis clump (--stl FILE | --ellipsoid a,b,c | --superquadric a,b,c,e1,e2) [options]
 //
-// Exit codes: 0 ok, 2 bad input (scene or command line), 1 failure during the run.
+// Exit codes: 0 ok, 2 bad input (scene or command line), 1 failure during the run, 128 + N when
+// signal N (SIGINT, SIGTERM) stopped the run after it wrote its output.
 
 #include "coupling/analyze_command.hpp"
 #include "coupling/check.hpp"
 #include "coupling/clump_command.hpp"
+#include "coupling/interrupt.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/sweep_command.hpp"
@@ -139,8 +141,12 @@ int pulvis_main(int argc, char** argv) {
                                         std::filesystem::path(scene_file).parent_path().filename()
                                   : std::filesystem::path(out_dir);
     opt.vtk     = !no_vtk;
+    coupling::catch_interrupts();
     coupling::run_scene(scene, opt);
     return 0;
+  } catch (const coupling::Interrupted& e) {
+    std::cerr << "stopped: " << e.what() << '\n';
+    return 128 + e.signal();
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 2;

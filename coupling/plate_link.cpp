@@ -44,7 +44,12 @@ public:
   void snapshot(const std::filesystem::path& out_dir, double t) override {
     substrate_.write_output(out_dir / "substrate", t);
   }
-  void summarize(Json& j) const override;
+  void               summarize(Json& j) const override;
+  [[nodiscard]] bool any_rank(bool local) const override {
+    int in = local ? 1 : 0, out = 0;
+    MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+    return out != 0;
+  }
 
 private:
   const Scene&   scene_;

@@ -1,14 +1,18 @@
 #include "coupling/run.hpp"
 
+#include "coupling/interrupt.hpp"
 #include "coupling/layer_analysis.hpp"
 #include "dem/io/clump_insertion.hpp"
 
 #include "dem/io/insertion.hpp"
 
 #include "base/error.hpp"
+#include "base/output_file.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstring>
 #include <fstream>
 
 namespace pulvis::coupling {
@@ -62,7 +66,7 @@ void Run::execute() {
       if (solver_.time() >= ds_.t_end - half_dt)
         break;
       step();
-      if (steps_run_ % check_every_ == 0 && watch_phases())
+      if (steps_run_ % check_every_ == 0 && (interrupted() || watch_phases()))
         break;
     }
     if (window_open_) { // the end time fell inside a window: close it and record the end
@@ -70,24 +74,56 @@ void Run::execute() {
       write_row();
     }
   } catch (const Error& e) {
-    progress_.finish(solver_.time(), solver_.steps());
-    record_.stop_reason = "failed";
-    record_.status      = "failed";
-    record_.diagnosis   = e.what();
-    try {
-      write_row();
-      snapshot();
-    } catch (...) { // the failure's own output may fail too: the checkpoint matters more
-    }
-    const auto checkpoint = (options_.out_dir / "checkpoint_particles.csv").string();
-    report(checkpoint);
+    stop_with("failed", e.what());
     throw RunError(fmt::format("{}\noutput so far is in {}; particle checkpoint: {}", e.what(),
-                               options_.out_dir.string(), checkpoint));
+                               options_.out_dir.string(), checkpoint_path()));
+  }
+  if (signal_ != 0) {
+    const auto why =
+        fmt::format("interrupted by {} at t = {:.4g} s", signal_name(signal_), solver_.time());
+    stop_with("interrupted", why);
+    throw Interrupted(signal_, fmt::format("{}; output so far is in {}; particle checkpoint: {}",
+                                           why, options_.out_dir.string(), checkpoint_path()));
   }
   progress_.finish(solver_.time(), solver_.steps());
   report((options_.out_dir / "final_particles.csv").string());
   log_info("done: {} (t = {:.4g} s, {} steps); output in {}", record_.stop_reason, solver_.time(),
            solver_.steps(), options_.out_dir.string());
+}
+
+bool Run::interrupted() {
+  // All ranks stop at the same step: the substrate's solves are collective.
+  if (substrate_->any_rank(interrupt_signal() != 0))
+    signal_ = interrupt_signal() != 0 ? interrupt_signal() : SIGTERM;
+  if (signal_ == 0)
+    return false;
+  close_window(); // a window cut short is exchanged as it stands, as at the end time
+  write_row();
+  snapshot();
+  return true;
+}
+
+std::string Run::checkpoint_path() const {
+  return (options_.out_dir / "checkpoint_particles.csv").string();
+}
+
+void Run::stop_with(const std::string& status, const std::string& diagnosis) {
+  progress_.finish(solver_.time(), solver_.steps());
+  record_.stop_reason = status;
+  record_.status      = status;
+  record_.diagnosis   = diagnosis;
+  if (status == "failed") {
+    try {
+      write_row();
+      snapshot();
+    } catch (...) { // the failure's own output may fail too: the checkpoint matters more
+    }
+  }
+  try {
+    report(checkpoint_path());
+  } catch (const Error& e) { // keep the first cause in front; say what could not be kept
+    log_warn("{}", e.what());
+  }
 }
 
 void Run::step() {
@@ -186,11 +222,30 @@ void Run::report(const std::string& particle_file) {
     bodies.replace(bodies.rfind("particles"), 9, "bodies");
     dem::write_body_file(solver_.bodies(), ds_.shapes, bodies);
   }
-  std::ofstream(options_.out_dir / "summary.json") << summary.dump(2) << '\n';
+  write_text_atomically(options_.out_dir / "summary.json", summary.dump(2) + "\n");
+}
+
+void prepare_output(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InputError(fmt::format("--out {}: cannot create the output folder: {}", dir.string(),
+                                 ec ? ec.message() : "a file of that name is in the way"));
+  const fs::path probe = dir / ".pulvis_write_test";
+  if (!std::ofstream(probe))
+    throw InputError(fmt::format("--out {}: cannot write in the output folder: {}", dir.string(),
+                                 std::strerror(errno)));
+  fs::remove(probe, ec);
+  // What an earlier run left here would read as this run's: a checkpoint beside a finished run,
+  // or an old summary when this one fails before writing its own.
+  for (const char* stale : {"checkpoint_particles.csv", "checkpoint_bodies.csv", "summary.json",
+                            "final_particles.csv", "final_bodies.csv"})
+    fs::remove(dir / stale, ec);
 }
 
 void run_scene(Scene& scene, const RunOptions& options) {
-  std::filesystem::create_directories(options.out_dir);
+  prepare_output(options.out_dir);
   if (!scene.has_particles) {
     run_substrate_alone(scene, options.out_dir);
     return;

@@ -9,7 +9,10 @@
 /// both between the substrate's exchange windows (where particles and substrate are at the same
 /// time). A failure mid-run (instability) writes a last row and snapshot, a checkpoint of the
 /// particles (checkpoint_particles.csv, readable as a `particles: - file:` entry) and
-/// summary.json with the diagnosis, then throws RunError.
+/// summary.json with the diagnosis, then throws RunError. SIGINT or SIGTERM (interrupt.hpp)
+/// stops it at the next check between steps with the same output, status `interrupted`, and
+/// throws Interrupted. Whatever an earlier run left in the output folder (a checkpoint, a
+/// summary) is removed first.
 
 #include "coupling/scene.hpp"
 #include "coupling/series.hpp"
@@ -58,6 +61,13 @@ private:
   void close_window();
   /// The report at the end (or at the failure): summary.json, and the particles' file.
   void report(const std::string& particle_file);
+  /// True once SIGINT or SIGTERM reached any rank; then closes the window and writes the
+  /// last row and snapshot.
+  [[nodiscard]] bool interrupted();
+  /// The summary of a run that ends early (status "failed" or "interrupted") and its
+  /// checkpoint; never throws, so the first cause stays the one reported.
+  void                      stop_with(const std::string& status, const std::string& diagnosis);
+  [[nodiscard]] std::string checkpoint_path() const;
 
   Scene&                                scene_;
   const dem::DemScene&                  ds_;
@@ -80,6 +90,7 @@ private:
   long   steps_run_   = 0;
   double next_row_ = 0, next_vtk_ = 0;
   bool   window_open_ = false;
+  int    signal_      = 0; // SIGINT or SIGTERM that stopped the run
 };
 
 /// Runs the scene: a substrate alone, or Run(scene, options).execute().

@@ -5,13 +5,15 @@
 namespace pulvis::coupling {
 
 SeriesWriter::SeriesWriter(const std::string& path, std::vector<std::string> columns)
-    : out_(path), columns_(std::move(columns)) {
+    : path_(path), out_(path), columns_(std::move(columns)) {
   if (!out_)
     throw RunError(fmt::format("{}: cannot write", path));
   for (std::size_t k = 0; k < columns_.size(); ++k)
     out_ << (k ? "," : "") << columns_[k];
   out_ << '\n';
   out_.flush();
+  if (!out_)
+    throw RunError(fmt::format("{}: writing a row failed (disk full?)", path_));
 }
 
 void SeriesWriter::row(const std::vector<double>& values) {
@@ -21,6 +23,8 @@ void SeriesWriter::row(const std::vector<double>& values) {
     out_ << (k ? "," : "") << fmt::format("{:.10g}", values[k]);
   out_ << '\n';
   out_.flush();
+  if (!out_)
+    throw RunError(fmt::format("{}: writing a row failed (disk full?)", path_));
 }
 
 } // namespace pulvis::coupling

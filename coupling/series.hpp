@@ -1,7 +1,8 @@
 #pragma once
 /// @file series.hpp
 /// @brief series.csv: one row per output time, one named column per quantity, flushed per row so
-/// that a run that stops leaves everything written so far.
+/// that a run that stops leaves everything written so far; a row that cannot be written (a full
+/// disk) throws RunError.
 
 #include <fstream>
 #include <string>
@@ -17,6 +18,7 @@ public:
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
 
 private:
+  std::string              path_;
   std::ofstream            out_;
   std::vector<std::string> columns_;
 };

@@ -36,6 +36,9 @@ public:
   virtual void snapshot(const std::filesystem::path& /*out_dir*/, double /*t*/) {}
   /// Adds the `coupling` and `substrate` blocks to summary.json.
   virtual void summarize(nlohmann::ordered_json& /*summary*/) const {}
+  /// True if `local` is true on any rank taking part in the substrate's collective work (so that
+  /// all ranks stop at the same step); without a substrate, `local`.
+  [[nodiscard]] virtual bool any_rank(bool local) const { return local; }
 };
 
 /// The link of a scene: the coupled plate when it has particles and a substrate, else none.

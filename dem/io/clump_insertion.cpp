@@ -151,8 +151,8 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
                            std::uint32_t& next_body) {
   static const char* const columns[] = {"id", "template", "x",  "y",  "z",  "qw", "qx", "qy",
                                         "qz", "vx",       "vy", "vz", "wx", "wy", "wz", "scale"};
-  const auto               table   = CsvTable::read(path, "body file");
-  bool                     ok      = table.columns().size() == std::size(columns);
+  const auto               table     = CsvTable::read(path, "body file");
+  bool                     ok        = table.columns().size() == std::size(columns);
   for (std::size_t k = 0; ok && k < std::size(columns); ++k)
     ok = table.columns()[k] == columns[k];
   PULVIS_INPUT_CHECK(ok,

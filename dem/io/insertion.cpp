@@ -92,8 +92,8 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
                      "{}:{}: the header must name columns x, y, z and r (or d)", path,
                      table.header_line());
   PULVIS_INPUT_CHECK(cr < 0 || cd < 0,
-                     "{}:{}: the header names both r and d; give the radius or the diameter",
-                     path, table.header_line());
+                     "{}:{}: the header names both r and d; give the radius or the diameter", path,
+                     table.header_line());
   std::size_t n = 0;
   for (const auto& row : table.rows()) {
     // Every field is a number, the ones Pulvis does not use (id, a temperature) included: a
@@ -116,9 +116,9 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
   return n;
 }
 
-void check_file_particles(ParticleStore& p, const std::vector<int>& lines,
-                          const std::string& path, const std::vector<Wall>& walls,
-                          const Domain& domain, double max_overlap_fraction) {
+void check_file_particles(ParticleStore& p, const std::vector<int>& lines, const std::string& path,
+                          const std::vector<Wall>& walls, const Domain& domain,
+                          double max_overlap_fraction) {
   PULVIS_ASSERT(lines.size() == p.n_local, "{} lines for {} particles", lines.size(), p.n_local);
   double d_max = 0;
   for (std::size_t i = 0; i < p.n_local; ++i)
@@ -132,20 +132,19 @@ void check_file_particles(ParticleStore& p, const std::vector<int>& lines,
       PULVIS_INPUT_CHECK(domain.periodic[d] || (x[d] >= domain.lower[d] && x[d] <= domain.upper[d]),
                          "{}:{}: the particle at ({:g}, {:g}, {:g}) lies outside the domain along "
                          "{} ([{:g}, {:g}])",
-                         path, lines[i], x.x, x.y, x.z, "xyz"[d], domain.lower[d],
-                         domain.upper[d]);
-    p.x[i]            = domain.wrap(x);
-    const auto clash  = place.deepest(p.x[i], r);
+                         path, lines[i], x.x, x.y, x.z, "xyz"[d], domain.lower[d], domain.upper[d]);
+    p.x[i]             = domain.wrap(x);
+    const auto clash   = place.deepest(p.x[i], r);
     const auto allowed = max_overlap_fraction;
     if (clash.fraction > allowed) {
       const std::string with =
-          clash.particle >= 0 ? fmt::format("the particle of line {}", lines[std::size_t(clash.particle)])
-                              : fmt::format("wall '{}'", walls[clash.wall].name());
-      const std::string how =
-          clash.particle < 0 && clash.fraction >= 1
-              ? fmt::format("has its centre inside or behind {}", with)
-              : fmt::format("overlaps {} by {:.3g} % of the smaller radius", with,
-                            100 * clash.fraction);
+          clash.particle >= 0
+              ? fmt::format("the particle of line {}", lines[std::size_t(clash.particle)])
+              : fmt::format("wall '{}'", walls[clash.wall].name());
+      const std::string how = clash.particle < 0 && clash.fraction >= 1
+                                  ? fmt::format("has its centre inside or behind {}", with)
+                                  : fmt::format("overlaps {} by {:.3g} % of the smaller radius",
+                                                with, 100 * clash.fraction);
       throw InputError(fmt::format(
           "{}:{}: the particle at ({:g}, {:g}, {:g}) with radius {:g} {}; a contact deeper than "
           "contact.max_overlap_fraction = {:g} % stops the run as unstable at its first step",

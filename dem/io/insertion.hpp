@@ -59,9 +59,9 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
 /// no contact with another particle of the file or a wall deeper than `max_overlap_fraction` of
 /// the smaller radius, which would stop the run at its first step. Throws InputError naming the
 /// file, the line and what it collides with.
-void check_file_particles(ParticleStore& p, const std::vector<int>& lines,
-                          const std::string& path, const std::vector<Wall>& walls,
-                          const Domain& domain, double max_overlap_fraction);
+void check_file_particles(ParticleStore& p, const std::vector<int>& lines, const std::string& path,
+                          const std::vector<Wall>& walls, const Domain& domain,
+                          double max_overlap_fraction);
 
 /// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id, and with
 /// clumps `body`: the index of the sphere's body in the bodies file, -1 for a free sphere).

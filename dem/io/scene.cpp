@@ -539,8 +539,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       const std::string file = n.file_path("file");
       source.temperature     = read_temperature(n);
       n.finish();
-      ParticleStore& tmp    = source.file_particles.emplace();
-      std::uint32_t  tmp_id = 0;
+      ParticleStore&   tmp    = source.file_particles.emplace();
+      std::uint32_t    tmp_id = 0;
       std::vector<int> lines;
       read_particle_file(tmp, file, mat, rho, tmp_id, false, &lines);
       check_file_particles(tmp, lines, file, scene.walls, st.domain, st.max_overlap_fraction);

@@ -1,6 +1,7 @@
 #include "dem/io/vtk_output.hpp"
 
 #include "base/error.hpp"
+#include "base/output_file.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -82,35 +83,6 @@ void check_series_name(const std::string& name) {
     throw InputError(fmt::format("'{}' cannot name an output series: it must be a plain file name "
                                  "(no '/', '\\', control characters; not '.' or '..')",
                                  name));
-}
-
-void make_directories(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw RunError(fmt::format("cannot create output directory '{}': {}", dir.string(),
-                               ec ? ec.message() : "a file of that name is in the way"));
-}
-
-/// Writes `text` to `path` via `path.tmp` and a rename, so readers never see a partial file.
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw RunError(fmt::format("cannot open '{}' for writing", tmp.string()));
-    out << text;
-    out.close();
-    if (!out)
-      throw RunError(fmt::format("cannot write '{}' (disk full?)", tmp.string()));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw RunError(fmt::format("cannot replace '{}': {}", path.string(), ec.message()));
-  }
 }
 
 vtkNew<vtkDoubleArray> double_array(const char* name, std::size_t n, int components) {

@@ -46,3 +46,10 @@ if(TARGET pulvis_fem) # the studies' scenes have substrates
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_studies.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
   set_tests_properties(regression_studies PROPERTIES LABELS studies TIMEOUT 900 PROCESSORS 2)
 endif()
+# SIGINT/SIGTERM, full disks, unwritable output folders, stale checkpoints (issue 15).
+add_test(NAME robustness_interrupts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_interrupts.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(robustness_interrupts PROPERTIES LABELS "robustness;regression" TIMEOUT 300 PROCESSORS 2)
+if(TARGET pulvis_fem)
+  set_tests_properties(robustness_interrupts PROPERTIES ENVIRONMENT PULVIS_MPI=1)
+endif()
