@@ -18,8 +18,8 @@ void write_text_atomically(const fs::path& path, const std::string& text) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
-      throw RunError(fmt::format("cannot open '{}' for writing: {}", tmp.string(),
-                                 std::strerror(errno)));
+      throw RunError(
+          fmt::format("cannot open '{}' for writing: {}", tmp.string(), std::strerror(errno)));
     out << text;
     out.close();
     if (!out) {

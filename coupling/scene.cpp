@@ -1,6 +1,7 @@
 #include "coupling/scene.hpp"
 
 #include "base/log.hpp"
+#include "base/resources.hpp"
 
 #include <cmath>
 
@@ -99,6 +100,15 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   } else {
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());
+#ifdef PULVIS_HAVE_DEALII
+    if (const double step = scene.substrate->time_step; step > 0 && scene.t_end / step > kMaxSteps)
+      root.child("substrate")
+          .child("time")
+          .fail("step",
+                fmt::format("{:.3g} steps to reach t = {:g} s: more than the {:g} steps a run "
+                            "may take",
+                            scene.t_end / step, scene.t_end, kMaxSteps));
+#endif
     time.finish();
   }
   root.finish();

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 namespace pulvis::fem {
 
@@ -184,7 +185,26 @@ template <int dim> void HeatSolver<dim>::make_grid() {
     std::ifstream file(m.gmsh_file);
     PULVIS_INPUT_CHECK(file.good(), "substrate: cannot read the Gmsh file {}",
                        m.gmsh_file.string());
-    grid_in.read_msh(file);
+    try {
+      grid_in.read_msh(file);
+    } catch (const ExceptionBase& e) { // deal.II's text carries a stack trace: keep the reason
+      std::ostringstream why;
+      e.print_info(why);
+      std::string reason = why.str();
+      reason.erase(reason.find_last_not_of(" \n") + 1);
+      throw InputError(fmt::format("substrate: {} is not a Gmsh mesh deal.II can read: {}",
+                                   m.gmsh_file.string(),
+                                   reason.empty() ? e.get_exc_name() : reason));
+    }
+    double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+    for (const auto& v : triangulation_.get_vertices()) {
+      z_lo = std::min(z_lo, v[dim - 1]);
+      z_hi = std::max(z_hi, v[dim - 1]);
+    }
+    refuse_oversized_substrate(
+        estimated_cells(m, triangulation_.n_active_cells(), z_hi - z_lo), settings_.degree,
+        fmt::format("substrate: {} ({} cells, global_refinements {})", m.gmsh_file.string(),
+                    triangulation_.n_active_cells(), m.global_refinements));
     for (const auto& cell : triangulation_.cell_iterators_on_level(0)) {
       const auto it = m.gmsh_materials.find(static_cast<int>(cell->material_id()));
       PULVIS_INPUT_CHECK(it != m.gmsh_materials.end(),

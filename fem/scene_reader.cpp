@@ -182,7 +182,16 @@ SubstrateSettings read_substrate(const SceneNode& node) {
   s.mesh                = read_mesh(node.child("mesh"), s);
   s.initial_temperature = node.number("initial_temperature", 293.15, Range::positive());
   s.degree              = static_cast<unsigned>(node.integer("degree", 1, 1, 2));
-  s.lumped_mass         = node.boolean("lumped_mass", false);
+  if (s.mesh.source == MeshSource::boxes) // a Gmsh mesh is counted when read (heat_solver.cc)
+    refuse_oversized_substrate(
+        estimated_cells(s.mesh, double(s.mesh.cells[0]) * s.mesh.cells[1] * s.mesh.cells[2],
+                        s.mesh.upper.z - s.mesh.lower.z),
+        s.degree,
+        fmt::format("{}: substrate.mesh (cells [{}, {}, {}], global_refinements {}, top_refinement "
+                    "levels {})",
+                    node.child("mesh").where(), s.mesh.cells[0], s.mesh.cells[1], s.mesh.cells[2],
+                    s.mesh.global_refinements, s.mesh.top_refinement_levels));
+  s.lumped_mass = node.boolean("lumped_mass", false);
 
   if (const auto t = node.optional_child("time")) {
     const std::string scheme =

@@ -1,6 +1,7 @@
 #include "fem/settings.hpp"
 
 #include "base/error.hpp"
+#include "base/resources.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,6 +42,36 @@ EnergyTerms& EnergyTerms::operator+=(const EnergyTerms& o) {
   source += o.source;
   deposited += o.deposited;
   return *this;
+}
+
+double estimated_cells(const MeshSettings& m, double base_cells, double thickness) {
+  // Volume shares f_1 >= f_2 >= ... of the layers refined at each top level; the share between
+  // f_l and f_{l+1} ends at density 8^l.
+  const double n     = base_cells * std::pow(8.0, m.global_refinements);
+  double       cells = 0, above = 1, density = 1;
+  for (unsigned l = 1; l <= m.top_refinement_levels; ++l) {
+    const double f =
+        thickness > 0 ? std::min(above, m.top_refinement_depth * std::pow(2.0, 1.0 - l) / thickness)
+                      : 0;
+    cells += n * density * (above - f);
+    above = f;
+    density *= 8;
+  }
+  return cells + n * density * above;
+}
+
+double estimated_substrate_bytes(double cells, unsigned degree) {
+  const double dofs_per_cell = std::pow(double(degree), 3);
+  return 1.8e8 + 4.5e3 * (degree == 2 ? 4.6 : 1.0) * dofs_per_cell * cells;
+}
+
+void refuse_oversized_substrate(double cells, unsigned degree, const std::string& where) {
+  const double need = estimated_substrate_bytes(cells, degree), have = physical_memory_bytes();
+  if (have > 0 && need > kMemoryShare * have)
+    throw InputError(fmt::format(
+        "{}: about {:.3g} cells (Q{}) need about {:.3g} GB of memory; this machine has {:.3g} GB "
+        "({:g} % may be planned): fewer cells or refinements",
+        where, cells, degree, need / 1e9, have / 1e9, 100 * kMemoryShare));
 }
 
 } // namespace pulvis::fem

@@ -79,6 +79,20 @@ struct MeshSettings {
   double   top_refinement_depth  = 0; ///< m
 };
 
+/// About how many cells the mesh will have once refined, from `base_cells` before refinement
+/// (nx·ny·nz for boxes, the file's cells for Gmsh): ×8 per global refinement, and at top level l
+/// the share of the thickness within depth·2^{1−l} of the top ×8 again. An estimate (the real
+/// count rounds to whole cell layers), made before anything is built.
+[[nodiscard]] double estimated_cells(const MeshSettings& m, double base_cells, double thickness);
+
+/// About how many bytes the substrate needs for `cells` cells of degree `degree` (matrices,
+/// AMG hierarchy, vectors): 4.5 kB per Q1 unknown, measured on cases/plate_heatup (refinements
+/// 1 and 2: 235 and 592 MB for 12 921 and 93 697 unknowns), Q2 rows ~4.6x as full.
+[[nodiscard]] double estimated_substrate_bytes(double cells, unsigned degree);
+
+/// Throws InputError (through `fail(what)`) when the estimate exceeds the machine's memory.
+void refuse_oversized_substrate(double cells, unsigned degree, const std::string& where);
+
 /// Temperature as a function of time: piecewise linear through (times[i], values[i]), constant
 /// before the first and after the last point. One point: a constant.
 struct Schedule {

@@ -9,6 +9,7 @@
 
 #include "base/error.hpp"
 #include "base/log.hpp"
+#include "base/resources.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -683,6 +684,10 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   scene.t_end     = time.number("end", Range::positive());
   choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
   scene.time_step.median_diameter = weighted_median(sizes);
+  if (const double steps = scene.t_end / st.dt; steps > kMaxSteps)
+    time.fail("end", fmt::format("{:.3g} steps of {:.4g} s to reach t = {:g} s: more than the {:g} "
+                                 "steps a run may take; shorten the end time or raise the step",
+                                 steps, st.dt, scene.t_end, kMaxSteps));
   time.finish();
   if (st.heat.enabled)
     estimate_thermal_times(scene, particle_mat);
@@ -717,6 +722,15 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     scene.output.interval     = std::min(1e-3, scene.t_end / 100);
     scene.output.vtk_interval = scene.t_end / 50;
   }
+  // Refused before anything is allocated: a scene that cannot fit in this machine's memory.
+  if (const double mem = estimate_memory(scene, scene.estimated_particles),
+      have             = physical_memory_bytes();
+      have > 0 && mem > kMemoryShare * have)
+    root.fail("particles",
+              fmt::format("about {:.3g} particles need about {:.3g} GB of memory; this machine has "
+                          "{:.3g} GB ({:g} % may be planned): fewer or larger particles, or a "
+                          "smaller region",
+                          scene.estimated_particles, mem / 1e9, have / 1e9, 100 * kMemoryShare));
   return description;
 }
 
