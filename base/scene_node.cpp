@@ -485,6 +485,13 @@ void SceneNode::finish() const {
     std::string       known;
     for (const auto& a : asked)
       known += (known.empty() ? "" : ", ") + a;
+    const std::string full = key_path(k);
+    for (const auto& o : ctx_->overridden)
+      if (o == full || o.starts_with(full + "."))
+        throw InputError(
+            fmt::format("{}: --set {}=...: unknown key '{}'{}{}", ctx_->file, o, full,
+                        guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess),
+                        known.empty() ? "" : fmt::format("; allowed here: {}", known)));
     throw InputError(fmt::format("{}: unknown key '{}'{}{}", where_of(kv.first), key_path(k),
                                  guess.empty() ? "" : fmt::format(" (did you mean '{}'?)", guess),
                                  known.empty() ? "" : fmt::format("; allowed here: {}", known)));

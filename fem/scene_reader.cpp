@@ -1,5 +1,11 @@
 #include "fem/scene_reader.hpp"
 
+#include "fem/gmsh_check.hpp"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
 #include <cmath>
 
 namespace pulvis::fem {
@@ -7,6 +13,19 @@ namespace {
 
 const std::vector<std::string> kFaceNames = {"x_min", "x_max", "y_min",  "y_max",
                                              "z_min", "z_max", "bottom", "top"};
+
+/// Refuses a material name that `substrate.materials` does not define, at its key.
+void known_material(const SubstrateSettings& s, const SceneNode& n, const std::string& key,
+                    const std::string& name) {
+  try {
+    (void)s.material_index(name);
+  } catch (const InputError&) {
+    std::string known;
+    for (const auto& m : s.materials)
+      known += (known.empty() ? "" : ", ") + m.name;
+    n.fail(key, fmt::format("not a material of substrate.materials ({})", known));
+  }
+}
 
 Material read_material(const std::string& name, const SceneNode& n) {
   Material m;
@@ -41,7 +60,7 @@ MeshSettings read_mesh(const SceneNode& n, SubstrateSettings& s) {
     if (!mats.is_map() || mats.keys().empty())
       mats.fail("", "a map material name -> physical tag (integer) is required");
     for (const auto& key : mats.keys()) {
-      (void)s.material_index(key);
+      known_material(s, mats, key, key);
       const SceneNode tag = mats.entry(key);
       const double    v   = tag.as_number(Range::non_negative());
       if (v != std::floor(v))
@@ -49,6 +68,14 @@ MeshSettings read_mesh(const SceneNode& n, SubstrateSettings& s) {
       m.gmsh_materials[static_cast<int>(v)] = key;
     }
     g.finish();
+    std::set<int> tags;
+    for (const auto& [tag, name] : m.gmsh_materials)
+      tags.insert(tag);
+    try {
+      check_gmsh_file(m.gmsh_file, tags);
+    } catch (const InputError& e) {
+      g.fail("file", e.what());
+    }
   } else {
     m.source     = MeshSource::boxes;
     m.lower      = box_corner(n, "lower");
@@ -63,12 +90,12 @@ MeshSettings read_mesh(const SceneNode& n, SubstrateSettings& s) {
     }
     check_box(n, m.lower, m.upper, true);
     m.material = n.text("material");
-    (void)s.material_index(m.material);
+    known_material(s, n, "material", m.material);
     if (n.has("blocks")) {
       for (const auto& b : n.list("blocks")) {
         MaterialBlock blk;
         blk.material = b.text("material");
-        (void)s.material_index(blk.material);
+        known_material(s, b, "material", blk.material);
         blk.lower = b.vector("lower");
         blk.upper = b.vector("upper");
         check_box(b, blk.lower, blk.upper, true);
@@ -208,9 +235,30 @@ SubstrateSettings read_substrate(const SceneNode& node) {
         static_cast<unsigned>(sol->integer("max_newton_iterations", 25, 1, 200));
     sol->finish();
   }
-  if (node.has("boundaries"))
-    for (const auto& b : node.list("boundaries"))
+  if (node.has("boundaries")) {
+    // Each boundary part takes one condition: a second one for the same face or id is refused
+    // here, where the entry's line is known (3D ids: x_min 0 .. z_max 5, bottom = z_min, top).
+    std::map<unsigned, std::size_t> owner;
+    const auto                      list = node.list("boundaries");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const auto& b = list[k];
       s.boundaries.push_back(read_boundary(b, s.mesh.source));
+      std::vector<std::pair<unsigned, std::string>> parts;
+      for (const auto& f : s.boundaries.back().faces) {
+        const auto at = std::find(kFaceNames.begin(), kFaceNames.end(), f) - kFaceNames.begin();
+        parts.emplace_back(at < 6 ? unsigned(at) : unsigned(at - 2), "faces");
+      }
+      for (unsigned id : s.boundaries.back().ids)
+        parts.emplace_back(id, "ids");
+      for (const auto& [id, key] : parts) {
+        const auto [it, fresh] = owner.emplace(id, k);
+        if (!fresh && it->second != k)
+          b.fail(key, fmt::format("boundary id {} already has a condition from boundaries[{}]; "
+                                  "each boundary part takes one",
+                                  id, it->second));
+      }
+    }
+  }
   node.finish();
   return s;
 }

@@ -119,7 +119,11 @@ double UnionProperties::equivalent_diameter() const {
   return std::cbrt(6 * volume / kPi);
 }
 
-void validate_template(const ClumpTemplate& t) {
+void validate_template(const ClumpTemplate& t, const std::vector<int>* lines) {
+  auto at = [&](std::size_t k) {
+    return lines && k < lines->size() ? fmt::format("{} (line {})", k, (*lines)[k])
+                                      : fmt::format("{}", k);
+  };
   const std::string name = label(t);
   PULVIS_INPUT_CHECK(t.center.size() == t.radius.size(),
                      "clump template '{}': {} centres but {} radii", name, t.center.size(),
@@ -168,8 +172,8 @@ void validate_template(const ClumpTemplate& t) {
         "clump template '{}' is not one connected body: sub-sphere {}{} overlaps none of the "
         "rest; its surface is {:.6g} m from that of sub-sphere {} (spheres must overlap, "
         "|c_i - c_j| < r_i + r_j; touching is not enough)",
-        name, i, members > 1 ? fmt::format(" (with {} others in its group)", members - 1) : "", gap,
-        nearest));
+        name, at(i), members > 1 ? fmt::format(" (with {} others in its group)", members - 1) : "",
+        gap, at(nearest)));
   }
 }
 

@@ -66,7 +66,8 @@ struct UnionProperties {
 /// Checks a template and throws InputError naming it and the reason: no spheres, a radius that is
 /// not positive and finite, a non-finite centre, or a body that is not connected (a sub-sphere, or
 /// a group of them, that overlaps none of the rest: it would not move with the body in reality).
-void validate_template(const ClumpTemplate& t);
+/// `lines`, if given: each sub-sphere's line in its file, named in messages.
+void validate_template(const ClumpTemplate& t, const std::vector<int>* lines = nullptr);
 
 /// The union's mass properties (see the file comment for the method).
 ///

@@ -50,6 +50,7 @@ ClumpTemplate read_template_file(const std::string& path, double scale) {
   t.name = std::filesystem::path(path).stem().string();
   std::string         line;
   std::vector<double> v;
+  std::vector<int>    lines; // of each sub-sphere
   for (int number = 1; std::getline(in, line); ++number) {
     const std::string body = line.substr(0, line.find('#'));
     const bool        ok   = parse_numbers(body, v);
@@ -62,10 +63,15 @@ ClumpTemplate read_template_file(const std::string& path, double scale) {
     PULVIS_INPUT_CHECK(v[3] > 0, "{}:{}: the radius {} must be positive", path, number, v[3]);
     t.center.push_back(Vec3{v[0], v[1], v[2]} * scale);
     t.radius.push_back(v[3] * scale);
+    lines.push_back(number);
   }
   PULVIS_INPUT_CHECK(!in.bad(), "{}: read error", path);
   PULVIS_INPUT_CHECK(t.size() > 0, "{}: no sub-spheres (expected lines 'x y z r')", path);
-  validate_template(t);
+  try {
+    validate_template(t, &lines);
+  } catch (const InputError& e) { // name the file; sub-spheres count from 0 in file order
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
   return t;
 }
 

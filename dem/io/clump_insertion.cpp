@@ -148,7 +148,7 @@ void write_body_file(const BodyStore& bodies, const std::vector<ClumpShape>& sha
 std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
                            const std::vector<ClumpShape>& shapes, const std::string& path,
                            double density, std::uint16_t material, std::uint32_t& next_id,
-                           std::uint32_t& next_body) {
+                           std::uint32_t& next_body, std::vector<int>* lines) {
   static const char* const columns[] = {"id", "template", "x",  "y",  "z",  "qw", "qx", "qy",
                                         "qz", "vx",       "vy", "vz", "wx", "wy", "wz", "scale"};
   const auto               table     = CsvTable::read(path, "body file");
@@ -183,10 +183,38 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
     where.angular_velocity = {v[12], v[13], v[14]};
     add_clump(p, bodies, *it, std::uint16_t(it - shapes.begin()), where, density, material, next_id,
               next_body++);
+    if (lines)
+      lines->push_back(line_no);
     ++n;
   }
   PULVIS_INPUT_CHECK(n > 0, "{}: no bodies in the file", path);
   return n;
+}
+
+void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
+                       const std::string& path, const std::vector<Wall>& walls,
+                       const Domain& domain, double max_overlap_fraction) {
+  const Placement place(p, walls, domain, 0.0);
+  auto            line_of = [&](std::size_t i) { return lines.at(p.body[i]); };
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const Vec3& x = p.x[i];
+    for (int d = 0; d < 3; ++d)
+      PULVIS_INPUT_CHECK(domain.periodic[d] || (x[d] >= domain.lower[d] && x[d] <= domain.upper[d]),
+                         "{}:{}: a sub-sphere of this body, at ({:g}, {:g}, {:g}), lies outside "
+                         "the domain along {} ([{:g}, {:g}])",
+                         path, line_of(i), x.x, x.y, x.z, "xyz"[d], domain.lower[d],
+                         domain.upper[d]);
+    const auto clash = place.deepest(x, p.radius[i], p.body[i]);
+    if (clash.fraction > max_overlap_fraction)
+      throw InputError(fmt::format(
+          "{}:{}: a sub-sphere of this body {} {:.3g} % of the smaller radius; a contact deeper "
+          "than contact.max_overlap_fraction = {:g} % stops the run as unstable at its first step",
+          path, line_of(i),
+          clash.particle >= 0
+              ? fmt::format("overlaps the body of line {} by", line_of(std::size_t(clash.particle)))
+              : fmt::format("reaches into wall '{}' by", walls[clash.wall].name()),
+          100 * clash.fraction, 100 * max_overlap_fraction));
+  }
 }
 
 } // namespace pulvis::dem

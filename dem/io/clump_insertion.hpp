@@ -44,6 +44,13 @@ void write_body_file(const BodyStore& bodies, const std::vector<ClumpShape>& sha
 std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
                            const std::vector<ClumpShape>& shapes, const std::string& path,
                            double density, std::uint16_t material, std::uint32_t& next_id,
-                           std::uint32_t& next_body);
+                           std::uint32_t& next_body, std::vector<int>* lines = nullptr);
+
+/// Checks bodies read from a file (`lines`: each body's line) as check_file_particles() checks
+/// spheres: every sub-sphere's centre inside the domain along its non-periodic axes, and no
+/// sub-sphere deeper than `max_overlap_fraction` of the smaller radius in another body or a wall.
+void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
+                       const std::string& path, const std::vector<Wall>& walls,
+                       const Domain& domain, double max_overlap_fraction);
 
 } // namespace pulvis::dem

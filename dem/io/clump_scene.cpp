@@ -24,8 +24,13 @@ std::vector<ClumpShape> read_templates(const SceneNode& root) {
     const double scale = n.number("scale", 1.0, Range::positive());
     if (n.has("file")) {
       const std::string name = t.name;
-      t                      = read_template_file(n.file_path("file"), scale);
-      t.name                 = name;
+      const std::string file = n.file_path("file");
+      try {
+        t = read_template_file(file, scale);
+      } catch (const InputError& e) {
+        n.fail("file", e.what());
+      }
+      t.name = name;
     } else {
       const auto list = n.child("spheres").items();
       for (std::size_t k = 0; k < list.size(); ++k) {

@@ -91,6 +91,15 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
   PULVIS_INPUT_CHECK(cx >= 0 && cy >= 0 && cz >= 0 && (cr >= 0 || cd >= 0),
                      "{}:{}: the header must name columns x, y, z and r (or d)", path,
                      table.header_line());
+  // A column Pulvis does not know is most likely a typo ("vw" for "vz") whose values would be
+  // dropped without a word.
+  static const std::vector<std::string> known = {"id", "x",  "y",  "z",  "r",
+                                                 "d",  "vx", "vy", "vz", "body"};
+  for (const auto& c : table.columns())
+    PULVIS_INPUT_CHECK(std::find(known.begin(), known.end(), c) != known.end(),
+                       "{}:{}: unknown column '{}'; a particle file has x, y, z, r (or d) and "
+                       "optionally id, vx, vy, vz, body",
+                       path, table.header_line(), c);
   PULVIS_INPUT_CHECK(cr < 0 || cd < 0,
                      "{}:{}: the header names both r and d; give the radius or the diameter", path,
                      table.header_line());

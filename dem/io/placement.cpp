@@ -51,7 +51,8 @@ int Placement::images(const Vec3& x, double r, Vec3* out) const {
   return n;
 }
 
-template <class Visit> bool Placement::visit(const Vec3& x, double r, Visit&& f) const {
+template <class Visit>
+bool Placement::visit(const Vec3& x, double r, std::uint32_t skip_body, Visit&& f) const {
   Vec3      img[27];
   const int n_img = images(x, r, img);
   for (int k = 0; k < n_img; ++k) {
@@ -64,6 +65,8 @@ template <class Visit> bool Placement::visit(const Vec3& x, double r, Visit&& f)
           if (it == cells_.end())
             continue;
           for (auto j : it->second) {
+            if (skip_body != ParticleStore::kFree && p_.body[j] == skip_body)
+              continue;
             const double rs = r + p_.radius[j];
             const double d2 = norm2(y - p_.x[j]);
             if (d2 < rs * rs && f(long(j), rs - std::sqrt(d2)))
@@ -82,12 +85,12 @@ template <class Visit> bool Placement::visit(const Vec3& x, double r, Visit&& f)
 }
 
 bool Placement::overlaps(const Vec3& x, double r) const {
-  return visit(x, r, [](long, double) { return true; });
+  return visit(x, r, ParticleStore::kFree, [](long, double) { return true; });
 }
 
-Placement::Clash Placement::deepest(const Vec3& x, double r) const {
+Placement::Clash Placement::deepest(const Vec3& x, double r, std::uint32_t skip_body) const {
   Clash worst;
-  (void)visit(x, r, [&](long other, double overlap) {
+  (void)visit(x, r, skip_body, [&](long other, double overlap) {
     // Relative to the smaller radius, as contact.max_overlap_fraction measures a contact.
     const double smaller  = other >= 0 ? std::min(r, double(p_.radius[std::size_t(other)])) : r;
     const double fraction = overlap / smaller;

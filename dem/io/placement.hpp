@@ -25,13 +25,15 @@ public:
   void add(std::uint32_t i);
 
   /// The deepest overlap of a sphere (x, r) with the indexed particles and the walls, as a
-  /// fraction of the smaller radius (a centre inside a solid wall counts more than 1).
+  /// fraction of the smaller radius (a centre inside a solid wall counts more than 1); the
+  /// sub-spheres of body `skip_body` (the sphere's own) are left out.
   struct Clash {
     double      fraction = 0;
     long        particle = -1; ///< the other particle's index, or -1 for a wall
     std::size_t wall     = 0;  ///< the wall's index when particle is -1
   };
-  [[nodiscard]] Clash deepest(const Vec3& x, double r) const;
+  [[nodiscard]] Clash deepest(const Vec3& x, double r,
+                              std::uint32_t skip_body = ParticleStore::kFree) const;
 
 private:
   [[nodiscard]] long          coord(double v) const;
@@ -39,7 +41,8 @@ private:
   int                         images(const Vec3& x, double r, Vec3* out) const;
   /// Calls f(other, overlap) for each overlap (other: particle index, or -1 - wall index) until
   /// f returns true; returns whether it did.
-  template <class Visit> bool visit(const Vec3& x, double r, Visit&& f) const;
+  template <class Visit>
+  bool visit(const Vec3& x, double r, std::uint32_t skip_body, Visit&& f) const;
 
   const ParticleStore&                                          p_;
   const std::vector<Wall>&                                      walls_;

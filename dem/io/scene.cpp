@@ -50,16 +50,18 @@ Domain read_domain(const SceneNode& n) {
 Material read_material(const SceneNode& n, const std::string& name, const ContactModels& models,
                        bool heat) {
   Material m;
-  m.name           = name;
-  m.density        = n.number("density", Range::positive());
-  m.youngs_modulus = n.number("youngs_modulus", Range::positive());
+  m.name = name;
+  // Upper bounds far above any solid (osmium 2.3e4 kg/m^3, diamond 1.2e12 Pa; density scaling
+  // included) keep every derived quantity (mass, contact time, step) finite.
+  m.density        = n.number("density", Range{0.0, 1e6, true, false});
+  m.youngs_modulus = n.number("youngs_modulus", Range{0.0, 1e13, true, false});
   m.poisson_ratio  = n.number("poisson_ratio", 0.3, Range{-1.0, 0.5, true, true});
   m.friction       = n.number("friction", 0.5, Range::non_negative());
   read_model_keys(n, models, m);
-  m.heat_capacity        = n.number("heat_capacity", 0.0, Range::positive());
-  m.thermal_conductivity = n.number("thermal_conductivity", 0.0, Range::positive());
+  m.heat_capacity        = n.number("heat_capacity", 0.0, Range{0.0, 1e5, true, false});
+  m.thermal_conductivity = n.number("thermal_conductivity", 0.0, Range{0.0, 1e4, true, false});
   m.emissivity           = n.number("emissivity", 0.0, Range::unit_closed());
-  m.real_youngs_modulus  = n.number("real_youngs_modulus", 0.0, Range::positive());
+  m.real_youngs_modulus  = n.number("real_youngs_modulus", 0.0, Range{0.0, 1e13, true, false});
   if (!heat)
     for (const char* key :
          {"heat_capacity", "thermal_conductivity", "emissivity", "real_youngs_modulus"})
@@ -422,7 +424,7 @@ HeatSettings read_heat(const SceneNode& n) {
     h.alpha            = soft->number("alpha", Range::positive());
     h.melt_temperature = soft->number("melting_temperature", 451.0, Range::positive());
     h.melt_width       = soft->number("width", 20.0, Range::positive());
-    h.minimum_fraction = soft->number("minimum_fraction", 0.01, Range{0.0, 1.0, true, false});
+    h.minimum_fraction = soft->number("minimum_fraction", 0.01, Range::unit_open());
     soft->finish();
   }
   n.finish();
@@ -440,7 +442,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   // Contact laws first: materials are validated against them.
   if (auto c = root.optional_child("contact")) {
     st.contact              = read_contact_models(*c);
-    st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range{0.0, 1.0, true, false});
+    st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range::unit_open());
     c->finish();
   }
 
@@ -518,10 +520,14 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       source.body_file   = n.file_path("file");
       source.temperature = read_temperature(n);
       n.finish();
-      ParticleStore tmp;
-      BodyStore     tmp_bodies;
-      std::uint32_t tmp_id = 0, tmp_body = 0;
-      read_body_file(tmp, tmp_bodies, scene.shapes, source.body_file, rho, mat, tmp_id, tmp_body);
+      ParticleStore    tmp;
+      BodyStore        tmp_bodies;
+      std::uint32_t    tmp_id = 0, tmp_body = 0;
+      std::vector<int> lines;
+      read_body_file(tmp, tmp_bodies, scene.shapes, source.body_file, rho, mat, tmp_id, tmp_body,
+                     &lines);
+      check_file_bodies(tmp, lines, source.body_file, scene.walls, st.domain,
+                        st.max_overlap_fraction);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min = std::min(d_min, 2 * tmp.radius[i]);
         d_max = std::max(d_max, 2 * tmp.radius[i]);
@@ -598,8 +604,15 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     }
     if (n.has("count") == n.has("bulk_volume"))
       n.fail("count", "give exactly one of count and bulk_volume");
-    fill.count         = n.integer("count", -1, 1, 100000000);
-    fill.bulk_volume   = n.number("bulk_volume", -1.0, Range::positive());
+    fill.count       = n.integer("count", -1, 1, 100000000);
+    fill.bulk_volume = n.number("bulk_volume", -1.0, Range::positive());
+    if (const double v =
+            (fill.upper - fill.lower).x * (fill.upper - fill.lower).y * (fill.upper - fill.lower).z;
+        fill.bulk_volume > 0.74 * v)
+      n.fail("bulk_volume",
+             fmt::format("cannot fit into the region of {:.4g} m^3: spheres fill at most 74 % "
+                         "of a space (random insertion about 38 %)",
+                         v));
     fill.velocity      = n.vector("velocity", Vec3{});
     fill.seed          = std::uint64_t(n.integer("seed", 1, 0, 1L << 40));
     source.temperature = read_temperature(n);
@@ -697,6 +710,26 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   if (auto nb = root.optional_child("neighbor")) {
     st.skin = nb->number("skin", st.skin, Range::positive());
     nb->finish();
+  }
+  // A periodic axis shorter than twice the interaction range would let a particle meet its own
+  // image: refused here, with the numbers the neighbour list would stop on.
+  {
+    std::vector<char>          used(particle_mat.begin(), particle_mat.end());
+    std::vector<std::uint16_t> wall_mats;
+    for (const auto& w : scene.walls)
+      wall_mats.push_back(w.material());
+    const PairTable pairs(st.materials, st.contact);
+    const double    reach = Solver::reaches(st, pairs, 0.5 * d_max, used, wall_mats).first;
+    const double    cut   = d_max + reach + st.skin;
+    for (int d = 0; d < 3; ++d)
+      if (st.domain.periodic[d] && st.domain.upper[d] - st.domain.lower[d] < 2 * cut)
+        root.child("domain").fail(
+            "upper", fmt::format("the periodic length {:.4g} m along {} is below twice the "
+                                 "interaction range, 2 x (d_max {:.4g} m + skin {:.4g} m{}) = "
+                                 "{:.4g} m: a particle would meet its own image",
+                                 st.domain.upper[d] - st.domain.lower[d], "xyz"[d], d_max, st.skin,
+                                 reach > 0 ? fmt::format(" + cohesive reach {:.4g} m", reach) : "",
+                                 2 * cut));
   }
 
   if (auto ph = root.optional_child("phases")) {

@@ -12,13 +12,37 @@
 
 namespace pulvis::dem {
 
+/// The rules of a size table, each complaint at `what` and the row's place `at(k)`.
+template <class At>
+void check_size_table(const std::vector<double>& d, const std::vector<double>& q,
+                      const std::string& what, At&& at) {
+  PULVIS_INPUT_CHECK(d.size() >= 2 && d.size() == q.size(),
+                     "{}: a size table needs at least two rows 'diameter, cumulative fraction', "
+                     "got {}",
+                     what, d.size());
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    PULVIS_INPUT_CHECK(d[k] > 0, "{}:{}: diameter {:g} must be > 0", what, at(k), d[k]);
+    PULVIS_INPUT_CHECK(k == 0 || d[k] > d[k - 1],
+                       "{}:{}: diameters must increase ({:g} after {:g})", what, at(k), d[k],
+                       d[k - 1]);
+    PULVIS_INPUT_CHECK(q[k] >= 0 && q[k] <= 1 + 1e-9 && (k == 0 || q[k] >= q[k - 1]),
+                       "{}:{}: cumulative fraction {:g} must be non-decreasing in [0, 1] (or in "
+                       "percent, [0, 100])",
+                       what, at(k), q[k]);
+  }
+  PULVIS_INPUT_CHECK(std::abs(q.back() - 1) < 1e-6,
+                     "{}:{}: the table must end at cumulative fraction 1 (or 100 %), ends at {:g}",
+                     what, at(d.size() - 1), q.back());
+}
+
 void read_size_table(const std::string& path, SizeDistribution& dist, bool micrometres) {
   std::ifstream in(path);
   if (!in)
     throw InputError(fmt::format("{}: cannot open the size distribution table", path));
   dist.table_diameter.clear();
   dist.table_cumulative.clear();
-  std::string line;
+  std::string      line;
+  std::vector<int> lines;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     const std::string written = line;
     if (const auto hash = line.find('#'); hash != std::string::npos)
@@ -39,12 +63,15 @@ void read_size_table(const std::string& path, SizeDistribution& dist, bool micro
                        path, line_no, written);
     dist.table_diameter.push_back(micrometres ? *d * 1e-6 : *d);
     dist.table_cumulative.push_back(*parse_number(fields[1]));
+    lines.push_back(line_no);
   }
   // Accept percentages.
   if (!dist.table_cumulative.empty() && dist.table_cumulative.back() > 1.0 + 1e-9 &&
       dist.table_cumulative.back() <= 100.0 + 1e-9)
     for (auto& q : dist.table_cumulative)
       q /= 100.0;
+  check_size_table(dist.table_diameter, dist.table_cumulative, path,
+                   [&](std::size_t k) { return fmt::format("{}", lines[k]); });
 }
 
 DiameterSampler::DiameterSampler(SizeDistribution dist) : dist_(std::move(dist)) {
@@ -78,20 +105,8 @@ DiameterSampler::DiameterSampler(SizeDistribution dist) : dist_(std::move(dist))
   case K::table: {
     const auto& d = dist_.table_diameter;
     const auto& q = dist_.table_cumulative;
-    PULVIS_INPUT_CHECK(d.size() >= 2 && d.size() == q.size(),
-                       "size table needs at least two rows, got {}", d.size());
-    for (std::size_t k = 0; k < d.size(); ++k) {
-      PULVIS_INPUT_CHECK(d[k] > 0, "size table row {}: diameter {:g} must be > 0", k + 1, d[k]);
-      PULVIS_INPUT_CHECK(k == 0 || d[k] > d[k - 1],
-                         "size table row {}: diameters must increase ({:g} after {:g})", k + 1,
-                         d[k], d[k - 1]);
-      PULVIS_INPUT_CHECK(q[k] >= 0 && q[k] <= 1 + 1e-9 && (k == 0 || q[k] >= q[k - 1]),
-                         "size table row {}: cumulative fraction {:g} must be non-decreasing in "
-                         "[0, 1]",
-                         k + 1, q[k]);
-    }
-    PULVIS_INPUT_CHECK(std::abs(q.back() - 1) < 1e-6,
-                       "size table must end at cumulative fraction 1, ends at {:g}", q.back());
+    check_size_table(d, q, "size table",
+                     [](std::size_t k) { return fmt::format("row {}", k + 1); });
     bin_cdf_.assign(d.size(), 0.0);
     for (std::size_t k = 1; k < d.size(); ++k) {
       const double dq = q[k] - q[k - 1];

@@ -53,3 +53,8 @@ set_tests_properties(robustness_interrupts PROPERTIES LABELS "robustness;regress
 if(TARGET pulvis_fem)
   set_tests_properties(robustness_interrupts PROPERTIES ENVIRONMENT PULVIS_MPI=1)
 endif()
+# About 630 generated malformed scenes and data files (tests/robustness/README.md): exit 2 with
+# file and line for each, never a signal, a hang, exit 1 or an accepted invalid scene.
+add_test(NAME robustness_fuzz
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/fuzz.py $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} --jobs 2)
+set_tests_properties(robustness_fuzz PROPERTIES LABELS robustness TIMEOUT 900 PROCESSORS 2)

@@ -87,8 +87,77 @@ TEST(SizeDistribution, MalformedTable) {
   std::ofstream(path) << "d,Q\n20,0\n10,0.5\n40,1\n";
   SizeDistribution s;
   s.kind = SizeDistribution::Kind::table;
-  read_size_table(path.string(), s, true);
+  // Refused when read, at the file's line (line 3: 10 um after 20 um).
+  try {
+    read_size_table(path.string(), s, true);
+    ADD_FAILURE() << "a decreasing diameter was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pulvis_bad_psd.csv:3: diameters must increase"),
+              std::string::npos)
+        << e.what();
+  }
+  // A table built in code is checked by the sampler too.
+  s.table_diameter   = {20e-6, 10e-6, 40e-6};
+  s.table_cumulative = {0, 0.5, 1};
   EXPECT_THROW(DiameterSampler{s}, InputError);
+}
+
+// Particle files: every field one finite number, as many fields as the header, each column
+// known and named once; the message names the file and the line.
+TEST(Insertion, MalformedParticleFilesNameTheLine) {
+  const auto path    = std::filesystem::temp_directory_path() / "pulvis_bad_particles.csv";
+  auto       message = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    ParticleStore p;
+    std::uint32_t next = 0;
+    try {
+      (void)read_particle_file(p, path.string(), 0, 1000, next);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("x,y,z,r\n0,0,0,1e-5\nnan,0,0,1e-5\n").find(":3: column 'x' = 'nan'"),
+            std::string::npos);
+  EXPECT_NE(message("x,y,z,r\n1.9e-3mm,0,0,1e-5\n").find(":2: column 'x' = '1.9e-3mm'"),
+            std::string::npos);
+  EXPECT_NE(message("x,y,z,r\n0,0,0,1e-5,7\n").find(":2: expected 4 fields"), std::string::npos);
+  EXPECT_NE(message("x,y,z,r,x\n0,0,0,1e-5,0\n").find(":1: the header names column 'x' twice"),
+            std::string::npos);
+  EXPECT_NE(message("x,y,z,r,vw\n0,0,0,1e-5,0\n").find(":1: unknown column 'vw'"),
+            std::string::npos);
+  EXPECT_NE(message("").find("is empty"), std::string::npos);
+}
+
+// Particles from a file are checked against the domain, the walls and each other.
+TEST(Insertion, FileParticlesOutsideOrOverlappingAreRefused) {
+  Domain dom;
+  dom.lower = {0, 0, 0};
+  dom.upper = {1e-3, 1e-3, 1e-3};
+  std::vector<Wall> walls;
+  walls.emplace_back("floor", PlaneGeometry{{0, 0, 0}, {0, 0, 1}, {}, {}, {}}, 0);
+  auto message = [&](std::vector<Vec3> xs) {
+    ParticleStore p;
+    for (std::size_t i = 0; i < xs.size(); ++i)
+      p.add(xs[i], {}, 20e-6, 1000, 0, std::uint32_t(i));
+    std::vector<int> lines(xs.size());
+    for (std::size_t i = 0; i < xs.size(); ++i)
+      lines[i] = int(i) + 2;
+    try {
+      check_file_particles(p, lines, "f.csv", walls, dom, 0.5);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // Touching, and overlapping by 10 % of the radius: within max_overlap_fraction 0.5.
+  EXPECT_EQ(message({{1e-4, 1e-4, 1e-4}, {1.4e-4, 1e-4, 1e-4}, {1.76e-4, 1e-4, 1e-4}}), "accepted");
+  EXPECT_NE(message({{1e-4, 1e-4, 1e-4}, {1.1e-4, 1e-4, 1e-4}}).find("f.csv:3:"),
+            std::string::npos);
+  EXPECT_NE(message({{1e-4, 1e-4, 1e-4}, {1.1e-4, 1e-4, 1e-4}}).find("the particle of line 2"),
+            std::string::npos);
+  EXPECT_NE(message({{1e-4, 1e-4, -1e-5}}).find("outside the domain along z"), std::string::npos);
+  EXPECT_NE(message({{1e-4, 1e-4, 5e-6}}).find("wall 'floor'"), std::string::npos);
 }
 
 TEST(Insertion, BulkVolumeWithoutOverlapsAcrossPeriodicFaces) {

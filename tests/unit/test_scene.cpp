@@ -3,6 +3,7 @@
 #include "coupling/scene.hpp"
 
 #include "base/error.hpp"
+#include "base/resources.hpp"
 #include "base/scene_node.hpp"
 
 #include <gtest/gtest.h>
@@ -75,7 +76,7 @@ TEST(Scene, WrongTypeAndRange) {
   EXPECT_NE(msg.find("materials.powder.density = heavy"), std::string::npos) << msg;
   EXPECT_NE(msg.find("expected a number"), std::string::npos) << msg;
   msg = error_of(replace(kGood, "density: 1000", "density: -5"));
-  EXPECT_NE(msg.find("must be a number > 0"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("must be a number in (0, 1e+06]"), std::string::npos) << msg;
   msg = error_of(replace(kGood, "value: 50e-6", "value: 0"));
   EXPECT_NE(msg.find("value = 0"), std::string::npos) << msg;
 }
@@ -120,6 +121,53 @@ TEST(Scene, OverrideOfMissingPathAndBadSyntax) {
   EXPECT_NE(msg.find("unknown key 'time.ends'"), std::string::npos) << msg;
   msg = error_of(kGood, {"noequals"});
   EXPECT_NE(msg.find("expected key.path=value"), std::string::npos) << msg;
+}
+
+// What YAML allows but a scene must not: each refused with the place, never silently ignored.
+TEST(Scene, DuplicateKeysSecondDocumentsAndMisplacedLists) {
+  auto msg = error_of(replace(kGood, "density: 1000,", "density: 1000, density: -5,"));
+  EXPECT_NE(msg.find("scene.yaml:7:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("key 'materials.powder.density' appears twice"), std::string::npos) << msg;
+  msg = error_of(
+      replace(kGood, "particles:", "  powder: {density: 1, youngs_modulus: 1}\nparticles:"));
+  EXPECT_NE(msg.find("key 'materials.powder' appears twice"), std::string::npos) << msg;
+  msg = error_of(std::string(kGood) + "---\ntime: {end: 5}\n");
+  EXPECT_NE(msg.find("a second YAML document begins here"), std::string::npos) << msg;
+  msg = error_of(std::string(kGood) + "contact: [1, 2]\n");
+  EXPECT_NE(msg.find("contact = [1, 2]: expected a map of keys"), std::string::npos) << msg;
+  msg = error_of(replace(kGood, "  lower: [0, 0, 0]\n", ""));
+  EXPECT_NE(msg.find("domain.lower: required: a list of numbers"), std::string::npos) << msg;
+}
+
+TEST(Scene, OverridesIntoListsAndValues) {
+  auto msg = error_of(kGood, {"particles.x=1"});
+  EXPECT_NE(msg.find("'particles' is a list, so 'x' must be an index (0 to 0)"), std::string::npos)
+      << msg;
+  msg = error_of(kGood, {"particles.3.count=1"});
+  EXPECT_NE(msg.find("index 3 is past the end of 'particles', a list of 1"), std::string::npos)
+      << msg;
+  msg = error_of(kGood, {"time.end.x=1"});
+  EXPECT_NE(msg.find("'time.end' is a value (0.01), not a section"), std::string::npos) << msg;
+  msg = error_of(kGood, {"particles.0.count=-1"});
+  EXPECT_NE(msg.find("(set on the command line: --set particles.0.count=...)"), std::string::npos)
+      << msg;
+  msg = error_of(kGood, {"a.b.c=1"});
+  EXPECT_NE(msg.find("--set a.b.c=...: unknown key 'a'"), std::string::npos) << msg;
+}
+
+// Absurd sizes are refused with the numbers before anything is allocated.
+TEST(Scene, WhatCannotFitOrFinishIsRefused) {
+  auto msg = error_of(kGood, {"time.end=1e300"});
+  EXPECT_NE(msg.find("steps a run may take"), std::string::npos) << msg;
+  // 1e8 particles need about 60 GB (estimate_memory): more than machines of up to 64 GB have.
+  if (physical_memory_bytes() < 6.4e10) {
+    msg = error_of(kGood, {"particles.0.count=100000000", "domain.upper=[1, 1, 2]",
+                           "particles.0.region.upper=[1, 1, 1.9]"});
+    EXPECT_NE(msg.find("GB of memory"), std::string::npos) << msg;
+  }
+  msg = error_of(kGood, {"domain.upper=[1.0e-4, 1.0e-3, 2.0e-3]",
+                         "particles.0.region.upper=[1.0e-4, 1.0e-3, 1.9e-3]"});
+  EXPECT_NE(msg.find("below twice the interaction range"), std::string::npos) << msg;
 }
 
 TEST(Scene, DidYouMean) {
