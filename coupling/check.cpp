@@ -115,6 +115,8 @@ Json build(const Scene& scene) {
   j["time_step"] = {{"rayleigh_time_s", ts.rayleigh},
                     {"hertz_contact_time_s", ts.contact_time},
                     {"max_speed_m_per_s", ts.max_speed},
+                    {"pair_closing_speed_m_per_s", ts.pair_closing_speed},
+                    {"wall_closing_speed_m_per_s", ts.wall_closing_speed},
                     {"critical_step_s", ts.bound},
                     {"chosen_step_s", ts.chosen},
                     {"automatic", ts.automatic},
@@ -262,11 +264,13 @@ std::string check_report(const Scene& scene) {
   // An adhesive normal law's contact time is the shorter of the impact and its neck's period.
   const bool adhesive = scene.dem.settings.contact.get<dem::NormalRole>().visit(
       []<class Normal>() { return dem::is_adhesive<Normal>; });
-  s += fmt::format("{}{:.4g} s at the largest expected speed {:.3g} m/s{}\n",
-                   adhesive ? "contact time     " : "Hertz contact    ",
-                   ts["hertz_contact_time_s"].get<double>(), ts["max_speed_m_per_s"].get<double>(),
-                   adhesive ? " (the Hertz impact, or the adhesive neck's half period if shorter)"
-                            : "");
+  s += fmt::format(
+      "{}{:.4g} s at closing speeds of {:.3g} m/s (pairs head-on at the largest "
+      "expected speed {:.3g} m/s) and {:.3g} m/s (walls){}\n",
+      adhesive ? "contact time     " : "Hertz contact    ",
+      ts["hertz_contact_time_s"].get<double>(), ts["pair_closing_speed_m_per_s"].get<double>(),
+      ts["max_speed_m_per_s"].get<double>(), ts["wall_closing_speed_m_per_s"].get<double>(),
+      adhesive ? " (the Hertz impact, or the adhesive neck's half period if shorter)" : "");
   s += fmt::format(
       "time step        {:.4g} s ({}), critical bound {:.4g} s, {:.0f} steps per contact\n",
       ts["chosen_step_s"].get<double>(),

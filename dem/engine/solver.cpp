@@ -1,5 +1,7 @@
 #include "dem/engine/solver.hpp"
 
+#include "dem/engine/overlap_diagnosis.hpp"
+
 #include "base/error.hpp"
 #include "base/log.hpp"
 #include "dem/contact/cohesion.hpp"
@@ -225,10 +227,9 @@ void Solver::step() {
   if (max_overlap_ > settings_.max_overlap_fraction)
     throw RunError(fmt::format(
         "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller radius "
-        "(limit {:.0f} %). The time step is too large for the stiffness and speeds, or the "
-        "particles are too soft for the loads: lower time.step (or time.rayleigh_fraction), "
-        "raise the Young's modulus, or lower the wall speed.",
-        t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction));
+        "(limit {:.0f} %): {}",
+        t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction,
+        diagnose_overlap(particles_, neighbors_, walls_, settings_, t_)));
 }
 
 void Solver::record_thermal(ThermalRecord* record) {

@@ -47,6 +47,9 @@ struct SolverSettings {
   std::vector<Material> materials;            ///< particles' and walls' materials
   /// A contact deeper than this fraction of the smaller radius stops the run (instability).
   double max_overlap_fraction = 0.5;
+  /// The closing speed the time step was chosen for [m/s] (0: not known); a failure names a
+  /// faster collision as its cause (overlap_diagnosis.hpp).
+  double design_speed = 0;
   /// Heat transfer; disabled: no thermal arrays, no thermal work.
   HeatSettings heat;
 };

@@ -280,18 +280,24 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
   auto& ts             = scene.time_step;
   ts.smallest_diameter = d_min;
   ts.largest_diameter  = d_max;
-  // Largest expected impact speed: walls, free fall across the domain, insertion velocity.
-  double v = std::sqrt(2 * norm(st.gravity) * st.domain.length().z);
-  v        = std::max(v, v_insert);
+  // Largest expected particle speed: free fall across the domain, insertion velocity, and the
+  // walls, which can throw particles at their own speed.
+  double v      = std::sqrt(2 * norm(st.gravity) * st.domain.length().z);
+  v             = std::max(v, v_insert);
+  double v_wall = 0;
   for (const auto& w : scene.walls) {
     Vec3 centre;
     for (const auto& part : w.motion().parts())
       if (const auto* r = std::get_if<RotationMotion>(&part))
         centre = r->center;
-    v = std::max(v, w.motion().max_speed(wall_reach(w.geometry(), centre)));
+    v_wall = std::max(v_wall, w.motion().max_speed(wall_reach(w.geometry(), centre)));
   }
-  v            = std::max(v, 1e-3);
+  v            = std::max({v, v_wall, 1e-3});
   ts.max_speed = time.number("max_speed", v, Range::positive());
+  // Contacts close at relative speeds: two particles head-on at twice the particle speed, a
+  // particle and a moving wall at the sum of their speeds.
+  ts.pair_closing_speed = 2 * ts.max_speed;
+  ts.wall_closing_speed = ts.max_speed + v_wall;
 
   const double r   = 0.5 * d_min;
   double       t_r = INFINITY, t_c = INFINITY;
@@ -306,19 +312,19 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
         t_r =
             std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
     });
-    auto contact = [&](const Material& mb, double m_star, double r_star) {
-      return st.contact.get<NormalRole>().visit([&]<class Normal>() {
-        return Normal::contact_time(ma, mb, m_star, r_star, ts.max_speed, f_e);
-      });
+    auto contact = [&](const Material& mb, double m_star, double r_star, double speed) {
+      return st.contact.get<NormalRole>().visit(
+          [&]<class Normal>() { return Normal::contact_time(ma, mb, m_star, r_star, speed, f_e); });
     };
     for (std::size_t b = 0; b < st.materials.size(); ++b)
       if (particle_mat[b]) {
         const Material& mb     = st.materials[b];
         const double    mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        t_c = std::min(t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r));
+        t_c                    = std::min(
+                               t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r, ts.pair_closing_speed));
       }
     for (const auto& w : scene.walls)
-      t_c = std::min(t_c, contact(st.materials[w.material()], mass, r));
+      t_c = std::min(t_c, contact(st.materials[w.material()], mass, r, ts.wall_closing_speed));
   }
   ts.rayleigh           = std::isfinite(t_r) ? t_r : 0;
   ts.contact_time       = t_c;
@@ -338,12 +344,14 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
           "step",
           fmt::format(
               "above the stable bound {:.4g} s (= min({:g} x Rayleigh time {:.4g} s, Hertz contact "
-              "time {:.4g} s at {:.3g} m/s / {:g}) for the smallest particle, d = {:.3g} m); "
-              "use a step <= {:.4g} s or 'auto' ({:.4g} s)",
-              ts.bound, kMaxRayleighFraction, t_r, t_c, ts.max_speed, kMinStepsPerContactUser,
+              "time {:.4g} s at a closing speed of up to {:.3g} m/s / {:g}) for the smallest "
+              "particle, d = {:.3g} m); use a step <= {:.4g} s or 'auto' ({:.4g} s)",
+              ts.bound, kMaxRayleighFraction, t_r, t_c,
+              std::max(ts.pair_closing_speed, ts.wall_closing_speed), kMinStepsPerContactUser,
               d_min, ts.bound, auto_dt));
   }
-  st.dt = ts.chosen;
+  st.dt           = ts.chosen;
+  st.design_speed = std::max(ts.pair_closing_speed, ts.wall_closing_speed);
 }
 
 /// Thermal time constants of the smallest particle: one contact of an impact at max_speed

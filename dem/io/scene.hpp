@@ -20,13 +20,15 @@ namespace pulvis::dem {
 
 /// What the time step is and where it comes from.
 struct TimeStepReport {
-  double rayleigh          = 0; ///< Rayleigh time of the smallest particle [s] (0 for linear)
-  double contact_time      = 0; ///< shortest contact duration at max_speed [s]
-  double max_speed         = 0; ///< largest expected impact speed [m/s]
-  double chosen            = 0; ///< the step used [s]
-  double bound             = 0; ///< largest step accepted [s]
-  bool   automatic         = true;
-  double smallest_diameter = 0; ///< [m]
+  double rayleigh           = 0; ///< Rayleigh time of the smallest particle [s] (0 for linear)
+  double contact_time       = 0; ///< shortest contact duration at the closing speeds [s]
+  double max_speed          = 0; ///< largest expected particle speed [m/s]
+  double pair_closing_speed = 0; ///< two particles head-on: 2 max_speed [m/s]
+  double wall_closing_speed = 0; ///< a particle and the fastest wall: max_speed + v_wall [m/s]
+  double chosen             = 0; ///< the step used [s]
+  double bound              = 0; ///< largest step accepted [s]
+  bool   automatic          = true;
+  double smallest_diameter  = 0; ///< [m]
   /// Number-weighted median diameter [m] (clumps: of the volume-equivalent sphere), estimated
   /// from the size distributions before insertion.
   double median_diameter  = 0;

@@ -55,6 +55,11 @@ if(TARGET pulvis_fem)
 endif()
 # About 630 generated malformed scenes and data files (tests/robustness/README.md): exit 2 with
 # file and line for each, never a signal, a hang, exit 1 or an accepted invalid scene.
+# Also under the sanitizers (label regression): bad input is where memory errors hide. ASan
+# reserves terabytes of address space, so the suite's address-space limit is off there.
+if(PULVIS_SANITIZE)
+  set(_pulvis_fuzz_limit --mem-limit-gb 0)
+endif()
 add_test(NAME robustness_fuzz
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/fuzz.py $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} --jobs 2)
-set_tests_properties(robustness_fuzz PROPERTIES LABELS robustness TIMEOUT 900 PROCESSORS 2)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/fuzz.py $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} --jobs 2 ${_pulvis_fuzz_limit})
+set_tests_properties(robustness_fuzz PROPERTIES LABELS "robustness;regression" TIMEOUT 1200 PROCESSORS 2)

@@ -1,0 +1,132 @@
+/// @file overlap_diagnosis.cpp
+/// @brief The cause of an overlap beyond the limit (overlap_diagnosis.hpp).
+#include "dem/engine/overlap_diagnosis.hpp"
+
+#include "dem/walls/wall_geometry.hpp"
+
+#include <cmath>
+
+namespace pulvis::dem {
+
+namespace {
+
+struct Deepest {
+  double      fraction = 0;
+  std::size_t i        = 0;
+  long        j        = -1; ///< the other particle, or -1 for a wall
+  std::size_t wall     = 0;
+  Vec3        normal;        ///< from the other body towards i
+  Vec3        point;         ///< contact point (walls)
+};
+
+/// The wall contacts of particle i: (wall index, contact) pairs.
+template <class F> void for_wall_contacts(const ParticleStore& p, const std::vector<Wall>& walls,
+                                          std::size_t i, F&& f) {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    WallContact c[kMaxWallContacts];
+    const auto& pose = walls[w].pose();
+    const int   n    = wall_contacts(walls[w].geometry(), pose.to_body(p.x[i]), p.radius[i], c);
+    for (int k = 0; k < n; ++k)
+      f(w, pose.to_world(c[k].point), pose.direction_to_world(c[k].normal), c[k].overlap);
+  }
+}
+
+std::string describe(const ParticleStore& p, std::size_t i) {
+  std::string s = fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m, d = {:.3g} m", p.id[i],
+                              p.x[i].x, p.x[i].y, p.x[i].z, 2 * p.radius[i]);
+  if (!p.temperature.empty())
+    s += fmt::format(", T = {:.1f} K", p.temperature[i]);
+  return s;
+}
+
+} // namespace
+
+std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
+                             const std::vector<Wall>& walls, const SolverSettings& settings,
+                             double time) {
+  Deepest worst;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    for (auto k = pairs.begin(i); k < pairs.end(i); ++k) {
+      const std::size_t j = pairs.partner(k);
+      if (!p.body.empty() && p.body[i] != ParticleStore::kFree && p.body[i] == p.body[j])
+        continue; // sub-spheres of one clump overlap by design
+      const Vec3   d   = p.x[i] - p.x[j];
+      const double gap = norm(d) - p.radius[i] - p.radius[j];
+      const double f   = -gap / std::min(p.radius[i], p.radius[j]);
+      if (f > worst.fraction)
+        worst = {f, i, long(j), 0, d / norm(d), {}};
+    }
+    for_wall_contacts(p, walls, i, [&](std::size_t w, const Vec3& q, const Vec3& n, double ov) {
+      if (ov / p.radius[i] > worst.fraction)
+        worst = {ov / p.radius[i], i, -1, w, n, q};
+    });
+  }
+  if (worst.fraction <= 0)
+    return "no contact is that deep any more (it was resolved within the step): the time step "
+           "is too large for the stiffness and speeds; lower time.step";
+  const std::size_t i     = worst.i;
+  const std::string where = fmt::format(
+      "the deepest contact, {:.0f} % of the smaller radius, is between {} and {}",
+      100 * worst.fraction, describe(p, i),
+      worst.j >= 0 ? describe(p, std::size_t(worst.j))
+                   : fmt::format("wall '{}'", walls[worst.wall].name()));
+
+  // 1. A prescribed wall motion driving one of the contact's particles.
+  auto moving_wall_on = [&](std::size_t k, std::size_t& wall, double& speed) {
+    bool found = false;
+    for_wall_contacts(p, walls, k, [&](std::size_t w, const Vec3& q, const Vec3&, double) {
+      const double v = norm(walls[w].pose().velocity_at(q));
+      if (walls[w].motion().moves() && v > 0 && (!found || v > speed)) {
+        found = true;
+        wall  = w;
+        speed = v;
+      }
+    });
+    return found;
+  };
+  std::size_t wall  = 0;
+  double      speed = 0;
+  if (moving_wall_on(i, wall, speed) ||
+      (worst.j >= 0 && moving_wall_on(std::size_t(worst.j), wall, speed)))
+    return fmt::format(
+        "{}; it is a kinematic squeeze: wall '{}' moves at {:.3g} m/s on a prescribed path and "
+        "drives it, and contact forces cannot slow a prescribed motion, so no smaller step "
+        "helps. Slow the wall, stiffen the particles, or, if powder is caught under wall '{}', "
+        "widen the gap there to more than the largest particle (t = {:.6e} s)",
+        where, walls[wall].name(), speed, walls[wall].name(), time);
+
+  // 2. The softening floor at the contact's temperature.
+  const auto& heat = settings.heat;
+  if (heat.enabled && heat.softening && !p.temperature.empty()) {
+    const double t_floor = heat.floor_temperature();
+    double       t       = p.temperature[i];
+    if (worst.j >= 0)
+      t = 0.5 * (t + p.temperature[std::size_t(worst.j)]);
+    if (t >= t_floor)
+      return fmt::format(
+          "{}; at {:.1f} K the contact's stiffness is at the softening floor (E*(T) = {:g} E0* "
+          "above {:.1f} K, heat.softening.minimum_fraction): particles this close to melting are "
+          "too soft for the load. Raise minimum_fraction or E0*, or keep the powder below {:.1f} K",
+          where, t, heat.minimum_fraction, t_floor, t_floor);
+  }
+
+  // 3. A closing speed above the one the step was chosen for.
+  Vec3 v_rel = p.v[i];
+  if (worst.j >= 0)
+    v_rel -= p.v[std::size_t(worst.j)];
+  else
+    v_rel -= walls[worst.wall].pose().velocity_at(worst.point);
+  const double closing = std::abs(dot(v_rel, worst.normal));
+  if (settings.design_speed > 0 && closing > settings.design_speed)
+    return fmt::format(
+        "{}; they close at {:.3g} m/s, above the {:.3g} m/s the time step ({:.4g} s) was chosen "
+        "for: lower time.step, or the speeds that drive the powder",
+        where, closing, settings.design_speed, settings.dt);
+  return fmt::format(
+      "{}; they close at {:.3g} m/s. The time step ({:.4g} s) is too large for the stiffness, or "
+      "the particles are too soft for the loads: lower time.step (or time.rayleigh_fraction), "
+      "raise the Young's modulus, or lower the loads",
+      where, closing, settings.dt);
+}
+
+} // namespace pulvis::dem
