@@ -28,7 +28,9 @@ std::vector<std::string> series_columns(const dem::Solver& s) {
                              "ke_rotational",
                              "ke_per_particle",
                              "max_overlap_fraction",
-                             "removed"};
+                             "removed",
+                             "pe_gravitational",
+                             "pe_elastic"};
   for (const auto& w : s.walls())
     for (const char* k : {"fx", "fy", "fz"})
       c.push_back(w.name() + "_" + k);
@@ -56,7 +58,9 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
                         e.rotational,
                         n > 0 ? e.kinetic() / n : 0.0,
                         s.max_overlap_fraction(),
-                        double(s.n_removed())};
+                        double(s.n_removed()),
+                        e.gravitational,
+                        e.elastic};
   for (const auto& w : s.walls()) {
     r.push_back(w.force.x);
     r.push_back(w.force.y);

@@ -15,13 +15,14 @@ struct Deepest {
   std::size_t i        = 0;
   long        j        = -1; ///< the other particle, or -1 for a wall
   std::size_t wall     = 0;
-  Vec3        normal;        ///< from the other body towards i
-  Vec3        point;         ///< contact point (walls)
+  Vec3        normal; ///< from the other body towards i
+  Vec3        point;  ///< contact point (walls)
 };
 
 /// The wall contacts of particle i: (wall index, contact) pairs.
-template <class F> void for_wall_contacts(const ParticleStore& p, const std::vector<Wall>& walls,
-                                          std::size_t i, F&& f) {
+template <class F>
+void for_wall_contacts(const ParticleStore& p, const std::vector<Wall>& walls, std::size_t i,
+                       F&& f) {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     WallContact c[kMaxWallContacts];
     const auto& pose = walls[w].pose();
@@ -64,12 +65,12 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
   if (worst.fraction <= 0)
     return "no contact is that deep any more (it was resolved within the step): the time step "
            "is too large for the stiffness and speeds; lower time.step";
-  const std::size_t i     = worst.i;
-  const std::string where = fmt::format(
-      "the deepest contact, {:.0f} % of the smaller radius, is between {} and {}",
-      100 * worst.fraction, describe(p, i),
-      worst.j >= 0 ? describe(p, std::size_t(worst.j))
-                   : fmt::format("wall '{}'", walls[worst.wall].name()));
+  const std::size_t i = worst.i;
+  const std::string where =
+      fmt::format("the deepest contact, {:.0f} % of the smaller radius, is between {} and {}",
+                  100 * worst.fraction, describe(p, i),
+                  worst.j >= 0 ? describe(p, std::size_t(worst.j))
+                               : fmt::format("wall '{}'", walls[worst.wall].name()));
 
   // 1. A prescribed wall motion driving one of the contact's particles.
   auto moving_wall_on = [&](std::size_t k, std::size_t& wall, double& speed) {
@@ -95,19 +96,29 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
         "widen the gap there to more than the largest particle (t = {:.6e} s)",
         where, walls[wall].name(), speed, walls[wall].name(), time);
 
-  // 2. The softening floor at the contact's temperature.
+  // 2. The softening floor at the contact's temperature (the mean of its two sides, as the
+  // contact law softens it; a conducting wall's side is its temperature at the contact).
   const auto& heat = settings.heat;
+  std::string softened;
   if (heat.enabled && heat.softening && !p.temperature.empty()) {
-    const double t_floor = heat.floor_temperature();
-    double       t       = p.temperature[i];
+    double t = p.temperature[i];
     if (worst.j >= 0)
       t = 0.5 * (t + p.temperature[std::size_t(worst.j)]);
+    else if (walls[worst.wall].thermal.conducts())
+      t = 0.5 * (t + walls[worst.wall].thermal.temperature_at(time, worst.point));
+    const double t_floor = heat.floor_temperature();
     if (t >= t_floor)
       return fmt::format(
-          "{}; at {:.1f} K the contact's stiffness is at the softening floor (E*(T) = {:g} E0* "
-          "above {:.1f} K, heat.softening.minimum_fraction): particles this close to melting are "
-          "too soft for the load. Raise minimum_fraction or E0*, or keep the powder below {:.1f} K",
+          "{}; at its contact temperature of {:.1f} K the stiffness is at the softening floor "
+          "(E*(T) = {:g} E0* above {:.1f} K, heat.softening.minimum_fraction): particles this "
+          "close to melting are too soft for the load. Raise minimum_fraction or E0*, or keep the "
+          "contacts below {:.1f} K",
           where, t, heat.minimum_fraction, t_floor, t_floor);
+    const double f = softening_factor(t, heat.alpha, heat.melt_temperature, heat.melt_width);
+    if (f < 1)
+      softened = fmt::format(" (softened to E*(T) = {:.3g} E0* at its contact temperature of "
+                             "{:.1f} K)",
+                             f, t);
   }
 
   // 3. A closing speed above the one the step was chosen for.
@@ -117,16 +128,25 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
   else
     v_rel -= walls[worst.wall].pose().velocity_at(worst.point);
   const double closing = std::abs(dot(v_rel, worst.normal));
-  if (settings.design_speed > 0 && closing > settings.design_speed)
+  const double design  = settings.design_speed;
+  if (design > 0 && closing > design)
     return fmt::format(
         "{}; they close at {:.3g} m/s, above the {:.3g} m/s the time step ({:.4g} s) was chosen "
         "for: lower time.step, or the speeds that drive the powder",
-        where, closing, settings.design_speed, settings.dt);
+        where, closing, design, settings.dt);
+  // 4. Slow: not an impact the step could miss, but a load the contact cannot carry.
+  if (design > 0 && closing < 0.5 * design)
+    return fmt::format(
+        "{}; they close at only {:.3g} m/s (the step was chosen for {:.3g} m/s), so the step is "
+        "not the cause: the contact{} is too soft for the load on it (the powder's weight, a "
+        "wall). Raise the Young's modulus{}, lower the load, or allow deeper contacts "
+        "(contact.max_overlap_fraction)",
+        where, closing, design, softened, softened.empty() ? "" : " or keep the powder cooler");
   return fmt::format(
-      "{}; they close at {:.3g} m/s. The time step ({:.4g} s) is too large for the stiffness, or "
+      "{}; they close at {:.3g} m/s. The time step ({:.4g} s) is too large for the stiffness{}, or "
       "the particles are too soft for the loads: lower time.step (or time.rayleigh_fraction), "
       "raise the Young's modulus, or lower the loads",
-      where, closing, settings.dt);
+      where, closing, settings.dt, softened);
 }
 
 } // namespace pulvis::dem

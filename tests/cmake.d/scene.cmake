@@ -6,7 +6,7 @@ add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli
 set_tests_properties(cli_contract PROPERTIES LABELS unit TIMEOUT 120)
 add_test(NAME regression_extreme_cohesion
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_extreme_cohesion.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
-set_tests_properties(regression_extreme_cohesion PROPERTIES LABELS regression TIMEOUT 600)
+set_tests_properties(regression_extreme_cohesion PROPERTIES LABELS "extreme;regression" TIMEOUT 600)
 if(TARGET pulvis_fem)
   # Own main(): MPI and PETSc are initialised for the substrate before the tests run.
   add_executable(regression_coupled ${CMAKE_CURRENT_SOURCE_DIR}/regression/test_coupled.cpp)
@@ -63,3 +63,7 @@ endif()
 add_test(NAME robustness_fuzz
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/fuzz.py $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} --jobs 2 ${_pulvis_fuzz_limit})
 set_tests_properties(robustness_fuzz PROPERTIES LABELS "robustness;regression" TIMEOUT 1200 PROCESSORS 2)
+# The extreme suite: stiff, soft, fast, hot and forced cases, each with its stated outcome.
+add_test(NAME extreme_cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_extreme.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(extreme_cases PROPERTIES LABELS "extreme;regression" TIMEOUT 600)
