@@ -35,6 +35,21 @@ void read_coupling(const SceneNode& root, Scene& scene) {
     c.fail("wall", fmt::format("must be a plane wall with normal [0, 0, 1] at the substrate's top "
                                "surface z = {:g}",
                                top));
+#ifdef PULVIS_HAVE_DEALII
+  // Contacts beyond the substrate's top surface would be clamped to its edge and still exchange
+  // heat: the top must cover the particles' domain across x and y (boxes; a Gmsh mesh is
+  // trusted to).
+  const auto& mesh = scene.substrate->mesh;
+  if (mesh.source == fem::MeshSource::boxes)
+    for (int d = 0; d < 2; ++d)
+      if (mesh.lower[d] > dem.settings.domain.lower[d] + 1e-12 ||
+          mesh.upper[d] < dem.settings.domain.upper[d] - 1e-12)
+        c.fail("wall", fmt::format("the substrate's top [{:g}, {:g}] along {} does not cover the "
+                                   "particles' domain [{:g}, {:g}]: particles beyond it would "
+                                   "exchange heat with its edge; enlarge substrate.mesh",
+                                   mesh.lower[d], mesh.upper[d], "xy"[d],
+                                   dem.settings.domain.lower[d], dem.settings.domain.upper[d]));
+#endif
   if (dem.walls[k].thermal.mode != dem::WallThermal::Mode::adiabatic)
     c.fail("wall",
            "the coupled wall takes its temperature from the substrate: remove its `temperature`");

@@ -107,8 +107,8 @@ private:
     return out;
   }
   static bool integral(double v) { return v == double(long(v)); }
-  long count(double v, const char* what) const {
-    if (!integral(v) || v < 0)
+  long        count(double v, const char* what) const {
+           if (!integral(v) || v < 0)
       fail(fmt::format("{} {:g} is not a count", what, v));
     return long(v);
   }
@@ -154,12 +154,12 @@ private:
     if (head.size() != 4)
       fail("$Nodes of MSH 4.1 begins with 'numEntityBlocks numNodes minNodeTag maxNodeTag'");
     const long blocks = count(head[0], "block count"), total = count(head[1], "node count");
-    long       seen   = 0;
+    long       seen = 0;
     for (long b = 0; b < blocks; ++b) {
       const auto e = numbers("a node block 'entityDim entityTag parametric numNodesInBlock'");
       if (e.size() != 4)
         fail("a node block begins with 'entityDim entityTag parametric numNodesInBlock'");
-      const long n = count(e[3], "node count of the block");
+      const long        n = count(e[3], "node count of the block");
       std::vector<long> ids;
       for (long k = 0; k < n; ++k) {
         const auto t = numbers("a node tag");
@@ -214,7 +214,7 @@ private:
     if (head.size() != 4)
       fail("$Elements of MSH 4.1 begins with 'numEntityBlocks numElements minTag maxTag'");
     const long blocks = count(head[0], "block count"), total = count(head[1], "element count");
-    long       seen   = 0;
+    long       seen = 0;
     for (long b = 0; b < blocks; ++b) {
       const auto e = numbers("an element block 'entityDim entityTag elementType numElements'");
       if (e.size() != 4)
@@ -277,13 +277,13 @@ private:
     fail(fmt::format("${} is never closed by $End{}", name, name));
   }
 
-  std::filesystem::path                   file_;
-  const std::set<int>&                    tags_;
-  std::ifstream                           in_;
-  int                                     line_    = 0;
-  double                                  version_ = 0;
-  std::map<long, std::array<double, 3>>   coordinates_;
-  long                                    volumes_ = 0;
+  std::filesystem::path                 file_;
+  const std::set<int>&                  tags_;
+  std::ifstream                         in_;
+  int                                   line_    = 0;
+  double                                version_ = 0;
+  std::map<long, std::array<double, 3>> coordinates_;
+  long                                  volumes_ = 0;
 };
 
 } // namespace

@@ -99,6 +99,11 @@ MeshSettings read_mesh(const SceneNode& n, SubstrateSettings& s) {
         blk.lower = b.vector("lower");
         blk.upper = b.vector("upper");
         check_box(b, blk.lower, blk.upper, true);
+        for (int d = 0; d < 3; ++d)
+          if (blk.lower[d] >= m.upper[d] || blk.upper[d] <= m.lower[d])
+            b.fail("lower", fmt::format("the block lies outside the mesh along {} (mesh [{:g}, "
+                                        "{:g}]): it would mark no cell",
+                                        "xyz"[d], m.lower[d], m.upper[d]));
         b.finish();
         m.blocks.push_back(blk);
       }
