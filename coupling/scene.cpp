@@ -116,6 +116,12 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
     const auto time = root.child("time");
     scene.t_end     = time.number("end", Range::positive());
 #ifdef PULVIS_HAVE_DEALII
+    if (!(scene.substrate->time_step > 0)) {
+      const auto sub = root.child("substrate");
+      if (sub.has("time"))
+        sub.child("time").fail("step", "a substrate alone needs a step > 0 [s]");
+      sub.fail("time", "a substrate alone needs time: {step: ...} (> 0) [s]");
+    }
     if (const double step = scene.substrate->time_step; step > 0 && scene.t_end / step > kMaxSteps)
       root.child("substrate")
           .child("time")

@@ -651,6 +651,16 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
           small = std::min(small, 2 * r), large = std::max(large, 2 * r);
       }
     }
+    if (sampler && !source.clumps()) {
+      const Vec3   len    = fill.upper - fill.lower;
+      const double extent = std::min({len.x, len.y, len.z});
+      if (!(extent > sampler->largest()))
+        n.fail("region",
+               fmt::format("the region's smallest extent, {:.4g} m, does not exceed the largest "
+                           "diameter the distribution gives, {:.4g} m: such a particle cannot be "
+                           "placed in it (enlarge the region or cut the distribution with max)",
+                           extent, sampler->largest()));
+    }
     d_min    = std::min(d_min, small);
     d_max    = std::max(d_max, large);
     v_insert = std::max(v_insert, norm(fill.velocity));
