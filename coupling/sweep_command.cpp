@@ -169,6 +169,9 @@ bool read_outcome(RunState& st, const Study& s, bool retry_failed) {
   if (!rec || (*rec)["overrides"] != Json(st.run.overrides) || (*rec)["scene"] != s.scene)
     return false;
   if (const auto sum = read_json(st.dir / "summary.json")) {
+    // A run stopped by SIGINT or SIGTERM has not ended: a resumed sweep runs it again.
+    if (sum->value("status", "") == "interrupted")
+      return false;
     st.status    = sum->value("status", "failed");
     st.diagnosis = sum->value("diagnosis", "");
     st.wall_s    = sum->value("wall_time_s", 0.0);

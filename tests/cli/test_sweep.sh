@@ -5,7 +5,7 @@
 #   chosen summary values; every run keeps its 300 particles (nothing is lost or created);
 # - repeats differ (their seeds differ: particles.0.seed = 1, 2) and the same seed gives the same
 #   packing whatever the friction, as the powder is inserted before it moves;
-# - resuming: after a run's summary is removed (an interrupted run) only that run is run again, and
+# - resuming: after a run was interrupted (summary status "interrupted") only that run is run again, and
 #   after a parameter's value changes only the runs of the new value;
 # - a value the scene refuses is reported (status refused, the key in the diagnosis, exit 1), the
 #   other runs still run; --dry-run lists the runs with their cost and runs nothing;
@@ -46,7 +46,9 @@ for png in packing particles kinetic_energy_J; do
 done
 
 cp "$tmp/s/results.csv" "$tmp/results1.csv"
-rm "$tmp/s/runs/r0003/summary.json"
+# A run stopped by SIGTERM leaves status "interrupted": resumed, it is run again.
+"$PY" -c "import json,sys; p=sys.argv[1]; d=json.load(open(p)); d['status']='interrupted'; json.dump(d, open(p, 'w'))" \
+  "$tmp/s/runs/r0003/summary.json"
 "$pulvis" sweep "$study" --out "$tmp/s" >"$tmp/log2" 2>&1
 grep -q "7 finished earlier, 1 to run" "$tmp/log2" && say ok "resume runs only the interrupted run" || { say FAIL "resume"; cat "$tmp/log2"; }
 cut -d, -f1-5,7- "$tmp/s/results.csv" > "$tmp/a"; cut -d, -f1-5,7- "$tmp/results1.csv" > "$tmp/b"
