@@ -1,5 +1,6 @@
 // The coupled substrate of a run: the deal.II plate and its exchange with the powder
 // (plate_exchange.hpp), behind the SubstrateLink the run loop sees.
+#include "coupling/interrupt.hpp"
 #include "coupling/plate_exchange.hpp"
 #include "coupling/substrate_link.hpp"
 
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 
 namespace pulvis::coupling {
 
@@ -135,7 +137,12 @@ bool is_writing_rank() {
 
 void run_substrate_alone(const Scene& scene, const std::filesystem::path& out_dir) {
   log_info("pulvis: substrate alone to t = {:g} s", scene.t_end);
-  fem::run_substrate(*scene.substrate, scene.t_end, out_dir);
+  if (!fem::run_substrate(*scene.substrate, scene.t_end, out_dir,
+                          [] { return interrupt_signal() != 0; })) {
+    const int sig = interrupt_signal() != 0 ? interrupt_signal() : SIGTERM;
+    throw Interrupted(sig, fmt::format("interrupted by {}; output so far is in {}",
+                                       signal_name(sig), out_dir.string()));
+  }
   log_info("done; output in {}", out_dir.string());
 }
 

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 
 namespace pulvis::fem {
 
@@ -111,8 +112,8 @@ double Substrate::time() const {
 
 // ------------------------------------------------------------------------------------------------
 
-void run_substrate(const SubstrateSettings& settings, double t_end,
-                   const std::filesystem::path& out_dir) {
+bool run_substrate(const SubstrateSettings& settings, double t_end,
+                   const std::filesystem::path& out_dir, const std::function<bool()>& stop) {
   require_mpi();
   PULVIS_INPUT_CHECK(settings.time_step > 0,
                      "substrate.time.step is required (> 0) to run the substrate alone");
@@ -138,6 +139,11 @@ void run_substrate(const SubstrateSettings& settings, double t_end,
                          solver.time(), a.stored_energy, a.stored_change, a.heat_in.dirichlet,
                          a.heat_in.flux, a.heat_in.convection, a.heat_in.radiation,
                          a.heat_in.source, a.heat_in.deposited, a.imbalance, s.min, s.mean, s.max);
+    if (root) {
+      csv.flush();
+      PULVIS_CHECK(csv.good(), "{}: writing a row failed (disk full?)",
+                   (out_dir / "series.csv").string());
+    }
   };
   Progress progress(t_end);
   row();
@@ -151,10 +157,20 @@ void run_substrate(const SubstrateSettings& settings, double t_end,
     row();
     if (root)
       progress.update(solver.time(), solver.step_number());
+    // Every rank stops at the same step (the solves are collective).
+    int local = stop && stop() ? 1 : 0, any = 0;
+    MPI_Allreduce(&local, &any, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+    if (any) {
+      solver.output_results(out_dir);
+      if (root)
+        progress.finish(solver.time(), solver.step_number());
+      return false;
+    }
   }
   solver.output_results(out_dir);
   if (root)
     progress.finish(solver.time(), solver.step_number());
+  return true;
 }
 
 SubstrateInfo substrate_info(const SubstrateSettings& settings) {

@@ -20,6 +20,7 @@
 #include <mpi.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -97,8 +98,10 @@ private:
 /// flux, convection, radiation, source, deposits; imbalance; min/mean/max temperature) and the
 /// ParaView series `substrate.pvd` every settings.output_interval (default t_end/20).
 /// Collective over MPI_COMM_WORLD; files are written by rank 0 (the .vtu by every rank).
-void run_substrate(const SubstrateSettings& settings, double t_end,
-                   const std::filesystem::path& out_dir);
+/// `stop`, asked after every step (true on any rank stops all), ends the run early with its
+/// output written; returns false then, true when t_end was reached.
+bool run_substrate(const SubstrateSettings& settings, double t_end,
+                   const std::filesystem::path& out_dir, const std::function<bool()>& stop = {});
 
 /// The mesh facts (dofs, cells, top-surface mesh size, thickness, diffusion time) of a substrate
 /// without stepping it. Builds the mesh; collective over MPI_COMM_WORLD.

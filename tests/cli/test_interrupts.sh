@@ -61,6 +61,21 @@ if "$pulvis" check "$src/tests/scenes/coupled_settle.yaml" >/dev/null 2>&1; then
   fi
 fi
 
+# A substrate alone (the plate heat-up study) stops on SIGTERM too, its rows whole.
+if "$pulvis" check "$src/cases/plate_heatup/scene.yaml" >/dev/null 2>&1; then
+  out=$tmp/plate
+  "$pulvis" run "$src/cases/plate_heatup/scene.yaml" --out "$out" --no-vtk --set time.end=1000 \
+    --set substrate.time.output_interval=1000 >"$tmp/plate.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do [ "$(wc -l 2>/dev/null <"$out/series.csv" || echo 0)" -ge 4 ] && break; sleep 0.1; done
+  kill -s TERM $pid
+  wait $pid
+  got=$?
+  [ "$got" = 143 ] && grep -q "interrupted by SIGTERM" "$tmp/plate.log" \
+    && awk -F, 'NR==1{n=NF} NF!=n{bad=1} END{exit bad}' "$out/series.csv" \
+    && say ok "substrate alone: SIGTERM" || say FAIL "substrate alone: exit $got: $(tail -2 "$tmp/plate.log")"
+fi
+
 # A full disk under series.csv and under summary.json (written via summary.json.tmp).
 for f in series.csv summary.json.tmp; do
   out=$tmp/full_${f%%.*}
