@@ -1,5 +1,7 @@
 #include "base/log.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 namespace pulvis {
@@ -62,14 +64,15 @@ void Progress::print(double t, long step, const std::string& extra, bool final) 
   const double elapsed   = std::chrono::duration<double>(now - start_).count();
   const double window    = std::chrono::duration<double>(now - last_).count();
   const double rate      = window > 0 ? double(step - last_step_) / window : 0.0;
-  const double eta       = t > 0 ? elapsed * (t_end_ - t) / t : -1.0;
+  const bool   guess     = expected_ > 0 && expected_ < t_end_;
+  const double end       = guess ? std::max(expected_, t) : t_end_;
+  const double eta       = t > 0 ? elapsed * (end - t) / t : -1.0;
   last_                  = now;
   last_step_             = step;
   const std::string line = fmt::format(
-      "t = {:.4e} s of {:.3g} s ({:5.1f} %)  step {}  {:.3g} steps/s  elapsed {}  "
-      "ETA {}{}{}",
-      t, t_end_, t_end_ > 0 ? 100.0 * t / t_end_ : 100.0, step, rate, human_seconds(elapsed),
-      final ? "0s" : human_seconds(eta), extra.empty() ? "" : "  ", extra);
+      "t = {:.4e} s of {}{:.3g} s ({:5.1f} %)  step {}  {:.3g} steps/s  elapsed {}{}{}{}", t,
+      guess ? "~" : "", end, end > 0 ? 100.0 * t / end : 100.0, step, rate, human_seconds(elapsed),
+      final ? "" : "  ETA " + human_seconds(eta), extra.empty() ? "" : "  ", extra);
   if (tty_) {
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
     std::fflush(stderr);

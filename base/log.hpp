@@ -36,12 +36,16 @@ public:
   void update(double t, long step, const std::string& extra = {});
   /// Ends the progress line.
   void finish(double t, long step);
+  /// When the run is now expected to end (a run that stops once static ends well before its
+  /// t_end): the percentage and the ETA count towards it, shown as "of ~T s".
+  void expect_end(double t) { expected_ = t; }
 
 private:
   void print(double t, long step, const std::string& extra, bool final);
 
   using Clock = std::chrono::steady_clock;
   double            t_end_;
+  double            expected_ = 0; // 0: t_end_
   double            interval_;
   bool              tty_;
   Clock::time_point start_, last_;

@@ -54,7 +54,8 @@ Run::Run(Scene& scene, RunOptions options)
     solver_.start_motion();
   for (const auto& w : solver_.walls())
     motion_end_ = std::max(motion_end_, w.motion().end_time());
-  check_every_              = std::max(1L, long(ds_.output.interval / dt / 10));
+  check_every_ = std::max(1L, long(ds_.output.interval / dt / 10));
+  expect_end(phase_ == Phase::settle ? ds_.phases.settle_max_time : 0.0);
   record_.particles_initial = solver_.particles().n_local;
 }
 
@@ -89,6 +90,13 @@ void Run::execute() {
   report((options_.out_dir / "final_particles.csv").string());
   log_info("done: {} (t = {:.4g} s, {} steps); output in {}", record_.stop_reason, solver_.time(),
            solver_.steps(), options_.out_dir.string());
+}
+
+void Run::expect_end(double spread_start) {
+  // A run that stops once static ends soon after its walls stop: guess 10 % of the motion
+  // beyond that for the powder to come to rest (the progress line's ETA counts towards it).
+  if (ds_.phases.stop_when_static && motion_end_ > 0)
+    progress_.expect_end(spread_start + 1.1 * motion_end_);
 }
 
 bool Run::interrupted() {
@@ -146,6 +154,7 @@ bool Run::watch_phases() {
       phase_             = Phase::spread;
       record_.settle_end = solver_.time();
       solver_.start_motion();
+      expect_end(solver_.time());
       log_info("settled at t = {:.4g} s (kinetic energy per particle {:.3g} J); spreading starts",
                solver_.time(), ke);
     }

@@ -68,6 +68,8 @@ private:
   /// checkpoint; never throws, so the first cause stays the one reported.
   void                      stop_with(const std::string& status, const std::string& diagnosis);
   [[nodiscard]] std::string checkpoint_path() const;
+  /// Tells the progress line when the run should end, spreading from `spread_start` on.
+  void expect_end(double spread_start);
 
   Scene&                                scene_;
   const dem::DemScene&                  ds_;
