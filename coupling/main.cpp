@@ -3,6 +3,7 @@
 //   pulvis run SCENE.yaml [--out DIR] [--set key.path=value ...] [--no-vtk] [--quiet]
 //   pulvis check SCENE.yaml [--json] [--set key.path=value ...]
 //   pulvis analyze OUTDIR [--scene SCENE.yaml] [--set key.path=value ...]
+//   pulvis plot OUTDIR
 //   pulvis sweep STUDY.yaml [--jobs N] [--size NAME] [--dry-run] [--out DIR] [--retry-failed]
 //                [--set ...]
 //   pulvis clump (--stl FILE | --ellipsoid a,b,c | --superquadric a,b,c,e1,e2) [options]
@@ -14,6 +15,7 @@
 #include "coupling/check.hpp"
 #include "coupling/clump_command.hpp"
 #include "coupling/interrupt.hpp"
+#include "coupling/plot_command.hpp"
 #include "coupling/run.hpp"
 #include "coupling/scene.hpp"
 #include "coupling/sweep_command.hpp"
@@ -94,6 +96,14 @@ int pulvis_main(int argc, char** argv) {
   sweep->add_flag("--retry-failed", sweep_options.retry_failed,
                   "Run the runs that failed or were refused again");
 
+  std::string plot_dir;
+  auto*       plot = app.add_subcommand(
+            "plot",
+            "Draw a run's plots (temperatures, heat routes, energy, wall forces, packing) as PNGs");
+  plot->add_option("outdir", plot_dir, "Output folder of the run")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
   auto* models = app.add_subcommand(
       "models", "List the contact models by role, with the material keys each reads");
 
@@ -116,6 +126,10 @@ int pulvis_main(int argc, char** argv) {
 #endif
     if (*models) {
       std::cout << dem::registry_report();
+      return 0;
+    }
+    if (*plot) {
+      coupling::run_plot_command(plot_dir);
       return 0;
     }
     if (*analyze) {

@@ -67,3 +67,6 @@ set_tests_properties(robustness_fuzz PROPERTIES LABELS "robustness;regression" T
 add_test(NAME extreme_cases
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_extreme.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(extreme_cases PROPERTIES LABELS "extreme;regression" TIMEOUT 600)
+add_test(NAME regression_plot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(regression_plot PROPERTIES LABELS regression TIMEOUT 300)

@@ -1,0 +1,130 @@
+"""Plots of one Pulvis run (`pulvis plot OUTDIR` writes and runs this script).
+
+Reads OUTDIR/series.csv and OUTDIR/summary.json and writes PNGs into OUTDIR/plots/:
+temperatures.png (powder and substrate against time), heat.png (the heat routes, cumulative),
+energy.png (kinetic, elastic and the change of gravitational energy), wall_forces.png (each wall's
+force components) and packing.png (the packing-density profile along x). Rerun by hand with
+`python3 OUTDIR/plots/plot_run.py OUTDIR`. Needs matplotlib (Debian: python3-matplotlib).
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main(out):
+    with open(os.path.join(out, "series.csv")) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"{out}/series.csv has no rows")
+    cols = {k: [float(r[k]) for r in rows] for k in rows[0]}
+    t = cols["time"]
+    plots = os.path.join(out, "plots")
+    os.makedirs(plots, exist_ok=True)
+    summary = {}
+    if os.path.exists(os.path.join(out, "summary.json")):
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+    title = summary.get("title", os.path.basename(os.path.abspath(out)))
+    if len(title) > 45:
+        title = title[:42] + "..."
+    written = []
+
+    def save(fig, name):
+        fig.tight_layout()
+        fig.savefig(os.path.join(plots, name), dpi=150)
+        plt.close(fig)
+        written.append(name)
+
+    walls = [k[:-3] for k in cols if k.endswith("_fx")]
+
+    if "temperature_mean" in cols:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(t, cols["temperature_mean"], label="powder, mean")
+        ax.fill_between(t, cols["temperature_min"], cols["temperature_max"], alpha=0.25,
+                        label="powder, min to max")
+        if "substrate_temperature_mean" in cols:
+            ax.plot(t, cols["substrate_temperature_mean"], label="substrate, mean")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("temperature [K]")
+        ax.set_title(f"{title}: temperatures", fontsize=10)
+        ax.legend()
+        save(fig, "temperatures.png")
+
+        substrate = [k for k in ("heat_into_substrate", "heat_heater", "heat_substrate_surface")
+                     if k in cols]
+        fig, axes = plt.subplots(1 + bool(substrate), 1, figsize=(7, 4 + 3 * bool(substrate)),
+                                 squeeze=False)
+        ax = axes[0, 0]
+        for k in [f"heat_from_{w}" for w in walls] + ["heat_convection", "heat_radiation",
+                                                      "heat_removed"]:
+            if k in cols and any(v != 0 for v in cols[k]):
+                label = ("carried out by removed particles (> 0 out)" if k == "heat_removed"
+                         else k.replace("_", " "))
+                ax.plot(t, cols[k], label=label)
+        ax.plot(t, cols["thermal_energy"], "k--", label="change of the powder's thermal energy")
+        ax.set_ylabel("cumulative heat [J]")
+        ax.set_title(f"{title}: heat into the powder (> 0 in)", fontsize=10)
+        ax.legend(fontsize=8)
+        if substrate:
+            ax = axes[1, 0]
+            for k in substrate:
+                ax.plot(t, cols[k], label=k.replace("_", " "))
+            ax.set_ylabel("cumulative heat [J]")
+            ax.set_title("heat into the substrate (> 0 in)", fontsize=10)
+            ax.legend(fontsize=8)
+        axes[-1, 0].set_xlabel("time [s]")
+        save(fig, "heat.png")
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for k, label in (("ke_translational", "kinetic, translational"),
+                     ("ke_rotational", "kinetic, rotational"), ("pe_elastic", "elastic (contacts)")):
+        if k in cols:
+            ax.plot(t, [max(v, 1e-300) for v in cols[k]], label=label)
+    ax.set_yscale("log")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("energy [J]")
+    if "pe_gravitational" in cols:
+        g0 = cols["pe_gravitational"][0]
+        ax2 = ax.twinx()
+        ax2.plot(t, [g - g0 for g in cols["pe_gravitational"]], "k:", label="gravitational change")
+        ax2.set_ylabel("change of gravitational energy [J]")
+        ax2.legend(loc="lower right", fontsize=8)
+    ax.set_title(f"{title}: mechanical energy", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8)
+    save(fig, "energy.png")
+
+    if walls:
+        fig, axes = plt.subplots(len(walls), 1, figsize=(7, 2.6 * len(walls)), sharex=True,
+                                 squeeze=False)
+        for ax, w in zip(axes[:, 0], walls):
+            for c in ("fx", "fy", "fz"):
+                ax.plot(t, cols[f"{w}_{c}"], label=c)
+            ax.set_ylabel(f"force on {w} [N]")
+            ax.legend(fontsize=8)
+        axes[-1, 0].set_xlabel("time [s]")
+        axes[0, 0].set_title(f"{title}: wall forces (exerted by the powder)", fontsize=10)
+        save(fig, "wall_forces.png")
+
+    packing = summary.get("packing")
+    if packing and packing.get("x_m"):
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        ax.plot([x * 1e3 for x in packing["x_m"]], packing["density"], "o-")
+        ax.axhline(packing.get("mean", 0), color="k", ls="--",
+                   label=f"mean {packing.get('mean', 0):.3f}")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("packing density [-]")
+        ax.set_title(f"{title}: packing density of the final layer along x", fontsize=10)
+        ax.legend()
+        save(fig, "packing.png")
+
+    print("plots: " + ", ".join(written))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else ".")
