@@ -8,7 +8,12 @@
 #                         output in out/heated_plate_spreading)
 #   ./setup.sh --run --full   the full case (scene.yaml; output in out/heated_plate_spreading_full)
 #                         further arguments go to `pulvis run` (e.g. --set key=value)
-#   ./setup.sh --test     install + build + run the tests (ctest)
+#   ./setup.sh --test     install + build + ParaView (below) + Xvfb + run the tests (ctest)
+#   ./setup.sh --paraview install + build + ParaView for viewing runs: Debian's GUI package
+#                         (`paraview --state=OUT/open_in_paraview.pvsm` needs nothing more), and
+#                         ParaView's Python unpacked into BUILD_DIR/paraview-python for
+#                         BUILD_DIR/pvbatch (python3-paraview conflicts with python3-vtk9, which
+#                         libvtk9-dev needs: it is unpacked beside the build, never installed)
 #   ./setup.sh --sanitize install + an AddressSanitizer/UndefinedBehaviorSanitizer build of the
 #                         particle engine and its tests (build-asan, without the deal.II model)
 #
@@ -31,19 +36,53 @@ PACKAGES=(
   libdeal.ii-dev openmpi-bin
 )
 
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO=sudo
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-else
-  echo "setup: all packages present"
-fi
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO=sudo
+
+# Installs the packages given that are missing.
+install_packages() {
+  local missing=() p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: installing ${missing[*]}"
+    $SUDO apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  else
+    echo "setup: all packages present"
+  fi
+}
+
+# ParaView beside the build: the GUI package (no conflict), and python3-paraview of the same
+# version unpacked (dpkg-deb -x, not installed) into BUILD_DIR/paraview-python, with a pvbatch
+# wrapper that puts it on PYTHONPATH. The system's python3-vtk9 stays as it is.
+install_paraview() {
+  install_packages paraview "$@"
+  local version dest="$BUILD_DIR/paraview-python" tmp
+  version=$(dpkg-query -W -f='${Version}' paraview)
+  if [ "$(cat "$dest/.version" 2>/dev/null)" != "$version" ]; then
+    tmp=$(mktemp -d)
+    if (cd "$tmp" && apt-get download -qq "python3-paraview=$version" 2>/dev/null) &&
+      dpkg-deb -x "$tmp"/python3-paraview_*.deb "$tmp/root"; then
+      rm -rf "$dest" && mkdir -p "$dest"
+      cp -a "$tmp/root/usr/lib/python3/dist-packages/." "$dest/"
+      echo "$version" >"$dest/.version"
+      echo "setup: ParaView's Python $version unpacked into $dest"
+    else
+      echo "setup: could not download python3-paraview=$version; the script test is skipped" >&2
+    fi
+    rm -rf "$tmp"
+  fi
+  cat >"$BUILD_DIR/pvbatch" <<WRAPPER
+#!/bin/sh
+# pvbatch with ParaView's Python unpacked by setup.sh (python3-paraview is not installed).
+PYTHONPATH="$(cd "$dest" && pwd)\${PYTHONPATH:+:\$PYTHONPATH}" exec pvbatch "\$@"
+WRAPPER
+  chmod +x "$BUILD_DIR/pvbatch"
+}
+
+install_packages "${PACKAGES[@]}"
 
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPULVIS_SANITIZE=ON \
@@ -67,9 +106,15 @@ case "${1:-}" in
     exec "$BUILD_DIR/pulvis" run "$DEFAULT_CASE/scene_short.yaml" --out out/heated_plate_spreading "$@"
     ;;
   --test)
+    install_paraview xvfb xauth
     cd "$BUILD_DIR"
     exec ctest --output-on-failure -j "$JOBS" -LE benchmark
     ;;
+  --paraview)
+    install_paraview
+    echo "setup: open a run with  paraview --state=OUT/open_in_paraview.pvsm  (GUI), or"
+    echo "       $BUILD_DIR/pvbatch OUT/open_in_paraview.py --screenshot view.png"
+    ;;
   "") ;;
-  *) echo "setup: unknown option $1 (use --run, --test or --sanitize)" >&2; exit 2 ;;
+  *) echo "setup: unknown option $1 (use --run, --test, --paraview or --sanitize)" >&2; exit 2 ;;
 esac

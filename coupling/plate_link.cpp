@@ -39,12 +39,17 @@ public:
             "heat_into_substrate",        "heat_heater",
             "heat_substrate_surface",     "coupled_energy_imbalance"};
   }
-  [[nodiscard]] std::vector<double>      row() const override;
-  [[nodiscard]] std::vector<std::string> paraview_series() const override {
-    return {"substrate/substrate"};
-  }
+  [[nodiscard]] std::vector<double> row() const override;
   void snapshot(const std::filesystem::path& out_dir, double t) override {
     substrate_.write_output(out_dir / "substrate", t);
+  }
+  void add_to_view(dem::ParaviewView& view) const override {
+    view.fields = {{"substrate/substrate"}};
+    if (scene_.coupled_wall < view.walls.size())
+      view.walls[scene_.coupled_wall].shown = false;
+    const auto info = substrate_.info();
+    view.include_box(info.lower, info.upper);
+    view.temperature.include(substrate_.min_temperature(), substrate_.max_temperature());
   }
   void               summarize(Json& j) const override;
   [[nodiscard]] bool any_rank(bool local) const override {

@@ -13,8 +13,8 @@ namespace pulvis::coupling {
 
 void run_plot_command(const std::filesystem::path& out_dir) {
   if (!std::filesystem::exists(out_dir / "series.csv"))
-    throw InputError(fmt::format("{}: no series.csv: not the output folder of a run",
-                                 out_dir.string()));
+    throw InputError(
+        fmt::format("{}: no series.csv: not the output folder of a run", out_dir.string()));
   const auto plots = out_dir / "plots";
   make_directories(plots);
   if (!run_plot_script(kPlotRunScript, plots / "plot_run.py", out_dir, "the run's plots"))

@@ -41,12 +41,10 @@ Run::Run(Scene& scene, RunOptions options)
   vtk_ = options_.vtk && ds_.output.vtk_interval > 0;
   if (vtk_ && writer_) {
     vtk_particles_.emplace(options_.out_dir, "particles");
-    std::vector<std::string> names;
     for (const auto& w : solver_.walls()) {
-      names.push_back("wall_" + w.name());
-      vtk_walls_.emplace_back(options_.out_dir, names.back());
+      paraview_.walls.push_back({"wall_" + w.name()});
+      vtk_walls_.emplace_back(options_.out_dir, paraview_.walls.back().file);
     }
-    dem::write_paraview_script(options_.out_dir, "particles", names, substrate_->paraview_series());
   }
 
   phase_ = ds_.phases.settle_max_time > 0 ? Phase::settle : Phase::spread;
@@ -204,6 +202,11 @@ void Run::snapshot() {
       dem::write_wall(vtk_walls_[k], solver_.time(), solver_.walls()[k]);
   }
   substrate_->snapshot(options_.out_dir, solver_.time());
+  // The ParaView state and script follow the frames: ranges over all of them, the last one shown.
+  paraview_.include_particles(solver_.time(), solver_.particles());
+  substrate_->add_to_view(paraview_); // collective: every rank
+  if (writer_)
+    dem::write_paraview_files(options_.out_dir, paraview_);
 }
 
 void Run::close_window() {

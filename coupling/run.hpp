@@ -20,6 +20,7 @@
 #include "coupling/substrate_link.hpp"
 #include "coupling/summary.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/io/paraview_view.hpp"
 #include "dem/io/vtk_output.hpp"
 
 #include "base/log.hpp"
@@ -82,6 +83,7 @@ private:
   bool                                  vtk_ = false;
   std::optional<dem::VtkSeries>         vtk_particles_;
   std::vector<dem::VtkSeries>           vtk_walls_;
+  dem::ParaviewView                     paraview_; ///< what open_in_paraview.pvsm/.py show
   Progress                              progress_;
   RunRecord                             record_;
 

@@ -8,6 +8,7 @@
 
 #include "coupling/scene.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/io/paraview_view.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -31,9 +32,11 @@ public:
   /// Extra series.csv columns, and their values now (between windows).
   [[nodiscard]] virtual std::vector<std::string> columns() const { return {}; }
   [[nodiscard]] virtual std::vector<double>      row() const { return {}; }
-  /// ParaView series of the substrate (names for open_in_paraview.py), and one snapshot.
-  [[nodiscard]] virtual std::vector<std::string> paraview_series() const { return {}; }
+  /// Writes a ParaView frame of the substrate.
   virtual void snapshot(const std::filesystem::path& /*out_dir*/, double /*t*/) {}
+  /// Adds the substrate to the ParaView view after a snapshot: its series, its temperature range
+  /// and bounding box; hides the coupled wall, whose plane is the substrate's top (collective).
+  virtual void add_to_view(dem::ParaviewView& /*view*/) const {}
   /// Adds the `coupling` and `substrate` blocks to summary.json.
   virtual void summarize(nlohmann::ordered_json& /*summary*/) const {}
   /// True if `local` is true on any rank taking part in the substrate's collective work (so that

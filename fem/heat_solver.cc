@@ -948,12 +948,16 @@ template <int dim> SubstrateInfo HeatSolver<dim>::info() const {
     }
   }
   out.top_mesh_size = Utilities::MPI::max(h, mpi_communicator_);
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto& v : triangulation_.get_vertices()) {
-    lo = std::min(lo, v[dim - 1]);
-    hi = std::max(hi, v[dim - 1]);
-  }
-  out.thickness         = hi - lo;
+  // The coarse mesh's vertices are on every rank: the bounding box needs no communication.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  out.lower            = {inf, inf, dim == 2 ? 0.0 : inf};
+  out.upper            = {-inf, -inf, dim == 2 ? 0.0 : -inf};
+  for (const auto& v : triangulation_.get_vertices())
+    for (int a = 0; a < dim; ++a) {
+      out.lower[a] = std::min(out.lower[a], v[a]);
+      out.upper[a] = std::max(out.upper[a], v[a]);
+    }
+  out.thickness         = out.upper[dim - 1] - out.lower[dim - 1];
   const MeshSettings& m = settings_.mesh;
   const std::string   plate =
       m.source == MeshSource::boxes ? m.material : m.gmsh_materials.begin()->second;

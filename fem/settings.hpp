@@ -170,6 +170,8 @@ struct SubstrateInfo {
   double        thickness      = 0; ///< extent along the last axis [m]
   double        diffusion_time = 0; ///< L²/α of the plate material (L the thickness) [s]
   unsigned      n_ranks        = 1;
+  Vec3          lower; ///< the mesh's bounding box [m] (z = 0 in 2D)
+  Vec3          upper;
 };
 
 } // namespace pulvis::fem

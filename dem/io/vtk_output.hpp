@@ -1,6 +1,6 @@
 #pragma once
 /// @file vtk_output.hpp
-/// @brief ParaView output of a run: VTK XML PolyData time series and a script that opens them.
+/// @brief ParaView output of a run: VTK XML PolyData time series (paraview_view.hpp opens them).
 ///
 /// Layout of an output folder `dir` (one series per particle set and per wall):
 ///
@@ -8,7 +8,7 @@
 ///   dir/particles/particles_000000.vtp     frame 0 (VTK XML PolyData)
 ///   dir/particles/particles_000001.vtp     ...
 ///   dir/blade.pvd, dir/blade/blade_000000.vtp, ...
-///   dir/open_in_paraview.py                opens all series (see write_paraview_script)
+///   dir/open_in_paraview.pvsm, .py         open all series (paraview_view.hpp)
 ///
 /// Every .vtp is written by vtkXMLPolyDataWriter in appended raw binary, zlib-compressed, with
 /// double precision throughout, so that the files serve for post-processing (layer density,
@@ -102,17 +102,5 @@ void write_points(VtkSeries& series, double time, const std::vector<Vec3>& x,
 /// Wall::torque: what the particles exerted on the wall in the last force evaluation; the torque
 /// is about "reference", also written) and "name".
 void write_wall(VtkSeries& series, double time, const Wall& wall);
-
-/// Writes `<dir>/open_in_paraview.py`: a paraview.simple script that opens
-/// `<particles_series>.pvd` and `<w>.pvd` for every w in `wall_series`, all found next to the
-/// script, and shows particles as spheres of their radius coloured by speed, walls as
-/// semi-transparent surfaces, the `field_series` (paths below `dir` without `.pvd`, such as
-/// `substrate/substrate`) coloured by temperature, with a camera that frames the particles. Run it
-/// from the GUI
-/// (`paraview --script=open_in_paraview.py`) or with `pvpython open_in_paraview.py`
-/// [--interact] [--screenshot FILE.png]. Throws RunError naming the file if it cannot be written.
-void write_paraview_script(const std::filesystem::path& dir, const std::string& particles_series,
-                           const std::vector<std::string>& wall_series,
-                           const std::vector<std::string>& field_series = {});
 
 } // namespace pulvis::dem

@@ -1,5 +1,5 @@
 // ParaView output: particles and walls written as .vtp frames and .pvd collections, read back
-// with VTK's own readers; the generated ParaView script must at least be valid Python.
+// with VTK's own readers (the state file and script that open them: test_paraview_view.cpp).
 #include "dem/clumps/clump_shape.hpp"
 #include "dem/io/vtk_output.hpp"
 
@@ -352,32 +352,4 @@ TEST_F(VtkOutput, ErrorsNameThePath) {
   EXPECT_THROW(VtkSeries(dir, "a/b"), InputError);
   EXPECT_THROW(VtkSeries(dir, ".."), InputError);
   EXPECT_THROW(VtkSeries(dir, ""), InputError);
-  try {
-    write_paraview_script(blocker, "particles", {});
-    FAIL() << "expected RunError";
-  } catch (const RunError& e) {
-    EXPECT_NE(std::string(e.what()).find(blocker.string()), std::string::npos) << e.what();
-  }
-}
-
-TEST_F(VtkOutput, ParaviewScriptNamesTheSeriesAndIsValidPython) {
-  fs::create_directories(dir);
-  write_paraview_script(dir, "particles", {"blade", "platform", "it's"});
-  const fs::path script = dir / "open_in_paraview.py";
-  ASSERT_TRUE(fs::is_regular_file(script));
-  const std::string text = read_text(script);
-  EXPECT_NE(text.find("from paraview.simple import *"), std::string::npos);
-  EXPECT_NE(text.find("PARTICLES = 'particles'"), std::string::npos);
-  EXPECT_NE(text.find("WALLS = ['blade', 'platform', 'it\\'s']"), std::string::npos);
-  EXPECT_NE(text.find("'Point Gaussian'"), std::string::npos);
-  EXPECT_NE(text.find("ShaderPreset = 'Sphere'"), std::string::npos);
-  EXPECT_NE(text.find("'radius']"), std::string::npos);
-  EXPECT_NE(text.find("'speed'"), std::string::npos);
-  EXPECT_NE(text.find("Opacity"), std::string::npos);
-  EXPECT_EQ(text.find(dir.string()), std::string::npos) << "paths must be relative to the script";
-
-  if (std::system("command -v python3 >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "python3 not found: cannot check the script's syntax";
-  const std::string cmd = "python3 -m py_compile '" + script.string() + "'";
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
