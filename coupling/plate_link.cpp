@@ -142,8 +142,19 @@ bool is_writing_rank() {
 
 void run_substrate_alone(const Scene& scene, const std::filesystem::path& out_dir) {
   log_info("pulvis: substrate alone to t = {:g} s", scene.t_end);
-  if (!fem::run_substrate(*scene.substrate, scene.t_end, out_dir,
-                          [] { return interrupt_signal() != 0; })) {
+  fem::SubstrateRunRecord record;
+  const bool              completed = fem::run_substrate(
+                   *scene.substrate, scene.t_end, out_dir, [] { return interrupt_signal() != 0; }, &record);
+  if (is_writing_rank()) { // the ParaView view of the substrate's series, as a run with particles
+    dem::ParaviewView view;
+    view.particles = "";
+    view.fields    = {{"substrate"}};
+    view.time      = record.t_last;
+    view.include_box(record.lower, record.upper);
+    view.temperature.include(record.t_min, record.t_max);
+    dem::write_paraview_files(out_dir, view);
+  }
+  if (!completed) {
     const int sig = interrupt_signal() != 0 ? interrupt_signal() : SIGTERM;
     throw Interrupted(sig, fmt::format("interrupted by {}; output so far is in {}",
                                        signal_name(sig), out_dir.string()));

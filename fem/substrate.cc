@@ -113,7 +113,8 @@ double Substrate::time() const {
 // ------------------------------------------------------------------------------------------------
 
 bool run_substrate(const SubstrateSettings& settings, double t_end,
-                   const std::filesystem::path& out_dir, const std::function<bool()>& stop) {
+                   const std::filesystem::path& out_dir, const std::function<bool()>& stop,
+                   SubstrateRunRecord* record) {
   require_mpi();
   PULVIS_INPUT_CHECK(settings.time_step > 0,
                      "substrate.time.step is required (> 0) to run the substrate alone");
@@ -130,9 +131,23 @@ bool run_substrate(const SubstrateSettings& settings, double t_end,
     csv << "time,stored_energy,stored_change,heat_dirichlet,heat_flux,heat_convection,"
            "heat_radiation,heat_source,heat_deposited,energy_imbalance,t_min,t_mean,t_max\n";
   }
+  SubstrateRunRecord seen;
+  {
+    const auto info = solver.info();
+    seen.lower      = info.lower;
+    seen.upper      = info.upper;
+    const auto s0   = solver.temperature_stats();
+    seen.t_min      = s0.min;
+    seen.t_max      = s0.max;
+  }
   auto row = [&] {
     const auto& a = solver.account();
     const auto  s = solver.temperature_stats();
+    seen.t_min    = std::min(seen.t_min, s.min);
+    seen.t_max    = std::max(seen.t_max, s.max);
+    seen.t_last   = solver.time();
+    if (record)
+      *record = seen;
     if (root)
       csv << fmt::format("{:.9g},{:.12g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},"
                          "{:.9g},{:.9g},{:.9g}\n",

@@ -99,9 +99,16 @@ private:
 /// ParaView series `substrate.pvd` every settings.output_interval (default t_end/20).
 /// Collective over MPI_COMM_WORLD; files are written by rank 0 (the .vtu by every rank).
 /// `stop`, asked after every step (true on any rank stops all), ends the run early with its
-/// output written; returns false then, true when t_end was reached.
+/// output written; returns false then, true when t_end was reached. `record`, if given, receives
+/// the temperature range over all steps and the mesh's bounding box (for the ParaView view).
+struct SubstrateRunRecord {
+  double t_min = 0, t_max = 0; ///< [K], over every step
+  double t_last = 0;           ///< simulated time of the last output [s]
+  Vec3   lower, upper;         ///< the mesh's bounding box [m]
+};
 bool run_substrate(const SubstrateSettings& settings, double t_end,
-                   const std::filesystem::path& out_dir, const std::function<bool()>& stop = {});
+                   const std::filesystem::path& out_dir, const std::function<bool()>& stop = {},
+                   SubstrateRunRecord* record = nullptr);
 
 /// The mesh facts (dofs, cells, top-surface mesh size, thickness, diffusion time) of a substrate
 /// without stepping it. Builds the mesh; collective over MPI_COMM_WORLD.
