@@ -31,6 +31,7 @@ GENERATED = {  # written by dem/CMakeLists.txt and coupling/CMakeLists.txt
     "dem/contact/model_headers.hpp",
     "coupling/plot_layer_script.hpp",
     "coupling/sweep_plot_script.hpp",
+    "coupling/plot_run_script.hpp",
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
