@@ -131,35 +131,21 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
   }
   substrate.summarize(j);
   if (scene.analysis.packing) {
-    const auto& pk  = *scene.analysis.packing;
-    const auto& dom = ds.settings.domain;
-    // Clumps: V_union / sum V_spheres of each sub-sphere's template (its lenses count once).
-    const auto&         p = solver.particles();
-    std::vector<double> factor;
-    if (p.has_clumps()) {
-      std::vector<double> of_shape;
-      for (const auto& t : ds.shapes) {
-        double sum = 0;
-        for (double r : t.spheres.radius)
-          sum += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        of_shape.push_back(t.properties.volume / sum);
-      }
-      factor.assign(p.n_local, 1.0);
-      for (std::size_t i = 0; i < p.n_local; ++i)
-        if (p.is_member(i))
-          factor[i] = of_shape[solver.bodies().shape[p.body[i]]];
-    }
-    const auto prof = dem::packing_profile(p, pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
-                                           dom.upper.y - dom.lower.y, factor);
-    j["packing"]    = {{"x_m", prof.x},
-                       {"density", prof.density},
-                       {"mean", prof.mean},
-                       {"layer",
-                        {{"x_start_m", pk.x0},
-                         {"x_end_m", pk.x1},
-                         {"bottom_m", pk.z0},
-                         {"height_m", pk.height},
-                         {"bins", pk.bins}}}};
+    const auto& pk     = *scene.analysis.packing;
+    const auto& dom    = ds.settings.domain;
+    const auto& p      = solver.particles();
+    const auto  factor = dem::clump_volume_factors(p, solver.bodies(), ds.shapes);
+    const auto  prof   = dem::packing_profile(p, pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
+                                              dom.upper.y - dom.lower.y, factor);
+    j["packing"]       = {{"x_m", prof.x},
+                          {"density", prof.density},
+                          {"mean", prof.mean},
+                          {"layer",
+                           {{"x_start_m", pk.x0},
+                            {"x_end_m", pk.x1},
+                            {"bottom_m", pk.z0},
+                            {"height_m", pk.height},
+                            {"bins", pk.bins}}}};
   }
   j["memory_bytes"] = solver.bytes();
   return j;

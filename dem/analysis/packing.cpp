@@ -40,4 +40,22 @@ PackingProfile packing_profile(const ParticleStore& p, double x0, double x1, int
   return out;
 }
 
+std::vector<double> clump_volume_factors(const ParticleStore& p, const BodyStore& bodies,
+                                         const std::vector<ClumpShape>& shapes) {
+  if (!p.has_clumps())
+    return {};
+  std::vector<double> of_shape;
+  for (const auto& t : shapes) {
+    double sum = 0;
+    for (const double r : t.spheres.radius)
+      sum += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    of_shape.push_back(t.properties.volume / sum);
+  }
+  std::vector<double> factor(p.n_local, 1.0);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (p.is_member(i))
+      factor[i] = of_shape[bodies.shape[p.body[i]]];
+  return factor;
+}
+
 } // namespace pulvis::dem

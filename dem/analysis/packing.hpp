@@ -12,6 +12,8 @@
 /// wholly inside the slab then counts exactly its union volume; a body the slab's faces cut counts
 /// its sub-spheres' clipped parts at that ratio (the lenses are assumed spread evenly).
 
+#include "dem/clumps/bodies.hpp"
+#include "dem/clumps/clump_shape.hpp"
 #include "dem/particles/particles.hpp"
 
 #include <vector>
@@ -28,6 +30,12 @@ struct PackingProfile {
 [[nodiscard]] PackingProfile packing_profile(const ParticleStore& p, double x0, double x1, int bins,
                                              double z0, double height, double width,
                                              const std::vector<double>& volume_factor = {});
+
+/// packing_profile's volume_factor for clumps: each sub-sphere's V_union / sum V_spheres of its
+/// body's template, so that a body's lenses count once (empty without clumps).
+[[nodiscard]] std::vector<double> clump_volume_factors(const ParticleStore&           p,
+                                                       const BodyStore&               bodies,
+                                                       const std::vector<ClumpShape>& shapes);
 
 /// Volume of a sphere (centre height zc, radius r) between the planes z = a and z = b > a.
 [[nodiscard]] double sphere_slab_volume(double zc, double r, double a, double b);
