@@ -60,19 +60,25 @@ void Progress::finish(double t, long step) {
 }
 
 void Progress::print(double t, long step, const std::string& extra, bool final) {
-  const auto   now       = Clock::now();
-  const double elapsed   = std::chrono::duration<double>(now - start_).count();
-  const double window    = std::chrono::duration<double>(now - last_).count();
-  const double rate      = window > 0 ? double(step - last_step_) / window : 0.0;
-  const bool   guess     = expected_ > 0 && expected_ < t_end_;
-  const double end       = guess ? std::max(expected_, t) : t_end_;
-  const double eta       = t > 0 ? elapsed * (end - t) / t : -1.0;
-  last_                  = now;
-  last_step_             = step;
-  const std::string line = fmt::format(
-      "t = {:.4e} s of {}{:.3g} s ({:5.1f} %)  step {}  {:.3g} steps/s  elapsed {}{}{}{}", t,
-      guess ? "~" : "", end, end > 0 ? 100.0 * t / end : 100.0, step, rate, human_seconds(elapsed),
-      final ? "" : "  ETA " + human_seconds(eta), extra.empty() ? "" : "  ", extra);
+  const auto   now     = Clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double window  = std::chrono::duration<double>(now - last_).count();
+  const double rate    = window > 0 ? double(step - last_step_) / window : 0.0;
+  const bool   guess   = expected_ > 0 && expected_ < t_end_;
+  const double end     = guess ? std::max(expected_, t) : t_end_;
+  const double eta     = t > 0 ? elapsed * (end - t) / t : -1.0;
+  last_                = now;
+  last_step_           = step;
+  // Past the expected end the run goes on until it is static (at most t_end): no ETA to give.
+  const bool        overdue = guess && t >= expected_ && !final;
+  const std::string where =
+      overdue ? fmt::format("past ~{:.3g} s, until static (t_end {:.3g} s)", expected_, t_end_)
+              : fmt::format("of {}{:.3g} s ({:5.1f} %)", guess ? "~" : "", end,
+                            end > 0 ? 100.0 * t / end : 100.0);
+  const std::string line = fmt::format("t = {:.4e} s {}  step {}  {:.3g} steps/s  elapsed {}{}{}{}",
+                                       t, where, step, rate, human_seconds(elapsed),
+                                       final || overdue ? "" : "  ETA " + human_seconds(eta),
+                                       extra.empty() ? "" : "  ", extra);
   if (tty_) {
     std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), final ? "\n" : "");
     std::fflush(stderr);
