@@ -323,7 +323,9 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   // A law acting beyond contact sees the wall within its reach: the search inflates the sphere
   // by it, and the overlap is corrected back (negative: a gap).
   const double reach = Law::reaches ? wall_reach_ : 0.0;
-  for (std::size_t i = 0; i < p.n_local; ++i) {
+  if (w.candidates_stale(0.5 * settings_.skin))
+    find_wall_candidates(w, g, reach);
+  for (const std::uint32_t i : w.candidates()) {
     const double ri = p.radius[i];
     const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
     const int    nc = contacts(g, xb, ri + reach, buf);
@@ -423,6 +425,31 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   }
   max_overlap_ = std::max(max_overlap_, max_ov);
   n_contacts_ += n_touch;
+}
+
+template <class Geometry>
+void Solver::find_wall_candidates(Wall& w, const Geometry& g, double reach) {
+  // A margin of 1.5 skins: a particle moves at most half a skin between list builds, but the
+  // candidates may be found again in between (the wall having moved half a skin), so up to a
+  // skin from where it was then, and the wall up to half a skin more.
+  auto&                      p      = particles_;
+  const WallPose             pose   = w.pose();
+  const bool                 turned = pose.rotated();
+  const double               margin = reach + 1.5 * settings_.skin;
+  WallContact                buf[kMaxWallContacts];
+  std::vector<std::uint32_t> list;
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const Vec3 xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
+    if (contacts(g, xb, p.radius[i] + margin, buf) > 0) {
+      list.push_back(std::uint32_t(i));
+    } else if (w.multi()) { // out of reach: any contact it had has ended
+      w.slots(i) = WallSlots{};
+    } else if (w.touching(i)) {
+      w.single(i)   = ContactHistory{};
+      w.touching(i) = 0;
+    }
+  }
+  w.set_candidates(std::move(list));
 }
 
 Energies Solver::energies() const {

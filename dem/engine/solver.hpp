@@ -127,9 +127,11 @@ private:
   template <class Law, bool Heat> void wall_forces();
   template <class Law, bool Heat, class Geometry>
   void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
-  void check_state() const;
-  void set_reach();
-  void remove_outside(std::vector<char>& remove, std::size_t& n_out);
+  /// Makes the wall's candidate list (Wall::candidates) from every owned particle.
+  template <class Geometry> void find_wall_candidates(Wall& w, const Geometry& g, double reach);
+  void                           check_state() const;
+  void                           set_reach();
+  void                           remove_outside(std::vector<char>& remove, std::size_t& n_out);
 
   template <class F> void for_free(F&& f) {
     const auto& p = particles_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 namespace pulvis::dem {
 
@@ -11,6 +12,30 @@ Wall::Wall(std::string name, WallGeometry geometry, std::uint16_t material, Wall
     : name_(std::move(name)), geometry_(std::move(geometry)), material_(material),
       motion_(std::move(motion)), multi_(multi_contact(geometry_)) {
   set_time(0, false);
+  bool turns = false;
+  for (const auto& m : motion_.parts())
+    turns = turns || std::holds_alternative<RotationMotion>(m);
+  if (turns)
+    rotation_reach_ = std::holds_alternative<PlaneGeometry>(geometry_)
+                          ? INFINITY
+                          : wall_reach(geometry_, pose_.center);
+}
+
+bool Wall::candidates_stale(double allowed) const {
+  if (!candidates_valid_)
+    return true;
+  if (!motion_.moves())
+    return false;
+  double moved = norm(pose_.translation - candidates_pose_.translation);
+  if (pose_.angle != candidates_pose_.angle)
+    moved += std::abs(pose_.angle - candidates_pose_.angle) * rotation_reach_;
+  return !(moved < allowed);
+}
+
+void Wall::set_candidates(std::vector<std::uint32_t> list) {
+  candidates_       = std::move(list);
+  candidates_pose_  = pose_;
+  candidates_valid_ = true;
 }
 
 void Wall::set_time(double t, bool started) {
@@ -55,6 +80,7 @@ void WallHeat::add(std::size_t i, const Vec3& p, double q) {
 }
 
 void Wall::resize(std::size_t n) {
+  candidates_valid_ = false;
   if (thermal.mode == WallThermal::Mode::callback)
     heat.deposits.resize(n);
   if (multi_)
@@ -79,6 +105,7 @@ void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 void Wall::reorder(const std::vector<std::uint32_t>& order) {
+  candidates_valid_ = false;
   heat.reorder(order);
   if (multi_) {
     apply_order(slots_, order);
@@ -90,7 +117,7 @@ void Wall::reorder(const std::vector<std::uint32_t>& order) {
 
 std::size_t Wall::bytes() const {
   return single_.capacity() * sizeof(ContactHistory) + touching_.capacity() +
-         slots_.capacity() * sizeof(WallSlots);
+         slots_.capacity() * sizeof(WallSlots) + candidates_.capacity() * sizeof(std::uint32_t);
 }
 
 } // namespace pulvis::dem

@@ -90,7 +90,20 @@ public:
   [[nodiscard]] WallSlots&    slots(std::size_t i) { return slots_[i]; }
   void                        resize(std::size_t n);
   /// New index k holds old index order[k].
-  void                      reorder(const std::vector<std::uint32_t>& order);
+  void reorder(const std::vector<std::uint32_t>& order);
+
+  /// Owned particles that may touch the wall (ascending indices), so that the contact loop
+  /// skips the rest: those within r_i + reach + margin of the wall when the list was made.
+  /// The list holds while particles move less than `margin` minus the wall's displacement since
+  /// it was made (Solver::wall_forces makes it again with the neighbour list and whenever the
+  /// wall has moved by half a skin, with a margin of 1.5 skins).
+  [[nodiscard]] const std::vector<std::uint32_t>& candidates() const { return candidates_; }
+  /// True when the list must be made again: never made, particles reordered or resized since,
+  /// or some point of the wall moved by `allowed` or more since it was made
+  /// (|T - T_0| + |theta - theta_0| rho_max, rho_max the wall's reach from its rotation centre).
+  [[nodiscard]] bool candidates_stale(double allowed) const;
+  /// Sets the list (ascending) at the current pose.
+  void                      set_candidates(std::vector<std::uint32_t> list);
   [[nodiscard]] std::size_t bytes() const;
 
   // Heat.
@@ -107,6 +120,10 @@ private:
   std::vector<ContactHistory> single_;
   std::vector<std::uint8_t>   touching_;
   std::vector<WallSlots>      slots_;
+  std::vector<std::uint32_t>  candidates_;
+  bool                        candidates_valid_ = false;
+  WallPose                    candidates_pose_;
+  double                      rotation_reach_ = 0; ///< rho_max [m]; infinite for a plane
 };
 
 } // namespace pulvis::dem
