@@ -114,16 +114,24 @@ void PlateLink::summarize(Json& j) const {
            {"max_iterations", exchange_.max_iterations_used()},
            {"unconverged_windows", exchange_.unconverged()},
            {"energy_imbalance", row().back()}};
-  j["substrate"] = {
-      {"dofs", substrate_.info().n_dofs},
-      {"top_mesh_size_m", substrate_.info().top_mesh_size},
-      {"temperature_min_K", substrate_.min_temperature()},
-      {"temperature_mean_K", substrate_.mean_temperature()},
-      {"temperature_max_K", substrate_.max_temperature()},
-      {"heat_from_powder_J", exchange_.deposited()},
-      {"heat_from_heater_J", acc.heat_in.dirichlet},
-      {"heat_through_surface_J", acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation},
-      {"stored_change_J", acc.stored_change}};
+  const fem::SolverStats stats = substrate_.solver_stats();
+  j["substrate"]               = {
+                    {"dofs", substrate_.info().n_dofs},
+                    {"top_mesh_size_m", substrate_.info().top_mesh_size},
+                    {"temperature_min_K", substrate_.min_temperature()},
+                    {"temperature_mean_K", substrate_.mean_temperature()},
+                    {"temperature_max_K", substrate_.max_temperature()},
+                    {"heat_from_powder_J", exchange_.deposited()},
+                    {"heat_from_heater_J", acc.heat_in.dirichlet},
+                    {"heat_through_surface_J", acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation},
+                    {"stored_change_J", acc.stored_change},
+                    {"linear_solver",
+                     {{"preconditioner", stats.preconditioner},
+                      {"max_cell_fourier_number", stats.max_fourier},
+                      {"setups", stats.setups},
+                      {"cg_solves", stats.linear_solves},
+                      {"mean_cg_iterations",
+         stats.linear_solves ? double(stats.cg_iterations) / double(stats.linear_solves) : 0.0}}}};
 }
 
 } // namespace

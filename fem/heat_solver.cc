@@ -98,14 +98,61 @@ double radiation_flux(const BoundaryCondition& bc, double t) {
   return bc.emissivity * kStefanBoltzmann * (tb * tb * tb * tb - t * t * t * t);
 }
 
+/// A ghosted vector's locally relevant entries, read once per pass over the cells and gathered
+/// per cell. FEValues::get_function_values on a PETSc vector copies the cell's values through a
+/// newly allocated deal.II vector on every call: that was about 40 % of a substrate step.
+class RelevantValues {
+public:
+  RelevantValues(const PETScWrappers::MPI::Vector& v, const IndexSet& relevant)
+      : relevant_(relevant), values_(relevant.n_elements()) {
+    std::vector<types::global_dof_index> indices;
+    relevant.fill_index_vector(indices);
+    v.extract_subvector_to(indices.begin(), indices.end(), values_.begin());
+  }
+  /// out[i] = v(dofs[i]).
+  void gather(const std::vector<types::global_dof_index>& dofs, std::vector<double>& out) const {
+    for (std::size_t i = 0; i < dofs.size(); ++i)
+      out[i] = values_[relevant_.index_within_set(dofs[i])];
+  }
+
+private:
+  const IndexSet&     relevant_;
+  std::vector<double> values_;
+};
+
+/// Σ_i u_i φ_i(x_q) at the quadrature points of `fe` (cell or face), u the cell's dof values.
+template <int dim>
+void values_at(const FEValuesBase<dim>& fe, const std::vector<double>& u,
+               std::vector<double>& out) {
+  for (unsigned q = 0; q < fe.n_quadrature_points; ++q) {
+    double sum = 0;
+    for (unsigned i = 0; i < u.size(); ++i)
+      sum += u[i] * fe.shape_value(i, q);
+    out[q] = sum;
+  }
+}
+
+/// Σ_i u_i ∇φ_i(x_q) at the quadrature points of `fe`.
+template <int dim>
+void gradients_at(const FEValuesBase<dim>& fe, const std::vector<double>& u,
+                  std::vector<Tensor<1, dim>>& out) {
+  for (unsigned q = 0; q < fe.n_quadrature_points; ++q) {
+    Tensor<1, dim> sum;
+    for (unsigned i = 0; i < u.size(); ++i)
+      sum += u[i] * fe.shape_grad(i, q);
+    out[q] = sum;
+  }
+}
+
 /// Calls visit(bc) for every face of `cell` on a boundary with a natural condition `bc`, after
-/// reinitialising `face_values` on it and evaluating `current` and `old` at its quadrature points
-/// into t_new and t_old: the one loop over the face terms that the assembly and the energy account
-/// share.
-template <int dim, class Cell, class Vector, class Visit>
+/// reinitialising `face_values` on it and evaluating the cell's dof values `u_new` and `u_old` at
+/// its quadrature points into t_new and t_old: the one loop over the face terms that the assembly
+/// and the energy account share.
+template <int dim, class Cell, class Visit>
 void for_each_natural_face(const Cell& cell, const std::map<unsigned, BoundaryCondition>& natural,
-                           FEFaceValues<dim>& face_values, const Vector& current, const Vector& old,
-                           std::vector<double>& t_new, std::vector<double>& t_old, Visit&& visit) {
+                           FEFaceValues<dim>& face_values, const std::vector<double>& u_new,
+                           const std::vector<double>& u_old, std::vector<double>& t_new,
+                           std::vector<double>& t_old, Visit&& visit) {
   for (const auto f : cell->face_indices()) {
     if (!cell->face(f)->at_boundary())
       continue;
@@ -113,8 +160,8 @@ void for_each_natural_face(const Cell& cell, const std::map<unsigned, BoundaryCo
     if (it == natural.end())
       continue;
     face_values.reinit(cell, f);
-    face_values.get_function_values(current, t_new);
-    face_values.get_function_values(old, t_old);
+    values_at(face_values, u_new, t_new);
+    values_at(face_values, u_old, t_old);
     visit(it->second);
   }
 }
@@ -372,7 +419,10 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
   std::vector<Tensor<1, dim>> grad_new(n_q), grad_old(n_q);
   std::vector<double>         tf_new(n_qf), tf_old(n_qf);
 
-  const double dt = time_step_, theta = theta_;
+  const double               dt = time_step_, theta = theta_;
+  const impl::RelevantValues all_new(iterate_, locally_relevant_dofs_);
+  const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
+  std::vector<double>        u_new(n_dofs), u_old(n_dofs);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -381,10 +431,13 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
     cell_rhs           = 0;
     const double rho_c = heat_capacity_[cell->material_id()];
     const double k     = conductivity_[cell->material_id()];
-    fe_values.get_function_values(iterate_, t_new);
-    fe_values.get_function_values(old_solution_, t_old);
-    fe_values.get_function_gradients(iterate_, grad_new);
-    fe_values.get_function_gradients(old_solution_, grad_old);
+    cell->get_dof_indices(dofs);
+    all_new.gather(dofs, u_new);
+    all_old.gather(dofs, u_old);
+    impl::values_at(fe_values, u_new, t_new);
+    impl::values_at(fe_values, u_old, t_old);
+    impl::gradients_at(fe_values, u_new, grad_new);
+    impl::gradients_at(fe_values, u_old, grad_old);
     if (source_) {
       source_->set_time(time_ + dt);
       source_->value_list(fe_values.get_quadrature_points(), source_new);
@@ -413,8 +466,8 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
       // Gauss–Lobatto points are the support points: the mass matrix becomes diagonal with the
       // row sums of the consistent one (exact ∫φ_i for Q1 and Q2).
       fe_mass_values.reinit(cell);
-      fe_mass_values.get_function_values(iterate_, tm_new);
-      fe_mass_values.get_function_values(old_solution_, tm_old);
+      impl::values_at(fe_mass_values, u_new, tm_new);
+      impl::values_at(fe_mass_values, u_old, tm_old);
       for (unsigned q = 0; q < mass_quadrature.size(); ++q)
         for (unsigned i = 0; i < n_dofs; ++i) {
           const double phi_i = fe_mass_values.shape_value(i, q) * fe_mass_values.JxW(q);
@@ -425,7 +478,7 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
         }
     }
     impl::for_each_natural_face<dim>(
-        cell, natural_, fe_face_values, iterate_, old_solution_, tf_new, tf_old,
+        cell, natural_, fe_face_values, u_new, u_old, tf_new, tf_old,
         [&](const BoundaryCondition& bc) {
           for (unsigned q = 0; q < n_qf; ++q) {
             const double jxw     = fe_face_values.JxW(q);
@@ -445,7 +498,6 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
             }
           }
         });
-    cell->get_dof_indices(dofs);
     if (assemble_matrix)
       homogeneous_constraints_.distribute_local_to_global(cell_matrix, cell_rhs, dofs,
                                                           system_matrix_, system_rhs_);
@@ -486,11 +538,7 @@ template <int dim> unsigned HeatSolver<dim>::solve_time_step() {
     assemble_system(need_matrix);
     if (need_matrix) {
       linearisation_ = current;
-      PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
-      data.symmetric_operator = true;
-      preconditioner_.reset();
-      preconditioner_ =
-          std::make_unique<PETScWrappers::PreconditionBoomerAMG>(system_matrix_, data);
+      make_preconditioner();
       matrix_dt_    = time_step_;
       matrix_theta_ = theta_;
     }
@@ -506,6 +554,8 @@ template <int dim> unsigned HeatSolver<dim>::solve_time_step() {
       try {
         PETScWrappers::SolverCG cg(control, mpi_communicator_);
         cg.solve(system_matrix_, delta, system_rhs_, *preconditioner_);
+        ++stats_.linear_solves;
+        stats_.cg_iterations += control.last_step();
         if (log_level() >= LogLevel::debug &&
             Utilities::MPI::this_mpi_process(mpi_communicator_) == 0)
           log_line(fmt::format("substrate: step {} Newton {}: CG {} iterations{}",
@@ -529,6 +579,40 @@ template <int dim> unsigned HeatSolver<dim>::solve_time_step() {
                              "iterations at t = {} s (step {})",
                              settings_.max_newton_iterations, time_ + time_step_,
                              timestep_number_ + 1));
+}
+
+template <int dim> double HeatSolver<dim>::max_fourier_number() const {
+  double fo = 0;
+  for (const auto& cell : triangulation_.active_cell_iterators())
+    if (cell->is_locally_owned()) {
+      const double h = cell->minimum_vertex_distance();
+      fo             = std::max(fo, theta_ * time_step_ * conductivity_[cell->material_id()] /
+                                        (heat_capacity_[cell->material_id()] * h * h));
+    }
+  return Utilities::MPI::max(fo, mpi_communicator_);
+}
+
+template <int dim> void HeatSolver<dim>::make_preconditioner() {
+  using Choice       = SubstrateSettings::Preconditioner;
+  stats_.max_fourier = max_fourier_number();
+  const bool jacobi  = settings_.preconditioner == Choice::jacobi ||
+                      (settings_.preconditioner == Choice::automatic &&
+                       stats_.max_fourier <= SubstrateSettings::kJacobiFourierLimit);
+  const std::string name = jacobi ? "jacobi" : "amg";
+  if (name != stats_.preconditioner && log_level() >= LogLevel::info &&
+      Utilities::MPI::this_mpi_process(mpi_communicator_) == 0)
+    log_line(fmt::format("substrate: CG preconditioner {} (largest cell Fourier number {:.3g})",
+                         jacobi ? "Jacobi" : "BoomerAMG", stats_.max_fourier));
+  stats_.preconditioner = name;
+  ++stats_.setups;
+  preconditioner_.reset();
+  if (jacobi) {
+    preconditioner_ = std::make_unique<PETScWrappers::PreconditionJacobi>(system_matrix_);
+  } else {
+    PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
+    data.symmetric_operator = true;
+    preconditioner_ = std::make_unique<PETScWrappers::PreconditionBoomerAMG>(system_matrix_, data);
+  }
 }
 
 template <int dim> void HeatSolver<dim>::advance(double dt) {
@@ -610,7 +694,10 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
 
   const double dt = time_step_, theta = theta_;
   // [stored change, flux, convection, radiation, source]
-  double sums[5] = {0, 0, 0, 0, 0};
+  double                     sums[5] = {0, 0, 0, 0, 0};
+  const impl::RelevantValues all_new(solution_, locally_relevant_dofs_);
+  const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
+  std::vector<double>        u_new(n_dofs), u_old(n_dofs);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -618,10 +705,13 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
     std::fill(cell_r.begin(), cell_r.end(), 0.0);
     const double rho_c = heat_capacity_[cell->material_id()];
     const double k     = conductivity_[cell->material_id()];
-    fe_values.get_function_values(solution_, t_new);
-    fe_values.get_function_values(old_solution_, t_old);
-    fe_values.get_function_gradients(solution_, grad_new);
-    fe_values.get_function_gradients(old_solution_, grad_old);
+    cell->get_dof_indices(dofs);
+    all_new.gather(dofs, u_new);
+    all_old.gather(dofs, u_old);
+    impl::values_at(fe_values, u_new, t_new);
+    impl::values_at(fe_values, u_old, t_old);
+    impl::gradients_at(fe_values, u_new, grad_new);
+    impl::gradients_at(fe_values, u_old, grad_old);
     if (source_) {
       source_->set_time(time_ + dt);
       source_->value_list(fe_values.get_quadrature_points(), source_new);
@@ -643,15 +733,15 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
     }
     if (lumped) {
       fe_mass_values.reinit(cell);
-      fe_mass_values.get_function_values(solution_, tm_new);
-      fe_mass_values.get_function_values(old_solution_, tm_old);
+      impl::values_at(fe_mass_values, u_new, tm_new);
+      impl::values_at(fe_mass_values, u_old, tm_old);
       for (unsigned q = 0; q < mass_quadrature.size(); ++q)
         for (unsigned i = 0; i < n_dofs; ++i)
           cell_r[i] += rho_c * (tm_new[q] - tm_old[q]) * fe_mass_values.shape_value(i, q) *
                        fe_mass_values.JxW(q);
     }
     impl::for_each_natural_face<dim>(
-        cell, natural_, fe_face_values, solution_, old_solution_, tf_new, tf_old,
+        cell, natural_, fe_face_values, u_new, u_old, tf_new, tf_old,
         [&](const BoundaryCondition& bc) {
           for (unsigned q = 0; q < n_qf; ++q) {
             const double jxw     = fe_face_values.JxW(q);
@@ -667,7 +757,6 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
               cell_r[i] -= dt * (q_flux + q_conv + q_rad) * fe_face_values.shape_value(i, q) * jxw;
           }
         });
-    cell->get_dof_indices(dofs);
     residual.add(dofs, cell_r);
   }
   residual.compress(VectorOperation::add);
@@ -867,13 +956,17 @@ template <int dim> unsigned long HeatSolver<dim>::n_cells() const {
 template <int dim> double HeatSolver<dim>::stored_energy() const {
   const QGauss<dim>   quadrature(fe_.degree + 1);
   FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
-  std::vector<double> t(quadrature.size());
-  double              energy = 0;
+  std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
+  double                               energy = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
     fe_values.reinit(cell);
-    fe_values.get_function_values(solution_, t);
+    cell->get_dof_indices(dofs);
+    all.gather(dofs, u);
+    impl::values_at(fe_values, u, t);
     for (unsigned q = 0; q < quadrature.size(); ++q)
       energy += heat_capacity_[cell->material_id()] * t[q] * fe_values.JxW(q);
   }
@@ -888,13 +981,17 @@ template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
   }
   const QGauss<dim>   quadrature(fe_.degree + 1);
   FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
-  std::vector<double> t(quadrature.size());
-  double              sums[2] = {0, 0};
+  std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell());
+  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
+  double                               sums[2] = {0, 0};
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
     fe_values.reinit(cell);
-    fe_values.get_function_values(solution_, t);
+    cell->get_dof_indices(dofs);
+    all.gather(dofs, u);
+    impl::values_at(fe_values, u, t);
     for (unsigned q = 0; q < quadrature.size(); ++q) {
       sums[0] += t[q] * fe_values.JxW(q);
       sums[1] += fe_values.JxW(q);

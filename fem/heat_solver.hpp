@@ -148,6 +148,8 @@ public:
   [[nodiscard]] SubstrateInfo info() const;
   /// Newton iterations of the last step.
   [[nodiscard]] unsigned n_newton_iterations() const { return newton_iterations_; }
+  /// The preconditioner in use and the CG work so far.
+  [[nodiscard]] const SolverStats& solver_stats() const { return stats_; }
 
 private:
   void make_grid();
@@ -156,6 +158,10 @@ private:
   /// Assembles −R(T*) into system_rhs_ and, if assemble_matrix, J into system_matrix_
   /// (both condensed with the homogeneous constraints).
   void assemble_system(bool assemble_matrix);
+  /// Largest θΔt k/(ρc h²) over the cells (h the shortest edge), over all ranks.
+  [[nodiscard]] double max_fourier_number() const;
+  /// Sets up preconditioner_ for system_matrix_ (SubstrateSettings::preconditioner).
+  void make_preconditioner();
   /// The Newton loop of one step; returns the iterations used.
   unsigned solve_time_step();
   /// Fills the per-step energy terms after a step.
@@ -198,7 +204,8 @@ private:
   dealii::PETScWrappers::MPI::Vector       deposits_raw_;       ///< owned, D_i unconstrained
   dealii::PETScWrappers::MPI::Vector       deposits_condensed_; ///< owned, condensed D
   dealii::PETScWrappers::MPI::Vector       linearisation_;      ///< owned, T* of the last J
-  std::unique_ptr<dealii::PETScWrappers::PreconditionBoomerAMG> preconditioner_;
+  std::unique_ptr<dealii::PETScWrappers::PreconditionBase> preconditioner_;
+  SolverStats                                              stats_;
 
   // Data.
   std::vector<double>                                        conductivity_;  ///< k by material id

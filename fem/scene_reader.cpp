@@ -236,6 +236,11 @@ SubstrateSettings read_substrate(const SceneNode& node) {
   if (const auto sol = node.optional_child("solver")) {
     s.solver_tolerance = sol->number("tolerance", 1e-12, Range{1e-16, 1e-3});
     s.newton_tolerance = sol->number("newton_tolerance", 1e-10, Range{1e-16, 1e-2});
+    const std::string pre =
+        sol->choice("preconditioner", {"auto", "amg", "jacobi"}, std::string("auto"));
+    s.preconditioner = pre == "amg"      ? SubstrateSettings::Preconditioner::amg
+                       : pre == "jacobi" ? SubstrateSettings::Preconditioner::jacobi
+                                         : SubstrateSettings::Preconditioner::automatic;
     s.max_newton_iterations =
         static_cast<unsigned>(sol->integer("max_newton_iterations", 25, 1, 200));
     sol->finish();

@@ -127,11 +127,18 @@ struct SubstrateSettings {
   /// Row-sum (Gauss–Lobatto) lumped heat-capacity matrix: no over/undershoots next to steep
   /// fronts and point deposits at small steps (consistent mass violates the discrete maximum
   /// principle for Δt ≲ ρc h²/k); the stored energy and its account are unchanged.
-  bool     lumped_mass           = false;
-  double   output_interval       = 0;     ///< s between .vtu snapshots of the runner; 0: end/20
-  double   solver_tolerance      = 1e-12; ///< CG, relative to the first residual of a step
-  double   newton_tolerance      = 1e-10; ///< max |δT| / max |T| ends the Newton loop
-  unsigned max_newton_iterations = 25;
+  bool   lumped_mass      = false;
+  double output_interval  = 0;     ///< s between .vtu snapshots of the runner; 0: end/20
+  double solver_tolerance = 1e-12; ///< CG, relative to the first residual of a step
+  /// CG's preconditioner. Jacobi suits a mass-dominated system (every cell's Fourier number
+  /// θΔt k/(ρc h²) small: CG then converges in a few tens of iterations, and costs a fraction of
+  /// one AMG V-cycle each); algebraic multigrid (BoomerAMG) suits large steps on fine meshes.
+  /// automatic: Jacobi while the largest cell Fourier number is at most kJacobiFourierLimit.
+  enum class Preconditioner { automatic, amg, jacobi };
+  Preconditioner          preconditioner      = Preconditioner::automatic;
+  static constexpr double kJacobiFourierLimit = 1.0;
+  double                  newton_tolerance    = 1e-10; ///< max |δT| / max |T| ends the Newton loop
+  unsigned                max_newton_iterations = 25;
 
   /// Index of a material by name, or throws InputError.
   [[nodiscard]] unsigned material_index(const std::string& name) const;
@@ -160,6 +167,15 @@ struct EnergyAccount {
   double      step_stored_change = 0; ///< over the last step [J]
   EnergyTerms step_heat_in;           ///< over the last step [J]
   double      step_imbalance = 0;     ///< [J]
+};
+
+/// How the substrate's linear systems were solved, over the run so far.
+struct SolverStats {
+  std::string   preconditioner;    ///< "jacobi" or "amg" (the last one chosen)
+  double        max_fourier   = 0; ///< largest cell θΔt k/(ρc h²) of the last matrix
+  unsigned long setups        = 0; ///< matrices assembled and preconditioned
+  unsigned long linear_solves = 0; ///< CG solves
+  unsigned long cg_iterations = 0; ///< summed over the solves
 };
 
 /// Facts about a set-up substrate (for `pulvis check` and the coupling).

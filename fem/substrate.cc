@@ -109,6 +109,9 @@ SubstrateInfo Substrate::info() const {
 double Substrate::time() const {
   return impl_->solver.time();
 }
+SolverStats Substrate::solver_stats() const {
+  return impl_->solver.solver_stats();
+}
 
 // ------------------------------------------------------------------------------------------------
 

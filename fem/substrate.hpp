@@ -87,6 +87,8 @@ public:
   [[nodiscard]] SubstrateInfo info() const;
   /// Simulated time of the substrate [s] (sum of the steps).
   [[nodiscard]] double time() const;
+  /// The CG preconditioner in use and the linear-solver work so far.
+  [[nodiscard]] SolverStats solver_stats() const;
 
 private:
   struct Impl;

@@ -7,21 +7,15 @@
 namespace pulvis::dem {
 
 namespace {
-/// Uniform grid of cells of edge >= cut over the bounding box of points [0, m); coarsened when
-/// the box is so large (a few particles far apart) that cells would outnumber particles a lot.
+/// Uniform grid of cells of edge >= cut over a box; coarsened when the box is so large (a few
+/// particles far apart) that cells would outnumber particles a lot.
 struct Grid {
   Vec3                  lo;
   std::array<int, 3>    n{};
   std::array<double, 3> inv_h{};
 
-  Grid(const std::vector<Vec3>& x, std::size_t m, double cut) {
-    Vec3 hi = m ? x[0] : Vec3{};
-    lo      = hi;
-    for (std::size_t b = 1; b < m; ++b)
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], x[b][k]);
-        hi[k] = std::max(hi[k], x[b][k]);
-      }
+  /// Over the box [lo, hi], for m points.
+  Grid(Vec3 box_lo, Vec3 hi, std::size_t m, double cut) : lo(box_lo) {
     const double limit = 8.0 * double(m) + 64.0;
     double       h     = cut;
     for (;;) {
@@ -49,17 +43,22 @@ struct Grid {
   [[nodiscard]] std::size_t size() const { return std::size_t(n[0]) * n[1] * n[2]; }
 };
 
-/// Counting sort of items [0, m) by cell: start has size cells + 1.
-void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells,
-         std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
+/// Counting sort of items [0, m) by cell: start has size cells + 1; within a cell the items keep
+/// ascending order, so the owned ones [0, n) come first and owned_end[c] is where they end.
+void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells, std::size_t n,
+         std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& owned_end,
+         std::vector<std::uint32_t>& items, std::vector<std::uint32_t>& fill) {
   start.assign(cells + 1, 0);
   for (auto c : cell_of)
     ++start[c + 1];
   for (std::size_t c = 0; c < cells; ++c)
     start[c + 1] += start[c];
   items.resize(cell_of.size());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::uint32_t b = 0; b < cell_of.size(); ++b)
+  owned_end.assign(start.begin(), start.end() - 1);
+  for (std::uint32_t b = 0; b < n; ++b)
+    items[owned_end[cell_of[b]]++] = b;
+  fill.assign(owned_end.begin(), owned_end.end());
+  for (std::uint32_t b = std::uint32_t(n); b < cell_of.size(); ++b)
     items[fill[cell_of[b]]++] = b;
 }
 
@@ -80,11 +79,6 @@ PairHistory oriented(const PairHistory& h, std::uint32_t id_first, std::uint32_t
   return id_first < id_second ? h : PairHistory{-h.spring, -h.rolling};
 }
 
-template <class S> const S* find_saved(const std::vector<S>& saved, std::uint64_t key) {
-  auto it = std::lower_bound(saved.begin(), saved.end(), key,
-                             [](const S& s, std::uint64_t v) { return s.key < v; });
-  return it != saved.end() && it->key == key ? &*it : nullptr;
-}
 } // namespace
 
 void NeighborList::save_history(const ParticleStore& p) {
@@ -99,14 +93,12 @@ void NeighborList::save_history(const ParticleStore& p) {
         continue;
       const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
       if (!is_zero(history_[k]))
-        saved_.push_back({key, oriented(history_[k], p.id[i], p.id[partner_[k]])});
+        saved_.add({key, oriented(history_[k], p.id[i], p.id[partner_[k]])});
       if (twist && twist_[k] != 0)
-        saved_twist_.push_back({key, twist_[k]});
+        saved_twist_.add({key, twist_[k]});
     }
-  std::sort(saved_.begin(), saved_.end(),
-            [](const Saved& a, const Saved& b) { return a.key < b.key; });
-  std::sort(saved_twist_.begin(), saved_twist_.end(),
-            [](const SavedTwist& a, const SavedTwist& b) { return a.key < b.key; });
+  saved_.index();
+  saved_twist_.index();
 }
 
 std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
@@ -134,19 +126,33 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
                  "periodic length {} along axis {} is below twice the interaction range {}",
                  domain.upper[d] - domain.lower[d], d, 2 * cut);
 
-  // 1. Sort owned particles by cell.
-  const Grid sort_grid(p.x, n, cut);
+  // 1. One grid for the sort and the search: the owned particles' box, widened on periodic
+  // axes to hold the ghost images (within cut of the opposite face).
+  Vec3 lo = n ? p.x[0] : Vec3{}, hi = lo;
+  for (std::size_t i = 1; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p.x[i][k]);
+      hi[k] = std::max(hi[k], p.x[i][k]);
+    }
+  for (int d = 0; d < 3; ++d)
+    if (domain.periodic[d]) {
+      lo[d] = std::min(lo[d], domain.lower[d] - cut);
+      hi[d] = std::max(hi[d], domain.upper[d] + cut);
+    }
+  const Grid grid(lo, hi, n, cut);
+
+  // 2. Sort owned particles by cell: owned index order is then cell order.
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    cell_of_[i] = sort_grid.index(p.x[i]);
-  bin(cell_of_, sort_grid.size(), cell_start_, cell_items_);
+    cell_of_[i] = grid.index(p.x[i]);
+  bin(cell_of_, grid.size(), n, cell_start_, cell_owned_end_, cell_items_, cell_fill_);
   std::vector<std::uint32_t> order(cell_items_.begin(), cell_items_.end());
   p.permute(order);
   if (!remove.empty())
     for (auto& o : order)
       o = kept[o];
 
-  // 2. Ghost images near periodic faces; later axes also image earlier ghosts (corners).
+  // 3. Ghost images near periodic faces; later axes also image earlier ghosts (corners).
   for (int d = 0; d < 3; ++d) {
     if (!domain.periodic[d])
       continue;
@@ -162,13 +168,14 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     }
   }
 
-  // 3. Bin everything, then list pairs.
+  // 4. Bin everything, then list pairs with a half stencil on owned partners: owned particles
+  // of a later cell all have larger indices than i, those of an earlier cell smaller ones, so
+  // only i's own cell needs the index test; ghosts are taken by the id rule in every cell.
   const std::size_t m = p.size();
-  const Grid        grid(p.x, m, cut);
   cell_of_.resize(m);
   for (std::size_t b = 0; b < m; ++b)
     cell_of_[b] = grid.index(p.x[b]);
-  bin(cell_of_, grid.size(), cell_start_, cell_items_);
+  bin(cell_of_, grid.size(), n, cell_start_, cell_owned_end_, cell_items_, cell_fill_);
 
   offsets_.assign(n + 1, 0);
   partner_.clear();
@@ -177,29 +184,33 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     const Vec3   xi = p.x[i];
     const double ri = p.radius[i] + reach_ + skin;
     const int    cx = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
+    const auto   c_i  = grid.index(cx, cy, cz);
     const auto   id_i = p.id[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
-    const std::uint32_t body_i = p.has_clumps() ? p.body[i] : ParticleStore::kFree;
+    const std::uint32_t body_i   = p.has_clumps() ? p.body[i] : ParticleStore::kFree;
+    auto                consider = [&](std::uint32_t b) {
+      const double rc = ri + p.radius[b];
+      if (norm2(xi - p.x[b]) < rc * rc && (body_i == ParticleStore::kFree || p.body[b] != body_i))
+        partner_.push_back(b);
+    };
     for (int z = std::max(0, cz - 1); z <= std::min(grid.n[2] - 1, cz + 1); ++z)
       for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y)
         for (int x = std::max(0, cx - 1); x <= std::min(grid.n[0] - 1, cx + 1); ++x) {
-          const std::uint32_t c = grid.index(x, y, z);
-          for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            const std::uint32_t b = cell_items_[s];
-            if (b < n ? b <= i : p.id[b] <= id_i)
-              continue;
-            const double rc = ri + p.radius[b];
-            if (norm2(xi - p.x[b]) < rc * rc &&
-                (body_i == ParticleStore::kFree || p.body[b] != body_i))
-              partner_.push_back(b);
-          }
+          const std::uint32_t c     = grid.index(x, y, z);
+          const std::uint32_t first = c < c_i ? cell_owned_end_[c] : cell_start_[c];
+          for (std::uint32_t s = first; s < cell_owned_end_[c]; ++s)
+            if (c != c_i || cell_items_[s] > i)
+              consider(cell_items_[s]);
+          for (std::uint32_t s = std::max(first, cell_owned_end_[c]); s < cell_start_[c + 1]; ++s)
+            if (p.id[cell_items_[s]] > id_i)
+              consider(cell_items_[s]);
         }
     // Ascending partner order: neighbours close in memory are visited in order.
     std::sort(partner_.begin() + offsets_[i], partner_.end());
   }
   offsets_[n] = std::uint32_t(partner_.size());
 
-  // 4. Carry contact history over by pair id.
+  // 5. Carry contact history over by pair id.
   history_.assign(partner_.size(), PairHistory{});
   touching_.assign(partner_.size(), 0);
   if (keep_twist_)
@@ -210,11 +221,11 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
         const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
-        if (const Saved* s = find_saved(saved_, key)) {
+        if (const Saved* s = saved_.find(key)) {
           history_[k]  = oriented(s->h, p.id[i], p.id[partner_[k]]);
           touching_[k] = 1;
         }
-        if (const SavedTwist* s = keep_twist_ ? find_saved(saved_twist_, key) : nullptr) {
+        if (const SavedTwist* s = keep_twist_ ? saved_twist_.find(key) : nullptr) {
           twist_[k]    = s->twist;
           touching_[k] = 1;
         }
@@ -238,9 +249,10 @@ bool NeighborList::needs_rebuild(const ParticleStore& p) const {
 std::size_t NeighborList::bytes() const {
   return touching_.capacity() + offsets_.capacity() * sizeof(std::uint32_t) +
          partner_.capacity() * sizeof(std::uint32_t) + history_.capacity() * sizeof(PairHistory) +
-         twist_.capacity() * sizeof(double) + saved_twist_.capacity() * sizeof(SavedTwist) +
-         x_at_build_.capacity() * sizeof(Vec3) + saved_.capacity() * sizeof(Saved) +
-         (cell_start_.capacity() + cell_items_.capacity() + cell_of_.capacity()) *
+         twist_.capacity() * sizeof(double) + saved_twist_.bytes() +
+         x_at_build_.capacity() * sizeof(Vec3) + saved_.bytes() +
+         (cell_start_.capacity() + cell_owned_end_.capacity() + cell_items_.capacity() +
+          cell_of_.capacity() + cell_fill_.capacity()) *
              sizeof(std::uint32_t);
 }
 

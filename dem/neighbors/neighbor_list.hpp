@@ -17,6 +17,7 @@
 /// contact is carried to the new list by pair id.
 
 #include "dem/contact/contact_state.hpp"
+#include "dem/neighbors/pair_stash.hpp"
 #include "dem/particles/domain.hpp"
 #include "dem/particles/particles.hpp"
 
@@ -88,10 +89,10 @@ private:
   bool                       keep_twist_ = false;
   std::vector<std::uint8_t>  touching_;
   std::vector<Vec3>          x_at_build_;
-  std::vector<Saved>         saved_;
-  std::vector<SavedTwist>    saved_twist_; // with keep_twist_
+  PairStash<Saved>           saved_;
+  PairStash<SavedTwist>      saved_twist_; // with keep_twist_
   // Cell scratch, kept between builds to avoid reallocations.
-  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<std::uint32_t> cell_start_, cell_owned_end_, cell_items_, cell_of_, cell_fill_;
   double                     skin_     = 0;
   double                     reach_    = 0;
   std::size_t                n_builds_ = 0;

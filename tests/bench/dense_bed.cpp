@@ -9,9 +9,19 @@
 // (seeded, identical for both codes), and the same state is written as a LIGGGHTS data file; the
 // benchmark writes the equivalent LIGGGHTS deck, runs `liggghts`, parses its log and compares.
 //
-// Usage: bench_dense_bed [--n N] [--steps S] [--repeats R] [--v0 V] [--seed K] [--packing FILE]
-//                        [--workdir DIR] [--liggghts EXE|none] [--youngs E] [--skin-frac F]
-//                        [--rayleigh-fraction F] [--settle-only] [--heat]
+// Usage: bench_dense_bed [--regime dense|dilute|blade] [--n N] [--steps S] [--repeats R] [--v0 V]
+//                        [--seed K] [--packing FILE] [--workdir DIR] [--liggghts EXE|none]
+//                        [--youngs E] [--skin-frac F] [--rayleigh-fraction F] [--settle-only]
+//                        [--heat] [--cohesion]
+// Regimes (the same spheres, material, step and skin in each):
+//   dense  - the settled bed with a small kick (a bed at rest: many lasting contacts);
+//   dilute - the same spheres on a loose lattice (solid fraction about 0.10) with a strong kick
+//            (components uniform in [-0.2, 0.2] m/s unless --v0 is given): few contacts,
+//            particles flying and colliding, frequent list builds, as while powder is thrown;
+//   blade  - the settled bed with an STL blade (1008 triangles, 0.2 mm thick, spanning 96 % of
+//            the width) moving at 0.5 m/s along x through the top 0.25 mm of the bed, as LIGGGHTS
+//            users model a blade (fix mesh/surface + move/mesh); the blade's STL is written to the
+//            work folder and read by both codes.
 // The last line printed is `ratio: X` (Pulvis particle-steps/s over LIGGGHTS's).
 // --heat also times Pulvis with heat transfer on (conduction only: particles at 300 K, the floor
 // held at 350 K, specific heat 840 J/(kg K), k = 1 W/(m K)), alternating with the runs without
@@ -24,12 +34,14 @@
 #include "dem/engine/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <regex>
@@ -43,10 +55,11 @@ using namespace pulvis::dem;
 namespace {
 
 struct Options {
-  long        n       = 20000; ///< particles
-  long        steps   = 4000;  ///< measured steps
-  int         repeats = 2;     ///< measured runs per code (best is reported)
-  double      v0      = 0.005; ///< random velocity kick, components uniform in [-v0, v0] [m/s]
+  std::string regime  = "dense"; ///< dense, dilute or blade (see the top of the file)
+  long        n       = 20000;   ///< particles
+  long        steps   = 4000;    ///< measured steps
+  int         repeats = 2;       ///< measured runs per code (best is reported)
+  double      v0      = -1; ///< velocity kick, components uniform in [-v0, v0] [m/s] (-1: regime's)
   unsigned    seed    = 1;
   std::string packing; ///< packing cache file (default: in workdir)
   std::string workdir           = ".";
@@ -75,6 +88,15 @@ constexpr double kCohesionGammaWeak = 6e-7; // [J/m^2], Bond number 0.03
 constexpr double kCohesionCutoff    = 1e-7; // [m]
 constexpr double kCohesionA         = 1e-6; // [s]
 constexpr double kSettlePhi         = 0.6;  // assumed packing fraction, for the box size only
+// Regimes: the kick of each (unless --v0), the dilute lattice's spacing in large diameters, and
+// the blade (speed, thickness, how deep it dips into the bed and how far it stands above).
+constexpr double kDenseKick      = 0.005;   // [m/s]
+constexpr double kDiluteKick     = 0.2;     // [m/s]
+constexpr double kDiluteSpacing  = 1.5;     // lattice spacing / (2 r_large)
+constexpr double kBladeSpeed     = 0.5;     // [m/s]
+constexpr double kBladeThickness = 0.2e-3;  // [m]
+constexpr double kBladeDip       = 0.25e-3; // [m]
+constexpr double kBladeAbove     = 0.35e-3; // [m]
 
 struct Grain {
   std::uint32_t id = 0;
@@ -121,7 +143,54 @@ SolverSettings settings(const Options& o, const Bed& bed, double g, double resti
   return s;
 }
 
-std::vector<Wall> floor_wall(double temperature = 0) {
+/// The blade of the blade regime: an axis-aligned solid box at its start (world frame).
+struct Blade {
+  Vec3        lower, upper;
+  std::string stl; ///< its triangulation, read by both codes
+};
+
+/// Writes the blade box as an ASCII STL of 1008 triangles with outward normals: each face a grid
+/// of 30 cells along y, 6 along z and 2 along x, so that neighbouring faces share their edges
+/// (a closed surface, merged by the readers).
+void write_blade_stl(const Blade& b) {
+  std::ofstream f(b.stl);
+  f << "solid blade\n";
+  char       buf[512];
+  const Vec3 d    = b.upper - b.lower;
+  auto       grid = [&](Vec3 origin, Vec3 eu, Vec3 ev, int nu, int nv) { // outward: eu x ev
+    const Vec3 n = cross(eu, ev) / norm(cross(eu, ev));
+    for (int i = 0; i < nu; ++i)
+      for (int j = 0; j < nv; ++j) {
+              const Vec3 p00 = origin + eu * (double(i) / nu) + ev * (double(j) / nv);
+              const Vec3 p10 = p00 + eu / nu, p01 = p00 + ev / nv, p11 = p10 + ev / nv;
+              for (const auto& t :
+             {std::array<Vec3, 3>{p00, p10, p11}, std::array<Vec3, 3>{p00, p11, p01}}) {
+                std::snprintf(buf, sizeof buf, "facet normal %.17g %.17g %.17g\n outer loop\n", n.x, n.y,
+                              n.z);
+                f << buf;
+                for (const auto& v : t) {
+                  std::snprintf(buf, sizeof buf, "  vertex %.17g %.17g %.17g\n", v.x, v.y, v.z);
+                  f << buf;
+          }
+                f << " endloop\nendfacet\n";
+        }
+      }
+  };
+  const Vec3 ex{d.x, 0, 0}, ey{0, d.y, 0}, ez{0, 0, d.z};
+  const Vec3 l = b.lower;
+  grid(l, ez, ey, 6, 30);      // x-
+  grid(l + ex, ey, ez, 30, 6); // x+
+  grid(l, ex, ez, 2, 6);       // y-
+  grid(l + ey, ez, ex, 6, 2);  // y+
+  grid(l, ey, ex, 30, 2);      // z-
+  grid(l + ez, ex, ey, 2, 30); // z+
+  f << "endsolid blade\n";
+  if (!f)
+    throw std::runtime_error("cannot write " + b.stl);
+}
+
+/// The floor, and in the blade regime the blade (moving from the first step).
+std::vector<Wall> walls_of(const Blade* blade, double temperature = 0) {
   PlaneGeometry g;
   g.point  = {0, 0, 0};
   g.normal = {0, 0, 1};
@@ -131,7 +200,13 @@ std::vector<Wall> floor_wall(double temperature = 0) {
     w.back().thermal.mode        = WallThermal::Mode::fixed;
     w.back().thermal.temperature = temperature;
   }
+  if (blade)
+    w.emplace_back("blade", MeshGeometry::from_stl(blade->stl), std::uint16_t(0),
+                   WallMotion({LinearMotion{{kBladeSpeed, 0, 0}}}));
   return w;
+}
+std::vector<Wall> floor_wall() {
+  return walls_of(nullptr);
 }
 
 // Heat for --heat: conduction only (no gas, no radiation, no softening).
@@ -186,17 +261,15 @@ std::string cache_key(const Options& o) {
   return buf;
 }
 
-/// Jittered loose lattice, settled by Pulvis: boosted gravity first, then 1 g with quenches.
-Bed settle(const Options& o) {
-  const auto      t0 = std::chrono::steady_clock::now();
-  std::mt19937_64 rng(o.seed);
-  const double    v_mean =
+/// The spheres on a jittered cubic lattice of spacing at least `spacing` x 2 r_large filling the
+/// periodic side of a settled bed (radii 50/50, shuffled, seeded).
+Bed lattice(const Options& o, double spacing, std::mt19937_64& rng) {
+  const double v_mean =
       4.0 / 3.0 * std::numbers::pi * 0.5 * (std::pow(kRSmall, 3) + std::pow(kRLarge, 3));
   const double volume = double(o.n) * v_mean / kSettlePhi; // settled bed, about
   Bed          bed;
   bed.side            = std::cbrt(volume * kAspect);
-  const double a_min  = 2 * kRLarge * 1.04;
-  const int    nx     = std::max(1, int(bed.side / a_min));
+  const int    nx     = std::max(1, int(bed.side / (2 * kRLarge * spacing)));
   const double a      = bed.side / nx;
   const double jitter = 0.45 * (a - 2 * kRLarge);
   const long   layers = (o.n + long(nx) * nx - 1) / (long(nx) * nx);
@@ -215,9 +288,16 @@ Bed settle(const Options& o) {
             1.2 * kRLarge + iz * a + jitter * u(rng)};
     bed.grains.push_back(g);
   }
-  std::fprintf(stderr,
-               "settle: %ld spheres, lattice %d x %d x %ld, spacing %.3g m, box side %.4g m\n", o.n,
-               nx, nx, layers, a, bed.side);
+  std::fprintf(stderr, "lattice: %ld spheres, %d x %d x %ld, spacing %.3g m, box side %.4g m\n",
+               o.n, nx, nx, layers, a, bed.side);
+  return bed;
+}
+
+/// Jittered loose lattice, settled by Pulvis: boosted gravity first, then 1 g with quenches.
+Bed settle(const Options& o) {
+  const auto      t0 = std::chrono::steady_clock::now();
+  std::mt19937_64 rng(o.seed);
+  Bed             bed = lattice(o, 1.04, rng);
 
   // Phase 1: boosted gravity, stronger damping.
   constexpr double kBoost = 25, kSettleRestitution = 0.3;
@@ -327,9 +407,10 @@ double liggghts_restitution(double eta) {
   return std::exp(-std::numbers::pi * beta / std::sqrt(1 - beta * beta));
 }
 
-void write_liggghts(const std::string& dir, const Options& o, const Bed& bed, double e_liggghts) {
+void write_liggghts(const std::string& dir, const Options& o, const Bed& bed, double e_liggghts,
+                    const Blade* blade) {
   {
-    std::ofstream f(dir + "/dense_bed.data");
+    std::ofstream f(dir + "/" + o.regime + ".data");
     char          buf[512];
     f << "LIGGGHTS data file written by bench_dense_bed\n\n";
     f << bed.grains.size() << " atoms\n1 atom types\n\n";
@@ -350,7 +431,18 @@ void write_liggghts(const std::string& dir, const Options& o, const Bed& bed, do
     if (!f)
       throw std::runtime_error("cannot write the LIGGGHTS data file");
   }
-  std::ofstream f(dir + "/dense_bed.in");
+  std::string blade_lines;
+  if (blade) {
+    char b[1024];
+    std::snprintf(b, sizeof b,
+                  "fix blade all mesh/surface file %s type 1\n"
+                  "fix blade_wall all wall/gran model hertz tangential history mesh n_meshes 1 "
+                  "meshes blade limitForce on\n"
+                  "fix blade_move all move/mesh mesh blade linear %.17g 0 0\n",
+                  std::filesystem::path(blade->stl).filename().c_str(), kBladeSpeed);
+    blade_lines = b;
+  }
+  std::ofstream f(dir + "/" + o.regime + ".in");
   char          buf[4096];
   std::snprintf(
       buf, sizeof buf,
@@ -362,7 +454,7 @@ boundary        p p f
 newton          off
 communicate     single vel yes
 processors      1 1 1
-read_data       dense_bed.data
+read_data       %s.data
 
 neighbor        %.17g bin
 neigh_modify    delay 0 every 1 check yes
@@ -377,7 +469,7 @@ pair_coeff      * *
 timestep        %.17g
 
 fix floor all wall/gran model hertz tangential history primitive type 1 zplane 0.0 limitForce on
-fix grav all gravity %.17g vector 0.0 0.0 -1.0
+%sfix grav all gravity %.17g vector 0.0 0.0 -1.0
 fix integr all nve/sphere
 
 compute tke all ke
@@ -390,7 +482,8 @@ thermo_modify   lost error norm no format float %%.10g
 thermo          %ld
 run             %ld
 )",
-      skin(o), o.youngs, kPoisson, e_liggghts, kFriction, time_step(o), kG, o.steps, o.steps);
+      o.regime.c_str(), skin(o), o.youngs, kPoisson, e_liggghts, kFriction, time_step(o),
+      blade_lines.c_str(), kG, o.steps, o.steps);
   f << buf;
 }
 
@@ -405,9 +498,9 @@ struct LiggghtsRun {
 };
 
 LiggghtsRun run_liggghts(const Options& o, const std::string& dir, int k) {
-  const std::string log = dir + "/log.dense_bed." + std::to_string(k);
-  const std::string cmd = "cd '" + dir + "' && '" + o.liggghts +
-                          "' -in dense_bed.in -echo none -screen none -nocite -log '" + log +
+  const std::string log = dir + "/log." + o.regime + "." + std::to_string(k);
+  const std::string cmd = "cd '" + dir + "' && '" + o.liggghts + "' -in " + o.regime +
+                          ".in -echo none -screen /dev/null -nocite -log '" + log +
                           "' > /dev/null 2>&1";
   const int   rc = std::system(cmd.c_str());
   LiggghtsRun r;
@@ -481,7 +574,9 @@ Options parse(int argc, char** argv) {
         throw std::runtime_error("missing value after " + a);
       return argv[++k];
     };
-    if (a == "--n")
+    if (a == "--regime")
+      o.regime = next();
+    else if (a == "--n")
       o.n = std::stol(next());
     else if (a == "--steps")
       o.steps = std::stol(next());
@@ -510,7 +605,8 @@ Options parse(int argc, char** argv) {
     else if (a == "--cohesion")
       o.cohesion = true;
     else if (a == "--help" || a == "-h") {
-      std::puts("bench_dense_bed [--n N] [--steps S] [--repeats R] [--v0 V] [--seed K] "
+      std::puts("bench_dense_bed [--regime dense|dilute|blade] [--n N] [--steps S] [--repeats R] "
+                "[--v0 V] [--seed K] "
                 "[--packing FILE] [--workdir DIR] [--liggghts EXE|none] [--youngs E] "
                 "[--skin-frac F] [--rayleigh-fraction F] [--settle-only] [--heat] [--cohesion]");
       std::exit(0);
@@ -519,6 +615,10 @@ Options parse(int argc, char** argv) {
   }
   if (o.n < 100 || o.steps < 1 || o.repeats < 1)
     throw std::runtime_error("bad sizes");
+  if (o.regime != "dense" && o.regime != "dilute" && o.regime != "blade")
+    throw std::runtime_error("--regime must be dense, dilute or blade, got " + o.regime);
+  if (o.v0 < 0)
+    o.v0 = o.regime == "dilute" ? kDiluteKick : kDenseKick;
   if (o.packing.empty())
     o.packing = o.workdir + "/dense_bed_packing_n" + std::to_string(o.n) + "_s" +
                 std::to_string(o.seed) + ".txt";
@@ -528,11 +628,16 @@ Options parse(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) try {
-  const Options o = parse(argc, argv);
+  Options o = parse(argc, argv);
   std::filesystem::create_directories(o.workdir);
 
   Bed bed;
-  if (read_packing(o.packing, o, bed)) {
+  if (o.regime == "dilute" && !o.settle_only) {
+    std::mt19937_64 rng(o.seed);
+    bed = lattice(o, kDiluteSpacing, rng);
+    std::printf("packing: loose lattice, spacing %g large diameters (not settled)\n",
+                kDiluteSpacing);
+  } else if (read_packing(o.packing, o, bed)) {
     std::printf("packing: %s (cached)\n", o.packing.c_str());
   } else {
     bed = settle(o);
@@ -549,17 +654,57 @@ int main(int argc, char** argv) try {
     for (auto& g : bed.grains)
       g.v = {u(rng), u(rng), u(rng)};
   }
+  double z_bed = 0;
+  for (const auto& g : bed.grains)
+    z_bed = std::max(z_bed, g.x.z + g.r);
+  const std::string dir = std::filesystem::absolute(o.workdir).string();
+  Blade             blade_box;
+  const Blade*      blade = nullptr;
+  if (o.regime == "blade") {
+    blade_box.lower = {0.1 * bed.side, 0.02 * bed.side, z_bed - kBladeDip};
+    blade_box.upper = {0.1 * bed.side + kBladeThickness, 0.98 * bed.side, z_bed + kBladeAbove};
+    blade_box.stl   = dir + "/blade.stl";
+    write_blade_stl(blade_box);
+    blade = &blade_box;
+    // The spheres the blade's start position overlaps are left out (of both codes' beds).
+    const std::size_t n_before = bed.grains.size();
+    std::erase_if(bed.grains, [&](const Grain& g) {
+      return g.x.x > blade_box.lower.x - g.r && g.x.x < blade_box.upper.x + g.r &&
+             g.x.y > blade_box.lower.y - g.r && g.x.y < blade_box.upper.y + g.r &&
+             g.x.z > blade_box.lower.z - g.r;
+    });
+    for (std::size_t k = 0; k < bed.grains.size(); ++k)
+      bed.grains[k].id = std::uint32_t(k);
+    o.n = long(bed.grains.size());
+    std::printf("blade: %zu spheres at its start position left out\n",
+                n_before - bed.grains.size());
+  }
+  // Every Pulvis run of the benchmark: its walls, the blade moving from the first step.
+  auto solver = [&](const SolverSettings& s, ParticleStore p, double floor_temperature = 0) {
+    auto made = std::make_unique<Solver>(s, std::move(p), walls_of(blade, floor_temperature));
+    if (blade)
+      made->start_motion();
+    return made;
+  };
   const SolverSettings ss    = settings(o, bed, kG, kRestitution);
   const PairParams     pp    = PairTable(ss.materials, ss.contact)(0, 0);
   const double         e_l   = liggghts_restitution(pp.eta);
-  double               z_top = 0;
-  for (const auto& g : bed.grains)
-    z_top = std::max(z_top, g.x.z + g.r);
+  const double         z_top = z_bed;
 
   std::printf("scene: %zu spheres, r = %g / %g um (50/50 by number), box %.4g x %.4g mm periodic "
               "x y, floor z = 0, bed top %.4g mm\n",
               bed.grains.size(), kRSmall * 1e6, kRLarge * 1e6, bed.side * 1e3, bed.side * 1e3,
               z_top * 1e3);
+  std::printf("regime: %s%s\n", o.regime.c_str(),
+              o.regime == "dense"    ? " (settled bed, small kick)"
+              : o.regime == "dilute" ? " (loose lattice, strong kick: particles flying)"
+                                     : " (settled bed, STL blade through its top)");
+  if (blade)
+    std::printf("blade: %s, x %.4g..%.4g mm, y %.4g..%.4g mm, z %.4g..%.4g mm, moving at %g m/s "
+                "along x\n",
+                blade->stl.c_str(), blade->lower.x * 1e3, blade->upper.x * 1e3,
+                blade->lower.y * 1e3, blade->upper.y * 1e3, blade->lower.z * 1e3,
+                blade->upper.z * 1e3, kBladeSpeed);
   std::printf("physics: Hertz + restitution damping (eta = %.6g; LIGGGHTS e = %.6g gives the "
               "same eta), tangential history, Coulomb mu = %g, no rolling resistance, g = %g\n",
               pp.eta, e_l, kFriction, kG);
@@ -570,10 +715,9 @@ int main(int argc, char** argv) try {
               ss.dt, o.rayleigh_fraction, kRSmall * 1e6, o.steps, ss.skin * 1e6, o.v0, o.repeats);
 
   // Runs alternate, Pulvis then LIGGGHTS, so that a change of machine load hits both alike.
-  const bool        with_liggghts = o.liggghts != "none";
-  const std::string dir           = std::filesystem::absolute(o.workdir).string();
+  const bool with_liggghts = o.liggghts != "none";
   if (with_liggghts)
-    write_liggghts(dir, o, bed, e_l);
+    write_liggghts(dir, o, bed, e_l, blade);
   double               best_pulvis = 1e300, best_lig = 1e300, best_heat = 1e300;
   double               best_cohesion[4] = {1e300, 1e300, 1e300, 1e300};
   const SolverSettings ss_heat          = with_heat(ss);
@@ -587,7 +731,8 @@ int main(int argc, char** argv) try {
   bool                 ok = true;
   for (int k = 0; k < o.repeats; ++k) {
     {
-      Solver     s(ss, store_of(bed), floor_wall());
+      auto       sp      = solver(ss, store_of(bed));
+      Solver&    s       = *sp;
       const auto builds0 = s.neighbors().n_builds();
       const auto t0      = std::chrono::steady_clock::now();
       s.run_steps(o.steps);
@@ -616,7 +761,8 @@ int main(int argc, char** argv) try {
       }
     }
     if (o.heat) {
-      Solver     s(ss_heat, store_of(bed, true), floor_wall(kFloorTemperature));
+      auto       sp = solver(ss_heat, store_of(bed, true), kFloorTemperature);
+      Solver&    s  = *sp;
       const auto t0 = std::chrono::steady_clock::now();
       s.run_steps(o.steps);
       const double secs =
@@ -646,10 +792,11 @@ int main(int argc, char** argv) try {
           m.properties["hamaker_constant"] = 6.5e-20;
           m.properties["vdw_cutoff"]       = kCohesionCutoff;
         }
-        sc.contact = c == 0   ? choose<Hertz, ViscoelasticDamping>()
-                     : c == 2 ? choose<Jkr, ViscoelasticDamping, HamakerVanDerWaals>()
-                              : choose<Jkr, ViscoelasticDamping>();
-        Solver     s(sc, store_of(bed), floor_wall());
+        sc.contact    = c == 0   ? choose<Hertz, ViscoelasticDamping>()
+                        : c == 2 ? choose<Jkr, ViscoelasticDamping, HamakerVanDerWaals>()
+                                 : choose<Jkr, ViscoelasticDamping>();
+        auto       sp = solver(sc, store_of(bed));
+        Solver&    s  = *sp;
         const auto t0 = std::chrono::steady_clock::now();
         s.run_steps(o.steps);
         const double secs =
@@ -674,7 +821,7 @@ int main(int argc, char** argv) try {
       ok = false;
     }
     if (lr.loop_time <= 0) {
-      std::printf("LIGGGHTS did not run; see %s/log.dense_bed.*\n", dir.c_str());
+      std::printf("LIGGGHTS did not run; see %s/log.%s.*\n", dir.c_str(), o.regime.c_str());
       return 1;
     }
     best_lig = std::min(best_lig, lr.loop_time);
@@ -702,6 +849,10 @@ int main(int argc, char** argv) try {
   }
 
   if (!with_liggghts) {
+    // Full digits, to compare two builds of Pulvis on the same start state.
+    std::printf("pulvis end state: mean height %.17g m, translational KE %.17g J, rotational KE "
+                "%.17g J\n",
+                pf.mean_z, pf.ke_trans, pf.ke_rot);
     std::printf("pulvis particle-steps/s: %.4g\n", pulvis_rate);
     std::printf("pulvis memory per particle: %.0f B\n", pulvis_bytes);
     std::printf("  pulvis memory split [B/particle]: %s\n", pulvis_mem_split.c_str());

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Dense-bed benchmark, Pulvis against LIGGGHTS, in one command:
+# Dense-bed benchmark and its flow regimes, Pulvis against LIGGGHTS, in one command:
 #   tests/bench/run_dense_bed.sh [bench_dense_bed options, e.g. --n 20000 --steps 4000]
+#   tests/bench/run_dense_bed.sh --regime dilute   # loose lattice, strong kick
+#   tests/bench/run_dense_bed.sh --regime blade    # STL blade through the top of the bed
+#   tests/bench/run_dense_bed.sh --all             # the three regimes in turn, then a table
 # Builds the target bench_dense_bed (Release) in build-bench (override: PULVIS_BENCH_BUILD), then
 # runs it with its work files (packing cache, LIGGGHTS data/deck/logs) in <build>/bench/dense_bed.
 # The packing is settled once per (n, seed, material) and reused by later runs.
@@ -22,4 +25,22 @@ else
   extra=(--liggghts "$(command -v "${LIGGGHTS:-liggghts}")")
 fi
 echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //')"
+if [[ "${1:-}" == "--all" ]]; then
+  shift
+  declare -A ratio
+  for regime in dense dilute blade; do
+    echo "=== regime $regime"
+    "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" --regime "$regime" "$@" |
+      tee "$work/$regime.out"
+    ratio[$regime]="$(sed -n 's/^ratio: //p' "$work/$regime.out")"
+  done
+  echo
+  echo "| regime | Pulvis particle-steps/s | LIGGGHTS particle-steps/s | ratio |"
+  echo "|---|---|---|---|"
+  for regime in dense dilute blade; do
+    echo "| $regime | $(sed -n 's/^pulvis particle-steps\/s: //p' "$work/$regime.out") |" \
+      "$(sed -n 's/^liggghts particle-steps\/s: //p' "$work/$regime.out") | ${ratio[$regime]:-} |"
+  done
+  exit 0
+fi
 exec "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" "$@"

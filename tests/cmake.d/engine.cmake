@@ -17,3 +17,5 @@ pulvis_add_test(NAME unit_clump_insertion SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/un
 pulvis_add_test(NAME unit_layer_analysis
                 SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_layer_analysis.cpp
                 LIBS pulvis::dem LABELS unit verification)
+pulvis_add_test(NAME unit_neighbor_list SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_neighbor_list.cpp
+                LIBS pulvis::dem LABELS unit)
