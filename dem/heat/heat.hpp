@@ -39,9 +39,13 @@ inline constexpr double kStefanBoltzmann = 5.670374419e-8; ///< sigma [W m^-2 K^
   return emissivity * kStefanBoltzmann * area * (b2 * b2 - t2 * t2);
 }
 
-/// E*(T)/E0* of Luding et al., unfloored.
+/// E*(T)/E0* of Luding et al., unfloored. tanh u is taken as 1 - 2/(1 + e^{2u}): one exp, a
+/// third of the cost of the library's tanh (which goes through expm1; with it, 10 % of a heated
+/// spreading run went into this function), to round-off in the factor (absolute error a few
+/// 1e-16; e^{2u} overflowing to infinity gives exactly 1).
 [[nodiscard]] inline double softening_factor(double t, double alpha, double t_melt, double width) {
-  return (1 + (alpha - 1) * std::tanh((t_melt - t) / width)) / alpha;
+  const double tanh_u = 1 - 2 / (1 + std::exp(2 * (t_melt - t) / width));
+  return (1 + (alpha - 1) * tanh_u) / alpha;
 }
 
 /// Scene-level heat settings. A scene without a `heat` section has enabled == false and the

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace pulvis;
@@ -19,7 +20,7 @@ struct Collision {
 
 /// Head-on collision of two free spheres (radii r1, r2) at relative speed v, no gravity.
 Collision collide(const ContactModels& law, const Material& m, double r1, double r2, double v,
-                  int steps_per_contact = 2000) {
+                  int steps_per_contact = 2000, double gap_fraction = 0.01) {
   SolverSettings s;
   s.domain.lower  = {-1, -1, -1};
   s.domain.upper  = {1, 1, 1};
@@ -35,7 +36,7 @@ Collision collide(const ContactModels& law, const Material& m, double r1, double
                                              : hertz_contact_time(ms, rs, es, v);
   s.dt            = tc / steps_per_contact;
   ParticleStore p;
-  const double  gap = 0.01 * std::min(r1, r2);
+  const double  gap = gap_fraction * std::min(r1, r2);
   p.add({-(r1 + 0.5 * gap), 0, 0}, {0.5 * v, 0, 0}, r1, m.density, 0, 0);
   p.add({r2 + 0.5 * gap, 0, 0}, {-0.5 * v, 0, 0}, r2, m.density, 0, 1);
   Solver solver(s, std::move(p), {});
@@ -123,4 +124,32 @@ TEST(Restitution, ElasticHertzDuration) {
     // 2.87 approximates 2 * 1.4716 = 2.9432 * (15/16)^(2/5) = 2.868; exact to 0.1 %.
     EXPECT_NEAR(c.duration, tc, 0.01 * tc) << "v = " << v;
   }
+}
+
+TEST(Restitution, StepConvergenceOfViscoelasticHertz) {
+  // The integration error of one collision against the steps per contact N: restitution against
+  // N = 4000 for the heated-plate case's e = 0.5 (at 0.1 m/s), the mean over 16 phases of the
+  // first touch within a step (initial gaps). Velocity Verlet evaluates the dashpot with the
+  // half-step velocity, so the error is first order, about 0.2/N (0.7 % at the automatic step's
+  // N = 30, docs/accuracy.md); below N = 30 the phase of touch and release dominates (1-1.5 % at
+  // N = 10-20).
+  Material m                   = pa12(1e4);
+  m.damping.restitution        = 0.5;
+  m.damping.reference_speed    = 0.1;
+  m.damping.reference_diameter = 60e-6;
+  const auto      law          = choose<Hertz, ViscoelasticDamping>();
+  const Collision ref          = collide(law, m, 30e-6, 30e-6, 0.2, 4000);
+  auto            mean_error   = [&](int n) {
+    double mean = 0;
+    for (int k = 0; k < 16; ++k) {
+      const Collision c = collide(law, m, 30e-6, 30e-6, 0.2, n, 0.01 + 0.0007 * k);
+      mean += std::abs(c.restitution - ref.restitution) / ref.restitution / 16;
+    }
+    return mean;
+  };
+  const double e30 = mean_error(30), e60 = mean_error(60), e120 = mean_error(120);
+  EXPECT_LT(e30, 0.25 / 30);
+  EXPECT_LT(e120, 0.25 / 120);
+  EXPECT_NEAR(std::log2(e30 / e60), 1.0, 0.35); // first order
+  EXPECT_NEAR(std::log2(e60 / e120), 1.0, 0.35);
 }
