@@ -429,17 +429,19 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
 
 template <class Geometry>
 void Solver::find_wall_candidates(Wall& w, const Geometry& g, double reach) {
-  // A margin of 1.5 skins: a particle moves at most half a skin between list builds, but the
-  // candidates may be found again in between (the wall having moved half a skin), so up to a
-  // skin from where it was then, and the wall up to half a skin more.
+  // Measured from the particles' positions at the last list build, which each stays within a
+  // skin of while the list holds (NeighborList::needs_rebuild), with a margin of 1.5 skins: that
+  // skin, and half a skin that the wall may move before the list is made again.
   auto&                      p      = particles_;
+  const auto&                x0     = neighbors_.positions_at_build();
   const WallPose             pose   = w.pose();
   const bool                 turned = pose.rotated();
   const double               margin = reach + 1.5 * settings_.skin;
   WallContact                buf[kMaxWallContacts];
   std::vector<std::uint32_t> list;
+  PULVIS_ASSERT(x0.size() == p.n_local, "wall candidates need the list's build positions");
   for (std::size_t i = 0; i < p.n_local; ++i) {
-    const Vec3 xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
+    const Vec3 xb = turned ? pose.to_body(x0[i]) : x0[i] - pose.translation;
     if (contacts(g, xb, p.radius[i] + margin, buf) > 0) {
       list.push_back(std::uint32_t(i));
     } else if (w.multi()) { // out of reach: any contact it had has ended

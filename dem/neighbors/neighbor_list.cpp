@@ -3,6 +3,7 @@
 #include "base/error.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pulvis::dem {
 
@@ -43,23 +44,20 @@ struct Grid {
   [[nodiscard]] std::size_t size() const { return std::size_t(n[0]) * n[1] * n[2]; }
 };
 
-/// Counting sort of items [0, m) by cell: start has size cells + 1; within a cell the items keep
-/// ascending order, so the owned ones [0, n) come first and owned_end[c] is where they end.
-void bin(const std::vector<std::uint32_t>& cell_of, std::size_t cells, std::size_t n,
-         std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& owned_end,
-         std::vector<std::uint32_t>& items, std::vector<std::uint32_t>& fill) {
+/// Counting sort of the items [first, last) by cell_of: the items of cell c are
+/// items[start[c] .. start[c + 1]), in ascending order; start has size cells + 1.
+void bin(const std::vector<std::uint32_t>& cell_of, std::size_t first, std::size_t last,
+         std::size_t cells, std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items,
+         std::vector<std::uint32_t>& fill) {
   start.assign(cells + 1, 0);
-  for (auto c : cell_of)
-    ++start[c + 1];
+  for (std::size_t b = first; b < last; ++b)
+    ++start[cell_of[b] + 1];
   for (std::size_t c = 0; c < cells; ++c)
     start[c + 1] += start[c];
-  items.resize(cell_of.size());
-  owned_end.assign(start.begin(), start.end() - 1);
-  for (std::uint32_t b = 0; b < n; ++b)
-    items[owned_end[cell_of[b]]++] = b;
-  fill.assign(owned_end.begin(), owned_end.end());
-  for (std::uint32_t b = std::uint32_t(n); b < cell_of.size(); ++b)
-    items[fill[cell_of[b]]++] = b;
+  items.resize(last - first);
+  fill.assign(start.begin(), start.end() - 1);
+  for (std::size_t b = first; b < last; ++b)
+    items[fill[cell_of[b]]++] = std::uint32_t(b);
 }
 
 bool is_zero(const PairHistory& h) {
@@ -145,8 +143,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     cell_of_[i] = grid.index(p.x[i]);
-  bin(cell_of_, grid.size(), n, cell_start_, cell_owned_end_, cell_items_, cell_fill_);
-  std::vector<std::uint32_t> order(cell_items_.begin(), cell_items_.end());
+  bin(cell_of_, 0, n, grid.size(), owned_start_, ghost_items_, cell_fill_);
+  std::vector<std::uint32_t> order(ghost_items_.begin(), ghost_items_.end());
   p.permute(order);
   if (!remove.empty())
     for (auto& o : order)
@@ -168,43 +166,51 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     }
   }
 
-  // 4. Bin everything, then list pairs with a half stencil on owned partners: owned particles
-  // of a later cell all have larger indices than i, those of an earlier cell smaller ones, so
-  // only i's own cell needs the index test; ghosts are taken by the id rule in every cell.
+  // 4. Bin, then list pairs. Owned particles are in cell order, so the owned ones of the three
+  // cells of a stencil row along x are one index range [start of the first, end of the last),
+  // and the partners b > i of i are its part above i: no test, and no visit of the owned pairs
+  // listed from the other side. Ghosts are binned apart and taken by id.
   const std::size_t m = p.size();
   cell_of_.resize(m);
-  for (std::size_t b = 0; b < m; ++b)
+  for (std::size_t b = n; b < m; ++b)
     cell_of_[b] = grid.index(p.x[b]);
-  bin(cell_of_, grid.size(), n, cell_start_, cell_owned_end_, cell_items_, cell_fill_);
+  // owned_start_ is the sort's: the owned particles are now in its order.
+  bin(cell_of_, n, m, grid.size(), ghost_start_, ghost_items_, cell_fill_);
 
   offsets_.assign(n + 1, 0);
   partner_.clear();
+  // Raw pointers: the loop appends to partner_, and through the vectors the compiler would
+  // reload every array's address after each append.
+  const Vec3*          x           = p.x.data();
+  const double*        radius      = p.radius.data();
+  const std::uint32_t* id          = p.id.data();
+  const std::uint32_t* body        = p.has_clumps() ? p.body.data() : nullptr;
+  const std::uint32_t *owned_start = owned_start_.data(), *ghost_start = ghost_start_.data(),
+                      *ghost_items = ghost_items_.data();
   for (std::size_t i = 0; i < n; ++i) {
     offsets_[i]     = std::uint32_t(partner_.size());
-    const Vec3   xi = p.x[i];
-    const double ri = p.radius[i] + reach_ + skin;
+    const Vec3   xi = x[i];
+    const double ri = radius[i] + reach_ + skin;
     const int    cx = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
-    const auto   c_i  = grid.index(cx, cy, cz);
-    const auto   id_i = p.id[i];
+    const auto   id_i = id[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
-    const std::uint32_t body_i   = p.has_clumps() ? p.body[i] : ParticleStore::kFree;
+    const std::uint32_t body_i   = body ? body[i] : ParticleStore::kFree;
     auto                consider = [&](std::uint32_t b) {
-      const double rc = ri + p.radius[b];
-      if (norm2(xi - p.x[b]) < rc * rc && (body_i == ParticleStore::kFree || p.body[b] != body_i))
+      const double rc = ri + radius[b];
+      if (norm2(xi - x[b]) < rc * rc && (body_i == ParticleStore::kFree || body[b] != body_i))
         partner_.push_back(b);
     };
+    const int x0 = std::max(0, cx - 1), x1 = std::min(grid.n[0] - 1, cx + 1);
     for (int z = std::max(0, cz - 1); z <= std::min(grid.n[2] - 1, cz + 1); ++z)
-      for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y)
-        for (int x = std::max(0, cx - 1); x <= std::min(grid.n[0] - 1, cx + 1); ++x) {
-          const std::uint32_t c     = grid.index(x, y, z);
-          const std::uint32_t first = c < c_i ? cell_owned_end_[c] : cell_start_[c];
-          for (std::uint32_t s = first; s < cell_owned_end_[c]; ++s)
-            if (c != c_i || cell_items_[s] > i)
-              consider(cell_items_[s]);
-          for (std::uint32_t s = std::max(first, cell_owned_end_[c]); s < cell_start_[c + 1]; ++s)
-            if (p.id[cell_items_[s]] > id_i)
-              consider(cell_items_[s]);
-        }
+      for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y) {
+        const std::uint32_t c0 = grid.index(x0, y, z), c1 = grid.index(x1, y, z) + 1;
+        for (std::uint32_t b = std::max(owned_start[c0], std::uint32_t(i + 1)); b < owned_start[c1];
+             ++b)
+          consider(b);
+        for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s)
+          if (id[ghost_items[s]] > id_i)
+            consider(ghost_items[s]);
+      }
     // Ascending partner order: neighbours close in memory are visited in order.
     std::sort(partner_.begin() + offsets_[i], partner_.end());
   }
@@ -239,11 +245,22 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
 bool NeighborList::needs_rebuild(const ParticleStore& p) const {
   if (x_at_build_.size() != p.n_local)
     return true;
-  const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    if (norm2(p.x[i] - x_at_build_[i]) > limit2)
-      return true;
-  return false;
+  // A pair not listed was farther apart than r_i + r_j + skin at the build and has closed in by
+  // at most |d_i| + |d_j|: the list holds while the two largest displacements sum below the
+  // skin. (The usual test, max |d| < skin/2, is the same bound with both taken as the largest:
+  // it rebuilds up to twice as often when a few particles move fast, as in a thrown powder.)
+  const double skin2 = skin_ * skin_;
+  double       d1 = 0, d2 = 0; // the largest and second-largest |d|^2
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const double d = norm2(p.x[i] - x_at_build_[i]);
+    if (d > d2) {
+      if (d >= skin2)
+        return true;
+      d2 = d > d1 ? d1 : d;
+      d1 = std::max(d1, d);
+    }
+  }
+  return std::sqrt(d1) + std::sqrt(d2) >= skin_;
 }
 
 std::size_t NeighborList::bytes() const {
@@ -251,7 +268,7 @@ std::size_t NeighborList::bytes() const {
          partner_.capacity() * sizeof(std::uint32_t) + history_.capacity() * sizeof(PairHistory) +
          twist_.capacity() * sizeof(double) + saved_twist_.bytes() +
          x_at_build_.capacity() * sizeof(Vec3) + saved_.bytes() +
-         (cell_start_.capacity() + cell_owned_end_.capacity() + cell_items_.capacity() +
+         (owned_start_.capacity() + ghost_start_.capacity() + ghost_items_.capacity() +
           cell_of_.capacity() + cell_fill_.capacity()) *
              sizeof(std::uint32_t);
 }

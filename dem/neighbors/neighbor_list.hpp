@@ -12,8 +12,9 @@
 /// then never listed twice. Two sub-spheres of one clump (ParticleStore::body) are never listed.
 /// The same rule serves MPI halos, whose ghosts also carry ids.
 ///
-/// The list stays valid while no particle has moved more than skin/2 since the build (two
-/// particles closing in from both sides need at most a skin). History of pairs that were in
+/// The list stays valid while the two largest displacements since the build sum below the skin
+/// (a pair not listed has closed in by at most the sum of its two displacements); no particle
+/// then has moved a full skin. History of pairs that were in
 /// contact is carried to the new list by pair id.
 
 #include "dem/contact/contact_state.hpp"
@@ -34,8 +35,11 @@ public:
   std::vector<std::uint32_t> build(ParticleStore& p, const Domain& domain, double skin,
                                    const std::vector<char>& remove = {});
 
-  /// True once some particle moved more than skin/2 since the last build.
-  [[nodiscard]] bool needs_rebuild(const ParticleStore& p) const;
+  /// True once the two largest displacements since the last build sum to the skin or more.
+  /// Positions at the last build (owned particles, in the list's order): every particle is
+  /// within a skin of its entry while the list holds.
+  [[nodiscard]] bool                     needs_rebuild(const ParticleStore& p) const;
+  [[nodiscard]] const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
 
   [[nodiscard]] std::size_t n_pairs() const { return partner_.size(); }
   [[nodiscard]] std::size_t n_builds() const { return n_builds_; }
@@ -52,7 +56,7 @@ public:
   /// List pairs to a gap of `reach` + skin instead of the skin alone: a law that acts beyond
   /// contact (adhesion holding to a negative overlap, van der Waals; ContactLaw::reach) sees every
   /// pair within its reach until the next build. Call before build(); the rebuild criterion
-  /// (skin/2) is unchanged.
+  /// is unchanged.
   void                 set_reach(double reach) { reach_ = reach; }
   [[nodiscard]] double reach() const { return reach_; }
   /// Keep each pair's twist angle too (a contact law with twisting); call before build().
@@ -92,7 +96,7 @@ private:
   PairStash<Saved>           saved_;
   PairStash<SavedTwist>      saved_twist_; // with keep_twist_
   // Cell scratch, kept between builds to avoid reallocations.
-  std::vector<std::uint32_t> cell_start_, cell_owned_end_, cell_items_, cell_of_, cell_fill_;
+  std::vector<std::uint32_t> owned_start_, ghost_start_, ghost_items_, cell_of_, cell_fill_;
   double                     skin_     = 0;
   double                     reach_    = 0;
   std::size_t                n_builds_ = 0;

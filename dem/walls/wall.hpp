@@ -93,10 +93,10 @@ public:
   void reorder(const std::vector<std::uint32_t>& order);
 
   /// Owned particles that may touch the wall (ascending indices), so that the contact loop
-  /// skips the rest: those within r_i + reach + margin of the wall when the list was made.
-  /// The list holds while particles move less than `margin` minus the wall's displacement since
-  /// it was made (Solver::wall_forces makes it again with the neighbour list and whenever the
-  /// wall has moved by half a skin, with a margin of 1.5 skins).
+  /// skips the rest: those whose position at the last list build was within r_i + reach +
+  /// 1.5 skins of the wall when the list was made. It holds while the neighbour list holds (every
+  /// particle within a skin of its build position) and the wall has moved less than half a skin
+  /// since (Solver::wall_forces makes it again after every list build and after such a move).
   [[nodiscard]] const std::vector<std::uint32_t>& candidates() const { return candidates_; }
   /// True when the list must be made again: never made, particles reordered or resized since,
   /// or some point of the wall moved by `allowed` or more since it was made
