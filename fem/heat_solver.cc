@@ -144,6 +144,34 @@ void gradients_at(const FEValuesBase<dim>& fe, const std::vector<double>& u,
   }
 }
 
+/// The fields of one cell that the assembly and the energy account both need: T and ∇T at the
+/// quadrature points for the new and the old level (`cell_dofs` its dof indices, read from
+/// `all_new` and `all_old`), and the source at both levels (left as it is without a source).
+template <int dim> struct CellFields {
+  std::vector<double>         u_new, u_old; ///< the cell's dof values
+  std::vector<double>         t_new, t_old, source_new, source_old;
+  std::vector<Tensor<1, dim>> grad_new, grad_old;
+  CellFields(unsigned n_dofs, unsigned n_q)
+      : u_new(n_dofs), u_old(n_dofs), t_new(n_q), t_old(n_q), source_new(n_q, 0.0),
+        source_old(n_q, 0.0), grad_new(n_q), grad_old(n_q) {}
+  void evaluate(const FEValues<dim>& fe, const std::vector<types::global_dof_index>& cell_dofs,
+                const RelevantValues& all_new, const RelevantValues& all_old, Function<dim>* source,
+                double time, double dt) {
+    all_new.gather(cell_dofs, u_new);
+    all_old.gather(cell_dofs, u_old);
+    values_at(fe, u_new, t_new);
+    values_at(fe, u_old, t_old);
+    gradients_at(fe, u_new, grad_new);
+    gradients_at(fe, u_old, grad_old);
+    if (source) {
+      source->set_time(time + dt);
+      source->value_list(fe.get_quadrature_points(), source_new);
+      source->set_time(time);
+      source->value_list(fe.get_quadrature_points(), source_old);
+    }
+  }
+};
+
 /// Calls visit(bc) for every face of `cell` on a boundary with a natural condition `bc`, after
 /// reinitialising `face_values` on it and evaluating the cell's dof values `u_new` and `u_old` at
 /// its quadrature points into t_new and t_old: the one loop over the face terms that the assembly
@@ -415,14 +443,13 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
   FullMatrix<double>  cell_matrix(n_dofs, n_dofs);
   Vector<double>      cell_rhs(n_dofs);
   std::vector<types::global_dof_index> dofs(n_dofs);
-  std::vector<double>         t_new(n_q), t_old(n_q), source_new(n_q, 0.0), source_old(n_q, 0.0);
-  std::vector<Tensor<1, dim>> grad_new(n_q), grad_old(n_q);
-  std::vector<double>         tf_new(n_qf), tf_old(n_qf);
+  std::vector<double>                  tf_new(n_qf), tf_old(n_qf);
 
   const double               dt = time_step_, theta = theta_;
   const impl::RelevantValues all_new(iterate_, locally_relevant_dofs_);
   const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
-  std::vector<double>        u_new(n_dofs), u_old(n_dofs);
+  impl::CellFields<dim>      f(n_dofs, n_q);
+  const auto& [u_new, u_old, t_new, t_old, source_new, source_old, grad_new, grad_old] = f;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -432,18 +459,7 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
     const double rho_c = heat_capacity_[cell->material_id()];
     const double k     = conductivity_[cell->material_id()];
     cell->get_dof_indices(dofs);
-    all_new.gather(dofs, u_new);
-    all_old.gather(dofs, u_old);
-    impl::values_at(fe_values, u_new, t_new);
-    impl::values_at(fe_values, u_old, t_old);
-    impl::gradients_at(fe_values, u_new, grad_new);
-    impl::gradients_at(fe_values, u_old, grad_old);
-    if (source_) {
-      source_->set_time(time_ + dt);
-      source_->value_list(fe_values.get_quadrature_points(), source_new);
-      source_->set_time(time_);
-      source_->value_list(fe_values.get_quadrature_points(), source_old);
-    }
+    f.evaluate(fe_values, dofs, all_new, all_old, source_.get(), time_, dt);
     const double mass = lumped ? 0.0 : 1.0; // consistent mass in the Gauss loop
     for (unsigned q = 0; q < n_q; ++q) {
       const double         jxw    = fe_values.JxW(q);
@@ -683,12 +699,10 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
   const unsigned                       n_qf   = face_quadrature.size();
   std::vector<types::global_dof_index> dofs(n_dofs);
   std::vector<double>                  cell_r(n_dofs);
-  std::vector<double>         t_new(n_q), t_old(n_q), source_new(n_q, 0.0), source_old(n_q, 0.0);
-  std::vector<Tensor<1, dim>> grad_new(n_q), grad_old(n_q);
-  std::vector<double>         tf_new(n_qf), tf_old(n_qf);
-  PETScWrappers::MPI::Vector  residual(locally_owned_dofs_, mpi_communicator_);
-  const bool                  lumped = settings_.lumped_mass;
-  const QGaussLobatto<dim>    mass_quadrature(fe_.degree + 1);
+  std::vector<double>                  tf_new(n_qf), tf_old(n_qf);
+  PETScWrappers::MPI::Vector           residual(locally_owned_dofs_, mpi_communicator_);
+  const bool                           lumped = settings_.lumped_mass;
+  const QGaussLobatto<dim>             mass_quadrature(fe_.degree + 1);
   FEValues<dim> fe_mass_values(mapping_, fe_, mass_quadrature, update_values | update_JxW_values);
   std::vector<double> tm_new(mass_quadrature.size()), tm_old(mass_quadrature.size());
 
@@ -697,7 +711,8 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
   double                     sums[5] = {0, 0, 0, 0, 0};
   const impl::RelevantValues all_new(solution_, locally_relevant_dofs_);
   const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
-  std::vector<double>        u_new(n_dofs), u_old(n_dofs);
+  impl::CellFields<dim>      f(n_dofs, n_q);
+  const auto& [u_new, u_old, t_new, t_old, source_new, source_old, grad_new, grad_old] = f;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
       continue;
@@ -706,18 +721,7 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
     const double rho_c = heat_capacity_[cell->material_id()];
     const double k     = conductivity_[cell->material_id()];
     cell->get_dof_indices(dofs);
-    all_new.gather(dofs, u_new);
-    all_old.gather(dofs, u_old);
-    impl::values_at(fe_values, u_new, t_new);
-    impl::values_at(fe_values, u_old, t_old);
-    impl::gradients_at(fe_values, u_new, grad_new);
-    impl::gradients_at(fe_values, u_old, grad_old);
-    if (source_) {
-      source_->set_time(time_ + dt);
-      source_->value_list(fe_values.get_quadrature_points(), source_new);
-      source_->set_time(time_);
-      source_->value_list(fe_values.get_quadrature_points(), source_old);
-    }
+    f.evaluate(fe_values, dofs, all_new, all_old, source_.get(), time_, dt);
     for (unsigned q = 0; q < n_q; ++q) {
       const double         jxw    = fe_values.JxW(q);
       const Tensor<1, dim> grad_t = theta * grad_new[q] + (1 - theta) * grad_old[q];

@@ -143,8 +143,8 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     cell_of_[i] = grid.index(p.x[i]);
-  bin(cell_of_, 0, n, grid.size(), owned_start_, ghost_items_, cell_fill_);
-  std::vector<std::uint32_t> order(ghost_items_.begin(), ghost_items_.end());
+  std::vector<std::uint32_t> order;
+  bin(cell_of_, 0, n, grid.size(), owned_start_, order, cell_fill_);
   p.permute(order);
   if (!remove.empty())
     for (auto& o : order)

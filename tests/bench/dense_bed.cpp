@@ -205,9 +205,6 @@ std::vector<Wall> walls_of(const Blade* blade, double temperature = 0) {
                    WallMotion({LinearMotion{{kBladeSpeed, 0, 0}}}));
   return w;
 }
-std::vector<Wall> floor_wall() {
-  return walls_of(nullptr);
-}
 
 // Heat for --heat: conduction only (no gas, no radiation, no softening).
 constexpr double kHeatCapacity   = 840;                          // [J/(kg K)]
@@ -302,7 +299,7 @@ Bed settle(const Options& o) {
   // Phase 1: boosted gravity, stronger damping.
   constexpr double kBoost = 25, kSettleRestitution = 0.3;
   {
-    Solver s(settings(o, bed, kBoost * kG, kSettleRestitution), store_of(bed), floor_wall());
+    Solver s(settings(o, bed, kBoost * kG, kSettleRestitution), store_of(bed), walls_of(nullptr));
     for (int chunk = 0; chunk < 60; ++chunk) {
       s.run_steps(1000);
       const double v = v_rms(s);
@@ -316,7 +313,7 @@ Bed settle(const Options& o) {
   for (int chunk = 0; chunk < 30; ++chunk) {
     for (auto& g : bed.grains)
       g.v = g.w = Vec3{};
-    Solver s(settings(o, bed, kG, kSettleRestitution), store_of(bed), floor_wall());
+    Solver s(settings(o, bed, kG, kSettleRestitution), store_of(bed), walls_of(nullptr));
     s.run_steps(1000);
     const double v = v_rms(s);
     std::fprintf(stderr, "settle: chunk %d at 1 g, v_rms %.3e m/s\n", chunk, v);
@@ -686,15 +683,14 @@ int main(int argc, char** argv) try {
       made->start_motion();
     return made;
   };
-  const SolverSettings ss    = settings(o, bed, kG, kRestitution);
-  const PairParams     pp    = PairTable(ss.materials, ss.contact)(0, 0);
-  const double         e_l   = liggghts_restitution(pp.eta);
-  const double         z_top = z_bed;
+  const SolverSettings ss  = settings(o, bed, kG, kRestitution);
+  const PairParams     pp  = PairTable(ss.materials, ss.contact)(0, 0);
+  const double         e_l = liggghts_restitution(pp.eta);
 
   std::printf("scene: %zu spheres, r = %g / %g um (50/50 by number), box %.4g x %.4g mm periodic "
               "x y, floor z = 0, bed top %.4g mm\n",
               bed.grains.size(), kRSmall * 1e6, kRLarge * 1e6, bed.side * 1e3, bed.side * 1e3,
-              z_top * 1e3);
+              z_bed * 1e3);
   std::printf("regime: %s%s\n", o.regime.c_str(),
               o.regime == "dense"    ? " (settled bed, small kick)"
               : o.regime == "dilute" ? " (loose lattice, strong kick: particles flying)"

@@ -92,6 +92,22 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> listed(const NeighborList&  nl
   return out;
 }
 
+/// A box [0, upper] periodic in x and y, with n spheres of radii uniform in [r_lo, r_hi] at
+/// random positions in it (ids 0 .. n-1).
+std::pair<Domain, ParticleStore> random_bed(Vec3 upper, std::uint32_t n, double r_lo, double r_hi,
+                                            unsigned seed) {
+  Domain d;
+  d.lower    = {0, 0, 0};
+  d.upper    = upper;
+  d.periodic = {true, true, false};
+  std::mt19937                           rng(seed);
+  std::uniform_real_distribution<double> u(0, 1), r(r_lo, r_hi);
+  ParticleStore                          p;
+  for (std::uint32_t k = 0; k < n; ++k)
+    p.add({u(rng) * upper.x, u(rng) * upper.y, u(rng) * upper.z}, {}, r(rng), 1000, 0, k);
+  return {d, std::move(p)};
+}
+
 } // namespace
 
 TEST(PairStash, FindsEveryEntryWithDenseIds) {
@@ -103,17 +119,11 @@ TEST(PairStash, FindsEveryEntryWithSparseIds) {
 }
 
 TEST(NeighborList, EqualsBruteForceAcrossRebuildsWithPeriodicImages) {
-  Domain d;
-  d.lower    = {0, 0, 0};
-  d.upper    = {1e-3, 0.8e-3, 1e-3};
-  d.periodic = {true, true, false};
-  std::mt19937                           rng(7);
-  std::uniform_real_distribution<double> u(0, 1), rr(20e-6, 45e-6);
-  ParticleStore                          p;
-  for (std::uint32_t k = 0; k < 600; ++k)
-    p.add({u(rng) * 1e-3, u(rng) * 0.8e-3, u(rng) * 1e-3}, {}, rr(rng), 1000, 0, k);
-  const double skin = 8e-6;
-  NeighborList nl;
+  auto [d, p] = random_bed({1e-3, 0.8e-3, 1e-3}, 600, 20e-6, 45e-6, 7);
+  std::mt19937                           rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double                           skin = 8e-6;
+  NeighborList                           nl;
   for (int build = 0; build < 4; ++build) {
     nl.build(p, d, skin);
     const std::vector<Vec3>          x(p.x.begin(), p.x.begin() + long(p.n_local));
@@ -127,15 +137,7 @@ TEST(NeighborList, EqualsBruteForceAcrossRebuildsWithPeriodicImages) {
 }
 
 TEST(NeighborList, HistoryFollowsItsPairThroughTheSort) {
-  Domain d;
-  d.lower    = {0, 0, 0};
-  d.upper    = {1e-3, 1e-3, 1e-3};
-  d.periodic = {true, true, false};
-  std::mt19937                           rng(3);
-  std::uniform_real_distribution<double> u(0, 1);
-  ParticleStore                          p;
-  for (std::uint32_t k = 0; k < 400; ++k)
-    p.add({u(rng) * 1e-3, u(rng) * 1e-3, u(rng) * 1e-3}, {}, 40e-6, 1000, 0, k);
+  auto [d, p] = random_bed({1e-3, 1e-3, 1e-3}, 400, 40e-6, 40e-6, 3);
   NeighborList nl;
   nl.build(p, d, 10e-6);
   // Mark every listed pair as touching with a history that names it (seen from the lower id).
