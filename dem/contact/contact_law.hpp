@@ -54,25 +54,66 @@ struct ContactLaw {
     return r;
   }
 
+  /// The normal model solves for its contact radius (jkr.hpp: the quartic's closed-form root, a
+  /// long chain of dependent roots and divisions). The pair kernel then computes the radius of a
+  /// whole block of contacts in a first, short loop, where the processor overlaps the chains of
+  /// many contacts, and passes it to evaluate_given (pair_kernel.cpp).
+  static constexpr bool radius_first = requires { Normal::radius_first; };
+
+  /// A pair within reach is in contact: it touches, or (adhesive) it was in contact and has not
+  /// yet reached its break.
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static bool in_contact(const P& p, const ContactState& c) {
+    bool contact = c.overlap >= 0;
+    if constexpr (adhesive)
+      contact = contact | (c.bonded & Normal::holds(p, c.overlap, c.r_star));
+    return contact;
+  }
+
+  /// The contact radius evaluate_given expects (only for radius_first): that of the overlap the
+  /// roles run on (0 for a pair within reach but not in contact).
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static double radius(const P& p, const ContactState& c) {
+    static_assert(radius_first);
+    const double xi = reaches ? (in_contact(p, c) ? c.overlap : 0.0) : c.overlap;
+    return Normal::contact_radius(p, xi, c.r_star);
+  }
+
   /// Force and torques of one contact; updates its history.
   template <class P>
   [[nodiscard, gnu::always_inline]] static ContactResult evaluate(const P& p, const ContactState& c,
                                                                   ContactHistory& h, double dt) {
-    if constexpr (reaches)
-      return evaluate_reaching(p, c, h, dt);
+    if constexpr (radius_first)
+      return evaluate_given(p, c, h, dt, radius(p, c));
     else
-      return evaluate_contact(p, c, h, dt, c.overlap);
+      return evaluate_given(p, c, h, dt, 0.0);
+  }
+
+  /// evaluate with the contact radius a = radius(p, c) computed before (ignored, and not needed,
+  /// unless radius_first).
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static ContactResult
+  evaluate_given(const P& p, const ContactState& c, ContactHistory& h, double dt, double a) {
+    if constexpr (reaches)
+      return evaluate_reaching(p, c, h, dt, a);
+    else
+      return evaluate_contact(p, c, h, dt, c.overlap, a);
   }
 
 private:
   /// The roles on a contact at overlap xi (the normal force clipped at zero without adhesion).
   template <class P>
   [[nodiscard, gnu::always_inline]] static ContactResult
-  evaluate_contact(const P& p, const ContactState& c, ContactHistory& h, double dt, double xi) {
-    const double       xi_dot = -dot(c.v_rel, c.n);
-    const ElasticForce e      = Normal::elastic(p, xi, c.r_star);
-    const double       f_n    = e.force + Damping::coefficient(p, e.stiffness, c.m_star) * xi_dot;
-    NormalForce        nf;
+  evaluate_contact(const P& p, const ContactState& c, ContactHistory& h, double dt, double xi,
+                   [[maybe_unused]] double a) {
+    const double xi_dot = -dot(c.v_rel, c.n);
+    ElasticForce e;
+    if constexpr (radius_first)
+      e = Normal::elastic_at(p, xi, c.r_star, a);
+    else
+      e = Normal::elastic(p, xi, c.r_star);
+    const double f_n = e.force + Damping::coefficient(p, e.stiffness, c.m_star) * xi_dot;
+    NormalForce  nf;
     if constexpr (adhesive) {
       nf.force = f_n;
       nf.load  = std::abs(f_n + 2 * e.adhesion);
@@ -101,17 +142,15 @@ private:
     return r;
   }
 
-  /// A pair within reach: in contact if it touches, or (adhesive) if it was in contact and has
-  /// not yet reached its break; otherwise only van der Waals acts and the history is cleared.
+  /// A pair within reach: in contact (in_contact), or only van der Waals acts and the history is
+  /// cleared.
   /// Branch free like the roles: both sides are computed, the lane selects.
   template <class P>
   [[nodiscard, gnu::always_inline]] static ContactResult
-  evaluate_reaching(const P& p, const ContactState& c, ContactHistory& h, double dt) {
-    bool contact = c.overlap >= 0;
-    if constexpr (adhesive)
-      contact = contact | (c.bonded & Normal::holds(p, c.overlap, c.r_star));
+  evaluate_reaching(const P& p, const ContactState& c, ContactHistory& h, double dt, double a) {
+    const bool contact = in_contact(p, c);
     // Out of contact the roles run on xi = 0 (finite everywhere) and their result is dropped.
-    ContactResult r = evaluate_contact(p, c, h, dt, contact ? c.overlap : 0.0);
+    ContactResult r = evaluate_contact(p, c, h, dt, contact ? c.overlap : 0.0, a);
     h.spring        = select(contact, h.spring, Vec3{});
     h.rolling       = select(contact, h.rolling, Vec3{});
     h.twist         = contact ? h.twist : 0.0;

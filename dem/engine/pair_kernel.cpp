@@ -62,7 +62,34 @@ struct ContactBlock {
   // as 0/1 doubles: a bool array in the loop leaves GCC 12 without a vector type for it, and the
   // whole adhesive law would run scalar (5x slower, tests/bench/dense_bed.cpp --cohesion).
   double bonded[kSize], contact[kSize];
+  // Laws that solve for the contact radius first (ContactLaw::radius_first): pass 2b's first
+  // loop leaves the distance, 1/(r_i + r_j) and the radius here.
+  double dist[kSize], inv_rsum[kSize], a[kSize];
 };
+
+/// The first loop of pass 2b for a law that solves for its contact radius (ContactLaw::
+/// radius_first): the distance and the radius of every contact of the block. The radius is a
+/// chain of dependent roots and divisions (jkr.hpp); inside the whole law's loop body the
+/// processor cannot overlap the chains of two contacts, in this short loop it overlaps many
+/// (the JKR law on the same contacts: +30 % -> +21 % over Hertz, docs/performance.md).
+template <class Law, bool kUniform>
+PULVIS_SIMD_CLONES void radius_block(ContactBlock& b, const PairParams uniform) {
+  const std::size_t n = b.n;
+  for (std::size_t c = 0; c < n; ++c) {
+    const PairParams& pp = kUniform ? uniform : b.prm[c];
+    const double      ri = b.ri[c], rj = b.rj[c];
+    const double      dist     = std::sqrt(b.d2[c]);
+    const double      inv_rsum = 1.0 / (ri + rj);
+    ContactState      s;
+    s.overlap = ri + rj - dist;
+    s.r_star  = ri * rj * inv_rsum;
+    if constexpr (Law::reaches)
+      s.bonded = b.bonded[c] != 0;
+    b.dist[c]     = dist;
+    b.inv_rsum[c] = inv_rsum;
+    b.a[c]        = Law::radius(pp, s);
+  }
+}
 
 /// Pass 2b: the contact law on every contact of the block, one SIMD lane per contact.
 /// kUniform: all contacts of the block have the parameters `uniform` (one material pair).
@@ -77,8 +104,8 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     const Vec3   d{b.dx[c], b.dy[c], b.dz[c]};
     const double ri = b.ri[c], rj = b.rj[c];
     const double rsum     = ri + rj;
-    const double dist     = std::sqrt(b.d2[c]);
-    const double inv_rsum = 1.0 / rsum;
+    const double dist     = Law::radius_first ? b.dist[c] : std::sqrt(b.d2[c]);
+    const double inv_rsum = Law::radius_first ? b.inv_rsum[c] : 1.0 / rsum;
     const Vec3   wi{b.wix[c], b.wiy[c], b.wiz[c]};
     const Vec3   wj{b.wjx[c], b.wjy[c], b.wjz[c]};
     ContactState s;
@@ -101,7 +128,7 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
       h.rolling = {b.mx[c], b.my[c], b.mz[c]};
     if constexpr (kTwist)
       h.twist = b.tw[c];
-    const ContactResult r = Law::evaluate(pp, s, h, dt);
+    const ContactResult r = Law::evaluate_given(pp, s, h, dt, Law::radius_first ? b.a[c] : 0.0);
     // ---- end of the per-contact law ----
 
     b.fx[c] = r.force.x, b.fy[c] = r.force.y, b.fz[c] = r.force.z;
@@ -132,10 +159,15 @@ public:
 
   void flush() {
     gather();
-    if (uniform_)
+    if (uniform_) {
+      if constexpr (Law::radius_first)
+        radius_block<Law, true>(block, *first_);
       evaluate_block<Law, true>(block, *first_, dt_);
-    else
+    } else {
+      if constexpr (Law::radius_first)
+        radius_block<Law, false>(block, *first_);
       evaluate_block<Law, false>(block, *first_, dt_);
+    }
     scatter();
     block.n = 0;
   }

@@ -18,6 +18,10 @@
 ///     loop (pair_kernel.cpp is built with -fno-math-errno -fno-trapping-math so that sqrt and
 ///     the guarded divisions need no branch). On x86-64 the function is cloned for AVX-512 and
 ///     AVX2 and the loader picks the best the CPU has (`target_clones`); the fallback uses SSE2.
+///     A law whose normal model solves for its contact radius (`ContactLaw::radius_first`, JKR)
+///     gets a first, short loop over the block for the distance and the radius: that chain of
+///     dependent roots runs many contacts side by side there, not one after the other inside
+///     the long loop of the whole law (the JKR law on the same contacts: +30 % -> +21 %).
 ///  3. scatter (scalar): the forces and torques go to i and j and the histories back to the
 ///     list, in the order of the list.
 ///

@@ -12,7 +12,7 @@
 // Usage: bench_dense_bed [--regime dense|dilute|blade] [--n N] [--steps S] [--repeats R] [--v0 V]
 //                        [--seed K] [--packing FILE] [--workdir DIR] [--liggghts EXE|none]
 //                        [--youngs E] [--skin-frac F] [--rayleigh-fraction F] [--settle-only]
-//                        [--heat] [--cohesion]
+//                        [--heat] [--cohesion] [--cohesion-only hertz|jkr|vdw|weak]
 // Regimes (the same spheres, material, step and skin in each):
 //   dense  - the settled bed with a small kick (a bed at rest: many lasting contacts);
 //   dilute - the same spheres on a loose lattice (solid fraction about 0.10) with a strong kick
@@ -28,7 +28,8 @@
 // heat, and prints `heat cost: +X %` (the extra time per step with heat, best run against best).
 // --cohesion also times the same bed with viscoelastic damping without cohesion, with JKR, with
 // JKR + van der Waals, and with a JKR so weak that the contacts stay those of the first, and
-// prints the cost of each against the first.
+// prints the cost of each against the first. --cohesion-only times one of the four (to profile
+// a law alone).
 #include "dem/contact/pair_params.hpp"
 #include "dem/contact/time_step.hpp"
 #include "dem/engine/solver.hpp"
@@ -70,6 +71,7 @@ struct Options {
   bool        settle_only       = false;
   bool        heat              = false; ///< also time Pulvis with heat on
   bool        cohesion          = false; ///< also time Pulvis with JKR (and van der Waals)
+  int         cohesion_only     = -1;    ///< only this one of the four cohesion runs (-1: all)
 };
 
 // The scene's fixed physics.
@@ -601,11 +603,21 @@ Options parse(int argc, char** argv) {
       o.heat = true;
     else if (a == "--cohesion")
       o.cohesion = true;
-    else if (a == "--help" || a == "-h") {
+    else if (a == "--cohesion-only") {
+      const std::string law     = next();
+      const char*       names[] = {"hertz", "jkr", "vdw", "weak"};
+      for (int c = 0; c < 4; ++c)
+        if (law == names[c])
+          o.cohesion_only = c;
+      if (o.cohesion_only < 0)
+        throw std::runtime_error("--cohesion-only: hertz, jkr, vdw or weak, not " + law);
+      o.cohesion = true;
+    } else if (a == "--help" || a == "-h") {
       std::puts("bench_dense_bed [--regime dense|dilute|blade] [--n N] [--steps S] [--repeats R] "
                 "[--v0 V] [--seed K] "
                 "[--packing FILE] [--workdir DIR] [--liggghts EXE|none] [--youngs E] "
-                "[--skin-frac F] [--rayleigh-fraction F] [--settle-only] [--heat] [--cohesion]");
+                "[--skin-frac F] [--rayleigh-fraction F] [--settle-only] [--heat] [--cohesion] "
+                "[--cohesion-only hertz|jkr|vdw|weak]");
       std::exit(0);
     } else
       throw std::runtime_error("unknown option " + a);
@@ -773,6 +785,8 @@ int main(int argc, char** argv) try {
     }
     if (o.cohesion)
       for (int c = 0; c < 4; ++c) {
+        if (o.cohesion_only >= 0 && c != o.cohesion_only)
+          continue;
         // The same bed with viscoelastic damping (the damping of the adhesive laws), without
         // cohesion, with JKR, with JKR + van der Waals, and with JKR of a surface energy so
         // small (Bond number 0.03) that the bed keeps the contacts of the first: what cohesion
@@ -833,7 +847,7 @@ int main(int argc, char** argv) try {
                         double(o.n) * double(o.steps) / best_heat, pulvis_rate);
     std::printf("heat cost: %+.1f %%\n", 100 * (best_heat / best_pulvis - 1));
   };
-  if (o.cohesion) {
+  if (o.cohesion && o.cohesion_only < 0) {
     std::printf("cohesion (gamma = %g J/m^2, A = 6.5e-20 J, s_max = %g m; viscoelastic A = %g s)"
                 ": jkr cost %+.1f %%, jkr + van der waals cost %+.1f %%, jkr law on the same "
                 "contacts (gamma = %g) %+.1f %% (against hertz + viscoelastic, best against "

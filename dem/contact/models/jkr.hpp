@@ -44,12 +44,15 @@ struct Jkr : Adhesion {
   static constexpr ElasticExponent exponent         = ElasticExponent::hertz;
   static constexpr bool            rayleigh_limited = true;
   static constexpr bool            adhesive         = true;
+  /// The contact radius is solved for first (ContactLaw::radius_first).
+  static constexpr bool radius_first = true;
 
   /// Contact radius at overlap xi (xi >= xi_c; above, the clamp gives a(xi_c)).
   [[nodiscard, gnu::always_inline]] static double contact_radius(double xi, double r_star, double w,
                                                                  double e_star) {
     const double c0 = r_star * r_star * xi * xi;
-    const double c1 = -2 * std::numbers::pi * w * r_star * r_star / e_star;
+    // w / E* first: one division per material pair, which a block of one pair hoists.
+    const double c1 = -2 * std::numbers::pi * (w / e_star) * r_star * r_star;
     const double c2 = -2 * r_star * xi;
     const double pp = -c2 * c2 / 12 - c0;
     const double q  = -c2 * c2 * c2 / 108 + c0 * c2 / 3 - c1 * c1 / 8;
@@ -82,10 +85,21 @@ struct Jkr : Adhesion {
   }
 
   template <class P>
+  [[nodiscard, gnu::always_inline]] static double contact_radius(const P& p, double xi,
+                                                                 double r_star) {
+    return contact_radius(xi, r_star, p.w_adhesion, p.e_star);
+  }
+
+  template <class P>
   [[nodiscard, gnu::always_inline]] static ElasticForce elastic(const P& p, double xi,
                                                                 double r_star) {
+    return elastic_at(p, xi, r_star, contact_radius(p, xi, r_star));
+  }
+  /// The elastic force at overlap xi whose contact radius a = contact_radius(p, xi, r_star).
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static ElasticForce elastic_at(const P& p, double xi,
+                                                                   double r_star, double a) {
     const double w = p.w_adhesion;
-    const double a = contact_radius(xi, r_star, w, p.e_star);
     // F = 4 E* a^3/(3 R*) - sqrt(8 pi w E* a^3), with sqrt(2 pi w a/E*) = a^2/R* - xi from the
     // curve itself: F = 2 E* a (xi - a^2/(3 R*)), one square root fewer per contact. Exact where
     // a solves the quartic (xi >= xi_c, every contact that holds).
