@@ -108,7 +108,8 @@ Json build(const Scene& scene) {
     for (const auto& w : ds.walls)
       walls.push_back(w.material());
     const auto c = cohesion_json(
-        st, used, {ts.smallest_diameter, ts.median_diameter, ts.largest_diameter}, walls);
+        st, used,
+        {ts.smallest_particle_diameter, ts.median_diameter, ts.largest_particle_diameter}, walls);
     if (!c.is_null())
       j["cohesion"] = c;
   }

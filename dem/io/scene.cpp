@@ -674,6 +674,9 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         constexpr int   kSamples = 1000;
         for (int q = 0; q < kSamples; ++q)
           sizes.emplace_back(sampler->sample(rng), count / kSamples);
+        // The distribution's bounds, without weight: the extremes, not those of the draws.
+        sizes.emplace_back(sampler->smallest(), 0.0);
+        sizes.emplace_back(sampler->largest(), 0.0);
       } else {
         for (std::size_t c = 0; c < source.shapes.size(); ++c)
           sizes.emplace_back(scene.shapes[source.shapes[c]].equivalent_diameter(),
@@ -715,6 +718,11 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   scene.t_end     = time.number("end", Range::positive());
   choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
   scene.time_step.median_diameter = weighted_median(sizes);
+  if (!sizes.empty()) {
+    const auto [lo, hi] = std::minmax_element(sizes.begin(), sizes.end());
+    scene.time_step.smallest_particle_diameter = lo->first;
+    scene.time_step.largest_particle_diameter  = hi->first;
+  }
   if (const double steps = scene.t_end / st.dt; steps > kMaxSteps)
     time.fail("end", fmt::format("{:.3g} steps of {:.4g} s to reach t = {:g} s: more than the {:g} "
                                  "steps a run may take; shorten the end time or raise the step",

@@ -33,6 +33,11 @@ struct TimeStepReport {
   /// from the size distributions before insertion.
   double median_diameter  = 0;
   double largest_diameter = 0; ///< [m]
+  /// Smallest and largest particle diameter [m] as the median counts them (clumps: bodies'
+  /// volume-equivalent diameters, where smallest/largest_diameter are the sub-spheres'): the
+  /// Bond numbers' sizes.
+  double smallest_particle_diameter = 0;
+  double largest_particle_diameter  = 0;
 };
 
 /// When the settle phase ends and when the run counts as static.

@@ -61,5 +61,19 @@ grep -q "clump.yaml:[0-9]*:[0-9]*:.*radius" "$tmp/err" || { echo "FAIL: message:
 clump_scene "[[0, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5], [3e-4, 0, 0, 2e-5]]"
 expect 2 "a disconnected template" "$pulvis" check "$tmp/clump.yaml"
 grep -q "connected" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
+# Bond numbers of a clump scene: for bodies, at the smallest, median and largest volume-equivalent
+# diameter (the scene's d_eq distribution spans 40-60 um), not at the sub-spheres' radii.
+"$pulvis" check --json "$src/tests/scenes/coupled_clumps.yaml" --set contact.normal=jkr \
+  --set contact.damping=viscoelastic --set materials.powder.surface_energy=0.01 \
+  --set materials.powder.restitution_diameter=50e-6 --set materials.plate.restitution_diameter=50e-6 \
+  >"$tmp/out" 2>"$tmp/err" || { echo "FAIL: check of a cohesive clump scene: $(cat "$tmp/err")"; fail=1; }
+python3 - "$tmp/out" <<'PY' || fail=1
+import json, sys
+m = json.load(open(sys.argv[1]))["cohesion"]["materials"][0]
+d = [m[k]["diameter_m"] for k in ("smallest", "median", "largest")]
+ok = abs(d[0] - 40e-6) < 1e-12 and abs(d[2] - 60e-6) < 1e-12 and 45e-6 < d[1] < 55e-6
+print(("ok" if ok else "FAIL") + f": clump Bond numbers at d_eq {d}")
+sys.exit(0 if ok else 1)
+PY
 rm -rf "$tmp"
 exit $fail
