@@ -73,6 +73,7 @@ Json build(const Scene& scene) {
     ins.push_back({{"name", r.name},
                    {"material", r.material},
                    {"estimated_count", std::round(r.estimated_count)},
+                   {"estimated_bodies", std::round(r.estimated_bodies)},
                    {"bulk_volume_m3", r.volume}});
   Json templates = Json::array();
   for (const auto& t : ds.shapes) {
@@ -94,8 +95,11 @@ Json build(const Scene& scene) {
   if (!templates.empty())
     j["templates"] = templates;
   j["particles"] = {{"estimated_count", std::round(ds.estimated_particles)},
+                    {"estimated_bodies", std::round(ds.estimated_bodies)},
                     {"smallest_diameter_m", ds.time_step.smallest_diameter},
                     {"largest_diameter_m", ds.time_step.largest_diameter},
+                    {"smallest_body_diameter_m", ds.time_step.smallest_particle_diameter},
+                    {"largest_body_diameter_m", ds.time_step.largest_particle_diameter},
                     {"insertions", ins}};
   const auto& ts = ds.time_step;
   {
@@ -237,14 +241,35 @@ std::string check_report(const Scene& scene) {
       s += fmt::format("{}{} = {:.4g}", k ? ", " : " ", report[k].symbol, report[k].value);
     s += "\n";
   }
-  s += fmt::format("particles        about {:.0f} (diameters {:.3g} .. {:.3g} m)\n",
-                   j["particles"]["estimated_count"].get<double>(),
-                   j["particles"]["smallest_diameter_m"].get<double>(),
-                   j["particles"]["largest_diameter_m"].get<double>());
-  for (const auto& r : j["particles"]["insertions"])
-    s += fmt::format("  {:<16} {:.0f} particles of {}, bulk volume {:.4g} m^3\n",
-                     r["name"].get<std::string>(), r["estimated_count"].get<double>(),
+  const auto& jpart = j["particles"];
+  if (const double bodies = jpart["estimated_bodies"].get<double>(); bodies > 0) {
+    double in_clumps = 0; // sub-spheres
+    for (const auto& r : jpart["insertions"])
+      if (r["estimated_bodies"].get<double>() > 0)
+        in_clumps += r["estimated_count"].get<double>();
+    const double all = jpart["estimated_count"].get<double>();
+    s += fmt::format("particles        about {:.0f} clumps of {:.0f} sub-spheres{} (sphere "
+                     "diameters {:.3g} .. {:.3g} m; clumps d_eq {:.3g} .. {:.3g} m)\n",
+                     bodies, in_clumps,
+                     all > in_clumps ? fmt::format(" and {:.0f} spheres", all - in_clumps) : "",
+                     jpart["smallest_diameter_m"].get<double>(),
+                     jpart["largest_diameter_m"].get<double>(),
+                     jpart["smallest_body_diameter_m"].get<double>(),
+                     jpart["largest_body_diameter_m"].get<double>());
+  }
+  else
+    s += fmt::format("particles        about {:.0f} (diameters {:.3g} .. {:.3g} m)\n",
+                     jpart["estimated_count"].get<double>(),
+                     jpart["smallest_diameter_m"].get<double>(),
+                     jpart["largest_diameter_m"].get<double>());
+  for (const auto& r : jpart["insertions"]) {
+    const double bodies = r["estimated_bodies"].get<double>();
+    s += fmt::format("  {:<16} {}{:.0f} {} of {}, bulk volume {:.4g} m^3\n",
+                     r["name"].get<std::string>(),
+                     bodies > 0 ? fmt::format("{:.0f} clumps, ", bodies) : std::string(),
+                     r["estimated_count"].get<double>(), bodies > 0 ? "sub-spheres" : "particles",
                      r["material"].get<std::string>(), r["bulk_volume_m3"].get<double>());
+  }
   if (j.contains("templates"))
     for (const auto& t : j["templates"]) {
       const auto& m = t["principal_moments_per_density_m5"];

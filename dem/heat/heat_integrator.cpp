@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace pulvis::dem {
 
@@ -57,24 +59,37 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   auto fluxes = [&](bool conductances) {
     Rates r;
     std::fill(q_.begin(), q_.end(), 0.0);
-    if (conductances) {
+    if (conductances)
       std::fill(g_.begin(), g_.end(), 0.0);
-      for (const auto& l : step_links) {
-        const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
-        q_[l.i] += q;
-        q_[l.j] -= q;
-        g_[l.i] += l.h;
+    // The pair kernel appends the links particle by particle (all of i's, then the next i's):
+    // i's sums are kept in registers until i changes, as the kernel keeps its forces, instead of
+    // a store and a reload of q_[i] per link (a chain through memory). i's own links are summed
+    // first and added to what q_[i] holds from earlier particles' links: the same sum in another
+    // order (round-off apart).
+    std::uint32_t cur = std::numeric_limits<std::uint32_t>::max();
+    double        qi = 0, gi = 0;
+    auto          flush = [&] {
+      if (cur != std::numeric_limits<std::uint32_t>::max()) {
+        q_[cur] += qi;
+        if (conductances)
+          g_[cur] += gi;
+      }
+    };
+    for (const auto& l : step_links) {
+      if (l.i != cur) {
+        flush();
+        cur = l.i, qi = 0, gi = 0;
+      }
+      const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
+      qi += q;
+      q_[l.j] -= q;
+      if (conductances) {
+        gi += l.h;
         g_[l.j] += l.h;
-        r.turnover += std::abs(q);
       }
-    } else {
-      for (const auto& l : step_links) {
-        const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
-        q_[l.i] += q;
-        q_[l.j] -= q;
-        r.turnover += std::abs(q);
-      }
+      r.turnover += std::abs(q);
     }
+    flush();
     for (const auto& l : step_wall_links) {
       q_[l.i] += l.h * (l.t_wall - p.temperature[l.i]);
       if (conductances)
@@ -157,9 +172,16 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   // would swap temperatures. The usual case, dt far below, costs one comparison per particle.
   double c_min = 1, g_min = 0; // tau_min = c_min / g_min, compared without dividing
   if (n_bodies == 0) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (g_[i] * c_min > g_min * p.heat_capacity[i])
-        c_min = p.heat_capacity[i], g_min = g_[i];
+    // The largest rate 1/tau_i = g_i / C_i, in four partial maxima: one running select would be
+    // a chain through every particle (it was half of this function's time).
+    double rate[4] = {0, 0, 0, 0};
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+      for (int k = 0; k < 4; ++k)
+        rate[k] = std::max(rate[k], g_[i + k] * p.inv_heat_capacity[i + k]);
+    for (; i < n; ++i)
+      rate[0] = std::max(rate[0], g_[i] * p.inv_heat_capacity[i]);
+    g_min = std::max({rate[0], rate[1], rate[2], rate[3]});
   } else { // a clump's time constant is its body's: C_b over the sum of its conductances
     body_c_.assign(n_bodies, 0.0);
     body_g_.assign(n_bodies, 0.0);

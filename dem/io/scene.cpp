@@ -545,7 +545,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         rep.volume += tmp_bodies.mass(b) / rho;
         sizes.emplace_back(std::cbrt(6 / std::numbers::pi * tmp_bodies.mass(b) / rho), 1.0);
       }
-      rep.estimated_count = double(tmp.n_local);
+      rep.estimated_count  = double(tmp.n_local);
+      rep.estimated_bodies = double(tmp_bodies.size());
       scene.insertions.push_back(rep);
       description.sources.push_back(std::move(source));
       continue;
@@ -667,6 +668,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     rep.estimated_count =
         (fill.count > 0 ? double(fill.count) : fill.bulk_volume / mean_v) * mean_spheres;
     rep.volume = fill.count > 0 ? fill.count * mean_v : fill.bulk_volume;
+    if (source.clumps())
+      rep.estimated_bodies = rep.estimated_count / mean_spheres;
     {
       const double count = rep.estimated_count / mean_spheres; // particles or bodies
       if (sampler) {
@@ -689,7 +692,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     description.sources.push_back(std::move(source));
   }
   for (const auto& r : scene.insertions)
-    scene.estimated_particles += r.estimated_count;
+    scene.estimated_particles += r.estimated_count, scene.estimated_bodies += r.estimated_bodies;
   if (st.heat.enabled) {
     st.heat.emissivity_by_material.assign(st.materials.size(), 0.0);
     for (std::size_t m = 0; m < st.materials.size(); ++m) {

@@ -57,7 +57,8 @@ struct OutputSettings {
 struct InsertionReport {
   std::string name;
   std::string material;
-  double      estimated_count = 0;
+  double      estimated_count = 0; ///< spheres (clumps: sub-spheres)
+  double      estimated_bodies = 0; ///< clumps (0 for spheres)
   double      volume          = 0; ///< target or actual bulk particle volume [m^3]
   FillResult  result;              ///< after insertion
 };
@@ -84,7 +85,8 @@ struct DemScene {
   OutputSettings               output;
   TimeStepReport               time_step;
   std::vector<InsertionReport> insertions;
-  double                       estimated_particles = 0;
+  double                       estimated_particles = 0; ///< spheres and sub-spheres
+  double                       estimated_bodies    = 0; ///< clumps
   ThermalTimes                 thermal_times;
   bool                         inserted = false;
 };

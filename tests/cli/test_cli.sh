@@ -75,5 +75,9 @@ ok = abs(d[0] - 40e-6) < 1e-12 and abs(d[2] - 60e-6) < 1e-12 and 45e-6 < d[1] < 
 print(("ok" if ok else "FAIL") + f": clump Bond numbers at d_eq {d}")
 sys.exit(0 if ok else 1)
 PY
+# A clump scene's check counts clumps and their sub-spheres (150 bodies of 2 or 3 spheres).
+"$pulvis" check "$src/tests/scenes/coupled_clumps.yaml" >"$tmp/out" 2>&1
+grep -q "about 150 clumps of 400 sub-spheres" "$tmp/out" && grep -q "150 clumps, 400 sub-spheres of powder" "$tmp/out" \
+  && echo "ok: check counts clumps" || { echo "FAIL: check's clump count: $(grep -m2 clumps "$tmp/out")"; fail=1; }
 rm -rf "$tmp"
 exit $fail
