@@ -112,8 +112,8 @@ Json build(const Scene& scene) {
     for (const auto& w : ds.walls)
       walls.push_back(w.material());
     const auto c = cohesion_json(
-        st, used,
-        {ts.smallest_particle_diameter, ts.median_diameter, ts.largest_particle_diameter}, walls);
+        st, used, {ts.smallest_particle_diameter, ts.median_diameter, ts.largest_particle_diameter},
+        walls);
     if (!c.is_null())
       j["cohesion"] = c;
   }
@@ -256,8 +256,7 @@ std::string check_report(const Scene& scene) {
                      jpart["largest_diameter_m"].get<double>(),
                      jpart["smallest_body_diameter_m"].get<double>(),
                      jpart["largest_body_diameter_m"].get<double>());
-  }
-  else
+  } else
     s += fmt::format("particles        about {:.0f} (diameters {:.3g} .. {:.3g} m)\n",
                      jpart["estimated_count"].get<double>(),
                      jpart["smallest_diameter_m"].get<double>(),

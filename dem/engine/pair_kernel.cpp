@@ -152,7 +152,7 @@ public:
   BlockRunner(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
               PairHeat* heat)
       : p_(p), list_(list), pairs_(pairs), dt_(dt), heat_(heat),
-        soften_(heat && heat->settings->softening) {}
+        soften_(heat && heat->settings->softening), sums_(heat ? heat->sums : nullptr) {}
 
   ContactBlock block;
   PairStats    stats;
@@ -177,6 +177,10 @@ public:
     if (cur_ != kNone) {
       p_.force[cur_] += fi_;
       p_.torque[cur_] += ti_;
+      if (sums_) {
+        sums_->rate[cur_] += qi_;
+        sums_->conductance[cur_] += hi_;
+      }
     }
   }
 
@@ -230,6 +234,7 @@ private:
         finish();
         cur_ = i;
         fi_ = ti_ = Vec3{};
+        qi_ = hi_ = 0;
       }
       const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
       fi_ += f;
@@ -250,9 +255,19 @@ private:
         if (!contact)
           continue;
       }
-      if (heat_ && prm_[c]->conduction > 0)
-        heat_->links->push_back(
-            {i, p_.owner(j), contact_conductance(prm_[c]->conduction, b.rad[c])});
+      if (heat_ && prm_[c]->conduction > 0) {
+        const std::uint32_t jo = p_.owner(j);
+        const double        hc = contact_conductance(prm_[c]->conduction, b.rad[c]);
+        heat_->links->push_back({i, jo, hc});
+        if (sums_) { // the integrator's first pass over the links, done here (heat_integrator.hpp)
+          const double q = hc * (p_.temperature[jo] - p_.temperature[i]);
+          qi_ += q;
+          hi_ += hc;
+          sums_->rate[jo] -= q;
+          sums_->conductance[jo] += hc;
+          sums_->turnover += std::abs(q);
+        }
+      }
     }
     if constexpr (!Law::reaches)
       stats.n_contacts += b.n;
@@ -264,11 +279,13 @@ private:
   double            dt_;
   PairHeat*         heat_;
   bool              soften_;
+  PairHeatSums*     sums_;
   const PairParams* prm_[ContactBlock::kSize];
   const PairParams* first_   = nullptr; // parameters of the block's first contact
   bool              uniform_ = true;    // all contacts of the block have *first_
   std::uint32_t     cur_     = kNone;
   Vec3              fi_, ti_;
+  double            qi_ = 0, hi_ = 0; // i's heat rate and conductance sums (with sums_)
 };
 
 template <class Law>

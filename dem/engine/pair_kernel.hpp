@@ -62,6 +62,8 @@ struct PairHeat {
   const HeatSettings*       settings  = nullptr;
   std::vector<ThermalLink>* links     = nullptr;
   ContactSoftening*         softening = nullptr; ///< with settings->softening
+  /// Each link's H (T_j - T_i) and H also go into these sums (when given).
+  PairHeatSums* sums = nullptr;
 };
 
 /// Adds the contact forces and torques of all touching listed pairs to p.force and p.torque

@@ -292,7 +292,8 @@ void Solver::compute_forces() {
 }
 
 template <bool Heat> void Solver::pair_forces() {
-  PairHeat        heat{&settings_.heat, &heat_.links, &softening_};
+  PairHeat        heat{&settings_.heat, &heat_.links, &softening_,
+                Heat ? &heat_.begin_pair_sums(particles_.n_local) : nullptr};
   const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
                                        Heat ? &heat : nullptr, pair_reach_);
   max_overlap_      = std::max(max_overlap_, s.max_overlap);

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 
 namespace pulvis::dem {
 
@@ -25,6 +23,14 @@ double HeatLedger::imbalance(const ParticleStore& p) const {
   if (turnover <= 0)
     return 0;
   return std::abs(stored(p) - stored_initial - net_in()) / turnover;
+}
+
+PairHeatSums& HeatIntegrator::begin_pair_sums(std::size_t n) {
+  q_.assign(n, 0.0);
+  g_.assign(n, 0.0);
+  pair_sums_   = {q_.data(), g_.data(), 0.0};
+  pair_summed_ = true;
+  return pair_sums_;
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s,
@@ -56,40 +62,29 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   struct Rates {
     double convection = 0, radiation = 0, turnover = 0;
   };
-  auto fluxes = [&](bool conductances) {
+  // The first pass may find the links' sums made by the pair kernel (begin_pair_sums): the same
+  // sums of the same links at the same temperatures, in another order (round-off apart).
+  const bool summed = pair_summed_ && q_.size() == n && g_.size() == n;
+  pair_summed_      = false;
+  auto fluxes       = [&](bool conductances) {
     Rates r;
-    std::fill(q_.begin(), q_.end(), 0.0);
-    if (conductances)
-      std::fill(g_.begin(), g_.end(), 0.0);
-    // The pair kernel appends the links particle by particle (all of i's, then the next i's):
-    // i's sums are kept in registers until i changes, as the kernel keeps its forces, instead of
-    // a store and a reload of q_[i] per link (a chain through memory). i's own links are summed
-    // first and added to what q_[i] holds from earlier particles' links: the same sum in another
-    // order (round-off apart).
-    std::uint32_t cur = std::numeric_limits<std::uint32_t>::max();
-    double        qi = 0, gi = 0;
-    auto          flush = [&] {
-      if (cur != std::numeric_limits<std::uint32_t>::max()) {
-        q_[cur] += qi;
-        if (conductances)
-          g_[cur] += gi;
+    if (conductances && summed) {
+      r.turnover = pair_sums_.turnover;
+    } else {
+      std::fill(q_.begin(), q_.end(), 0.0);
+      if (conductances)
+        std::fill(g_.begin(), g_.end(), 0.0);
+      for (const auto& l : step_links) {
+        const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
+        q_[l.i] += q;
+        q_[l.j] -= q;
+        if (conductances) {
+          g_[l.i] += l.h;
+          g_[l.j] += l.h;
+        }
+        r.turnover += std::abs(q);
       }
-    };
-    for (const auto& l : step_links) {
-      if (l.i != cur) {
-        flush();
-        cur = l.i, qi = 0, gi = 0;
-      }
-      const double q = l.h * (p.temperature[l.j] - p.temperature[l.i]);
-      qi += q;
-      q_[l.j] -= q;
-      if (conductances) {
-        gi += l.h;
-        g_[l.j] += l.h;
-      }
-      r.turnover += std::abs(q);
     }
-    flush();
     for (const auto& l : step_wall_links) {
       q_[l.i] += l.h * (l.t_wall - p.temperature[l.i]);
       if (conductances)
@@ -163,8 +158,10 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     update_temperatures(ds);
   };
 
-  q_.resize(n);
-  g_.resize(n);
+  if (!summed) {
+    q_.resize(n);
+    g_.resize(n);
+  }
   const Rates first = fluxes(true);
   // Sub-steps of at most tau_min / 2, tau_i = C_i / g_i: Gershgorin bounds the eigenvalues of
   // C^-1 L by 2 / tau_min, so ds <= tau_min / 2 keeps every Euler factor 1 - ds lambda in [0, 1]
@@ -174,8 +171,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   if (n_bodies == 0) {
     // The largest rate 1/tau_i = g_i / C_i, in four partial maxima: one running select would be
     // a chain through every particle (it was half of this function's time).
-    double rate[4] = {0, 0, 0, 0};
-    std::size_t i = 0;
+    double      rate[4] = {0, 0, 0, 0};
+    std::size_t i       = 0;
     for (; i + 4 <= n; i += 4)
       for (int k = 0; k < 4; ++k)
         rate[k] = std::max(rate[k], g_[i + k] * p.inv_heat_capacity[i + k]);

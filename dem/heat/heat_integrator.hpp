@@ -59,12 +59,23 @@ struct HeatLedger {
   [[nodiscard]] double imbalance(const ParticleStore& p) const;
 };
 
+/// The per-particle sums the pair kernel adds its links into as it records them (one pass over
+/// the links fewer; HeatIntegrator::begin_pair_sums).
+struct PairHeatSums {
+  double* rate        = nullptr; ///< sum of H (T_other - T_i) [W], per owned particle
+  double* conductance = nullptr; ///< sum of H [W/K]
+  double  turnover    = 0;       ///< sum of |H (T_j - T_i)| over the links [W]
+};
+
 class HeatIntegrator {
 public:
   /// Links of the current step (filled by the solver's force loops).
   std::vector<ThermalLink>     links;
   std::vector<WallThermalLink> wall_links;
 
+  /// Zeroed sums for the n owned particles of this step, for the pair kernel to add its links
+  /// into; the next advance() starts from them instead of a pass over `links`.
+  PairHeatSums& begin_pair_sums(std::size_t n);
   /// Advances temperatures over dt with the links of the step; walls receive their heat
   /// (Wall::heat) and the ledger its entries.
   void advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s, double dt,
@@ -79,6 +90,8 @@ public:
 
 private:
   std::vector<double>    q_, g_;
+  PairHeatSums           pair_sums_; // filled by the pair kernel this step
+  bool                   pair_summed_ = false;
   std::vector<double>    body_ct_, body_c_, body_g_; // clumps: per-body rate, 1/C, conductance
   std::vector<WallHeat*> wall_heat_;                 // &walls[k].heat of the solver's walls
   double                 tau_min_  = 0;

@@ -722,7 +722,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
   scene.time_step.median_diameter = weighted_median(sizes);
   if (!sizes.empty()) {
-    const auto [lo, hi] = std::minmax_element(sizes.begin(), sizes.end());
+    const auto [lo, hi]                        = std::minmax_element(sizes.begin(), sizes.end());
     scene.time_step.smallest_particle_diameter = lo->first;
     scene.time_step.largest_particle_diameter  = hi->first;
   }

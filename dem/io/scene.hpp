@@ -57,10 +57,10 @@ struct OutputSettings {
 struct InsertionReport {
   std::string name;
   std::string material;
-  double      estimated_count = 0; ///< spheres (clumps: sub-spheres)
+  double      estimated_count  = 0; ///< spheres (clumps: sub-spheres)
   double      estimated_bodies = 0; ///< clumps (0 for spheres)
-  double      volume          = 0; ///< target or actual bulk particle volume [m^3]
-  FillResult  result;              ///< after insertion
+  double      volume           = 0; ///< target or actual bulk particle volume [m^3]
+  FillResult  result;               ///< after insertion
 };
 
 /// Thermal time scales of the smallest particle (scene with heat), next to the mechanical step.
