@@ -92,28 +92,32 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
     }
     if (s.convection || s.radiation)
       for (std::size_t i = 0; i < n; ++i) {
-        const double area = exposed_area(p, i);
+        // i's sums in locals, stored once: q_ could alias the particle arrays for the compiler,
+        // and two read-modify-writes of q_[i] per particle were a chain through memory (half
+        // of this function's time in the heated-plate case).
+        const double area = exposed_area(p, i), t_i = p.temperature[i];
+        double       qi = 0, gi = 0;
         if (s.convection) {
           const double h = h_conv(i) * area;
-          const double q = h * (s.gas_temperature - p.temperature[i]);
-          q_[i] += q;
+          const double q = h * (s.gas_temperature - t_i);
+          qi += q;
           r.convection += q;
           r.turnover += std::abs(q);
-          if (conductances)
-            g_[i] += h;
+          gi += h;
         }
         if (s.radiation) {
-          const double q =
-              radiation_power(emissivity(i), area, p.temperature[i], s.background_temperature);
-          q_[i] += q;
+          const double eps = emissivity(i);
+          const double q   = radiation_power(eps, area, t_i, s.background_temperature);
+          qi += q;
           r.radiation += q;
           r.turnover += std::abs(q);
-          if (conductances) {
-            // Linearised: d/dT of eps sigma A T^4 at the larger of the two temperatures.
-            const double t = std::max(p.temperature[i], s.background_temperature);
-            g_[i] += 4 * emissivity(i) * kStefanBoltzmann * area * t * t * t;
-          }
+          // Linearised: d/dT of eps sigma A T^4 at the larger of the two temperatures.
+          const double t = std::max(t_i, s.background_temperature);
+          gi += 4 * eps * kStefanBoltzmann * area * t * t * t;
         }
+        q_[i] += qi;
+        if (conductances)
+          g_[i] += gi;
       }
     return r;
   };
