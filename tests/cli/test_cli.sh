@@ -62,8 +62,10 @@ clump_scene "[[0, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5], [3e-4, 0, 0, 2e-5]]"
 expect 2 "a disconnected template" "$pulvis" check "$tmp/clump.yaml"
 grep -q "connected" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; fail=1; }
 # Bond numbers of a clump scene: for bodies, at the smallest, median and largest volume-equivalent
-# diameter (the scene's d_eq distribution spans 40-60 um), not at the sub-spheres' radii.
-"$pulvis" check --json "$src/tests/scenes/coupled_clumps.yaml" --set contact.normal=jkr \
+# diameter (the scene's d_eq distribution spans 40-60 um), not at the sub-spheres' radii. The
+# scene without its substrate (a build without deal.II checks it too).
+sed '/^substrate:/,/^time:/{/^time:/!d}' "$src/tests/scenes/coupled_clumps.yaml" > "$tmp/clumps.yaml"
+"$pulvis" check --json "$tmp/clumps.yaml" --set contact.normal=jkr \
   --set contact.damping=viscoelastic --set materials.powder.surface_energy=0.01 \
   --set materials.powder.restitution_diameter=50e-6 --set materials.plate.restitution_diameter=50e-6 \
   >"$tmp/out" 2>"$tmp/err" || { echo "FAIL: check of a cohesive clump scene: $(cat "$tmp/err")"; fail=1; }
@@ -76,7 +78,7 @@ print(("ok" if ok else "FAIL") + f": clump Bond numbers at d_eq {d}")
 sys.exit(0 if ok else 1)
 PY
 # A clump scene's check counts clumps and their sub-spheres (150 bodies of 2 or 3 spheres).
-"$pulvis" check "$src/tests/scenes/coupled_clumps.yaml" >"$tmp/out" 2>&1
+"$pulvis" check "$tmp/clumps.yaml" >"$tmp/out" 2>&1
 grep -q "about 150 clumps of 400 sub-spheres" "$tmp/out" && grep -q "150 clumps, 400 sub-spheres of powder" "$tmp/out" \
   && echo "ok: check counts clumps" || { echo "FAIL: check's clump count: $(grep -m2 clumps "$tmp/out")"; fail=1; }
 rm -rf "$tmp"
