@@ -1,5 +1,7 @@
 #include "dem/heat/heat_integrator.hpp"
 
+#include "base/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,8 +30,7 @@ double HeatLedger::imbalance(const ParticleStore& p) const {
 PairHeatSums& HeatIntegrator::begin_pair_sums(std::size_t n) {
   q_.assign(n, 0.0);
   g_.assign(n, 0.0);
-  pair_sums_   = {q_.data(), g_.data(), 0.0};
-  pair_summed_ = true;
+  pair_sums_ = {q_.data(), g_.data(), 0.0};
   return pair_sums_;
 }
 
@@ -38,14 +39,24 @@ void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const H
   wall_heat_.clear(); // rebuilt each step: a copied solver must not point at another's walls
   for (auto& w : walls)
     wall_heat_.push_back(&w.heat);
-  advance(p, links, wall_links, wall_heat_, s, dt, ledger);
+  // The solver's force loop summed this step's links (begin_pair_sums, from compute_forces).
+  integrate(p, links, wall_links, wall_heat_, s, dt, ledger, true);
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step_links,
                              std::span<const WallThermalLink> step_wall_links,
                              std::span<WallHeat* const> wall_heat, const HeatSettings& s, double dt,
                              HeatLedger& ledger) {
+  integrate(p, step_links, step_wall_links, wall_heat, s, dt, ledger, false);
+}
+
+void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> step_links,
+                               std::span<const WallThermalLink> step_wall_links,
+                               std::span<WallHeat* const> wall_heat, const HeatSettings& s,
+                               double dt, HeatLedger& ledger, bool summed) {
   const std::size_t n = p.n_local;
+  PULVIS_ASSERT(!summed || (q_.size() == n && g_.size() == n),
+                "heat: the pair sums are for {} particles, the step has {}", q_.size(), n);
   if (ledger.wall_in.size() != wall_heat.size())
     ledger.wall_in.assign(wall_heat.size(), 0.0);
   auto h_conv = [&](std::size_t i) {
@@ -62,11 +73,9 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   struct Rates {
     double convection = 0, radiation = 0, turnover = 0;
   };
-  // The first pass may find the links' sums made by the pair kernel (begin_pair_sums): the same
-  // sums of the same links at the same temperatures, in another order (round-off apart).
-  const bool summed = pair_summed_ && q_.size() == n && g_.size() == n;
-  pair_summed_      = false;
-  auto fluxes       = [&](bool conductances) {
+  // summed: the first pass finds the links' sums made by the pair kernel (begin_pair_sums): the
+  // same sums of the same links at the same temperatures, in another order (round-off apart).
+  auto fluxes = [&](bool conductances) {
     Rates r;
     if (conductances && summed) {
       r.turnover = pair_sums_.turnover;
@@ -173,8 +182,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
   // would swap temperatures. The usual case, dt far below, costs one comparison per particle.
   double c_min = 1, g_min = 0; // tau_min = c_min / g_min, compared without dividing
   if (n_bodies == 0) {
-    // The largest rate 1/tau_i = g_i / C_i, in four partial maxima: one running select would be
-    // a chain through every particle (it was half of this function's time).
+    // The largest rate 1/tau_i = g_i / C_i (so c_min stays 1), in four partial maxima: one
+    // running select would be a chain through every particle (it was half of this function).
     double      rate[4] = {0, 0, 0, 0};
     std::size_t i       = 0;
     for (; i + 4 <= n; i += 4)

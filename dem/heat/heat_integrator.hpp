@@ -74,7 +74,8 @@ public:
   std::vector<WallThermalLink> wall_links;
 
   /// Zeroed sums for the n owned particles of this step, for the pair kernel to add its links
-  /// into; the next advance() starts from them instead of a pass over `links`.
+  /// into; advance(p, walls, ...) of the same step starts from them instead of a pass over
+  /// `links` (the solver calls both each step). The replay's advance does not use them.
   PairHeatSums& begin_pair_sums(std::size_t n);
   /// Advances temperatures over dt with the links of the step; walls receive their heat
   /// (Wall::heat) and the ledger its entries.
@@ -89,9 +90,13 @@ public:
   [[nodiscard]] int    substeps() const { return substeps_; }
 
 private:
+  /// Both advance()s; `summed`: q_ and g_ hold the links' sums of begin_pair_sums already.
+  void integrate(ParticleStore& p, std::span<const ThermalLink> links,
+                 std::span<const WallThermalLink> wall_links, std::span<WallHeat* const> wall_heat,
+                 const HeatSettings& s, double dt, HeatLedger& ledger, bool summed);
+
   std::vector<double>    q_, g_;
-  PairHeatSums           pair_sums_; // filled by the pair kernel this step
-  bool                   pair_summed_ = false;
+  PairHeatSums           pair_sums_;                 // filled by the pair kernel this step
   std::vector<double>    body_ct_, body_c_, body_g_; // clumps: per-body rate, 1/C, conductance
   std::vector<WallHeat*> wall_heat_;                 // &walls[k].heat of the solver's walls
   double                 tau_min_  = 0;

@@ -112,13 +112,12 @@ template <class Law> void check_law(int n_materials, bool cohesion = false) {
     mats.push_back(a);
   }
   const PairTable pairs(mats, models_of<Law>());
-  // The largest reach of the scene's pairs (their largest reduced radius).
+  // The largest reach of the scene's pairs, at the largest reduced radius (two 47 um spheres).
   double reach = 0;
   if constexpr (Law::reaches)
     for (std::size_t a = 0; a < mats.size(); ++a)
       for (std::size_t b = 0; b < mats.size(); ++b)
-        reach = std::max(reach, Law::reach(pairs(std::uint16_t(a), std::uint16_t(b)),
-                                           47e-6 * 47e-6 / (2 * 47e-6)));
+        reach = std::max(reach, Law::reach(pairs(std::uint16_t(a), std::uint16_t(b)), 0.5 * 47e-6));
   Domain       dom;
   const double side = 0.6e-3;
   dom.upper         = {side, side, side};
