@@ -2,7 +2,7 @@
 # exchange; it is the only library that sees both models. Without deal.II the substrate link is
 # the do-nothing one (no_substrate_link.cpp), so that the run loop is the same in both builds.
 find_package(nlohmann_json REQUIRED)
-add_library(pulvis_coupling scene.cpp series.cpp series_rows.cpp summary.cpp run.cpp check.cpp cohesion_json.cpp
+add_library(pulvis_coupling scene.cpp series.cpp series_rows.cpp summary.cpp run.cpp run_checkpoint.cpp check.cpp cohesion_json.cpp
                             clump_command.cpp analysis_settings.cpp layer_analysis.cpp
                             analyze_command.cpp sweep_study.cpp sweep_command.cpp plot_script.cpp interrupt.cpp
                             plot_command.cpp)
@@ -28,7 +28,7 @@ target_link_libraries(pulvis_coupling PUBLIC pulvis::dem nlohmann_json::nlohmann
 target_link_libraries(pulvis_coupling PRIVATE CLI11::CLI11 VTK::CommonCore VTK::CommonDataModel
                                               VTK::IOXML)
 if(TARGET pulvis_fem)
-  target_sources(pulvis_coupling PRIVATE plate_exchange.cpp plate_link.cpp stability.cpp
+  target_sources(pulvis_coupling PRIVATE plate_exchange.cpp plate_exchange_checkpoint.cpp plate_link.cpp stability.cpp
                                          resolve_coupling.cpp)
   target_link_libraries(pulvis_coupling PUBLIC pulvis::fem)
   target_compile_definitions(pulvis_coupling PUBLIC PULVIS_HAVE_DEALII)

@@ -1,6 +1,7 @@
 // pulvis: the command-line program.
 //
 //   pulvis run SCENE.yaml [--out DIR] [--set key.path=value ...] [--no-vtk] [--quiet]
+//              [--restart DIR/checkpoint.h5]
 //   pulvis check SCENE.yaml [--json] [--set key.path=value ...]
 //   pulvis analyze OUTDIR [--scene SCENE.yaml] [--set key.path=value ...]
 //   pulvis plot OUTDIR
@@ -56,6 +57,10 @@ int pulvis_main(int argc, char** argv) {
   run->add_option("--out,-o", out_dir, "Output directory (default: out/<scene name>)");
   run->add_option("--set,-s", overrides, "Override a scene key: key.path=value (repeatable)");
   run->add_flag("--no-vtk", no_vtk, "Write no ParaView files");
+  std::string restart;
+  run->add_option("--restart", restart,
+                  "Continue from a checkpoint (OUT/checkpoint.h5) of a run of this scene")
+      ->check(CLI::ExistingFile);
   run->add_flag("--quiet,-q", quiet, "No progress or log lines");
 
   auto* check = app.add_subcommand("check", "Validate a scene and report what it implies");
@@ -155,6 +160,7 @@ int pulvis_main(int argc, char** argv) {
                                         std::filesystem::path(scene_file).parent_path().filename()
                                   : std::filesystem::path(out_dir);
     opt.vtk     = !no_vtk;
+    opt.restart = restart;
     coupling::catch_interrupts();
     coupling::run_scene(scene, opt);
     return 0;

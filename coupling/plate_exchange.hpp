@@ -69,6 +69,10 @@ public:
   [[nodiscard]] long solves() const { return solves_; }
   [[nodiscard]] long unconverged() const { return unconverged_; }
   [[nodiscard]] int  max_iterations_used() const { return max_used_; }
+  /// The exchange's state between windows (lattices, relaxation factor, ledger, counters) under
+  /// `prefix` (plate_exchange_checkpoint.cpp); the substrate writes its own.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
 
 private:
   [[nodiscard]] std::vector<double> sample() const;

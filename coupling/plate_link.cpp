@@ -58,6 +58,15 @@ public:
     return out != 0;
   }
 
+  void write_checkpoint(ArchiveWriter& out) const override {
+    substrate_.write_checkpoint(out, "fem");
+    exchange_.write_checkpoint(out, "coupling");
+  }
+  void read_checkpoint(const ArchiveReader& in) override {
+    substrate_.read_checkpoint(in, "fem");
+    exchange_.read_checkpoint(in, "coupling");
+  }
+
 private:
   const Scene&   scene_;
   dem::Solver&   solver_;

@@ -35,7 +35,7 @@ Run::Run(Scene& scene, RunOptions options)
   auto columns = series_columns(solver_);
   auto coupled = substrate_->columns();
   columns.insert(columns.end(), coupled.begin(), coupled.end());
-  if (writer_)
+  if (writer_ && options_.restart.empty())
     series_.emplace((options_.out_dir / "series.csv").string(), columns);
 
   vtk_ = options_.vtk && ds_.output.vtk_interval > 0;
@@ -55,6 +55,9 @@ Run::Run(Scene& scene, RunOptions options)
   check_every_ = std::max(1L, long(ds_.output.interval / dt / 10));
   expect_end(phase_ == Phase::settle ? ds_.phases.settle_max_time : 0.0);
   record_.particles_initial = solver_.particles().n_local;
+  next_checkpoint_          = ds_.output.checkpoint_interval;
+  if (!options_.restart.empty())
+    resume(options_.restart);
 }
 
 void Run::execute() {
@@ -62,10 +65,13 @@ void Run::execute() {
   try {
     for (;;) {
       output_due();
+      checkpoint_due();
       if (solver_.time() >= ds_.t_end - half_dt)
         break;
       step();
-      if (steps_run_ % check_every_ == 0 && (interrupted() || watch_phases()))
+      if (steps_run_ % check_every_ == 0 && watch_phases())
+        break;
+      if (interrupted())
         break;
     }
     if (window_open_) { // the end time fell inside a window: close it and record the end
@@ -74,15 +80,17 @@ void Run::execute() {
     }
   } catch (const Error& e) {
     stop_with("failed", e.what());
-    throw RunError(fmt::format("{}\noutput so far is in {}; particle checkpoint: {}", e.what(),
-                               options_.out_dir.string(), checkpoint_path()));
+    throw RunError(fmt::format("{}\noutput so far is in {}; the particles at the failure: {}{}",
+                               e.what(), options_.out_dir.string(), checkpoint_path(),
+                               restart_hint()));
   }
   if (signal_ != 0) {
     const auto why =
         fmt::format("interrupted by {} at t = {:.4g} s", signal_name(signal_), solver_.time());
     stop_with("interrupted", why);
-    throw Interrupted(signal_, fmt::format("{}; output so far is in {}; particle checkpoint: {}",
-                                           why, options_.out_dir.string(), checkpoint_path()));
+    throw Interrupted(signal_, fmt::format("{}; output so far is in {}; particle checkpoint: {}{}",
+                                           why, options_.out_dir.string(), checkpoint_path(),
+                                           restart_hint()));
   }
   progress_.finish(solver_.time(), solver_.steps());
   report((options_.out_dir / "final_particles.csv").string());
@@ -98,19 +106,40 @@ void Run::expect_end(double spread_start) {
 }
 
 bool Run::interrupted() {
-  // All ranks stop at the same step: the substrate's solves are collective.
-  if (substrate_->any_rank(interrupt_signal() != 0))
+  // All ranks stop at the same step: the substrate's solves are collective, and the signal is
+  // asked for at the phase checks only.
+  if (signal_ == 0 && steps_run_ % check_every_ == 0 &&
+      substrate_->any_rank(interrupt_signal() != 0))
     signal_ = interrupt_signal() != 0 ? interrupt_signal() : SIGTERM;
-  if (signal_ == 0)
+  // The window in progress is finished first (at most one macro step): the checkpoint is then
+  // the state the uninterrupted run had at that step, and a restart continues it exactly.
+  if (signal_ == 0 || window_open_)
     return false;
-  close_window(); // a window cut short is exchanged as it stands, as at the end time
+  write_checkpoint();
   write_row();
   snapshot();
   return true;
 }
 
+std::string Run::restart_hint() const {
+  if (last_checkpoint_ < 0)
+    return "";
+  return fmt::format("\nto continue from t = {:.6g} s: pulvis run {} --restart {}",
+                     last_checkpoint_, scene_.file,
+                     (options_.out_dir / kCheckpointFile).string());
+}
+
 std::string Run::checkpoint_path() const {
   return (options_.out_dir / "checkpoint_particles.csv").string();
+}
+
+void Run::checkpoint_due() {
+  const double interval = ds_.output.checkpoint_interval;
+  if (window_open_ || interval <= 0 || solver_.time() < next_checkpoint_ - 0.5 * solver_.dt())
+    return;
+  while (next_checkpoint_ <= solver_.time() + 0.5 * solver_.dt())
+    next_checkpoint_ += interval; // the next one is part of the state written now
+  write_checkpoint();
 }
 
 void Run::stop_with(const std::string& status, const std::string& diagnosis) {
@@ -217,6 +246,7 @@ void Run::close_window() {
 
 void Run::report(const std::string& particle_file) {
   record_.wall_time_s =
+      wall_time_before_ +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   auto summary = run_summary(scene_, solver_, *substrate_, record_);
   if (!writer_)
@@ -237,7 +267,7 @@ void Run::report(const std::string& particle_file) {
   write_text_atomically(options_.out_dir / "summary.json", summary.dump(2) + "\n");
 }
 
-void prepare_output(const std::filesystem::path& dir) {
+void prepare_output(const std::filesystem::path& dir, bool restarting) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -254,10 +284,17 @@ void prepare_output(const std::filesystem::path& dir) {
   for (const char* stale : {"checkpoint_particles.csv", "checkpoint_bodies.csv", "summary.json",
                             "final_particles.csv", "final_bodies.csv"})
     fs::remove(dir / stale, ec);
+  // A fresh run's checkpoint is its own; a continued run overwrites the one it came from.
+  if (!restarting)
+    fs::remove(dir / kCheckpointFile, ec);
 }
 
 void run_scene(Scene& scene, const RunOptions& options) {
-  prepare_output(options.out_dir);
+  if (!options.restart.empty() && !scene.has_particles)
+    throw InputError(fmt::format("--restart {}: the scene {} has no particles; a substrate alone "
+                                 "is not restarted (it runs from its initial state)",
+                                 options.restart.string(), scene.file));
+  prepare_output(options.out_dir, !options.restart.empty());
   if (!scene.has_particles) {
     run_substrate_alone(scene, options.out_dir);
     return;

@@ -36,7 +36,12 @@ namespace pulvis::coupling {
 struct RunOptions {
   std::filesystem::path out_dir = "out";
   bool                  vtk     = true;
+  /// A checkpoint to continue from (empty: start at t = 0); see Run::resume.
+  std::filesystem::path restart;
 };
+
+/// Name of a run's checkpoint in its output folder.
+inline constexpr const char* kCheckpointFile = "checkpoint.h5";
 
 /// One run of a scene with particles (and, coupled, a substrate).
 class Run {
@@ -69,8 +74,20 @@ private:
   /// checkpoint; never throws, so the first cause stays the one reported.
   void                      stop_with(const std::string& status, const std::string& diagnosis);
   [[nodiscard]] std::string checkpoint_path() const;
+  /// "to continue: pulvis run ... --restart ..." once a checkpoint was written, else empty.
+  [[nodiscard]] std::string restart_hint() const;
   /// Tells the progress line when the run should end, spreading from `spread_start` on.
   void expect_end(double spread_start);
+  /// Writes a checkpoint when one is due (between windows, every output.checkpoint_interval).
+  void checkpoint_due();
+  /// The whole state (run_checkpoint.cpp): the solver's, the substrate's and the exchange's, and
+  /// the run's own (phase, output schedule, series rows and ParaView frames written, record), to
+  /// out_dir/checkpoint.h5 via a temporary file. Collective; rank 0 writes.
+  void write_checkpoint();
+  /// Continues from a checkpoint: the state as it was, series.csv cut to the rows written
+  /// before it and the ParaView series to its frames. Refuses (InputError) a file that is not a
+  /// checkpoint, of another format version, or of another scene.
+  void resume(const std::filesystem::path& file);
 
   Scene&                                scene_;
   const dem::DemScene&                  ds_;
@@ -92,7 +109,9 @@ private:
   double motion_end_  = 0;     // when the last wall motion ends [s of motion time]
   long   check_every_ = 1;     // steps between phase checks and progress updates
   long   steps_run_   = 0;
-  double next_row_ = 0, next_vtk_ = 0;
+  double next_row_ = 0, next_vtk_ = 0, next_checkpoint_ = 0;
+  double wall_time_before_ = 0;  // of the runs before a restart [s]
+  double last_checkpoint_  = -1; // time of the last checkpoint written [s]; -1: none
   bool   window_open_ = false;
   int    signal_      = 0; // SIGINT or SIGTERM that stopped the run
 };

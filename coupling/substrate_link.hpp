@@ -42,6 +42,9 @@ public:
   /// True if `local` is true on any rank taking part in the substrate's collective work (so that
   /// all ranks stop at the same step); without a substrate, `local`.
   [[nodiscard]] virtual bool any_rank(bool local) const { return local; }
+  /// The substrate's and the exchange's state for a checkpoint, between windows (collective).
+  virtual void write_checkpoint(ArchiveWriter& /*out*/) const {}
+  virtual void read_checkpoint(const ArchiveReader& /*in*/) {}
 };
 
 /// The link of a scene: the coupled plate when it has particles and a substrate, else none.

@@ -37,6 +37,8 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
   j["simulated_time"] = solver.time();
   j["steps"]          = solver.steps();
   j["wall_time_s"]    = record.wall_time_s;
+  if (!record.restarted_from.empty())
+    j["restarted_from"] = {{"checkpoint", record.restarted_from}, {"time_s", record.restart_time}};
   j["particle_steps_per_s"] =
       record.wall_time_s > 0 ? record.particle_steps / record.wall_time_s : 0.0;
   j["time_step"]   = {{"chosen_s", solver.dt()},

@@ -24,6 +24,8 @@ struct RunRecord {
   double      particle_steps    = 0; ///< sum over steps of the owned particles
   double      settle_end        = 0; ///< [s]
   std::size_t particles_initial = 0;
+  std::string restarted_from;   ///< the checkpoint this run continued from (empty: none)
+  double      restart_time = 0; ///< its time [s]
 };
 
 [[nodiscard]] nlohmann::ordered_json run_summary(const Scene& scene, const dem::Solver& solver,

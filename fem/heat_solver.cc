@@ -597,6 +597,25 @@ template <int dim> unsigned HeatSolver<dim>::solve_time_step() {
                              timestep_number_ + 1));
 }
 
+template <int dim> void HeatSolver<dim>::rebuild_jacobian() {
+  // J is a function of the linearisation point (4εσT*³ on radiating faces, read from the ghosted
+  // iterate_ as solve_time_step() read it), of Δt and θ, and of the settings: assembled again
+  // from the same numbers in the same order it is the same matrix, and the preconditioner's
+  // setup (Jacobi, BoomerAMG) is deterministic for a given matrix. The right-hand side assembled
+  // alongside is discarded (the next step assembles its own); the counters stay as they were.
+  const double      dt = time_step_, theta = theta_;
+  const SolverStats stats = stats_;
+  time_step_              = matrix_dt_;
+  theta_                  = matrix_theta_;
+  iterate_                = linearisation_;
+  old_solution_           = solution_;
+  assemble_system(true);
+  make_preconditioner();
+  time_step_ = dt;
+  theta_     = theta;
+  stats_     = stats;
+}
+
 template <int dim> double HeatSolver<dim>::max_fourier_number() const {
   double fo = 0;
   for (const auto& cell : triangulation_.active_cell_iterators())

@@ -42,6 +42,12 @@
 /// of dof i that is not carried by free dofs (1 on Dirichlet dofs, 0 on free dofs and hanging
 /// nodes with free masters). The imbalance ΔE − (all heat in) is then the residual left on the
 /// free dofs, i.e. the solver tolerance.
+///
+/// **Restart** (write_checkpoint, read_checkpoint; heat_solver_checkpoint.cc lists what is
+/// stored and why): the field is stored by support point, so that any partition reads it, and
+/// with it everything a step depends on, among it the linearisation point, Δt and θ of the
+/// Jacobian in use, from which the reader assembles the same J and preconditioner: on the same
+/// number of ranks the restarted run continues bit for bit.
 
 #include "fem/settings.hpp"
 
@@ -60,6 +66,7 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -67,6 +74,11 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+namespace pulvis {
+class ArchiveWriter;
+class ArchiveReader;
+} // namespace pulvis
 
 namespace pulvis::fem {
 
@@ -109,6 +121,16 @@ public:
   void save_state();
   /// Returns to the state of the last save_state() and drops pending deposits. Collective.
   void restore_state();
+  /// Writes what a restart needs under `prefix` (heat_solver_checkpoint.cc: the field and the
+  /// linearisation point in a partition-independent order, time, energy account, solver
+  /// counters, output series, the Jacobian's Δt and θ). Collective; the field is gathered to
+  /// rank 0, whose writer is the active one. Refuses (Error) pending deposits.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  /// Reads it back and rebuilds the Jacobian and its preconditioner the last step used, so that
+  /// the following steps are bit for bit those of the run that wrote it (same rank count).
+  /// Collective. Throws InputError, leaving the solver as it was, when the checkpoint does not
+  /// fit (another mesh, degree, θ, mass lumping).
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
   /// Steps with the settings' time step up to t_end (the last step is shortened to hit it),
   /// writing output_results() every `output_interval` of simulated time into `out_dir`.
   void run(double t_end, const std::filesystem::path& out_dir, double output_interval);
@@ -162,6 +184,9 @@ private:
   [[nodiscard]] double max_fourier_number() const;
   /// Sets up preconditioner_ for system_matrix_ (SubstrateSettings::preconditioner).
   void make_preconditioner();
+  /// Assembles J at linearisation_ for matrix_dt_ and matrix_theta_ and sets up its
+  /// preconditioner, as solve_time_step() did when it last built them (a restart).
+  void rebuild_jacobian();
   /// The Newton loop of one step; returns the iterations used.
   unsigned solve_time_step();
   /// Fills the per-step energy terms after a step.
@@ -177,6 +202,10 @@ private:
   std::vector<std::vector<Location>>  probe_sets_;
   [[nodiscard]] std::vector<unsigned> top_boundary_ids() const;
   void                                interpolate_material_initial_temperature();
+
+  /// For each locally owned dof (in index order) its support point (zeros past dim) and the
+  /// dimension of the mesh object it lives on (0 vertex .. 3 hex), the key of the checkpoint.
+  [[nodiscard]] std::vector<std::array<double, 4>> owned_dof_keys() const;
 
   // Problem description.
   SubstrateSettings settings_;

@@ -88,6 +88,12 @@ void Substrate::save_state() {
 void Substrate::restore_state() {
   impl_->solver.restore_state();
 }
+void Substrate::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
+  impl_->solver.write_checkpoint(out, prefix);
+}
+void Substrate::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+  impl_->solver.read_checkpoint(in, prefix);
+}
 EnergyAccount Substrate::account() const {
   return impl_->solver.account();
 }

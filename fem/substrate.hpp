@@ -25,6 +25,11 @@
 #include <string>
 #include <vector>
 
+namespace pulvis {
+class ArchiveWriter;
+class ArchiveReader;
+} // namespace pulvis
+
 namespace pulvis::fem {
 
 /// Initialises MPI and PETSc (deal.II's MPI_InitFinalize) for the lifetime of the object and
@@ -65,6 +70,19 @@ public:
   void save_state();
   /// Returns to the last saved state; pending deposits are dropped.
   void restore_state();
+  /// Writes everything a restart needs under `prefix` (e.g. "fem"); collective: every rank calls
+  /// it, the field is gathered to the rank whose writer is active (rank 0). The field is stored
+  /// by support point (any number of ranks can read it); with it the time, the energy account,
+  /// the solver's counters, the output series and the state of the Jacobian in use, so that on
+  /// the same number of ranks the restarted run continues bit for bit (heat_solver.hpp).
+  /// Throws Error if deposits are pending (checkpoints are taken between exchange windows).
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  /// Reads it back; collective. Throws InputError (naming the file via in.path(), the dataset and
+  /// what differs) when the checkpoint does not fit this substrate (another mesh / dof count /
+  /// element degree / settings that change the discretisation); the substrate is then unchanged.
+  /// Pending deposits and the save_state() slot are dropped. After it, write_output continues
+  /// the file numbering and substrate.pvd lists the frames written up to the checkpoint.
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
   /// Temperature [K] at the points now.
   [[nodiscard]] std::vector<double> temperature_at(const std::vector<Vec3>& points) const;
   /// Registers points for repeated temperature queries (located in the mesh once, which matters

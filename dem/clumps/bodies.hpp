@@ -21,11 +21,13 @@
 
 #include "dem/particles/particles.hpp"
 
+#include "base/archive.hpp"
 #include "base/vec3.hpp"
 
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pulvis::dem {
@@ -55,6 +57,9 @@ struct BodyStore {
                     std::uint16_t shape_index, double shape_scale = 1);
   /// Removes the bodies flagged in `remove` and renumbers `p.body` to match.
   void remove_if(const std::vector<char>& remove, ParticleStore& p);
+  /// Every field under `prefix` (bodies_checkpoint.cpp), bit for bit.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
   /// Bytes per body (capacity not counted).
   [[nodiscard]] static constexpr std::size_t bytes_per_body() {
     return 7 * sizeof(Vec3) + sizeof(Eigen::Quaterniond) + sizeof(Eigen::Matrix3d) +

@@ -104,6 +104,14 @@ public:
                                                          const PairTable& pairs, double r_max,
                                                          const std::vector<char>&          used,
                                                          const std::vector<std::uint16_t>& walls);
+  /// The whole state of the run (solver_checkpoint.cpp) under `prefix`: particles, bodies, the
+  /// neighbour list with its histories, walls, the heat ledger, time and counters. Written
+  /// between steps (not while a thermal record is open); read into a solver made from the same
+  /// scene, after which the next step() is the step the checkpointed run took next, bit for bit.
+  /// Reading throws InputError (naming the file and what differs) for a checkpoint of another
+  /// scene: other walls, heat or clumps switched on or off, another contact law.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
   /// Memory held by particles, lists and histories [bytes].
   [[nodiscard]] std::size_t bytes() const;
 

@@ -88,6 +88,11 @@ public:
   /// Shortest thermal time constant seen in the last advance() [s], and its sub-steps.
   [[nodiscard]] double shortest_time_constant() const { return tau_min_; }
   [[nodiscard]] int    substeps() const { return substeps_; }
+  /// Sets what the last advance() reports (a restart: the checkpoint's values).
+  void set_last_step(double shortest_time_constant, int substeps) {
+    tau_min_  = shortest_time_constant;
+    substeps_ = substeps;
+  }
 
 private:
   /// Both advance()s; `summed`: q_ and g_ hold the links' sums of begin_pair_sums already.

@@ -779,10 +779,13 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         out->number("interval", std::min(1e-3, scene.t_end / 100), Range::positive());
     scene.output.vtk_interval =
         out->number("vtk_interval", scene.t_end / 50, Range::non_negative());
+    scene.output.checkpoint_interval =
+        out->number("checkpoint_interval", scene.t_end / 10, Range::non_negative());
     out->finish();
   } else {
-    scene.output.interval     = std::min(1e-3, scene.t_end / 100);
-    scene.output.vtk_interval = scene.t_end / 50;
+    scene.output.interval            = std::min(1e-3, scene.t_end / 100);
+    scene.output.vtk_interval        = scene.t_end / 50;
+    scene.output.checkpoint_interval = scene.t_end / 10;
   }
   // Refused before anything is allocated: a scene that cannot fit in this machine's memory.
   if (const double mem = estimate_memory(scene, scene.estimated_particles),

@@ -51,6 +51,8 @@ struct Phases {
 struct OutputSettings {
   double interval     = 1e-3; ///< series.csv rows [s of simulated time]
   double vtk_interval = 1e-2; ///< ParaView snapshots [s]; 0 disables them
+  /// checkpoint.h5 [s of simulated time]; 0: only when a run is interrupted
+  double checkpoint_interval = 0;
 };
 
 /// One insertion as the scene describes it (for `pulvis check` and reports).

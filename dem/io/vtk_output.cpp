@@ -83,6 +83,11 @@ fs::path VtkSeries::frame_path(std::size_t k) const {
   return dir_ / name_ / fmt::format("{}_{:06d}.vtp", name_, k);
 }
 
+void VtkSeries::resume(std::vector<Frame> frames) {
+  frames_ = std::move(frames);
+  write_pvd();
+}
+
 void VtkSeries::write(double time, vtkPolyData* data) {
   PULVIS_CHECK(data != nullptr, "VtkSeries '{}': no data to write", name_);
   const std::size_t k    = frames_.size();

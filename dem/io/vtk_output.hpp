@@ -67,6 +67,10 @@ public:
   /// Absolute-or-relative (as `dir` was given) path of frame k's .vtp.
   [[nodiscard]] std::filesystem::path     frame_path(std::size_t k) const;
   [[nodiscard]] const std::vector<Frame>& frames() const { return frames_; }
+  /// Continues the series of a run restarted from a checkpoint: its frames are `frames` (those
+  /// written before the checkpoint); the next write() is frame frames.size(), over any file a
+  /// killed run left there. Rewrites the .pvd.
+  void resume(std::vector<Frame> frames);
 
 private:
   void write_pvd() const;

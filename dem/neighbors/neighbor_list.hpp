@@ -23,6 +23,7 @@
 #include "dem/particles/particles.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pulvis::dem {
@@ -74,6 +75,11 @@ public:
 
   /// Bytes held (capacity), for memory reports.
   [[nodiscard]] std::size_t bytes() const;
+  /// The list as it stands (pairs, histories, contact flags, build positions) under `prefix`, so
+  /// that a restart continues with the very same list instead of one built at other positions;
+  /// reading checks it against `p` (read first: the partners index its ghosts).
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix, const ParticleStore& p);
 
 private:
   struct Saved {

@@ -12,9 +12,11 @@
 /// its `inv_mass` and `inv_inertia` are those of its body (the effective mass of a contact is the
 /// bodies'), and it moves with its body instead of integrating itself.
 
+#include "base/archive.hpp"
 #include "base/vec3.hpp"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pulvis::dem {
@@ -91,6 +93,10 @@ struct ParticleStore {
   }
   /// Bytes held per owned particle (capacity included).
   [[nodiscard]] std::size_t bytes() const;
+  /// Every field, ghosts included, bit for bit under `prefix` (particles_checkpoint.cpp); reading
+  /// replaces the store and checks that the fields' lengths agree.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
 
 private:
   /// Appends the fields every owned particle has (add and add_member set the rest).

@@ -7,6 +7,8 @@
 #include "dem/walls/wall_geometry.hpp"
 #include "dem/walls/wall_motion.hpp"
 
+#include "base/archive.hpp"
+
 #include <functional>
 #include <string>
 #include <utility>
@@ -105,6 +107,11 @@ public:
   /// Sets the list (ascending) at the current pose.
   void                      set_candidates(std::vector<std::uint32_t> list);
   [[nodiscard]] std::size_t bytes() const;
+  /// The wall's state (pose, load, contact histories, candidate list, heat records) under
+  /// `prefix`; the shape, material and motion come from the scene. Reading checks the sizes
+  /// against the n_local owned particles.
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix, std::size_t n_local);
 
   // Heat.
   WallThermal thermal;

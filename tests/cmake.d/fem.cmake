@@ -20,6 +20,8 @@ if(TARGET pulvis_fem)
                       verification 300 ON)
   pulvis_add_fem_test(verification_fem_substrate
                       ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_fem_substrate.cpp verification 300 ON)
+  pulvis_add_fem_test(verification_fem_checkpoint
+                      ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_fem_checkpoint.cpp verification 300 ON)
 
   find_program(PULVIS_MPIRUN NAMES mpirun mpiexec)
   if(PULVIS_MPIRUN)
@@ -28,7 +30,13 @@ if(TARGET pulvis_fem)
                      $<TARGET_FILE:verification_fem_substrate>)
     set_tests_properties(verification_fem_substrate_np2 PROPERTIES LABELS verification
                          TIMEOUT 300 PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    # Restart on 2 ranks, and the field read across partitions (1-rank substrates on each rank).
+    add_test(NAME verification_fem_checkpoint_np2
+             COMMAND ${PULVIS_MPIRUN} -np 2 --oversubscribe --allow-run-as-root
+                     $<TARGET_FILE:verification_fem_checkpoint>)
+    set_tests_properties(verification_fem_checkpoint_np2 PROPERTIES LABELS verification
+                         TIMEOUT 300 PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   else()
-    message(STATUS "Pulvis: mpirun not found; the 2-rank substrate test is not registered")
+    message(STATUS "Pulvis: mpirun not found; the 2-rank substrate tests are not registered")
   endif()
 endif()

@@ -53,6 +53,21 @@ set_tests_properties(robustness_interrupts PROPERTIES LABELS "robustness;regress
 if(TARGET pulvis_fem)
   set_tests_properties(robustness_interrupts PROPERTIES ENVIRONMENT PULVIS_MPI=1)
 endif()
+# Checkpoints: a coupled run killed with SIGKILL and continued from its checkpoint ends bit for bit
+# as the uninterrupted run (blade, implicit coupling, clumps; 2 ranks too); bad checkpoints are
+# refused (issue 13). The scenes have substrates.
+if(TARGET pulvis_fem)
+  find_program(PULVIS_MPIRUN_FOR_RESTART NAMES mpirun mpiexec)
+  add_test(NAME regression_restart
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR}
+                   ${PULVIS_MPIRUN_FOR_RESTART})
+  set_tests_properties(regression_restart PROPERTIES LABELS "regression" TIMEOUT 900 PROCESSORS 2)
+else() # the sanitizer build: the same scenes without their substrates
+  add_test(NAME regression_restart
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_restart.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR}
+                   --dem-only)
+  set_tests_properties(regression_restart PROPERTIES LABELS "regression" TIMEOUT 900)
+endif()
 # About 630 generated malformed scenes and data files (tests/robustness/README.md): exit 2 with
 # file and line for each, never a signal, a hang, exit 1 or an accepted invalid scene.
 # Also under the sanitizers (label regression): bad input is where memory errors hide. ASan

@@ -1,0 +1,289 @@
+#include "base/archive.hpp"
+
+#include "base/error.hpp"
+
+#include <hdf5.h>
+
+#include <cstring>
+
+namespace pulvis {
+
+namespace {
+
+// Element kinds and their HDF5 types: the file stores little-endian IEEE doubles and integers
+// whatever the machine, and a read checks the stored class, size and sign.
+enum Kind { kDouble, kInt64, kUInt64, kUInt32, kUInt16, kUInt8, kKinds };
+
+hid_t file_type(int kind) {
+  switch (kind) {
+  case kDouble: return H5T_IEEE_F64LE;
+  case kInt64: return H5T_STD_I64LE;
+  case kUInt64: return H5T_STD_U64LE;
+  case kUInt32: return H5T_STD_U32LE;
+  case kUInt16: return H5T_STD_U16LE;
+  default: return H5T_STD_U8LE;
+  }
+}
+hid_t memory_type(int kind) {
+  switch (kind) {
+  case kDouble: return H5T_NATIVE_DOUBLE;
+  case kInt64: return H5T_NATIVE_INT64;
+  case kUInt64: return H5T_NATIVE_UINT64;
+  case kUInt32: return H5T_NATIVE_UINT32;
+  case kUInt16: return H5T_NATIVE_UINT16;
+  default: return H5T_NATIVE_UINT8;
+  }
+}
+std::size_t element_size(int kind) {
+  constexpr std::size_t sizes[kKinds] = {8, 8, 8, 4, 2, 1};
+  return sizes[kind];
+}
+const char* kind_name(int kind) {
+  constexpr const char* names[kKinds] = {"double", "int64", "uint64", "uint32", "uint16", "uint8"};
+  return names[kind];
+}
+
+/// Silences HDF5's own error printing for the life of the object: every failure is reported by
+/// the caller, with the file's and the dataset's names.
+class QuietErrors {
+public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietErrors(const QuietErrors&)            = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+private:
+  H5E_auto2_t func_ = nullptr;
+  void*       data_ = nullptr;
+};
+
+/// Closes an HDF5 handle at the end of a scope.
+struct Handle {
+  Handle(hid_t handle, herr_t (*closer)(hid_t)) : id(handle), close(closer) {}
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Handle() {
+    if (id >= 0)
+      close(id);
+  }
+  Handle(const Handle&)            = delete;
+  Handle& operator=(const Handle&) = delete;
+};
+
+} // namespace
+
+ArchiveWriter::ArchiveWriter(std::filesystem::path path, bool active)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
+  if (!active)
+    return;
+  QuietErrors quiet;
+  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (file_ < 0)
+    throw RunError(fmt::format("{}: cannot create the checkpoint file", tmp_.string()));
+}
+
+ArchiveWriter::~ArchiveWriter() {
+  if (file_ < 0)
+    return;
+  H5Fclose(hid_t(file_));
+  std::error_code ec;
+  std::filesystem::remove(tmp_, ec);
+}
+
+void ArchiveWriter::write(const std::string& name, int kind, const void* data, std::size_t n) {
+  if (file_ < 0)
+    return;
+  QuietErrors  quiet;
+  Handle       lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  const hsize_t dims[1] = {hsize_t(n)};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
+  Handle set{H5Dcreate2(hid_t(file_), name.c_str(), file_type(kind), space.id, lcpl.id,
+                        H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose};
+  if (set.id < 0 ||
+      (n > 0 && H5Dwrite(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+    throw RunError(fmt::format("{}: cannot write '{}' ({} elements; disk full?)", tmp_.string(),
+                               name, n));
+}
+
+void ArchiveWriter::put(const std::string& name, std::span<const double> d) {
+  write(name, kDouble, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const std::int64_t> d) {
+  write(name, kInt64, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const std::uint64_t> d) {
+  write(name, kUInt64, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const std::uint32_t> d) {
+  write(name, kUInt32, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const std::uint16_t> d) {
+  write(name, kUInt16, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const std::uint8_t> d) {
+  write(name, kUInt8, d.data(), d.size());
+}
+void ArchiveWriter::put(const std::string& name, std::span<const Vec3> d) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 is three packed doubles");
+  write(name, kDouble, d.data(), 3 * d.size());
+}
+void ArchiveWriter::put(const std::string& name, const std::string& text) {
+  write(name, kUInt8, text.data(), text.size());
+}
+void ArchiveWriter::put(const std::string& name, const std::vector<std::string>& texts) {
+  put_int(name + "/size", std::int64_t(texts.size()));
+  for (std::size_t k = 0; k < texts.size(); ++k)
+    put(fmt::format("{}/{}", name, k), texts[k]);
+}
+
+void ArchiveWriter::commit() {
+  if (file_ < 0)
+    return;
+  const herr_t closed = H5Fclose(hid_t(file_));
+  file_               = -1;
+  std::error_code ec;
+  if (closed >= 0)
+    std::filesystem::rename(tmp_, path_, ec);
+  if (closed < 0 || ec) {
+    std::filesystem::remove(tmp_, ec);
+    throw RunError(fmt::format("{}: cannot write the checkpoint file{}", path_.string(),
+                               closed < 0 ? " (disk full?)" : ": " + ec.message()));
+  }
+}
+
+ArchiveReader::ArchiveReader(std::filesystem::path path) : path_(std::move(path)) {
+  QuietErrors quiet;
+  if (!std::filesystem::is_regular_file(path_))
+    throw InputError(fmt::format("{}: no such checkpoint file", path_.string()));
+  if (H5Fis_hdf5(path_.c_str()) <= 0)
+    throw InputError(fmt::format("{}: not a Pulvis checkpoint (not an HDF5 file)", path_.string()));
+  file_ = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file_ < 0)
+    throw InputError(fmt::format("{}: cannot open the checkpoint file (truncated?)", path_.string()));
+}
+
+ArchiveReader::~ArchiveReader() {
+  if (file_ >= 0)
+    H5Fclose(hid_t(file_));
+}
+
+bool ArchiveReader::has(const std::string& name) const {
+  QuietErrors quiet;
+  // Each link on the path must exist for H5Lexists to answer about the last one.
+  std::size_t at = 0;
+  for (;;) {
+    at                     = name.find('/', at + 1);
+    const std::string part = name.substr(0, at);
+    if (H5Lexists(hid_t(file_), part.c_str(), H5P_DEFAULT) <= 0)
+      return false;
+    if (at == std::string::npos)
+      return true;
+  }
+}
+
+void ArchiveReader::read(const std::string& name, int kind, std::vector<unsigned char>& out,
+                         std::size_t& n) const {
+  if (!has(name))
+    throw InputError(fmt::format("{}: the checkpoint has no '{}' (truncated, or written by "
+                                 "another version?)",
+                                 path_.string(), name));
+  QuietErrors quiet;
+  Handle      set{H5Dopen2(hid_t(file_), name.c_str(), H5P_DEFAULT), H5Dclose};
+  Handle      type{set.id >= 0 ? H5Dget_type(set.id) : -1, H5Tclose};
+  Handle      space{set.id >= 0 ? H5Dget_space(set.id) : -1, H5Sclose};
+  if (set.id < 0 || type.id < 0 || space.id < 0 || H5Sget_simple_extent_ndims(space.id) != 1)
+    throw InputError(fmt::format("{}: '{}' is not a one-dimensional array", path_.string(), name));
+  const bool floating = H5Tget_class(type.id) == H5T_FLOAT;
+  const bool match = H5Tget_size(type.id) == element_size(kind) && floating == (kind == kDouble) &&
+                     (floating || (H5Tget_sign(type.id) == H5T_SGN_2) == (kind == kInt64));
+  if (!match)
+    throw InputError(fmt::format("{}: '{}' is not an array of {}", path_.string(), name,
+                                 kind_name(kind)));
+  hsize_t dims[1] = {0};
+  H5Sget_simple_extent_dims(space.id, dims, nullptr);
+  n = std::size_t(dims[0]);
+  out.resize(n * element_size(kind));
+  if (n > 0 &&
+      H5Dread(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw InputError(fmt::format("{}: cannot read '{}' (truncated file?)", path_.string(), name));
+}
+
+template <class T> std::vector<T> ArchiveReader::typed(const std::string& name, int kind) const {
+  std::vector<unsigned char> bytes;
+  std::size_t                n = 0;
+  read(name, kind, bytes, n);
+  std::vector<T> out(n);
+  if (n > 0)
+    std::memcpy(out.data(), bytes.data(), n * sizeof(T));
+  return out;
+}
+
+std::vector<double> ArchiveReader::doubles(const std::string& name) const {
+  return typed<double>(name, kDouble);
+}
+std::vector<std::int64_t> ArchiveReader::int64s(const std::string& name) const {
+  return typed<std::int64_t>(name, kInt64);
+}
+std::vector<std::uint64_t> ArchiveReader::uint64s(const std::string& name) const {
+  return typed<std::uint64_t>(name, kUInt64);
+}
+std::vector<std::uint32_t> ArchiveReader::uint32s(const std::string& name) const {
+  return typed<std::uint32_t>(name, kUInt32);
+}
+std::vector<std::uint16_t> ArchiveReader::uint16s(const std::string& name) const {
+  return typed<std::uint16_t>(name, kUInt16);
+}
+std::vector<std::uint8_t> ArchiveReader::uint8s(const std::string& name) const {
+  return typed<std::uint8_t>(name, kUInt8);
+}
+std::vector<Vec3> ArchiveReader::vec3s(const std::string& name) const {
+  const auto d = doubles(name);
+  if (d.size() % 3 != 0)
+    throw InputError(fmt::format("{}: '{}' has {} values, not a whole number of 3-vectors",
+                                 path_.string(), name, d.size()));
+  std::vector<Vec3> out(d.size() / 3);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k] = {d[3 * k], d[3 * k + 1], d[3 * k + 2]};
+  return out;
+}
+std::vector<double> ArchiveReader::doubles(const std::string& name, std::size_t n) const {
+  auto d = doubles(name);
+  if (d.size() != n)
+    throw InputError(fmt::format("{}: '{}' has {} values, expected {} (written for another "
+                                 "scene?)",
+                                 path_.string(), name, d.size(), n));
+  return d;
+}
+void ArchiveReader::require(bool ok, const std::string& what) const {
+  if (!ok)
+    throw InputError(fmt::format("{}: {} (a damaged checkpoint, or one of another scene)",
+                                 path_.string(), what));
+}
+
+double ArchiveReader::scalar(const std::string& name) const { return doubles(name, 1)[0]; }
+std::int64_t ArchiveReader::integer(const std::string& name) const {
+  const auto v = int64s(name);
+  if (v.size() != 1)
+    throw InputError(fmt::format("{}: '{}' is not a single integer", path_.string(), name));
+  return v[0];
+}
+std::string ArchiveReader::text(const std::string& name) const {
+  const auto bytes = uint8s(name);
+  return {bytes.begin(), bytes.end()};
+}
+std::vector<std::string> ArchiveReader::texts(const std::string& name) const {
+  const auto n = integer(name + "/size");
+  if (n < 0)
+    throw InputError(fmt::format("{}: '{}' has a negative size", path_.string(), name));
+  std::vector<std::string> out;
+  for (std::int64_t k = 0; k < n; ++k)
+    out.push_back(text(fmt::format("{}/{}", name, k)));
+  return out;
+}
+
+} // namespace pulvis

@@ -1,0 +1,102 @@
+// Solver::write_checkpoint / read_checkpoint: the run's state, each part by its owner, and the
+// solver's own clock, counters, ledger and clump bookkeeping.
+#include "dem/engine/solver.hpp"
+
+#include "base/error.hpp"
+
+#include <fmt/format.h>
+
+namespace pulvis::dem {
+
+void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
+  PULVIS_CHECK(record_ == nullptr, "a checkpoint cannot be written while a thermal record is open");
+  out.put_int(prefix + "/contact_law", std::int64_t(law_.index()));
+  out.put(prefix + "/clock", std::vector<double>{t_, motion_origin_, settings_.dt});
+  out.put(prefix + "/counters",
+          std::vector<std::int64_t>{steps_, motion_started_ ? 1 : 0, std::int64_t(n_contacts_),
+                                    std::int64_t(n_removed_), floor_warned_ ? 1 : 0,
+                                    softening_.floored ? 1 : 0, heat_.substeps()});
+  out.put(prefix + "/reports", std::vector<double>{max_overlap_, pair_reach_, wall_reach_,
+                                                   softening_.floored_at,
+                                                   heat_.shortest_time_constant()});
+  particles_.write_checkpoint(out, prefix + "/particles");
+  neighbors_.write_checkpoint(out, prefix + "/neighbors");
+  bodies_.write_checkpoint(out, prefix + "/bodies");
+  out.put(prefix + "/bodies/images", std::span<const Vec3>(images_));
+  out.put(prefix + "/bodies/arms", std::span<const Vec3>(arms_));
+  out.put_int(prefix + "/walls/size", std::int64_t(walls_.size()));
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    walls_[k].write_checkpoint(out, fmt::format("{}/walls/{}", prefix, k));
+  const auto& l = ledger_;
+  out.put(prefix + "/ledger/sums",
+          std::vector<double>{l.reference_temperature, l.stored_initial, l.convection_in,
+                              l.radiation_in, l.removed_out, l.turnover});
+  out.put(prefix + "/ledger/wall_in", std::span<const double>(l.wall_in));
+}
+
+void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+  in.require(in.integer(prefix + "/contact_law") == std::int64_t(law_.index()),
+             "written with another contact law than the scene's");
+  const auto n_walls = in.integer(prefix + "/walls/size");
+  in.require(n_walls == std::int64_t(walls_.size()),
+             fmt::format("it has {} walls, the scene {}", n_walls, walls_.size()));
+  const bool heat = settings_.heat.enabled;
+  particles_.read_checkpoint(in, prefix + "/particles");
+  auto& p = particles_;
+  in.require(p.has_heat() == heat,
+             heat ? "written without heat, the scene has heat" : "written with heat, the scene "
+                                                                 "has none");
+  for (std::size_t i = 0; i < p.size(); ++i)
+    in.require(p.material[i] < settings_.materials.size(),
+               fmt::format("particle {} has material {} of the scene's {}", p.id[i],
+                           p.material[i], settings_.materials.size()));
+  neighbors_.read_checkpoint(in, prefix + "/neighbors", p);
+  bodies_.read_checkpoint(in, prefix + "/bodies");
+  in.get(prefix + "/bodies/images", images_);
+  in.get(prefix + "/bodies/arms", arms_);
+  in.require(bodies_.empty() ? !p.has_clumps() : p.has_clumps(),
+             "bodies and sub-spheres do not match (clumps in one, not the other)");
+  if (p.has_clumps()) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      in.require(p.body[i] == ParticleStore::kFree || p.body[i] < bodies_.size(),
+                 fmt::format("particle {} belongs to body {} of {}", p.id[i], p.body[i],
+                             bodies_.size()));
+    in.require(images_.size() == p.n_local && arms_.size() == p.n_local,
+               "the sub-spheres' images and arms are not one per particle");
+  }
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    walls_[k].read_checkpoint(in, fmt::format("{}/walls/{}", prefix, k), p.n_local);
+
+  const auto clock    = in.doubles(prefix + "/clock", 3);
+  t_                  = clock[0];
+  motion_origin_      = clock[1];
+  const auto counters = in.int64s(prefix + "/counters");
+  in.require(counters.size() == 7, fmt::format("'{}/counters' has {} entries, not 7", prefix,
+                                               counters.size()));
+  steps_              = long(counters[0]);
+  motion_started_     = counters[1] != 0;
+  n_contacts_         = std::size_t(counters[2]);
+  n_removed_          = std::size_t(counters[3]);
+  floor_warned_       = counters[4] != 0;
+  softening_.floored  = counters[5] != 0;
+  const auto reports  = in.doubles(prefix + "/reports", 5);
+  max_overlap_        = reports[0];
+  pair_reach_         = reports[1];
+  wall_reach_         = reports[2];
+  softening_.floored_at = reports[3];
+  heat_.set_last_step(reports[4], int(counters[6]));
+  neighbors_.set_reach(pair_reach_);
+
+  const auto sums            = in.doubles(prefix + "/ledger/sums", 6);
+  ledger_.reference_temperature = sums[0];
+  ledger_.stored_initial        = sums[1];
+  ledger_.convection_in         = sums[2];
+  ledger_.radiation_in          = sums[3];
+  ledger_.removed_out           = sums[4];
+  ledger_.turnover              = sums[5];
+  in.get(prefix + "/ledger/wall_in", ledger_.wall_in);
+  in.require(ledger_.wall_in.size() == (heat ? walls_.size() : 0),
+             "the ledger's wall entries are not one per wall");
+}
+
+} // namespace pulvis::dem
