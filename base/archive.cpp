@@ -16,22 +16,34 @@ enum Kind { kDouble, kInt64, kUInt64, kUInt32, kUInt16, kUInt8, kKinds };
 
 hid_t file_type(int kind) {
   switch (kind) {
-  case kDouble: return H5T_IEEE_F64LE;
-  case kInt64: return H5T_STD_I64LE;
-  case kUInt64: return H5T_STD_U64LE;
-  case kUInt32: return H5T_STD_U32LE;
-  case kUInt16: return H5T_STD_U16LE;
-  default: return H5T_STD_U8LE;
+  case kDouble:
+    return H5T_IEEE_F64LE;
+  case kInt64:
+    return H5T_STD_I64LE;
+  case kUInt64:
+    return H5T_STD_U64LE;
+  case kUInt32:
+    return H5T_STD_U32LE;
+  case kUInt16:
+    return H5T_STD_U16LE;
+  default:
+    return H5T_STD_U8LE;
   }
 }
 hid_t memory_type(int kind) {
   switch (kind) {
-  case kDouble: return H5T_NATIVE_DOUBLE;
-  case kInt64: return H5T_NATIVE_INT64;
-  case kUInt64: return H5T_NATIVE_UINT64;
-  case kUInt32: return H5T_NATIVE_UINT32;
-  case kUInt16: return H5T_NATIVE_UINT16;
-  default: return H5T_NATIVE_UINT8;
+  case kDouble:
+    return H5T_NATIVE_DOUBLE;
+  case kInt64:
+    return H5T_NATIVE_INT64;
+  case kUInt64:
+    return H5T_NATIVE_UINT64;
+  case kUInt32:
+    return H5T_NATIVE_UINT32;
+  case kUInt16:
+    return H5T_NATIVE_UINT16;
+  default:
+    return H5T_NATIVE_UINT8;
   }
 }
 std::size_t element_size(int kind) {
@@ -96,18 +108,18 @@ ArchiveWriter::~ArchiveWriter() {
 void ArchiveWriter::write(const std::string& name, int kind, const void* data, std::size_t n) {
   if (file_ < 0)
     return;
-  QuietErrors  quiet;
-  Handle       lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  QuietErrors   quiet;
+  Handle        lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
   const hsize_t dims[1] = {hsize_t(n)};
   H5Pset_create_intermediate_group(lcpl.id, 1);
   Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  Handle set{H5Dcreate2(hid_t(file_), name.c_str(), file_type(kind), space.id, lcpl.id,
-                        H5P_DEFAULT, H5P_DEFAULT),
+  Handle set{H5Dcreate2(hid_t(file_), name.c_str(), file_type(kind), space.id, lcpl.id, H5P_DEFAULT,
+                        H5P_DEFAULT),
              H5Dclose};
   if (set.id < 0 ||
       (n > 0 && H5Dwrite(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
-    throw RunError(fmt::format("{}: cannot write '{}' ({} elements; disk full?)", tmp_.string(),
-                               name, n));
+    throw RunError(
+        fmt::format("{}: cannot write '{}' ({} elements; disk full?)", tmp_.string(), name, n));
 }
 
 void ArchiveWriter::put(const std::string& name, std::span<const double> d) {
@@ -164,7 +176,8 @@ ArchiveReader::ArchiveReader(std::filesystem::path path) : path_(std::move(path)
     throw InputError(fmt::format("{}: not a Pulvis checkpoint (not an HDF5 file)", path_.string()));
   file_ = H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (file_ < 0)
-    throw InputError(fmt::format("{}: cannot open the checkpoint file (truncated?)", path_.string()));
+    throw InputError(
+        fmt::format("{}: cannot open the checkpoint file (truncated?)", path_.string()));
 }
 
 ArchiveReader::~ArchiveReader() {
@@ -202,14 +215,13 @@ void ArchiveReader::read(const std::string& name, int kind, std::vector<unsigned
   const bool match = H5Tget_size(type.id) == element_size(kind) && floating == (kind == kDouble) &&
                      (floating || (H5Tget_sign(type.id) == H5T_SGN_2) == (kind == kInt64));
   if (!match)
-    throw InputError(fmt::format("{}: '{}' is not an array of {}", path_.string(), name,
-                                 kind_name(kind)));
+    throw InputError(
+        fmt::format("{}: '{}' is not an array of {}", path_.string(), name, kind_name(kind)));
   hsize_t dims[1] = {0};
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   n = std::size_t(dims[0]);
   out.resize(n * element_size(kind));
-  if (n > 0 &&
-      H5Dread(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+  if (n > 0 && H5Dread(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw InputError(fmt::format("{}: cannot read '{}' (truncated file?)", path_.string(), name));
 }
 
@@ -265,7 +277,9 @@ void ArchiveReader::require(bool ok, const std::string& what) const {
                                  path_.string(), what));
 }
 
-double ArchiveReader::scalar(const std::string& name) const { return doubles(name, 1)[0]; }
+double ArchiveReader::scalar(const std::string& name) const {
+  return doubles(name, 1)[0];
+}
 std::int64_t ArchiveReader::integer(const std::string& name) const {
   const auto v = int64s(name);
   if (v.size() != 1)

@@ -88,9 +88,9 @@ void Run::execute() {
     const auto why =
         fmt::format("interrupted by {} at t = {:.4g} s", signal_name(signal_), solver_.time());
     stop_with("interrupted", why);
-    throw Interrupted(signal_, fmt::format("{}; output so far is in {}; particle checkpoint: {}{}",
-                                           why, options_.out_dir.string(), checkpoint_path(),
-                                           restart_hint()));
+    throw Interrupted(signal_,
+                      fmt::format("{}; output so far is in {}; particle checkpoint: {}{}", why,
+                                  options_.out_dir.string(), checkpoint_path(), restart_hint()));
   }
   progress_.finish(solver_.time(), solver_.steps());
   report((options_.out_dir / "final_particles.csv").string());
@@ -125,8 +125,7 @@ std::string Run::restart_hint() const {
   if (last_checkpoint_ < 0)
     return "";
   return fmt::format("\nto continue from t = {:.6g} s: pulvis run {} --restart {}",
-                     last_checkpoint_, scene_.file,
-                     (options_.out_dir / kCheckpointFile).string());
+                     last_checkpoint_, scene_.file, (options_.out_dir / kCheckpointFile).string());
 }
 
 std::string Run::checkpoint_path() const {

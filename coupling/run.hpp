@@ -112,8 +112,8 @@ private:
   double next_row_ = 0, next_vtk_ = 0, next_checkpoint_ = 0;
   double wall_time_before_ = 0;  // of the runs before a restart [s]
   double last_checkpoint_  = -1; // time of the last checkpoint written [s]; -1: none
-  bool   window_open_ = false;
-  int    signal_      = 0; // SIGINT or SIGTERM that stopped the run
+  bool   window_open_      = false;
+  int    signal_           = 0; // SIGINT or SIGTERM that stopped the run
 };
 
 /// Runs the scene: a substrate alone, or Run(scene, options).execute().

@@ -72,9 +72,9 @@ void Run::write_checkpoint() {
   }
   put_range(out, "run/view/speed", paraview_.speed);
   put_range(out, "run/view/temperature", paraview_.temperature);
-  out.put("run/view/times", std::vector<double>{paraview_.start_time, paraview_.time,
-                                                paraview_.has_frames ? 1.0 : 0.0,
-                                                paraview_.framed ? 1.0 : 0.0});
+  out.put("run/view/times",
+          std::vector<double>{paraview_.start_time, paraview_.time,
+                              paraview_.has_frames ? 1.0 : 0.0, paraview_.framed ? 1.0 : 0.0});
   out.put("run/view/box", std::vector<Vec3>{paraview_.frame_lower, paraview_.frame_upper});
   out.commit();
   last_checkpoint_ = solver_.time();
@@ -101,14 +101,14 @@ void Run::resume(const std::filesystem::path& file) {
                                  written_by, scene_.file));
   }
 
-  const auto schedule = in.doubles("run/schedule", 5);
-  next_row_           = schedule[0];
-  next_vtk_           = schedule[1];
-  next_checkpoint_    = schedule[2];
-  record_.settle_end  = schedule[3];
-  record_.particle_steps    = schedule[4];
-  wall_time_before_         = in.scalar("run/wall_time_s");
-  const auto state          = in.int64s("run/state");
+  const auto schedule    = in.doubles("run/schedule", 5);
+  next_row_              = schedule[0];
+  next_vtk_              = schedule[1];
+  next_checkpoint_       = schedule[2];
+  record_.settle_end     = schedule[3];
+  record_.particle_steps = schedule[4];
+  wall_time_before_      = in.scalar("run/wall_time_s");
+  const auto state       = in.int64s("run/state");
   in.require(state.size() == 5, "'run/state' is not the five entries of this version");
   phase_                    = state[0] == 0 ? Phase::settle : Phase::spread;
   moved_                    = state[1] != 0;
@@ -118,8 +118,7 @@ void Run::resume(const std::filesystem::path& file) {
     auto columns = series_columns(solver_);
     auto coupled = substrate_->columns();
     columns.insert(columns.end(), coupled.begin(), coupled.end());
-    series_.emplace((options_.out_dir / "series.csv").string(), columns,
-                    std::size_t(state[4]));
+    series_.emplace((options_.out_dir / "series.csv").string(), columns, std::size_t(state[4]));
   }
   if (vtk_particles_ && in.has("run/vtk/particles")) {
     vtk_particles_->resume(get_frames(in, "run/vtk/particles"));
@@ -143,7 +142,7 @@ void Run::resume(const std::filesystem::path& file) {
     expect_end(ds_.phases.settle_max_time);
   else
     expect_end(record_.settle_end);
-  last_checkpoint_  = solver_.time();
+  last_checkpoint_       = solver_.time();
   record_.restarted_from = file.string();
   record_.restart_time   = solver_.time();
   log_info("continuing from {} at t = {:.6g} s (step {}){}", file.string(), solver_.time(),

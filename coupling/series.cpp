@@ -32,8 +32,8 @@ SeriesWriter::SeriesWriter(const std::string& path, std::vector<std::string> col
     while (kept.size() < keep_rows && std::getline(in, line))
       kept.push_back(line);
     if (kept.size() < keep_rows)
-      log_warn("{}: {} of the {} rows before the checkpoint are there; continuing after them",
-               path, kept.size(), keep_rows);
+      log_warn("{}: {} of the {} rows before the checkpoint are there; continuing after them", path,
+               kept.size(), keep_rows);
   } else {
     log_warn("{}: {}; the continued run's rows start a new file", path,
              in ? "written with other columns" : "not there");

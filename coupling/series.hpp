@@ -18,7 +18,7 @@ public:
   /// died) are dropped. A missing file, or one with other columns, starts anew (logged).
   SeriesWriter(const std::string& path, std::vector<std::string> columns, std::size_t keep_rows);
   /// Appends a row; values in column order.
-  void                                          row(const std::vector<double>& values);
+  void row(const std::vector<double>& values);
   /// Rows written to the file so far (kept ones included).
   [[nodiscard]] std::size_t                     rows() const { return rows_; }
   [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }

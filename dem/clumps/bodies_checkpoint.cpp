@@ -45,9 +45,8 @@ void BodyStore::read_checkpoint(const ArchiveReader& in, const std::string& pref
   in.get(prefix + "/id", id);
   in.get(prefix + "/shape", shape);
   in.get(prefix + "/scale", scale);
-  for (const std::size_t m : {v.size(), l.size(), omega.size(), inv_inertia.size(),
-                              inv_mass.size(), force.size(), torque.size(), id.size(),
-                              shape.size(), scale.size()})
+  for (const std::size_t m : {v.size(), l.size(), omega.size(), inv_inertia.size(), inv_mass.size(),
+                              force.size(), torque.size(), id.size(), shape.size(), scale.size()})
     in.require(m == n, fmt::format("the fields of '{}' are not all for {} bodies", prefix, n));
   q.resize(n);
   rot.resize(n);

@@ -16,9 +16,9 @@ void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) con
           std::vector<std::int64_t>{steps_, motion_started_ ? 1 : 0, std::int64_t(n_contacts_),
                                     std::int64_t(n_removed_), floor_warned_ ? 1 : 0,
                                     softening_.floored ? 1 : 0, heat_.substeps()});
-  out.put(prefix + "/reports", std::vector<double>{max_overlap_, pair_reach_, wall_reach_,
-                                                   softening_.floored_at,
-                                                   heat_.shortest_time_constant()});
+  out.put(prefix + "/reports",
+          std::vector<double>{max_overlap_, pair_reach_, wall_reach_, softening_.floored_at,
+                              heat_.shortest_time_constant()});
   particles_.write_checkpoint(out, prefix + "/particles");
   neighbors_.write_checkpoint(out, prefix + "/neighbors");
   bodies_.write_checkpoint(out, prefix + "/bodies");
@@ -43,13 +43,13 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
   const bool heat = settings_.heat.enabled;
   particles_.read_checkpoint(in, prefix + "/particles");
   auto& p = particles_;
-  in.require(p.has_heat() == heat,
-             heat ? "written without heat, the scene has heat" : "written with heat, the scene "
-                                                                 "has none");
+  in.require(p.has_heat() == heat, heat ? "written without heat, the scene has heat"
+                                        : "written with heat, the scene "
+                                          "has none");
   for (std::size_t i = 0; i < p.size(); ++i)
     in.require(p.material[i] < settings_.materials.size(),
-               fmt::format("particle {} has material {} of the scene's {}", p.id[i],
-                           p.material[i], settings_.materials.size()));
+               fmt::format("particle {} has material {} of the scene's {}", p.id[i], p.material[i],
+                           settings_.materials.size()));
   neighbors_.read_checkpoint(in, prefix + "/neighbors", p);
   bodies_.read_checkpoint(in, prefix + "/bodies");
   in.get(prefix + "/bodies/images", images_);
@@ -58,9 +58,9 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
              "bodies and sub-spheres do not match (clumps in one, not the other)");
   if (p.has_clumps()) {
     for (std::size_t i = 0; i < p.size(); ++i)
-      in.require(p.body[i] == ParticleStore::kFree || p.body[i] < bodies_.size(),
-                 fmt::format("particle {} belongs to body {} of {}", p.id[i], p.body[i],
-                             bodies_.size()));
+      in.require(
+          p.body[i] == ParticleStore::kFree || p.body[i] < bodies_.size(),
+          fmt::format("particle {} belongs to body {} of {}", p.id[i], p.body[i], bodies_.size()));
     in.require(images_.size() == p.n_local && arms_.size() == p.n_local,
                "the sub-spheres' images and arms are not one per particle");
   }
@@ -71,23 +71,23 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
   t_                  = clock[0];
   motion_origin_      = clock[1];
   const auto counters = in.int64s(prefix + "/counters");
-  in.require(counters.size() == 7, fmt::format("'{}/counters' has {} entries, not 7", prefix,
-                                               counters.size()));
-  steps_              = long(counters[0]);
-  motion_started_     = counters[1] != 0;
-  n_contacts_         = std::size_t(counters[2]);
-  n_removed_          = std::size_t(counters[3]);
-  floor_warned_       = counters[4] != 0;
-  softening_.floored  = counters[5] != 0;
-  const auto reports  = in.doubles(prefix + "/reports", 5);
-  max_overlap_        = reports[0];
-  pair_reach_         = reports[1];
-  wall_reach_         = reports[2];
+  in.require(counters.size() == 7,
+             fmt::format("'{}/counters' has {} entries, not 7", prefix, counters.size()));
+  steps_                = long(counters[0]);
+  motion_started_       = counters[1] != 0;
+  n_contacts_           = std::size_t(counters[2]);
+  n_removed_            = std::size_t(counters[3]);
+  floor_warned_         = counters[4] != 0;
+  softening_.floored    = counters[5] != 0;
+  const auto reports    = in.doubles(prefix + "/reports", 5);
+  max_overlap_          = reports[0];
+  pair_reach_           = reports[1];
+  wall_reach_           = reports[2];
   softening_.floored_at = reports[3];
   heat_.set_last_step(reports[4], int(counters[6]));
   neighbors_.set_reach(pair_reach_);
 
-  const auto sums            = in.doubles(prefix + "/ledger/sums", 6);
+  const auto sums               = in.doubles(prefix + "/ledger/sums", 6);
   ledger_.reference_temperature = sums[0];
   ledger_.stored_initial        = sums[1];
   ledger_.convection_in         = sums[2];

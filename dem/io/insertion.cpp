@@ -87,18 +87,19 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
   const int  cx = table.column("x"), cy = table.column("y"), cz = table.column("z");
   const int  cr = table.column("r"), cd = table.column("d");
   const int  cvx = table.column("vx"), cvy = table.column("vy"), cvz = table.column("vz");
-  const int  cbody = table.column("body");
+  const int  cwx = table.column("wx"), cwy = table.column("wy"), cwz = table.column("wz");
+  const int  cbody = table.column("body"), ct = table.column("T");
   PULVIS_INPUT_CHECK(cx >= 0 && cy >= 0 && cz >= 0 && (cr >= 0 || cd >= 0),
                      "{}:{}: the header must name columns x, y, z and r (or d)", path,
                      table.header_line());
   // A column Pulvis does not know is most likely a typo ("vw" for "vz") whose values would be
   // dropped without a word.
-  static const std::vector<std::string> known = {"id", "x",  "y",  "z",  "r",
-                                                 "d",  "vx", "vy", "vz", "body"};
+  static const std::vector<std::string> known = {"id", "x",  "y",  "z",  "r",  "d",    "vx",
+                                                 "vy", "vz", "wx", "wy", "wz", "body", "T"};
   for (const auto& c : table.columns())
     PULVIS_INPUT_CHECK(std::find(known.begin(), known.end(), c) != known.end(),
                        "{}:{}: unknown column '{}'; a particle file has x, y, z, r (or d) and "
-                       "optionally id, vx, vy, vz, body",
+                       "optionally id, vx, vy, vz, wx, wy, wz, T, body",
                        path, table.header_line(), c);
   PULVIS_INPUT_CHECK(cr < 0 || cd < 0,
                      "{}:{}: the header names both r and d; give the radius or the diameter", path,
@@ -117,6 +118,13 @@ std::size_t read_particle_file(ParticleStore& p, const std::string& path, std::u
     auto value = [&](int c) { return c >= 0 ? table.number(row, c) : 0.0; };
     p.add({value(cx), value(cy), value(cz)}, {value(cvx), value(cvy), value(cvz)}, r, density,
           material, next_id++);
+    p.omega.back() = {value(cwx), value(cwy), value(cwz)};
+    if (ct >= 0) { // the file's temperatures, kept for the scene to use (a store without heat)
+      const double t = table.number(row, ct);
+      if (!(t > 0))
+        table.fail(row, fmt::format("temperature T = {:g} K must be > 0", t));
+      p.temperature.push_back(t);
+    }
     if (lines)
       lines->push_back(row.line);
     ++n;
@@ -168,12 +176,15 @@ void write_particle_file(const ParticleStore& p, const std::string& path) {
   std::ofstream out(path);
   if (!out)
     throw RunError(fmt::format("{}: cannot write the particle file", path));
-  const bool clumps = p.has_clumps();
-  out << "id,x,y,z,r,vx,vy,vz" << (clumps ? ",body\n" : "\n");
+  const bool clumps = p.has_clumps(), heat = p.has_heat();
+  out << "id,x,y,z,r,vx,vy,vz,wx,wy,wz" << (heat ? ",T" : "") << (clumps ? ",body\n" : "\n");
   out.precision(17);
   for (std::size_t i = 0; i < p.n_local; ++i) {
     out << p.id[i] << ',' << p.x[i].x << ',' << p.x[i].y << ',' << p.x[i].z << ',' << p.radius[i]
-        << ',' << p.v[i].x << ',' << p.v[i].y << ',' << p.v[i].z;
+        << ',' << p.v[i].x << ',' << p.v[i].y << ',' << p.v[i].z << ',' << p.omega[i].x << ','
+        << p.omega[i].y << ',' << p.omega[i].z;
+    if (heat)
+      out << ',' << p.temperature[i];
     if (clumps)
       out << ',' << (p.body[i] == ParticleStore::kFree ? -1L : long(p.body[i]));
     out << '\n';

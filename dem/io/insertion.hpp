@@ -45,7 +45,8 @@ FillResult fill_region(ParticleStore& p, const RegionFill& spec, const DiameterS
                        const Domain& domain);
 
 /// Reads particles from CSV: a header naming columns x,y,z,r (or d for diameter) and optionally
-/// vx,vy,vz, in SI units (other numeric columns, such as id, are allowed and not used). Throws
+/// vx,vy,vz, wx,wy,wz (spin), T (temperature [K], into p.temperature, one per particle read) and
+/// id and body, in SI units (id is not used; body, see below). Throws
 /// InputError with file and line on a malformed row (base/csv_table.hpp: each row has the
 /// header's fields, every field one finite number). With `skip_clump_members`, rows whose `body`
 /// column is >= 0 (clumps' sub-spheres, which a bodies file restores) are left out, and a file
@@ -63,8 +64,9 @@ void check_file_particles(ParticleStore& p, const std::vector<int>& lines, const
                           const std::vector<Wall>& walls, const Domain& domain,
                           double max_overlap_fraction);
 
-/// Writes owned particles as CSV with the columns read_particle_file() accepts (plus id, and with
-/// clumps `body`: the index of the sphere's body in the bodies file, -1 for a free sphere).
+/// Writes owned particles as CSV with the columns read_particle_file() accepts: id, position,
+/// radius, velocity, spin, with heat the temperature T, with clumps `body` (the index of the
+/// sphere's body in the bodies file, -1 for a free sphere).
 void write_particle_file(const ParticleStore& p, const std::string& path);
 
 } // namespace pulvis::dem

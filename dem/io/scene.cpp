@@ -552,13 +552,16 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       continue;
     }
     if (n.has("file")) {
-      const std::string file = n.file_path("file");
-      source.temperature     = read_temperature(n);
-      n.finish();
-      ParticleStore&   tmp    = source.file_particles.emplace();
-      std::uint32_t    tmp_id = 0;
-      std::vector<int> lines;
+      const std::string file   = n.file_path("file");
+      ParticleStore&    tmp    = source.file_particles.emplace();
+      std::uint32_t     tmp_id = 0;
+      std::vector<int>  lines;
       read_particle_file(tmp, file, mat, rho, tmp_id, false, &lines);
+      // A file with a temperature column (a run's final_particles.csv) needs no entry temperature.
+      source.temperature = st.heat.enabled && !n.has("temperature") && !tmp.temperature.empty()
+                               ? 0.0
+                               : read_temperature(n);
+      n.finish();
       check_file_particles(tmp, lines, file, scene.walls, st.domain, st.max_overlap_fraction);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min    = std::min(d_min, 2 * tmp.radius[i]);
@@ -829,7 +832,11 @@ DemScene build_dem_scene(DemSceneDescription description) {
       const double         rho  = st.materials[source.material].density;
       for (std::size_t i = 0; i < file.n_local; ++i) {
         scene.particles.add(file.x[i], file.v[i], file.radius[i], rho, source.material, next_id++);
-        initial_temperature.push_back(source.temperature);
+        scene.particles.omega.back() = file.omega[i];
+        // The entry's temperature, else the file's column T.
+        initial_temperature.push_back(source.temperature > 0 || file.temperature.empty()
+                                          ? source.temperature
+                                          : file.temperature[i]);
       }
       rep.result.placed = file.n_local;
     } else {

@@ -37,14 +37,14 @@ void NeighborList::read_checkpoint(const ArchiveReader& in, const std::string& p
   n_builds_     = std::size_t(in.integer(prefix + "/builds"));
 
   const std::size_t n = partner_.size();
-  in.require(offsets_.size() == p.n_local + 1 && offsets_.front() == 0 && offsets_.back() == n,
-             fmt::format("'{}/offsets' does not fit {} particles and {} pairs", prefix,
-                         p.n_local, n));
+  in.require(
+      offsets_.size() == p.n_local + 1 && offsets_.front() == 0 && offsets_.back() == n,
+      fmt::format("'{}/offsets' does not fit {} particles and {} pairs", prefix, p.n_local, n));
   for (std::size_t i = 0; i < p.n_local; ++i)
     in.require(offsets_[i] <= offsets_[i + 1], fmt::format("'{}/offsets' decreases", prefix));
   for (const auto b : partner_)
-    in.require(b < p.size(), fmt::format("'{}/partners' names particle {} of {}", prefix, b,
-                                         p.size()));
+    in.require(b < p.size(),
+               fmt::format("'{}/partners' names particle {} of {}", prefix, b, p.size()));
   in.require(spring.size() == n && rolling.size() == n && touching_.size() == n &&
                  (twist_.empty() ? !keep_twist_ : twist_.size() == n),
              fmt::format("'{}' holds histories of another number of pairs than {}", prefix, n));

@@ -46,7 +46,7 @@ void ParticleStore::read_checkpoint(const ArchiveReader& in, const std::string& 
   const std::size_t n = x.size();
   in.require(local >= 0 && std::size_t(local) <= n,
              fmt::format("{} owned particles of {}", local, n));
-  n_local = std::size_t(local);
+  n_local    = std::size_t(local);
   auto sized = [&](const char* name, std::size_t have, std::size_t want, bool may_be_empty) {
     in.require(have == want || (may_be_empty && have == 0),
                fmt::format("'{}/{}' has {} entries for {} particles", prefix, name, have, want));

@@ -44,7 +44,7 @@ void put_histories(ArchiveWriter& out, const std::string& at,
 std::vector<ContactHistory> get_histories(const ArchiveReader& in, const std::string& at,
                                           std::size_t n) {
   const auto spring = in.vec3s(at + "/spring"), rolling = in.vec3s(at + "/rolling");
-  const auto twist  = in.doubles(at + "/twist", n);
+  const auto twist = in.doubles(at + "/twist", n);
   in.require(spring.size() == n && rolling.size() == n,
              fmt::format("'{}' holds {} histories for {}", at, spring.size(), n));
   std::vector<ContactHistory> h(n);
@@ -99,7 +99,8 @@ void Wall::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const
     out.put(prefix + "/single/touching", std::span<const std::uint8_t>(touching_));
   }
   out.put(prefix + "/candidates", std::span<const std::uint32_t>(candidates_));
-  out.put(prefix + "/candidates_valid", std::vector<std::uint8_t>{std::uint8_t(candidates_valid_ ? 1 : 0)});
+  out.put(prefix + "/candidates_valid",
+          std::vector<std::uint8_t>{std::uint8_t(candidates_valid_ ? 1 : 0)});
   put_pose(out, prefix + "/candidates_pose", candidates_pose_);
   out.put(prefix + "/heat/into_powder", heat.into_powder);
   put_deposits(out, prefix + "/heat/deposits", heat.deposits);
@@ -111,8 +112,8 @@ void Wall::read_checkpoint(const ArchiveReader& in, const std::string& prefix,
   const auto name = in.text(prefix + "/name");
   in.require(name == name_,
              fmt::format("'{}' is the wall '{}', the scene's is '{}'", prefix, name, name_));
-  pose_             = get_pose(in, prefix + "/pose");
-  const auto load   = in.vec3s(prefix + "/load");
+  pose_           = get_pose(in, prefix + "/pose");
+  const auto load = in.vec3s(prefix + "/load");
   in.require(load.size() == 2, fmt::format("'{}/load' is not a force and a torque", prefix));
   force  = load[0];
   torque = load[1];
@@ -131,7 +132,8 @@ void Wall::read_checkpoint(const ArchiveReader& in, const std::string& prefix,
         s.history[q] = h[i * kMaxWallContacts + q];
         s.normal[q]  = normal[i * kMaxWallContacts + q];
       }
-      in.require(count[i] <= kMaxWallContacts, fmt::format("'{}/slots/count' out of range", prefix));
+      in.require(count[i] <= kMaxWallContacts,
+                 fmt::format("'{}/slots/count' out of range", prefix));
       s.count  = count[i];
       s.bonded = bonded[i];
     }
@@ -143,8 +145,8 @@ void Wall::read_checkpoint(const ArchiveReader& in, const std::string& prefix,
   }
   in.get(prefix + "/candidates", candidates_);
   for (const auto i : candidates_)
-    in.require(i < n_local, fmt::format("'{}/candidates' names particle {} of {}", prefix, i,
-                                        n_local));
+    in.require(i < n_local,
+               fmt::format("'{}/candidates' names particle {} of {}", prefix, i, n_local));
   candidates_valid_ = in.uint8s(prefix + "/candidates_valid") == std::vector<std::uint8_t>{1};
   candidates_pose_  = get_pose(in, prefix + "/candidates_pose");
   heat.into_powder  = in.scalar(prefix + "/heat/into_powder");
