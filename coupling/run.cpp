@@ -82,15 +82,15 @@ void Run::execute() {
     stop_with("failed", e.what());
     throw RunError(fmt::format("{}\noutput so far is in {}; the particles at the failure: {}{}",
                                e.what(), options_.out_dir.string(), checkpoint_path(),
-                               restart_hint()));
+                               restart_hint(true)));
   }
   if (signal_ != 0) {
     const auto why =
         fmt::format("interrupted by {} at t = {:.4g} s", signal_name(signal_), solver_.time());
     stop_with("interrupted", why);
-    throw Interrupted(signal_,
-                      fmt::format("{}; output so far is in {}; particle checkpoint: {}{}", why,
-                                  options_.out_dir.string(), checkpoint_path(), restart_hint()));
+    throw Interrupted(signal_, fmt::format("{}; output so far is in {}; particle checkpoint: {}{}",
+                                           why, options_.out_dir.string(), checkpoint_path(),
+                                           restart_hint(false)));
   }
   progress_.finish(solver_.time(), solver_.steps());
   report((options_.out_dir / "final_particles.csv").string());
@@ -121,11 +121,14 @@ bool Run::interrupted() {
   return true;
 }
 
-std::string Run::restart_hint() const {
+std::string Run::restart_hint(bool failed) const {
   if (last_checkpoint_ < 0)
     return "";
-  return fmt::format("\nto continue from t = {:.6g} s: pulvis run {} --restart {}",
-                     last_checkpoint_, scene_.file, (options_.out_dir / kCheckpointFile).string());
+  return fmt::format("\n{} t = {:.6g} s: pulvis run {} --restart {}{}",
+                     failed ? "the last checkpoint is from" : "to continue from", last_checkpoint_,
+                     scene_.file, (options_.out_dir / kCheckpointFile).string(),
+                     failed ? " (with the scene changed as the diagnosis says, e.g. --set ...)"
+                            : "");
 }
 
 std::string Run::checkpoint_path() const {

@@ -74,8 +74,9 @@ private:
   /// checkpoint; never throws, so the first cause stays the one reported.
   void                      stop_with(const std::string& status, const std::string& diagnosis);
   [[nodiscard]] std::string checkpoint_path() const;
-  /// "to continue: pulvis run ... --restart ..." once a checkpoint was written, else empty.
-  [[nodiscard]] std::string restart_hint() const;
+  /// "to continue: pulvis run ... --restart ..." once a checkpoint was written, else empty;
+  /// after a failure it says that the scene must change first.
+  [[nodiscard]] std::string restart_hint(bool failed) const;
   /// Tells the progress line when the run should end, spreading from `spread_start` on.
   void expect_end(double spread_start);
   /// Writes a checkpoint when one is due (between windows, every output.checkpoint_interval).

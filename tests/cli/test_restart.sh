@@ -123,6 +123,21 @@ else
   say FAIL "continued after SIGTERM: $(tail -3 "$tmp/term2.err")"
 fi
 
+# A run that fails names its last checkpoint; continued from it with the cause removed (a blade
+# at 1 m/s squeezes the powder: slowed to 0.05 m/s) it runs to its end.
+ex=$src/tests/scenes/extreme_blade.yaml
+fast=(--set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]")
+slow=(--set "walls.1.motion=[{type: linear, velocity: [0.05, 0, 0], start: 0, stop: 0.02}]")
+"$pulvis" run "$ex" --out "$tmp/failed" -q --no-vtk "${fast[@]}" --set output.checkpoint_interval=2e-4 \
+  --set time.end=0.012 2>"$tmp/failed.err"
+code=$?
+[ "$code" = 1 ] && grep -q "the last checkpoint is from t = .* --restart $tmp/failed/checkpoint.h5" "$tmp/failed.err" &&
+  say ok "a failed run names its last checkpoint" || say FAIL "failed run: exit $code: $(tail -2 "$tmp/failed.err")"
+"$pulvis" run "$ex" --out "$tmp/failed" -q --no-vtk "${slow[@]}" --set output.checkpoint_interval=2e-4 \
+  --set time.end=0.012 --restart "$tmp/failed/checkpoint.h5" 2>"$tmp/failed2.err" &&
+  grep -q '"status": "ok"' "$tmp/failed/summary.json" && say ok "continued after the failure with a slower blade" ||
+  say FAIL "continued after the failure: $(tail -2 "$tmp/failed2.err")"
+
 # Refusals, exit 2 with the reason.
 refuse() {
   local what=$1 file=$2 scene=$3 pattern=$4
