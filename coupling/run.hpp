@@ -89,6 +89,9 @@ private:
   /// before it and the ParaView series to its frames. Refuses (InputError) a file that is not a
   /// checkpoint, of another format version, or of another scene.
   void resume(const std::filesystem::path& file);
+  /// A run continued into another folder than its checkpoint's: copies the output so far
+  /// (series.csv, the ParaView series) from `from`, so that the new folder holds the whole run.
+  void adopt_output(const std::filesystem::path& from);
 
   Scene&                                scene_;
   const dem::DemScene&                  ds_;

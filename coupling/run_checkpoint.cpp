@@ -80,6 +80,30 @@ void Run::write_checkpoint() {
   last_checkpoint_ = solver_.time();
 }
 
+void Run::adopt_output(const std::filesystem::path& from) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path  source = from.empty() ? fs::path(".") : from;
+  if (fs::equivalent(source, options_.out_dir, ec) || !fs::is_directory(source))
+    return;
+  // Continued into another folder: the new one gets the run so far (the rows and frames before
+  // the checkpoint are cut to it below), so that it holds the whole run on its own.
+  std::vector<fs::path> parts = {"series.csv", "particles", "particles.pvd", "substrate"};
+  for (const auto& w : solver_.walls())
+    parts.push_back("wall_" + w.name()), parts.push_back("wall_" + w.name() + ".pvd");
+  for (const auto& part : parts)
+    if (fs::exists(source / part)) {
+      fs::copy(source / part, options_.out_dir / part,
+               fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+      if (ec)
+        throw RunError(fmt::format("--restart: cannot copy {} into {}: {}",
+                                   (source / part).string(), options_.out_dir.string(),
+                                   ec.message()));
+    }
+  log_info("continuing into {}: the output of the run so far copied from {}",
+           options_.out_dir.string(), source.string());
+}
+
 void Run::resume(const std::filesystem::path& file) {
   const ArchiveReader in(file);
   in.require(in.has("format") && in.text("format") == kFormatName,
@@ -114,6 +138,8 @@ void Run::resume(const std::filesystem::path& file) {
   moved_                    = state[1] != 0;
   steps_run_                = long(state[2]);
   record_.particles_initial = std::size_t(state[3]);
+  if (writer_)
+    adopt_output(file.parent_path());
   if (writer_) {
     auto columns = series_columns(solver_);
     auto coupled = substrate_->columns();

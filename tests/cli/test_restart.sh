@@ -85,6 +85,7 @@ killed() {
   wait $pid 2>/dev/null
   [ -e "$cut/checkpoint.h5" ] || { say FAIL "$name: no checkpoint before the kill"; return; }
   [ -e "$cut/summary.json" ] && { say FAIL "$name: the run ended before the kill; lengthen it"; return; }
+  cp -r "$cut" "$tmp/$name/killed" # as the kill left it
   "$pulvis" run "$scene" --out "$cut" -q --restart "$cut/checkpoint.h5" "$@" 2>"$tmp/$name.re.err" &&
     say ok "$name: continued from the checkpoint" ||
     { say FAIL "$name: the continued run failed: $(tail -3 "$tmp/$name.re.err")"; return; }
@@ -94,6 +95,14 @@ killed() {
 # Checkpoints at 6, 12, ... ms; killed after the row of 10 ms (rows every ms from t = 0).
 sets=(--set output.checkpoint_interval=6e-3 --set particles.0.count=600)
 killed blade 11 "$blade" "${sets[@]}"
+# Continued into another folder: that folder holds the whole run, as the uninterrupted one.
+"$pulvis" run "$blade" --out "$tmp/blade/elsewhere" -q "${sets[@]}" \
+  --restart "$tmp/blade/killed/checkpoint.h5" 2>"$tmp/elsewhere.err" ||
+  say FAIL "continued elsewhere: $(tail -2 "$tmp/elsewhere.err")"
+for f in series.csv particles.pvd wall_plate.pvd; do
+  cmp -s "$tmp/blade/ref/$f" "$tmp/blade/elsewhere/$f" && say ok "continued elsewhere: $f as uninterrupted" ||
+    say FAIL "continued elsewhere: $f differs"
+done
 [ $dem_only = 1 ] ||
   killed blade_implicit 11 "$blade" "${sets[@]}" --set coupling.scheme=implicit --no-vtk
 killed clumps 6 "$clumps" --set output.checkpoint_interval=2e-3 --set time.end=0.012 --no-vtk
