@@ -303,6 +303,7 @@ template <int dim> void HeatSolver<dim>::make_grid() {
     triangulation_.execute_coarsening_and_refinement();
   }
   cache_ = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
+  owned_box_.reset();
 }
 
 template <int dim> void HeatSolver<dim>::setup_system() {
@@ -829,20 +830,63 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
   std::vector<int>                                  owners(points.size(), 0);
   typename Triangulation<dim>::active_cell_iterator hint;
   const Triangulation<dim>&                         tria = triangulation_;
+  // A point outside the box of the locally owned cells is owned by another rank: skipped here
+  // without a search (a search that fails visits every cell, and on several ranks most points
+  // fail on each: the coupled plate's deposits were most of a 2-rank run). The box is widened by
+  // a millionth of its size, far more than the tolerance of a cell search.
+  if (!owned_box_) {
+    Point<dim> lo, hi;
+    bool       any = false;
+    for (const auto& cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned v : cell->vertex_indices())
+          for (unsigned d = 0; d < dim; ++d) {
+            lo[d] = any ? std::min(lo[d], cell->vertex(v)[d]) : cell->vertex(v)[d];
+            hi[d] = any ? std::max(hi[d], cell->vertex(v)[d]) : cell->vertex(v)[d];
+            any   = any || d == dim - 1;
+          }
+    const double margin = 1e-6 * lo.distance(hi);
+    for (unsigned d = 0; d < dim; ++d)
+      lo[d] -= margin, hi[d] += margin;
+    owned_box_ = std::make_pair(lo, hi);
+    owned_any_ = any;
+  }
+  auto in_owned_box = [&](const Point<dim>& p) {
+    for (unsigned d = 0; d < dim; ++d)
+      if (p[d] < owned_box_->first[d] || p[d] > owned_box_->second[d])
+        return false;
+    return owned_any_;
+  };
   for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!in_owned_box(points[k]))
+      continue;
     const auto first =
         GridTools::find_active_cell_around_point(*cache_, points[k], hint, {}, kTolerance);
     if (first.first == tria.end() || first.first.state() != IteratorState::valid)
       continue;
     hint = first.first;
     // Among all cells containing the point, the one with the smallest CellId owns it; every
-    // rank that owns one of them sees all of them (as owned or ghost cells).
-    const auto all =
-        GridTools::find_all_active_cells_around_point(mapping_, tria, points[k], kTolerance, first);
+    // rank that owns one of them sees all of them (as owned or ghost cells). Only a point on a
+    // face shared with another cell (within the tolerance of one in reference coordinates) can
+    // be in several: a point inside the cell or on the mesh's boundary faces alone is in this
+    // one only, and the search of all cells around it (a set of the cells at each nearby
+    // vertex, the larger part of a deposit) is skipped. Edges and vertices lie on faces.
+    bool on_shared_face = false;
+    for (unsigned d = 0; d < dim && !on_shared_face; ++d) {
+      const double r = first.second[d];
+      if (r < kTolerance && !first.first->at_boundary(2 * d))
+        on_shared_face = true;
+      if (r > 1 - kTolerance && !first.first->at_boundary(2 * d + 1))
+        on_shared_face = true;
+    }
     auto best = first;
-    for (const auto& c : all)
-      if (c.first->id() < best.first->id())
-        best = c;
+    if (on_shared_face) {
+      const auto all = GridTools::find_all_active_cells_around_point(mapping_, tria, points[k],
+                                                                     kTolerance, first);
+      for (const auto& c : all)
+        if (c.first->id() < best.first->id())
+          best = c;
+    }
     if (!best.first->is_locally_owned())
       continue;
     out[k].cell = typename DoFHandler<dim>::active_cell_iterator(

@@ -71,6 +71,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -217,6 +218,9 @@ private:
   dealii::FE_Q<dim>                                      fe_;
   dealii::DoFHandler<dim>                                dof_handler_;
   mutable std::unique_ptr<dealii::GridTools::Cache<dim>> cache_;
+  /// The box of the locally owned cells (locate() skips points outside), made on first use.
+  mutable std::optional<std::pair<dealii::Point<dim>, dealii::Point<dim>>> owned_box_;
+  mutable bool                                                             owned_any_ = false;
 
   dealii::IndexSet locally_owned_dofs_;
   dealii::IndexSet locally_relevant_dofs_;
