@@ -303,7 +303,7 @@ template <int dim> void HeatSolver<dim>::make_grid() {
     triangulation_.execute_coarsening_and_refinement();
   }
   cache_ = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
-  owned_box_.reset();
+  locate_margin_ = -1;
 }
 
 template <int dim> void HeatSolver<dim>::setup_system() {
@@ -830,36 +830,26 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
   std::vector<int>                                  owners(points.size(), 0);
   typename Triangulation<dim>::active_cell_iterator hint;
   const Triangulation<dim>&                         tria = triangulation_;
-  // A point outside the box of the locally owned cells is owned by another rank: skipped here
-  // without a search (a search that fails visits every cell, and on several ranks most points
-  // fail on each: the coupled plate's deposits were most of a 2-rank run). The box is widened by
-  // a millionth of its size, far more than the tolerance of a cell search.
-  if (!owned_box_) {
-    Point<dim> lo, hi;
-    bool       any = false;
-    for (const auto& cell : tria.active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (const unsigned v : cell->vertex_indices())
-          for (unsigned d = 0; d < dim; ++d) {
-            lo[d] = any ? std::min(lo[d], cell->vertex(v)[d]) : cell->vertex(v)[d];
-            hi[d] = any ? std::max(hi[d], cell->vertex(v)[d]) : cell->vertex(v)[d];
-            any   = any || d == dim - 1;
-          }
-    const double margin = 1e-6 * lo.distance(hi);
-    for (unsigned d = 0; d < dim; ++d)
-      lo[d] -= margin, hi[d] += margin;
-    owned_box_ = std::make_pair(lo, hi);
-    owned_any_ = any;
-  }
-  auto in_owned_box = [&](const Point<dim>& p) {
-    for (unsigned d = 0; d < dim; ++d)
-      if (p[d] < owned_box_->first[d] || p[d] > owned_box_->second[d])
-        return false;
-    return owned_any_;
-  };
+  // A point in none of the locally owned cells' bounding boxes (the cache's R-tree) is owned by
+  // another rank: skipped without a cell search. A search that fails visits every cell, and on
+  // several ranks most points fail on each: the coupled plate's deposits were most of a 2-rank
+  // run. The query box is locate_margin_ wider than the point, more than the tolerance of
+  // the search; the owned cell found is the search's hint.
+  if (locate_margin_ < 0)
+    locate_margin_ = 1e-9 * GridTools::diameter(triangulation_);
+  const auto& owned_cells = cache_->get_locally_owned_cell_bounding_boxes_rtree();
+  std::vector<std::pair<BoundingBox<dim>, typename Triangulation<dim>::active_cell_iterator>>
+      near;
   for (std::size_t k = 0; k < points.size(); ++k) {
-    if (!in_owned_box(points[k]))
+    near.clear();
+    Point<dim> lo = points[k], hi = points[k];
+    for (unsigned d = 0; d < dim; ++d)
+      lo[d] -= locate_margin_, hi[d] += locate_margin_;
+    owned_cells.query(boost::geometry::index::intersects(BoundingBox<dim>(std::make_pair(lo, hi))),
+                      std::back_inserter(near));
+    if (near.empty())
       continue;
+    hint = near.front().second;
     const auto first =
         GridTools::find_active_cell_around_point(*cache_, points[k], hint, {}, kTolerance);
     if (first.first == tria.end() || first.first.state() != IteratorState::valid)

@@ -218,9 +218,9 @@ private:
   dealii::FE_Q<dim>                                      fe_;
   dealii::DoFHandler<dim>                                dof_handler_;
   mutable std::unique_ptr<dealii::GridTools::Cache<dim>> cache_;
-  /// The box of the locally owned cells (locate() skips points outside), made on first use.
-  mutable std::optional<std::pair<dealii::Point<dim>, dealii::Point<dim>>> owned_box_;
-  mutable bool                                                             owned_any_ = false;
+  /// How far beyond a locally owned cell's bounding box locate() looks for a point [m]: a
+  /// billionth of the mesh's diameter (made on first use; -1 until then).
+  mutable double locate_margin_ = -1;
 
   dealii::IndexSet locally_owned_dofs_;
   dealii::IndexSet locally_relevant_dofs_;
