@@ -302,7 +302,7 @@ template <int dim> void HeatSolver<dim>::make_grid() {
         cell->set_refine_flag();
     triangulation_.execute_coarsening_and_refinement();
   }
-  cache_ = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
+  cache_         = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
   locate_margin_ = -1;
 }
 
@@ -838,8 +838,7 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
   if (locate_margin_ < 0)
     locate_margin_ = 1e-9 * GridTools::diameter(triangulation_);
   const auto& owned_cells = cache_->get_locally_owned_cell_bounding_boxes_rtree();
-  std::vector<std::pair<BoundingBox<dim>, typename Triangulation<dim>::active_cell_iterator>>
-      near;
+  std::vector<std::pair<BoundingBox<dim>, typename Triangulation<dim>::active_cell_iterator>> near;
   for (std::size_t k = 0; k < points.size(); ++k) {
     near.clear();
     Point<dim> lo = points[k], hi = points[k];
