@@ -12,47 +12,30 @@ namespace {
 
 // Element kinds and their HDF5 types: the file stores little-endian IEEE doubles and integers
 // whatever the machine, and a read checks the stored class, size and sign.
-enum Kind { kDouble, kInt64, kUInt64, kUInt32, kUInt16, kUInt8, kKinds };
+enum Kind { kDouble, kInt64, kUInt64, kUInt32, kUInt16, kUInt8 };
 
-hid_t file_type(int kind) {
+/// A kind's type in the file and in memory, its size and its name (for messages).
+struct KindInfo {
+  hid_t       file, memory;
+  std::size_t size;
+  const char* name;
+};
+// The H5T_* names are run-time values (HDF5 opens its library on first use): looked up per call.
+KindInfo info(int kind) {
   switch (kind) {
   case kDouble:
-    return H5T_IEEE_F64LE;
+    return {H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 8, "double"};
   case kInt64:
-    return H5T_STD_I64LE;
+    return {H5T_STD_I64LE, H5T_NATIVE_INT64, 8, "int64"};
   case kUInt64:
-    return H5T_STD_U64LE;
+    return {H5T_STD_U64LE, H5T_NATIVE_UINT64, 8, "uint64"};
   case kUInt32:
-    return H5T_STD_U32LE;
+    return {H5T_STD_U32LE, H5T_NATIVE_UINT32, 4, "uint32"};
   case kUInt16:
-    return H5T_STD_U16LE;
+    return {H5T_STD_U16LE, H5T_NATIVE_UINT16, 2, "uint16"};
   default:
-    return H5T_STD_U8LE;
+    return {H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, "uint8"};
   }
-}
-hid_t memory_type(int kind) {
-  switch (kind) {
-  case kDouble:
-    return H5T_NATIVE_DOUBLE;
-  case kInt64:
-    return H5T_NATIVE_INT64;
-  case kUInt64:
-    return H5T_NATIVE_UINT64;
-  case kUInt32:
-    return H5T_NATIVE_UINT32;
-  case kUInt16:
-    return H5T_NATIVE_UINT16;
-  default:
-    return H5T_NATIVE_UINT8;
-  }
-}
-std::size_t element_size(int kind) {
-  constexpr std::size_t sizes[kKinds] = {8, 8, 8, 4, 2, 1};
-  return sizes[kind];
-}
-const char* kind_name(int kind) {
-  constexpr const char* names[kKinds] = {"double", "int64", "uint64", "uint32", "uint16", "uint8"};
-  return names[kind];
 }
 
 /// Silences HDF5's own error printing for the life of the object: every failure is reported by
@@ -113,11 +96,11 @@ void ArchiveWriter::write(const std::string& name, int kind, const void* data, s
   const hsize_t dims[1] = {hsize_t(n)};
   H5Pset_create_intermediate_group(lcpl.id, 1);
   Handle space{H5Screate_simple(1, dims, nullptr), H5Sclose};
-  Handle set{H5Dcreate2(hid_t(file_), name.c_str(), file_type(kind), space.id, lcpl.id, H5P_DEFAULT,
+  Handle set{H5Dcreate2(hid_t(file_), name.c_str(), info(kind).file, space.id, lcpl.id, H5P_DEFAULT,
                         H5P_DEFAULT),
              H5Dclose};
   if (set.id < 0 ||
-      (n > 0 && H5Dwrite(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
+      (n > 0 && H5Dwrite(set.id, info(kind).memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0))
     throw RunError(
         fmt::format("{}: cannot write '{}' ({} elements; disk full?)", tmp_.string(), name, n));
 }
@@ -212,16 +195,16 @@ void ArchiveReader::read(const std::string& name, int kind, std::vector<unsigned
   if (set.id < 0 || type.id < 0 || space.id < 0 || H5Sget_simple_extent_ndims(space.id) != 1)
     throw InputError(fmt::format("{}: '{}' is not a one-dimensional array", path_.string(), name));
   const bool floating = H5Tget_class(type.id) == H5T_FLOAT;
-  const bool match = H5Tget_size(type.id) == element_size(kind) && floating == (kind == kDouble) &&
+  const bool match    = H5Tget_size(type.id) == info(kind).size && floating == (kind == kDouble) &&
                      (floating || (H5Tget_sign(type.id) == H5T_SGN_2) == (kind == kInt64));
   if (!match)
     throw InputError(
-        fmt::format("{}: '{}' is not an array of {}", path_.string(), name, kind_name(kind)));
+        fmt::format("{}: '{}' is not an array of {}", path_.string(), name, info(kind).name));
   hsize_t dims[1] = {0};
   H5Sget_simple_extent_dims(space.id, dims, nullptr);
   n = std::size_t(dims[0]);
-  out.resize(n * element_size(kind));
-  if (n > 0 && H5Dread(set.id, memory_type(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+  out.resize(n * info(kind).size);
+  if (n > 0 && H5Dread(set.id, info(kind).memory, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw InputError(fmt::format("{}: cannot read '{}' (truncated file?)", path_.string(), name));
 }
 

@@ -32,11 +32,11 @@ Run::Run(Scene& scene, RunOptions options)
   // With MPI every rank runs the same particles and its part of the substrate: all compute the
   // rows (their substrate terms are collective), one writes the files.
   writer_      = is_writing_rank();
-  auto columns = series_columns(solver_);
+  columns_     = series_columns(solver_);
   auto coupled = substrate_->columns();
-  columns.insert(columns.end(), coupled.begin(), coupled.end());
-  if (writer_ && options_.restart.empty())
-    series_.emplace((options_.out_dir / "series.csv").string(), columns);
+  columns_.insert(columns_.end(), coupled.begin(), coupled.end());
+  if (writer_ && options_.restart.empty()) // a continued run opens it in resume()
+    series_.emplace((options_.out_dir / "series.csv").string(), columns_);
 
   vtk_ = options_.vtk && ds_.output.vtk_interval > 0;
   if (vtk_ && writer_) {

@@ -100,6 +100,7 @@ private:
   dem::Solver                           solver_;
   std::unique_ptr<SubstrateLink>        substrate_;
   bool                                  writer_ = true; // this process writes the files
+  std::vector<std::string>              columns_; ///< of series.csv: the solver's, the substrate's
   std::optional<SeriesWriter>           series_;
   bool                                  vtk_ = false;
   std::optional<dem::VtkSeries>         vtk_particles_;

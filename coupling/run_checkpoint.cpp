@@ -138,13 +138,9 @@ void Run::resume(const std::filesystem::path& file) {
   moved_                    = state[1] != 0;
   steps_run_                = long(state[2]);
   record_.particles_initial = std::size_t(state[3]);
-  if (writer_)
-    adopt_output(file.parent_path());
   if (writer_) {
-    auto columns = series_columns(solver_);
-    auto coupled = substrate_->columns();
-    columns.insert(columns.end(), coupled.begin(), coupled.end());
-    series_.emplace((options_.out_dir / "series.csv").string(), columns, std::size_t(state[4]));
+    adopt_output(file.parent_path());
+    series_.emplace((options_.out_dir / "series.csv").string(), columns_, std::size_t(state[4]));
   }
   if (vtk_particles_ && in.has("run/vtk/particles")) {
     vtk_particles_->resume(get_frames(in, "run/vtk/particles"));

@@ -5,7 +5,28 @@
 
 #include <fmt/format.h>
 
+#include <string_view>
+
 namespace pulvis::dem {
+
+namespace {
+
+/// Calls f(name, field) for every field stored as it is (q and rot are flattened apart).
+template <class Store, class F> void for_fields(Store& b, F&& f) {
+  f("x", b.x);
+  f("v", b.v);
+  f("l", b.l);
+  f("omega", b.omega);
+  f("inv_inertia", b.inv_inertia);
+  f("inv_mass", b.inv_mass);
+  f("force", b.force);
+  f("torque", b.torque);
+  f("id", b.id);
+  f("shape", b.shape);
+  f("scale", b.scale);
+}
+
+} // namespace
 
 void BodyStore::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
   std::vector<double> quaternion, matrix;
@@ -15,39 +36,24 @@ void BodyStore::write_checkpoint(ArchiveWriter& out, const std::string& prefix) 
       for (int c = 0; c < 3; ++c)
         matrix.push_back(rot[b](r, c));
   }
-  out.put(prefix + "/x", std::span<const Vec3>(x));
-  out.put(prefix + "/v", std::span<const Vec3>(v));
   out.put(prefix + "/q", std::span<const double>(quaternion));
   out.put(prefix + "/rot", std::span<const double>(matrix));
-  out.put(prefix + "/l", std::span<const Vec3>(l));
-  out.put(prefix + "/omega", std::span<const Vec3>(omega));
-  out.put(prefix + "/inv_inertia", std::span<const Vec3>(inv_inertia));
-  out.put(prefix + "/inv_mass", std::span<const double>(inv_mass));
-  out.put(prefix + "/force", std::span<const Vec3>(force));
-  out.put(prefix + "/torque", std::span<const Vec3>(torque));
-  out.put(prefix + "/id", std::span<const std::uint32_t>(id));
-  out.put(prefix + "/shape", std::span<const std::uint16_t>(shape));
-  out.put(prefix + "/scale", std::span<const double>(scale));
+  for_fields(*this, [&](const char* name, const auto& field) {
+    out.put(prefix + "/" + name, std::span(field));
+  });
 }
 
 void BodyStore::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
-  in.get(prefix + "/x", x);
-  const std::size_t n          = x.size();
-  const auto        quaternion = in.doubles(prefix + "/q", 4 * n);
-  const auto        matrix     = in.doubles(prefix + "/rot", 9 * n);
-  in.get(prefix + "/v", v);
-  in.get(prefix + "/l", l);
-  in.get(prefix + "/omega", omega);
-  in.get(prefix + "/inv_inertia", inv_inertia);
-  in.get(prefix + "/inv_mass", inv_mass);
-  in.get(prefix + "/force", force);
-  in.get(prefix + "/torque", torque);
-  in.get(prefix + "/id", id);
-  in.get(prefix + "/shape", shape);
-  in.get(prefix + "/scale", scale);
-  for (const std::size_t m : {v.size(), l.size(), omega.size(), inv_inertia.size(), inv_mass.size(),
-                              force.size(), torque.size(), id.size(), shape.size(), scale.size()})
-    in.require(m == n, fmt::format("the fields of '{}' are not all for {} bodies", prefix, n));
+  std::size_t n = 0;
+  for_fields(*this, [&](const char* name, auto& field) {
+    in.get(prefix + "/" + name, field);
+    if (std::string_view(name) == "x")
+      n = field.size();
+    in.require(field.size() == n,
+               fmt::format("'{}/{}' has {} entries for {} bodies", prefix, name, field.size(), n));
+  });
+  const auto quaternion = in.doubles(prefix + "/q", 4 * n);
+  const auto matrix     = in.doubles(prefix + "/rot", 9 * n);
   q.resize(n);
   rot.resize(n);
   for (std::size_t b = 0; b < n; ++b) {

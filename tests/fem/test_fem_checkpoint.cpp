@@ -8,6 +8,7 @@
 
 #include "base/archive.hpp"
 #include "fem/substrate.hpp"
+#include "fem_test_plate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,58 +21,23 @@ namespace {
 using namespace pulvis;
 using namespace pulvis::fem;
 
-Material material(const std::string& name, double k, double rho, double c) {
-  Material m;
-  m.name          = name;
-  m.conductivity  = k;
-  m.density       = rho;
-  m.heat_capacity = c;
-  return m;
-}
-
-/// The 4 × 4 × 2 mm steel plate of test_fem_substrate.cpp (a fused PA12 block at 400 K below
-/// the top, one refinement level in the top millimetre: hanging nodes), heated slowly from below,
-/// with convection and radiation on the coupled top and a flux out of one side: every term of
-/// the residual and the radiation linearisation are in play. `cells` per axis in x and y.
+/// The test plate of test_fem_substrate.cpp (fem_test_plate.hpp: a fused PA12 block at 400 K
+/// below the top, one refinement level in the top millimetre: hanging nodes), heated slowly from
+/// below (330 K at 0.1 s), with convection and radiation on the coupled top and a flux out of
+/// one side: every term of the residual and the radiation linearisation are in play. `cells`
+/// per axis in x and y.
 SubstrateSettings plate(unsigned degree = 1, unsigned cells = 4) {
-  SubstrateSettings s;
-  Material          pa12   = material("pa12_fused", 0.25, 1010, 1700);
-  pa12.initial_temperature = 400;
-  s.materials              = {material("steel", 16, 8000, 500), pa12};
-  s.mesh.lower             = {0, 0, -2e-3};
-  s.mesh.upper             = {4e-3, 4e-3, 0};
-  s.mesh.cells             = {cells, cells, 2};
-  s.mesh.material          = "steel";
-  s.mesh.blocks            = {MaterialBlock{"pa12_fused", {1e-3, 1e-3, -1e-3}, {3e-3, 3e-3, 0}}};
-  s.mesh.top_refinement_levels = 1;
-  s.mesh.top_refinement_depth  = 1e-3;
-  s.initial_temperature        = 300;
-  s.degree                     = degree;
-  BoundaryCondition heater;
-  heater.faces              = {"bottom"};
-  heater.dirichlet          = true;
-  heater.temperature.times  = {0, 0.1};
-  heater.temperature.values = {300, 330};
-  BoundaryCondition top;
-  top.faces                  = {"top"};
-  top.coupled                = true;
-  top.convection_h           = 10;
-  top.gas_temperature        = 393;
-  top.emissivity             = 0.8;
-  top.background_temperature = 393;
-  BoundaryCondition side;
-  side.faces   = {"x_min"};
-  side.flux    = -2e4;
-  s.boundaries = {heater, top, side};
-  return s;
+  return fixtures::test_plate(degree, cells, fixtures::PlateHeater{0.1, 330});
 }
 
-/// Deposit points on cells, faces, edges, vertices and hanging nodes (test_fem_substrate.cpp).
+/// Deposit points on cells, faces, edges, vertices and hanging nodes: the special points off the
+/// heater face (whose Dirichlet nodes would take no heat).
 std::vector<Vec3> deposit_points() {
-  return {{1.3e-3, 2.7e-3, -0.6e-3}, {2.6e-3, 0.4e-3, -1.7e-3}, {1e-3, 2.5e-3, -0.5e-3},
-          {1e-3, 2e-3, -0.25e-3},    {1e-3, 1e-3, -1e-3},       {1.5e-3, 1e-3, -1e-3},
-          {2e-3, 2e-3, -1.5e-3},     {2.2e-3, 1.7e-3, 0},       {2e-3, 2e-3, 0},
-          {4e-3, 4e-3, 0},           {2e-3, 0.75e-3, -0.5e-3}};
+  std::vector<Vec3> out;
+  for (const Vec3& p : fixtures::special_points())
+    if (p.z > -2e-3)
+      out.push_back(p);
+  return out;
 }
 
 /// A lattice over the plate (vertices, edges, faces and cell interiors) and the deposit points.

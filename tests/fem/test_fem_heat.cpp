@@ -6,6 +6,7 @@
 // Conduction of Heat in Solids, 2nd ed., §2.4–2.5 and §2.9 for the two half-spaces).
 
 #include "fem/heat_solver.hpp"
+#include "fem_test_plate.hpp"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -36,14 +37,7 @@ double fitted_slope(const std::vector<double>& x, const std::vector<double>& y) 
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-Material material(const std::string& name, double k, double rho, double c) {
-  Material m;
-  m.name          = name;
-  m.conductivity  = k;
-  m.density       = rho;
-  m.heat_capacity = c;
-  return m;
-}
+using fixtures::material;
 
 BoundaryCondition dirichlet(std::vector<std::string> faces, double value) {
   BoundaryCondition bc;

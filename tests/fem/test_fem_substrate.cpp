@@ -5,6 +5,7 @@
 // Registered twice: verification_fem_substrate (1 rank) and verification_fem_substrate_np2.
 
 #include "fem/substrate.hpp"
+#include "fem_test_plate.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,68 +19,13 @@ namespace {
 using namespace pulvis;
 using namespace pulvis::fem;
 
-Material material(const std::string& name, double k, double rho, double c) {
-  Material m;
-  m.name          = name;
-  m.conductivity  = k;
-  m.density       = rho;
-  m.heat_capacity = c;
-  return m;
-}
+using fixtures::material;
+using fixtures::special_points;
 
-/// A 4 × 4 × 2 mm steel plate (top at z = 0) with a fused PA12 block at 400 K below the top,
-/// one level of refinement in the top millimetre (hanging nodes at z = −1 mm).
+/// The test plate (fem_test_plate.hpp); with boundaries its heater reaches 430 K at 10 ms.
 SubstrateSettings plate(unsigned degree, bool with_boundaries) {
-  SubstrateSettings s;
-  Material          pa12   = material("pa12_fused", 0.25, 1010, 1700);
-  pa12.initial_temperature = 400;
-  s.materials              = {material("steel", 16, 8000, 500), pa12};
-  s.mesh.lower             = {0, 0, -2e-3};
-  s.mesh.upper             = {4e-3, 4e-3, 0};
-  s.mesh.cells             = {4, 4, 2};
-  s.mesh.material          = "steel";
-  s.mesh.blocks            = {MaterialBlock{"pa12_fused", {1e-3, 1e-3, -1e-3}, {3e-3, 3e-3, 0}}};
-  s.mesh.top_refinement_levels = 1;
-  s.mesh.top_refinement_depth  = 1e-3;
-  s.initial_temperature        = 300;
-  s.degree                     = degree;
-  if (with_boundaries) {
-    BoundaryCondition heater;
-    heater.faces              = {"bottom"};
-    heater.dirichlet          = true;
-    heater.temperature.times  = {0, 0.01};
-    heater.temperature.values = {300, 430};
-    BoundaryCondition top;
-    top.faces                  = {"top"};
-    top.coupled                = true;
-    top.convection_h           = 10;
-    top.gas_temperature        = 393;
-    top.emissivity             = 0.8;
-    top.background_temperature = 393;
-    BoundaryCondition side;
-    side.faces   = {"x_min"};
-    side.flux    = -2e4;
-    s.boundaries = {heater, top, side};
-  }
-  return s;
-}
-
-/// Points on every kind of mesh entity; −1 mm is the refinement interface (hanging nodes).
-std::vector<Vec3> special_points() {
-  return {
-      {1.3e-3, 2.7e-3, -0.6e-3}, // cell interior (refined layer)
-      {2.6e-3, 0.4e-3, -1.7e-3}, // cell interior (coarse layer)
-      {1e-3, 2.5e-3, -0.5e-3},   // on a face
-      {1e-3, 2e-3, -0.25e-3},    // on an edge
-      {1e-3, 1e-3, -1e-3},       // on a vertex of the refinement interface
-      {1.5e-3, 1e-3, -1e-3},     // on a hanging node
-      {2e-3, 2e-3, -1.5e-3},     // on an edge of the coarse layer
-      {2.2e-3, 1.7e-3, 0},       // on the top surface
-      {2e-3, 2e-3, 0},           // top surface vertex (the middle of the plate)
-      {0, 0, -2e-3},             // corner on the heater face
-      {4e-3, 4e-3, 0},           // top corner
-      {2e-3, 0.75e-3, -0.5e-3},  // mid-plane x = 2 mm, where two ranks usually meet
-  };
+  return fixtures::test_plate(
+      degree, 4, with_boundaries ? std::optional(fixtures::PlateHeater{0.01, 430}) : std::nullopt);
 }
 
 TEST(SubstrateDeposit, ConservesEnergyOnFacesEdgesVerticesAndRanks) {
