@@ -36,18 +36,18 @@ struct PlateHeater {
 inline SubstrateSettings test_plate(unsigned degree, unsigned cells,
                                     std::optional<PlateHeater> heater) {
   SubstrateSettings s;
-  Material          pa12         = material("pa12_fused", 0.25, 1010, 1700);
-  pa12.initial_temperature       = 400;
-  s.materials                    = {material("steel", 16, 8000, 500), pa12};
-  s.mesh.lower                   = {0, 0, -2e-3};
-  s.mesh.upper                   = {4e-3, 4e-3, 0};
-  s.mesh.cells                   = {cells, cells, 2};
-  s.mesh.material                = "steel";
-  s.mesh.blocks                  = {MaterialBlock{"pa12_fused", {1e-3, 1e-3, -1e-3}, {3e-3, 3e-3, 0}}};
-  s.mesh.top_refinement_levels   = 1;
-  s.mesh.top_refinement_depth    = 1e-3;
-  s.initial_temperature          = 300;
-  s.degree                       = degree;
+  Material          pa12   = material("pa12_fused", 0.25, 1010, 1700);
+  pa12.initial_temperature = 400;
+  s.materials              = {material("steel", 16, 8000, 500), pa12};
+  s.mesh.lower             = {0, 0, -2e-3};
+  s.mesh.upper             = {4e-3, 4e-3, 0};
+  s.mesh.cells             = {cells, cells, 2};
+  s.mesh.material          = "steel";
+  s.mesh.blocks            = {MaterialBlock{"pa12_fused", {1e-3, 1e-3, -1e-3}, {3e-3, 3e-3, 0}}};
+  s.mesh.top_refinement_levels = 1;
+  s.mesh.top_refinement_depth  = 1e-3;
+  s.initial_temperature        = 300;
+  s.degree                     = degree;
   if (!heater)
     return s;
   BoundaryCondition bottom;
