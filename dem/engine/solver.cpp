@@ -69,7 +69,25 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
   // A law with twisting keeps each pair's twist angle; the others do not carry it.
   std::visit([&]<class Law>(const Law&) { neighbors_.keep_twist(Law::twisting_type::active); },
              law_);
-  set_reach();
+  set_reach(); // from every particle, before a decomposition keeps this rank's
+  if (settings_.decomposition != MPI_COMM_NULL) {
+    int ranks = 1;
+    MPI_Comm_size(settings_.decomposition, &ranks);
+    if (ranks > 1) {
+      PULVIS_CHECK(bodies_.empty(),
+                   "clumps are not decomposed over ranks yet: run a scene with clumps on one rank");
+      PULVIS_CHECK(particles_.n_ghost() == 0, "a decomposition needs particles without ghosts");
+      halo_ = std::make_shared<Halo>(settings_.decomposition, settings_.domain);
+      halo_->distribute(particles_);
+      neighbors_.set_radius_bound(r_max_);
+      for (auto& w : walls_)
+        w.resize(particles_.n_local);
+      if (settings_.heat.enabled) { // T_ref is every rank's, the initial store this rank's
+        ledger_.stored_initial = ledger_.stored(particles_);
+        heat_.set_exchange(halo_.get());
+      }
+    }
+  }
   rebuild();
   compute_forces();
 }
@@ -109,6 +127,7 @@ void Solver::set_reach() {
     r_max               = std::max(r_max, q.radius[i]);
     used[q.material[i]] = 1;
   }
+  r_max_ = r_max;
   std::vector<std::uint16_t> walls;
   for (const auto& w : walls_)
     walls.push_back(w.material());
@@ -164,7 +183,20 @@ void Solver::rebuild() {
       x = settings_.domain.wrap(x);
     place_members(bodies_, p, {}, arms_);
   }
-  const auto order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
+  std::vector<std::uint32_t> order;
+  if (halo_) {
+    // Histories by pair id first (they travel with the particles), then the moves, then the list
+    // with this build's halo copies.
+    neighbors_.stash_histories(p);
+    p.clear_ghosts();
+    halo_->rebalance(p);
+    halo_->migrate(p, walls_, neighbors_, remove);
+    const double cut = 2 * r_max_ + pair_reach_ + settings_.skin;
+    order            = neighbors_.build(p, halo_->local_domain(), settings_.skin, {},
+                                        [&](ParticleStore& q) { halo_->exchange_ghosts(q, cut); });
+  } else {
+    order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
+  }
   if (!bodies_.empty()) {
     Vec3 lengths;
     for (int a = 0; a < 3; ++a)
@@ -195,10 +227,25 @@ void Solver::step() {
   ++steps_;
   for (auto& w : walls_)
     w.set_time(t_ - motion_origin_, motion_started_);
-  if (neighbors_.needs_rebuild(p)) {
-    check_state();
+  bool stale = neighbors_.needs_rebuild(p);
+  if (halo_)
+    stale = halo_->any(stale); // all ranks build together
+  if (stale) {
+    if (halo_) { // one rank's failure stops every rank, with its message
+      std::string error;
+      try {
+        check_state();
+      } catch (const RunError& e) {
+        error = e.what();
+      }
+      halo_->check(error);
+    } else {
+      check_state();
+    }
     rebuild();
   } else {
+    if (halo_)
+      halo_->refresh(p);
     p.update_ghosts();
   }
   compute_forces();
@@ -224,16 +271,26 @@ void Solver::step() {
           settings_.heat.floor_temperature());
     }
   }
-  if (max_overlap_ > settings_.max_overlap_fraction)
-    throw RunError(fmt::format(
-        "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller radius "
-        "(limit {:.0f} %): {}",
-        t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction,
-        diagnose_overlap(particles_, neighbors_, walls_, settings_, t_)));
+  const double worst = halo_ ? halo_->max(max_overlap_) : max_overlap_;
+  if (worst > settings_.max_overlap_fraction && halo_) {
+    halo_->check(max_overlap_ > settings_.max_overlap_fraction ? unstable_message() : "");
+  } else if (worst > settings_.max_overlap_fraction)
+    throw RunError(unstable_message());
+}
+
+std::string Solver::unstable_message() const {
+  return std::string(fmt::format(
+      "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller radius "
+      "(limit {:.0f} %): {}",
+      t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction,
+      diagnose_overlap(particles_, neighbors_, walls_, settings_, t_)));
 }
 
 void Solver::record_thermal(ThermalRecord* record) {
   PULVIS_CHECK(!record || settings_.heat.enabled, "a thermal record needs a scene with heat");
+  PULVIS_CHECK(!record || !halo_,
+               "a thermal replay (the implicit coupling scheme) is not decomposed over ranks yet: "
+               "run it on one rank, or with the explicit scheme");
   record_ = record;
   if (record_)
     record_->begin(particles_, ledger_, walls_,
@@ -281,10 +338,14 @@ void Solver::compute_forces() {
   if (settings_.heat.enabled) {
     pair_forces<true>();
     p.fold_ghost_forces();
+    if (halo_)
+      halo_->fold_forces(p);
     std::visit([&]<class Law>(const Law&) { wall_forces<Law, true>(); }, law_);
   } else {
     pair_forces<false>();
     p.fold_ghost_forces();
+    if (halo_)
+      halo_->fold_forces(p);
     std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
   }
   if (!bodies_.empty())
@@ -293,7 +354,7 @@ void Solver::compute_forces() {
 
 template <bool Heat> void Solver::pair_forces() {
   PairHeat        heat{&settings_.heat, &heat_.links, &softening_,
-                Heat ? &heat_.begin_pair_sums(particles_.n_local) : nullptr};
+                Heat ? &heat_.begin_pair_sums(particles_.n_local + particles_.n_remote) : nullptr};
   const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
                                        Heat ? &heat : nullptr, pair_reach_);
   max_overlap_      = std::max(max_overlap_, s.max_overlap);
@@ -493,6 +554,11 @@ Energies Solver::energies() const {
         }
       },
       law_);
+  if (halo_) {
+    double sums[4] = {e.translational, e.rotational, e.gravitational, e.elastic};
+    halo_->sum(sums);
+    e = {sums[0], sums[1], sums[2], sums[3]};
+  }
   return e;
 }
 

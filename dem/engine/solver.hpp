@@ -29,10 +29,12 @@
 #include "dem/heat/softening.hpp"
 #include "dem/heat/thermal_replay.hpp"
 #include "dem/neighbors/neighbor_list.hpp"
+#include "dem/parallel/halo.hpp"
 #include "dem/particles/domain.hpp"
 #include "dem/particles/particles.hpp"
 #include "dem/walls/wall.hpp"
 
+#include <memory>
 #include <variant>
 #include <vector>
 
@@ -52,6 +54,10 @@ struct SolverSettings {
   double design_speed = 0;
   /// Heat transfer; disabled: no thermal arrays, no thermal work.
   HeatSettings heat;
+  /// Spread the particles over the ranks of this communicator (dem/parallel/halo.hpp; every rank
+  /// passes the same particles, each keeps its slab's). MPI_COMM_NULL, or one rank: this process
+  /// holds and computes every particle.
+  MPI_Comm decomposition = MPI_COMM_NULL;
 };
 
 struct Energies {
@@ -89,6 +95,7 @@ public:
   [[nodiscard]] const NeighborList&      neighbors() const { return neighbors_; }
   [[nodiscard]] const PairTable&         pairs() const { return pairs_; }
 
+  /// Sums over all ranks under a decomposition (collective then: every rank calls).
   [[nodiscard]] Energies    energies() const;
   [[nodiscard]] std::size_t n_contacts() const { return n_contacts_; }
   [[nodiscard]] std::size_t n_removed() const { return n_removed_; }
@@ -115,6 +122,10 @@ public:
   /// Memory held by particles, lists and histories [bytes].
   [[nodiscard]] std::size_t bytes() const;
 
+  /// The decomposition over ranks (nullptr: this process holds every particle).
+  [[nodiscard]] const Halo* halo() const { return halo_.get(); }
+  [[nodiscard]] bool        decomposed() const { return halo_ != nullptr; }
+
   [[nodiscard]] bool                  has_heat() const { return settings_.heat.enabled; }
   [[nodiscard]] const HeatLedger&     heat_ledger() const { return ledger_; }
   [[nodiscard]] const HeatIntegrator& heat() const { return heat_; }
@@ -138,6 +149,7 @@ private:
   /// Makes the wall's candidate list (Wall::candidates) from every owned particle.
   template <class Geometry> void find_wall_candidates(Wall& w, const Geometry& g, double reach);
   void                           check_state() const;
+  [[nodiscard]] std::string      unstable_message() const;
   void                           set_reach();
   void                           remove_outside(std::vector<char>& remove, std::size_t& n_out);
 
@@ -152,29 +164,31 @@ private:
           f(i);
   }
 
-  SolverSettings    settings_;
-  ParticleStore     particles_;
-  std::vector<Wall> walls_;
-  BodyStore         bodies_;
-  std::vector<Vec3> images_; // periodic image of each sub-sphere relative to its body
-  std::vector<Vec3> arms_;   // R s_i of each sub-sphere, from the last placement
-  PairTable         pairs_;
-  AnyContactLaw     law_;
-  NeighborList      neighbors_;
-  double            t_              = 0;
-  long              steps_          = 0;
-  bool              motion_started_ = false;
-  double            motion_origin_  = 0;
-  std::size_t       n_contacts_     = 0;
-  std::size_t       n_removed_      = 0;
-  double            max_overlap_    = 0;
-  double            pair_reach_     = 0;
-  double            wall_reach_     = 0;
-  HeatIntegrator    heat_;
-  HeatLedger        ledger_;
-  ThermalRecord*    record_ = nullptr;
-  ContactSoftening  softening_;
-  bool              floor_warned_ = false;
+  SolverSettings        settings_;
+  ParticleStore         particles_;
+  std::vector<Wall>     walls_;
+  BodyStore             bodies_;
+  std::vector<Vec3>     images_; // periodic image of each sub-sphere relative to its body
+  std::vector<Vec3>     arms_;   // R s_i of each sub-sphere, from the last placement
+  PairTable             pairs_;
+  AnyContactLaw         law_;
+  NeighborList          neighbors_;
+  double                t_              = 0;
+  long                  steps_          = 0;
+  bool                  motion_started_ = false;
+  double                motion_origin_  = 0;
+  std::size_t           n_contacts_     = 0;
+  std::size_t           n_removed_      = 0;
+  double                max_overlap_    = 0;
+  double                pair_reach_     = 0;
+  double                wall_reach_     = 0;
+  HeatIntegrator        heat_;
+  HeatLedger            ledger_;
+  ThermalRecord*        record_ = nullptr;
+  ContactSoftening      softening_;
+  bool                  floor_warned_ = false;
+  std::shared_ptr<Halo> halo_;      // with a decomposition over several ranks
+  double                r_max_ = 0; // largest radius of all ranks' particles
 };
 
 } // namespace pulvis::dem

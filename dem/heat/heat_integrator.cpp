@@ -55,7 +55,7 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
                                std::span<WallHeat* const> wall_heat, const HeatSettings& s,
                                double dt, HeatLedger& ledger, bool summed) {
   const std::size_t n = p.n_local;
-  PULVIS_ASSERT(!summed || (q_.size() == n && g_.size() == n),
+  PULVIS_ASSERT(!summed || (q_.size() == n + p.n_remote && g_.size() == n + p.n_remote),
                 "heat: the pair sums are for {} particles, the step has {}", q_.size(), n);
   if (ledger.wall_in.size() != wall_heat.size())
     ledger.wall_in.assign(wall_heat.size(), 0.0);
@@ -176,6 +176,8 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
     g_.resize(n);
   }
   const Rates first = fluxes(true);
+  if (exchange_) // links to halo copies: their rates and conductances to the owners' ranks
+    exchange_->fold_heat(p, q_.data(), g_.data());
   // Sub-steps of at most tau_min / 2, tau_i = C_i / g_i: Gershgorin bounds the eigenvalues of
   // C^-1 L by 2 / tau_min, so ds <= tau_min / 2 keeps every Euler factor 1 - ds lambda in [0, 1]
   // (monotone decay, no overshoot). ds <= tau_min would only keep it in [-1, 1]: two equal spheres
@@ -211,12 +213,22 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
       body_c_[b] = 1.0 / body_c_[b];
     }
   }
+  if (exchange_) { // one sub-step count on every rank: the links across ranks step together
+    g_min = exchange_->max(g_min / c_min);
+    c_min = 1;
+  }
   tau_min_        = g_min > 0 ? c_min / g_min : INFINITY;
   substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
   const double ds = dt / substeps_;
   apply(first, ds);
-  for (int sub = 1; sub < substeps_; ++sub)
-    apply(fluxes(false), ds);
+  for (int sub = 1; sub < substeps_; ++sub) {
+    if (exchange_)
+      exchange_->refresh_temperatures(p);
+    const Rates r = fluxes(false);
+    if (exchange_)
+      exchange_->fold_heat(p, q_.data(), nullptr);
+    apply(r, ds);
+  }
 }
 
 } // namespace pulvis::dem

@@ -67,8 +67,23 @@ struct PairHeatSums {
   double  turnover    = 0;       ///< sum of |H (T_j - T_i)| over the links [W]
 };
 
+/// What the heat balance needs from a decomposition over ranks (dem/parallel/halo.hpp): links to
+/// halo copies put their rates into entries past n_local, which fold() sends to the owners.
+class HeatExchange {
+public:
+  virtual ~HeatExchange() = default;
+  /// Adds the halo copies' entries of `rate` (and `conductance` if not null) to their owners'.
+  virtual void fold_heat(const ParticleStore& p, double* rate, double* conductance) = 0;
+  /// The owners' temperatures into their halo copies.
+  virtual void refresh_temperatures(ParticleStore& p) = 0;
+  /// The largest of the ranks' values.
+  [[nodiscard]] virtual double max(double local) const = 0;
+};
+
 class HeatIntegrator {
 public:
+  /// The decomposition the links cross (nullptr: every link's particles are here).
+  void set_exchange(HeatExchange* exchange) { exchange_ = exchange; }
   /// Links of the current step (filled by the solver's force loops).
   std::vector<ThermalLink>     links;
   std::vector<WallThermalLink> wall_links;
@@ -106,6 +121,7 @@ private:
   std::vector<WallHeat*> wall_heat_;                 // &walls[k].heat of the solver's walls
   double                 tau_min_  = 0;
   int                    substeps_ = 1;
+  HeatExchange*          exchange_ = nullptr;
 };
 
 /// Exposed surface of particle i [m^2]: a sphere's 4 pi r^2, or the part of a clump's sub-sphere

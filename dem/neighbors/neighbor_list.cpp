@@ -99,9 +99,46 @@ void NeighborList::save_history(const ParticleStore& p) {
   saved_twist_.index();
 }
 
-std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
-                                               const std::vector<char>& remove) {
+void NeighborList::stash_histories(const ParticleStore& p) {
   save_history(p);
+  stashed_ = true;
+}
+
+void NeighborList::carried_histories(std::uint32_t id, std::vector<CarriedHistory>& out) const {
+  // A stashed entry of lower id `id` may sit in either stash (spring and twist are kept apart).
+  const std::size_t first = out.size();
+  saved_.for_lower_id(id, [&](const Saved& s) { out.push_back({s.key, s.h, 0.0, 1, 0}); });
+  saved_twist_.for_lower_id(id, [&](const SavedTwist& s) {
+    for (std::size_t k = first; k < out.size(); ++k)
+      if (out[k].key == s.key) {
+        out[k].twist     = s.twist;
+        out[k].has_twist = 1;
+        return;
+      }
+    out.push_back({s.key, PairHistory{}, s.twist, 0, 1});
+  });
+}
+
+void NeighborList::add_carried_histories(std::span<const CarriedHistory> in) {
+  if (in.empty())
+    return;
+  for (const auto& c : in) {
+    if (c.has_spring)
+      saved_.add({c.key, c.history});
+    if (c.has_twist)
+      saved_twist_.add({c.key, c.twist});
+  }
+  saved_.index();
+  saved_twist_.index();
+}
+
+std::vector<std::uint32_t>
+NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
+                    const std::vector<char>&                   remove,
+                    const std::function<void(ParticleStore&)>& add_halo) {
+  if (!stashed_)
+    save_history(p);
+  stashed_ = false;
   p.clear_ghosts();
   std::vector<std::uint32_t> kept;
   if (!remove.empty()) {
@@ -115,7 +152,7 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
   for (std::size_t i = 0; i < n; ++i)
     p.x[i] = domain.wrap(p.x[i]);
 
-  double r_max = 0;
+  double r_max = radius_bound_;
   for (std::size_t i = 0; i < n; ++i)
     r_max = std::max(r_max, p.radius[i]);
   const double cut = 2 * r_max + reach_ + skin;
@@ -150,7 +187,10 @@ std::vector<std::uint32_t> NeighborList::build(ParticleStore& p, const Domain& d
     for (auto& o : order)
       o = kept[o];
 
-  // 3. Ghost images near periodic faces; later axes also image earlier ghosts (corners).
+  // 3. Halo copies from other ranks, then images near periodic faces; later axes also image
+  // earlier ghosts (corners).
+  if (add_halo)
+    add_halo(p);
   for (int d = 0; d < 3; ++d) {
     if (!domain.periodic[d])
       continue;

@@ -23,18 +23,43 @@
 #include "dem/particles/particles.hpp"
 
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace pulvis::dem {
 
+/// A pair's contact history on its way to another rank (with the pair's lower-id particle, on
+/// whose rank the pair is listed).
+struct CarriedHistory {
+  std::uint64_t key = 0;
+  PairHistory   history;
+  double        twist      = 0;
+  std::uint8_t  has_spring = 0, has_twist = 0;
+};
+
 class NeighborList {
 public:
   /// Rebuilds the list. Owned particles flagged in `remove` (empty: none) are dropped and the rest
   /// reordered; returns the order applied (new index k held old index order[k] before the build)
-  /// so that per-particle data held elsewhere can follow.
+  /// so that per-particle data held elsewhere can follow. `add_halo`, if given, appends the halo
+  /// copies (ParticleStore::n_remote) once the owned particles are in their final order, before
+  /// the periodic images are made (of owned particles and halo copies alike).
   std::vector<std::uint32_t> build(ParticleStore& p, const Domain& domain, double skin,
-                                   const std::vector<char>& remove = {});
+                                   const std::vector<char>&                   remove   = {},
+                                   const std::function<void(ParticleStore&)>& add_halo = {});
+
+  /// Keeps the histories of the pairs in contact by pair id now, for the next build(), so that
+  /// particles can move between ranks before it (carried_histories, add_carried_histories).
+  void stash_histories(const ParticleStore& p);
+  /// The stashed histories of the pairs whose lower id is `id`, for its particle's new rank.
+  void carried_histories(std::uint32_t id, std::vector<CarriedHistory>& out) const;
+  /// Adds histories that arrived with particles to the stash.
+  void add_carried_histories(std::span<const CarriedHistory> in);
+  /// A lower bound for the largest radius of the particles the list sees (on one of several
+  /// ranks, the largest of all ranks: halo copies may be larger than any owned particle).
+  void set_radius_bound(double r) { radius_bound_ = r; }
 
   /// True once the two largest displacements since the last build sum to the skin or more.
   /// Positions at the last build (owned particles, in the list's order): every particle is
@@ -103,9 +128,11 @@ private:
   PairStash<SavedTwist>      saved_twist_; // with keep_twist_
   // Cell scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> owned_start_, ghost_start_, ghost_items_, cell_of_, cell_fill_;
-  double                     skin_     = 0;
-  double                     reach_    = 0;
-  std::size_t                n_builds_ = 0;
+  double                     skin_         = 0;
+  double                     reach_        = 0;
+  double                     radius_bound_ = 0;
+  bool                       stashed_      = false;
+  std::size_t                n_builds_     = 0;
 };
 
 /// Key of a pair of ids, symmetric.

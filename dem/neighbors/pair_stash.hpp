@@ -68,6 +68,21 @@ public:
     return it != items_.end() && it->key == key ? &*it : nullptr;
   }
 
+  /// Calls f(entry) for every entry whose lower id is `low` (after index()).
+  template <class F> void for_lower_id(std::uint32_t low, F&& f) const {
+    if (dense_) {
+      if (low > max_low_)
+        return;
+      for (std::uint32_t k = low == 0 ? 0 : end_[low - 1]; k < end_[low]; ++k)
+        f(items_[k]);
+      return;
+    }
+    auto it = std::lower_bound(items_.begin(), items_.end(), std::uint64_t(low) << 32,
+                               [](const S& s, std::uint64_t v) { return s.key < v; });
+    for (; it != items_.end() && (it->key >> 32) == low; ++it)
+      f(*it);
+  }
+
   [[nodiscard]] std::size_t bytes() const {
     return (items_.capacity() + sorted_.capacity()) * sizeof(S) +
            end_.capacity() * sizeof(std::uint32_t);

@@ -61,6 +61,7 @@ void ParticleStore::enable_heat(const std::vector<double>& initial_temperature,
                                 const std::vector<double>& specific_heat) {
   PULVIS_ASSERT(n_ghost() == 0 && initial_temperature.size() == n_local, "enable_heat sizes");
   temperature = initial_temperature;
+  with_heat   = true;
   heat_capacity.resize(n_local);
   inv_heat_capacity.resize(n_local);
   for (std::size_t i = 0; i < n_local; ++i) {
@@ -84,12 +85,13 @@ void ParticleStore::clear_ghosts() {
     body.resize(n);
   ghost_owner.clear();
   ghost_shift.clear();
+  n_remote = 0;
 }
 
 void ParticleStore::add_ghost(std::uint32_t owner, const Vec3& shift) {
-  // `owner` may itself be a ghost (corner images): resolve to the owned particle.
+  // `owner` may itself be an image (corner images): resolve to the owned particle or halo copy.
   Vec3 total = shift;
-  while (owner >= n_local) {
+  while (owner >= n_local + n_remote) {
     total += ghost_shift[owner - n_local];
     owner = ghost_owner[owner - n_local];
   }
@@ -112,7 +114,7 @@ void ParticleStore::add_ghost(std::uint32_t owner, const Vec3& shift) {
 }
 
 void ParticleStore::update_ghosts() {
-  for (std::size_t k = 0; k < ghost_owner.size(); ++k) {
+  for (std::size_t k = n_remote; k < ghost_owner.size(); ++k) {
     const std::size_t g = n_local + k, o = ghost_owner[k];
     x[g]     = x[o] + ghost_shift[k];
     v[g]     = v[o];
@@ -123,7 +125,8 @@ void ParticleStore::update_ghosts() {
 }
 
 void ParticleStore::fold_ghost_forces() {
-  for (std::size_t k = 0; k < ghost_owner.size(); ++k) {
+  // Images only (an image's owner is an owned particle or a halo copy, never another image).
+  for (std::size_t k = n_remote; k < ghost_owner.size(); ++k) {
     const std::size_t g = n_local + k, o = ghost_owner[k];
     force[o] += force[g];
     torque[o] += torque[g];
@@ -173,6 +176,82 @@ void ParticleStore::remove_if(const std::vector<char>& remove) {
   apply_keep(share, remove);
   apply_keep(area, remove);
   n_local = x.size();
+}
+
+void ParticleStore::ghost_to_parcel(std::size_t i, const Vec3& shift, Parcel& out) const {
+  out.put(x[i] + shift);
+  out.put(v[i]);
+  out.put(omega[i]);
+  out.put(radius[i]);
+  out.put(inv_mass[i]);
+  out.put(inv_inertia[i]);
+  out.put(id[i]);
+  out.put(material[i]);
+  if (has_heat())
+    out.put(temperature[i]);
+  if (has_clumps())
+    out.put(body[i]);
+}
+
+void ParticleStore::ghost_from_parcel(ParcelReader& in) {
+  PULVIS_ASSERT(ghost_owner.size() == n_remote, "halo copies come before periodic images");
+  x.push_back(in.take<Vec3>());
+  v.push_back(in.take<Vec3>());
+  omega.push_back(in.take<Vec3>());
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(in.take<double>());
+  inv_mass.push_back(in.take<double>());
+  inv_inertia.push_back(in.take<double>());
+  id.push_back(in.take<std::uint32_t>());
+  material.push_back(in.take<std::uint16_t>());
+  if (has_heat())
+    temperature.push_back(in.take<double>());
+  if (has_clumps())
+    body.push_back(in.take<std::uint32_t>());
+  ghost_owner.push_back(kRemote);
+  ghost_shift.push_back({});
+  ++n_remote;
+}
+
+namespace {
+/// Calls f(field) for every field an owned particle carries from rank to rank (force and torque
+/// are made again after the move), of the physics the scene has.
+template <class Store, class F> void for_owned_fields(Store& p, F&& f) {
+  f(p.x);
+  f(p.v);
+  f(p.omega);
+  f(p.radius);
+  f(p.inv_mass);
+  f(p.inv_inertia);
+  f(p.id);
+  f(p.material);
+  if (p.has_heat()) {
+    f(p.temperature);
+    f(p.heat_capacity);
+    f(p.inv_heat_capacity);
+  }
+  if (p.has_clumps()) {
+    f(p.body);
+    f(p.body_offset);
+    f(p.share);
+    f(p.area);
+  }
+}
+} // namespace
+
+void ParticleStore::owned_to_parcel(std::size_t i, Parcel& out) const {
+  for_owned_fields(*this, [&](const auto& field) { out.put(field[i]); });
+}
+
+void ParticleStore::owned_from_parcel(ParcelReader& in) {
+  PULVIS_ASSERT(n_ghost() == 0, "owned_from_parcel() with ghosts present");
+  for_owned_fields(*this, [&](auto& field) {
+    field.push_back(in.take<typename std::decay_t<decltype(field)>::value_type>());
+  });
+  force.push_back({});
+  torque.push_back({});
+  ++n_local;
 }
 
 std::size_t ParticleStore::bytes() const {

@@ -2,9 +2,11 @@
 /// @file particles.hpp
 /// @brief Particle state as structure of arrays.
 ///
-/// Indices [0, n_local) are the particles this process owns; [n_local, size) are ghost images
-/// (periodic images now, MPI halo copies later). A ghost carries the id of its owner, so that a
-/// pair is identified by ids and each pair is computed once (see NeighborList).
+/// Indices [0, n_local) are the particles this process owns; [n_local, size) are ghosts. The first
+/// n_remote ghosts are halo copies of particles another rank owns (dem/parallel/halo.hpp: their
+/// state arrives by message, their forces go back by message); the rest are periodic images of
+/// owned particles or of halo copies. A ghost carries the id of its owner, so that a pair is
+/// identified by ids and each pair is computed once (see NeighborList).
 ///
 /// Physics adds fields without changing the layout: `temperature` (empty in a scene without heat)
 /// and the clump fields `body`, `body_offset`, `share`, `area` (empty in a scene of spheres only;
@@ -14,6 +16,7 @@
 
 #include "base/archive.hpp"
 #include "base/vec3.hpp"
+#include "dem/particles/parcel.hpp"
 
 #include <cstdint>
 #include <string>
@@ -47,11 +50,14 @@ struct ParticleStore {
   std::vector<double> share;
   std::vector<double> area; ///< exposed surface [m^2]: the part outside the body's other spheres
 
-  std::size_t n_local = 0; ///< owned particles come first
+  std::size_t n_local  = 0; ///< owned particles come first
+  std::size_t n_remote = 0; ///< halo copies, the first ghosts (0 on one rank)
 
-  /// Ghost bookkeeping: ghost g = n_local + k is an image of owner[k], shifted by shift[k].
-  std::vector<std::uint32_t> ghost_owner;
-  std::vector<Vec3>          ghost_shift;
+  /// Ghost bookkeeping: ghost g = n_local + k is an image of owner[k], shifted by shift[k]; a halo
+  /// copy has the owner kRemote and no shift.
+  static constexpr std::uint32_t kRemote = 0xffffffffu;
+  std::vector<std::uint32_t>     ghost_owner;
+  std::vector<Vec3>              ghost_shift;
 
   [[nodiscard]] std::size_t size() const { return x.size(); }
   [[nodiscard]] std::size_t n_ghost() const { return x.size() - n_local; }
@@ -72,24 +78,40 @@ struct ParticleStore {
   void clear_ghosts();
   /// Appends a ghost image of owned particle `owner`, shifted by `shift`.
   void add_ghost(std::uint32_t owner, const Vec3& shift);
-  /// Copies owner state into the ghosts (positions shifted).
+  /// Copies owner state into the periodic images (positions shifted); halo copies are refreshed
+  /// by their messages, before this.
   void update_ghosts();
-  /// Adds ghost forces and torques to their owners.
+  /// Adds the periodic images' forces and torques to their owners (owned particles or halo
+  /// copies, whose forces then go back to their ranks).
   void fold_ghost_forces();
+  /// A halo copy of owned particle i, shifted by `shift`, for another rank (ghost_from_parcel).
+  void ghost_to_parcel(std::size_t i, const Vec3& shift, Parcel& out) const;
+  /// Appends the halo copy read from `in` (before any periodic image).
+  void ghost_from_parcel(ParcelReader& in);
+  /// Owned particle i whole (every owned field but force and torque), for the rank it moves to.
+  void owned_to_parcel(std::size_t i, Parcel& out) const;
+  /// Appends the owned particle read from `in` (only while there are no ghosts).
+  void owned_from_parcel(ParcelReader& in);
   /// Reorders owned particles: new index k holds old index order[k]. Requires no ghosts.
   void permute(const std::vector<std::uint32_t>& order);
   /// Removes owned particles flagged in `remove` (size n_local). Requires no ghosts.
   void remove_if(const std::vector<char>& remove);
 
   [[nodiscard]] double mass(std::size_t i) const { return 1.0 / inv_mass[i]; }
-  [[nodiscard]] bool   has_heat() const { return !temperature.empty(); }
+  /// True once enable_heat() ran (a rank may hold no particle of a scene with heat).
+  [[nodiscard]] bool has_heat() const { return with_heat || !temperature.empty(); }
+  bool               with_heat = false;
   /// Gives every owned particle a temperature and heat capacity m c (c from `specific_heat`,
   /// indexed by material); called once before the run for a scene with heat.
   void enable_heat(const std::vector<double>& initial_temperature,
                    const std::vector<double>& specific_heat);
-  /// Index of the owned particle that b is (b itself if owned, else its ghost's owner).
+  /// Index of the owned particle that b is (b itself if owned, else its image's owner); a halo
+  /// copy (or an image of one) gives the halo copy's index, in [n_local, n_local + n_remote).
   [[nodiscard]] std::uint32_t owner(std::uint32_t b) const {
-    return b < n_local ? b : ghost_owner[b - n_local];
+    if (b < n_local)
+      return b;
+    const std::uint32_t o = ghost_owner[b - n_local];
+    return o == kRemote ? b : o;
   }
   /// Bytes held per owned particle (capacity included).
   [[nodiscard]] std::size_t bytes() const;

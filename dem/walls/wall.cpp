@@ -91,6 +91,23 @@ void Wall::resize(std::size_t n) {
   }
 }
 
+WallParticleState Wall::particle_state(std::size_t i) const {
+  WallParticleState s;
+  if (multi_)
+    s.slots = slots_[i];
+  else
+    s.single = single_[i], s.touching = touching_[i];
+  return s;
+}
+
+void Wall::set_particle_state(std::size_t i, const WallParticleState& s) {
+  candidates_valid_ = false;
+  if (multi_)
+    slots_[i] = s.slots;
+  else
+    single_[i] = s.single, touching_[i] = s.touching;
+}
+
 void WallHeat::reorder(const std::vector<std::uint32_t>& order) {
   if (deposits.empty())
     return;

@@ -24,6 +24,13 @@ struct WallSlots {
   std::uint8_t bonded = 0; ///< bit q: contact q was in contact (a law acting beyond contact)
 };
 
+/// What a wall keeps of one particle's contacts, for the particle's move to another rank.
+struct WallParticleState {
+  ContactHistory single;
+  WallSlots      slots;
+  std::uint8_t   touching = 0;
+};
+
 /// Thermal side of a wall. Adiabatic walls exchange no heat; the others conduct through each
 /// contact with the wall-side spreading resistance of the wall material's conductivity.
 struct WallThermal {
@@ -88,9 +95,11 @@ public:
   // Contact history of owned particle i (resized/permuted with the particles).
   [[nodiscard]] ContactHistory& single(std::size_t i) { return single_[i]; }
   /// 1 while owned particle i touches this (single-contact) wall.
-  [[nodiscard]] std::uint8_t& touching(std::size_t i) { return touching_[i]; }
-  [[nodiscard]] WallSlots&    slots(std::size_t i) { return slots_[i]; }
-  void                        resize(std::size_t n);
+  [[nodiscard]] std::uint8_t&     touching(std::size_t i) { return touching_[i]; }
+  [[nodiscard]] WallSlots&        slots(std::size_t i) { return slots_[i]; }
+  void                            resize(std::size_t n);
+  [[nodiscard]] WallParticleState particle_state(std::size_t i) const;
+  void                            set_particle_state(std::size_t i, const WallParticleState& s);
   /// New index k holds old index order[k].
   void reorder(const std::vector<std::uint32_t>& order);
 

@@ -23,8 +23,10 @@ LAYERS = {
     "heat": {"contact", "particles", "walls"},
     "clumps": {"particles"},
     "shapes": {"clumps", "particles", "walls", "contact"},
-    "engine": {"contact", "particles", "walls", "neighbors", "heat", "clumps"},
-    "io": {"contact", "particles", "walls", "neighbors", "heat", "engine", "clumps", "shapes"},
+    "parallel": {"contact", "particles", "walls", "neighbors", "heat"},
+    "engine": {"contact", "particles", "walls", "neighbors", "heat", "clumps", "parallel"},
+    "io": {"contact", "particles", "walls", "neighbors", "heat", "engine", "clumps", "shapes",
+           "parallel"},
     "analysis": {"particles", "clumps"},
 }
 GENERATED = {  # written by dem/CMakeLists.txt and coupling/CMakeLists.txt

@@ -21,9 +21,7 @@
 //   the wrong orientation) changes positions by ~dt^2 F/m per step, many orders above that.
 // - A pair straddling the periodic boundary is the same pair as in the middle of the box: its
 //   forces and torques agree to round-off (relative ~eps L / overlap ~1e-12; we allow 1e-9).
-#include "verification_common.hpp"
-
-#include "dem/contact/time_step.hpp"
+#include "periodic_gas.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,132 +35,9 @@ using namespace pulvis::dem::verification;
 
 namespace {
 
-constexpr double kR      = 1e-3;
-constexpr double kRho    = 2500;
-constexpr double kYoungs = 2e8;
-
-struct Scene {
-  std::vector<Vec3>   x, v, w;
-  std::vector<double> r;
-  double              box = 0;
-  double              dt  = 0;
-};
-
-Material gas_material() {
-  return make_material(kYoungs, kRho, 0.3, /*friction*/ 0.5, /*rolling*/ 0.1, /*restitution*/ 0.7);
-}
-
-/// 512 spheres at packing fraction 0.3, placed by random sequential insertion (big ones first) in
-/// the periodic cube: 90 % with radii 0.8 R .. 1.2 R, 10 % with radius 2 R (the big ones make the
-/// cells hold several spheres, so that the memory order within a cell matters). Gaussian velocities
-/// (1 m/s per component, zero total momentum) and spins (1/R per component).
-Scene make_scene() {
-  Scene                                  s;
-  const int                              n = 512;
-  std::mt19937_64                        rng(7);
-  std::normal_distribution<double>       gauss(0, 1.0);
-  std::uniform_real_distribution<double> uni(0, 1);
-  double                                 vol = 0;
-  for (int q = 0; q < n; ++q) {
-    s.r.push_back(q < n / 10 ? 2 * kR : (0.8 + 0.4 * uni(rng)) * kR);
-    vol += 4.0 / 3.0 * kPi * s.r.back() * s.r.back() * s.r.back();
-  }
-  s.box = std::cbrt(vol / 0.3);
-  for (int q = 0; q < n; ++q) {
-    for (;;) {
-      const Vec3 x{uni(rng) * s.box, uni(rng) * s.box, uni(rng) * s.box};
-      bool       free = true;
-      for (int o = 0; o < q && free; ++o) {
-        Vec3 d = x - s.x[o];
-        for (int k = 0; k < 3; ++k)
-          d[k] -= s.box * std::round(d[k] / s.box);
-        free = norm(d) > 1.01 * (s.r[q] + s.r[o]);
-      }
-      if (free) {
-        s.x.push_back(x);
-        break;
-      }
-    }
-    s.v.push_back({gauss(rng), gauss(rng), gauss(rng)});
-    s.w.push_back(Vec3{gauss(rng), gauss(rng), gauss(rng)} * (1.0 / kR));
-  }
-  Vec3   mean;
-  double mtot = 0;
-  for (int q = 0; q < n; ++q) {
-    const double m = sphere_mass(s.r[q], kRho);
-    mean += s.v[q] * m;
-    mtot += m;
-  }
-  for (auto& u : s.v)
-    u -= mean / mtot;
-  // Step: 1/50 of the shortest contact (two small spheres at 6 m/s).
-  const Material mat = gas_material();
-  const double   rs = 0.4 * kR, ms = 0.5 * sphere_mass(0.8 * kR, kRho);
-  s.dt = hertz_contact_time(ms, rs, effective_youngs(mat, mat), 6.0) / 50;
-  return s;
-}
-
-SolverSettings settings(const Scene& s, const Vec3& lower) {
-  SolverSettings st;
-  st.domain.lower    = lower;
-  st.domain.upper    = lower + Vec3{s.box, s.box, s.box};
-  st.domain.periodic = {true, true, true};
-  st.gravity         = {};
-  st.dt              = s.dt;
-  st.skin            = 0.1 * kR; // small: many rebuilds, so contact history is carried often
-  st.contact         = choose<Hertz, RestitutionDamping>();
-  st.contact.get<RollingRole>() = RollingChoice::of<ElasticPlasticRolling>();
-  st.materials                  = {gas_material()};
-  return st;
-}
-
-/// The scene with particles inserted in `order`, positions shifted by `shift`.
-ParticleStore store(const Scene& s, const std::vector<std::uint32_t>& order, const Vec3& shift) {
-  ParticleStore p;
-  for (auto q : order) {
-    p.add(s.x[q] + shift, s.v[q], s.r[q], kRho, 0, q);
-    p.omega.back() = s.w[q];
-  }
-  return p;
-}
-
-std::vector<std::uint32_t> identity(std::size_t n) {
-  std::vector<std::uint32_t> o(n);
-  for (std::uint32_t q = 0; q < n; ++q)
-    o[q] = q;
-  return o;
-}
-
-constexpr long kSteps = 800; // ~0.5 R of travel per sphere, ~1-2 collisions each
-
-/// Largest |a - b| over ids, positions compared modulo the box.
-double max_position_difference(const ById& a, const ById& b, double box) {
-  double m = 0;
-  for (std::size_t q = 0; q < a.x.size(); ++q)
-    for (int d = 0; d < 3; ++d) {
-      double diff = a.x[q][d] - b.x[q][d];
-      diff -= box * std::round(diff / box);
-      m = std::max(m, std::abs(diff));
-    }
-  return m;
-}
-double max_difference(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  double m = 0;
-  for (std::size_t q = 0; q < a.size(); ++q)
-    m = std::max(m, norm(a[q] - b[q]));
-  return m;
-}
-
-/// Velocities follow positions through the contacts: a position difference dx changes a contact
-/// force by k dx, hence a velocity by ~w_c dx with w_c = pi/t_c the contact frequency; spins by
-/// ~(5/2) of that over R (I = (2/5) m R^2, lever arm R). Allowed: 1e-9 R w_c, t_c = 50 dt.
-double dv_tolerance(const Scene& s) {
-  return 1e-9 * kR * kPi / (50 * s.dt);
-}
-
-ById run(const Scene& s, const std::vector<std::uint32_t>& order, const Vec3& shift,
+ById run(const GasScene& s, const std::vector<std::uint32_t>& order, const Vec3& shift,
          const Vec3& lower) {
-  Solver solver(settings(s, lower), store(s, order, shift), {});
+  Solver solver(gas_settings(s, lower), store(s, order, shift), {});
   solver.run_steps(kSteps);
   return by_id(solver.particles());
 }
@@ -170,9 +45,9 @@ ById run(const Scene& s, const std::vector<std::uint32_t>& order, const Vec3& sh
 } // namespace
 
 TEST(Periodic, MomentumConservedToRoundOff) {
-  const Scene s = make_scene();
-  Solver      solver(settings(s, {0, 0, 0}), store(s, identity(s.x.size()), {}), {});
-  auto        momentum = [&](double& abs_sum) {
+  const GasScene s = make_gas();
+  Solver         solver(gas_settings(s, {0, 0, 0}), store(s, identity(s.x.size()), {}), {});
+  auto           momentum = [&](double& abs_sum) {
     const auto& p = solver.particles();
     Vec3        tot;
     abs_sum = 0;
@@ -212,10 +87,10 @@ TEST(Periodic, MomentumConservedToRoundOff) {
 }
 
 TEST(Periodic, IndependentOfInsertionOrder) {
-  const Scene  s        = make_scene();
-  const auto   order    = identity(s.x.size());
-  auto         shuffled = order;
-  std::mt19937 rng(3);
+  const GasScene s        = make_gas();
+  const auto     order    = identity(s.x.size());
+  auto           shuffled = order;
+  std::mt19937   rng(3);
   std::shuffle(shuffled.begin(), shuffled.end(), rng);
   const ById   a  = run(s, order, {}, {0, 0, 0});
   const ById   b  = run(s, shuffled, {}, {0, 0, 0});
@@ -229,9 +104,9 @@ TEST(Periodic, IndependentOfInsertionOrder) {
 }
 
 TEST(Periodic, IndependentOfPeriodicImage) {
-  const Scene s     = make_scene();
-  const auto  order = identity(s.x.size());
-  const ById  a     = run(s, order, {}, {0, 0, 0});
+  const GasScene s     = make_gas();
+  const auto     order = identity(s.x.size());
+  const ById     a     = run(s, order, {}, {0, 0, 0});
   // (1) The whole configuration shifted by exactly one box length along x, y and z.
   const ById b = run(s, order, {s.box, -s.box, s.box}, {0, 0, 0});
   // (2) The box cut elsewhere: domain moved by half a box (every sphere near the old faces is now
@@ -253,13 +128,13 @@ namespace {
 /// periodic box [0, 12R)^3, with twisting friction if `twisting`, the second sphere spinning
 /// `twist` rad/s faster than the first about the line of centres; returns the solver.
 Solver pair_at(const Vec3& centre, double skin, bool twisting = false, double twist = 0) {
-  Scene s;
+  GasScene s;
   s.box              = 12 * kR;
   const Material mat = gas_material();
   s.dt =
       hertz_contact_time(0.5 * sphere_mass(kR, kRho), 0.5 * kR, effective_youngs(mat, mat), 1.0) /
       200;
-  SolverSettings st = settings(s, {0, 0, 0});
+  SolverSettings st = gas_settings(s, {0, 0, 0});
   st.skin           = skin;
   if (twisting)
     st.contact.set<TwistingFriction>();

@@ -1,0 +1,411 @@
+#include "dem/parallel/halo.hpp"
+
+#include "base/error.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace pulvis::dem {
+
+namespace {
+constexpr int kTag = 7301; // the halo's messages (on its own communicator)
+} // namespace
+
+std::vector<char> Halo::all_to_all(const std::vector<Parcel>& out, std::vector<int>& rcount,
+                                   std::vector<int>& rdisp) const {
+  // One all-to-all of the byte counts, one of the bytes.
+  std::vector<int> scount(usize()), sdisp(usize());
+  rcount.assign(usize(), 0);
+  rdisp.assign(usize(), 0);
+  for (std::size_t r = 0; r < usize(); ++r)
+    scount[r] = int(out[r].bytes.size());
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, comm_);
+  int s_total = 0, r_total = 0;
+  for (std::size_t r = 0; r < usize(); ++r) {
+    sdisp[r] = s_total;
+    rdisp[r] = r_total;
+    s_total += scount[r];
+    r_total += rcount[r];
+  }
+  std::vector<char> sbuf, rbuf;
+  sbuf.reserve(std::size_t(s_total));
+  rbuf.resize(std::size_t(r_total));
+  for (const auto& o : out)
+    sbuf.insert(sbuf.end(), o.bytes.begin(), o.bytes.end());
+  MPI_Alltoallv(sbuf.data(), scount.data(), sdisp.data(), MPI_CHAR, rbuf.data(), rcount.data(),
+                rdisp.data(), MPI_CHAR, comm_);
+  return rbuf;
+}
+
+Halo::Halo(MPI_Comm comm, const Domain& domain) : domain_(domain) {
+  MPI_Comm_dup(comm, &comm_);
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+  slabs_ = Slabs::uniform(size_, domain.lower.x, domain.upper.x);
+  send_index_.resize(usize());
+  send_shift_.resize(usize());
+  recv_first_.assign(usize(), 0);
+  recv_count_.assign(usize(), 0);
+  send_buf_.resize(usize());
+  recv_buf_.resize(usize());
+}
+
+Halo::~Halo() {
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized && comm_ != MPI_COMM_NULL)
+    MPI_Comm_free(&comm_);
+}
+
+Domain Halo::local_domain() const {
+  Domain d      = domain_;
+  d.periodic[0] = false; // across ranks: halo copies with the box's shift
+  return d;
+}
+
+void Halo::balance(const ParticleStore& p, bool every_rank_has_all) {
+  // 1024 bins per rank: a bound lands within 1/1024 of a mean slab of its quantile.
+  const double           lo = domain_.lower.x, hi = domain_.upper.x;
+  const int              bins = 1024 * size_;
+  std::vector<long long> counts(std::size_t(bins), 0);
+  const double           scale = bins / (hi - lo);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    ++counts[std::size_t(std::clamp(int((p.x[i].x - lo) * scale), 0, bins - 1))];
+  if (!every_rank_has_all)
+    MPI_Allreduce(MPI_IN_PLACE, counts.data(), bins, MPI_LONG_LONG, MPI_SUM, comm_);
+  slabs_ = Slabs::balanced(size_, lo, hi, counts);
+  ++rebalanced_;
+}
+
+void Halo::distribute(ParticleStore& p) {
+  PULVIS_ASSERT(p.n_ghost() == 0, "distribute() before any ghost");
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    p.x[i] = domain_.wrap(p.x[i]);
+  balance(p, true);
+  std::vector<char> other(p.n_local, 0);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    other[i] = slabs_.owner(p.x[i].x) != rank_;
+  p.remove_if(other);
+}
+
+void Halo::rebalance(const ParticleStore& p) {
+  std::vector<long long> n(usize());
+  long long              mine = (long long)p.n_local;
+  MPI_Allgather(&mine, 1, MPI_LONG_LONG, n.data(), 1, MPI_LONG_LONG, comm_);
+  long long total = 0, most = 0;
+  for (auto c : n)
+    total += c, most = std::max(most, c);
+  const double mean = double(total) / size_;
+  // Every rank sees the same counts, so all decide alike.
+  if (double(most) > 1.1 * mean && double(most) - mean > 8)
+    balance(p, false);
+}
+
+void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
+                   const std::vector<char>& remove) {
+  PULVIS_ASSERT(p.n_ghost() == 0, "migrate() needs the ghosts dropped");
+  const std::size_t           n = p.n_local;
+  std::vector<char>           gone = remove.empty() ? std::vector<char>(n, 0) : remove;
+  std::vector<Parcel>         out(usize());
+  std::vector<CarriedHistory> carried;
+  std::size_t                 moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (gone[i])
+      continue;
+    p.x[i]      = domain_.wrap(p.x[i]);
+    const int r = slabs_.owner(p.x[i].x);
+    if (r == rank_)
+      continue;
+    gone[i]     = 1;
+    Parcel& o   = out[std::size_t(r)];
+    p.owned_to_parcel(i, o);
+    for (const auto& w : walls)
+      o.put(w.particle_state(i));
+    carried.clear();
+    list.carried_histories(p.id[i], carried);
+    o.put(std::uint32_t(carried.size()));
+    for (const auto& c : carried)
+      o.put(c);
+    ++moved;
+  }
+  migrated_ = moved;
+
+  std::vector<int>  rcount, rdisp;
+  const std::vector<char> rbuf = all_to_all(out, rcount, rdisp);
+
+  // Drop what left (walls keep the rest's data, in order), then append what came.
+  if (std::find(gone.begin(), gone.end(), char(1)) != gone.end()) {
+    std::vector<std::uint32_t> kept;
+    kept.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!gone[i])
+        kept.push_back(i);
+    p.remove_if(gone);
+    for (auto& w : walls)
+      w.reorder(kept);
+  }
+  const std::size_t              first = p.n_local;
+  std::vector<WallParticleState> states;
+  std::vector<CarriedHistory>    arrived;
+  ParcelReader                   in(rbuf);
+  while (!in.done()) {
+    p.owned_from_parcel(in);
+    for (std::size_t k = 0; k < walls.size(); ++k)
+      states.push_back(in.take<WallParticleState>());
+    const auto m = in.take<std::uint32_t>();
+    for (std::uint32_t k = 0; k < m; ++k)
+      arrived.push_back(in.take<CarriedHistory>());
+  }
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    walls[k].resize(p.n_local);
+    for (std::size_t i = first; i < p.n_local; ++i)
+      walls[k].set_particle_state(i, states[(i - first) * walls.size() + k]);
+  }
+  list.add_carried_histories(arrived);
+}
+
+void Halo::exchange_ghosts(ParticleStore& p, double cut) {
+  const double lo = domain_.lower.x, hi = domain_.upper.x;
+  const bool   px = domain_.periodic[0];
+  const double L  = px ? hi - lo : 0.0;
+  for (int r = 0; r < size_; ++r) {
+    send_index_[std::size_t(r)].clear();
+    send_shift_[std::size_t(r)].clear();
+  }
+  const std::array<double, 3> shifts{0.0, -L, L};
+  const int                   n_shifts = px ? 3 : 1;
+  for (std::uint32_t i = 0; i < p.n_local; ++i) {
+    const double x = p.x[i].x;
+    for (int k = 0; k < n_shifts; ++k) {
+      const double s = shifts[std::size_t(k)], xs = x + s;
+      if (px && (xs + cut < lo || xs - cut >= hi))
+        continue; // the image is nowhere near the box
+      const int r0 = slabs_.owner(xs - cut), r1 = slabs_.owner(xs + cut);
+      for (int r = r0; r <= r1; ++r) {
+        if (r == rank_ && s == 0)
+          continue;
+        const auto [u, w] = px ? slabs_.clipped(r, lo, hi)
+                               : std::pair{slabs_.bound[std::size_t(r)],
+                                           slabs_.bound[std::size_t(r) + 1]};
+        if (!(u < w))
+          continue; // an empty slab
+        const double gap = xs < u ? u - xs : (xs >= w ? xs - w : 0.0);
+        if (gap < cut) {
+          send_index_[std::size_t(r)].push_back(i);
+          send_shift_[std::size_t(r)].push_back(Vec3{s, 0, 0});
+        }
+      }
+    }
+  }
+  std::vector<Parcel> out(usize());
+  for (int r = 0; r < size_; ++r)
+    for (std::size_t k = 0; k < send_index_[std::size_t(r)].size(); ++k)
+      p.ghost_to_parcel(send_index_[std::size_t(r)][k], send_shift_[std::size_t(r)][k],
+                        out[std::size_t(r)]);
+  std::vector<int>        rcount, rdisp;
+  const std::vector<char> rbuf = all_to_all(out, rcount, rdisp);
+  for (int r = 0; r < size_; ++r) {
+    recv_first_[std::size_t(r)] = int(p.n_remote);
+    ParcelReader in(std::span<const char>(rbuf).subspan(std::size_t(rdisp[std::size_t(r)]),
+                                                         std::size_t(rcount[std::size_t(r)])));
+    while (!in.done())
+      p.ghost_from_parcel(in);
+    recv_count_[std::size_t(r)] = int(p.n_remote) - recv_first_[std::size_t(r)];
+  }
+}
+
+template <class Pack, class Unpack> void Halo::forward(int width, Pack&& pack, Unpack&& unpack) {
+  requests_.clear();
+  for (int r = 0; r < size_; ++r) {
+    const auto ru = std::size_t(r);
+    if (recv_count_[ru] > 0) {
+      recv_buf_[ru].resize(std::size_t(recv_count_[ru]) * std::size_t(width));
+      MPI_Irecv(recv_buf_[ru].data(), int(recv_buf_[ru].size()), MPI_DOUBLE, r, kTag, comm_,
+                &requests_.emplace_back());
+    }
+  }
+  for (int r = 0; r < size_; ++r) {
+    const auto  ru  = std::size_t(r);
+    const auto& idx = send_index_[ru];
+    if (idx.empty())
+      continue;
+    auto& buf = send_buf_[ru];
+    buf.resize(idx.size() * std::size_t(width));
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      pack(idx[k], send_shift_[ru][k], buf.data() + k * std::size_t(width));
+    MPI_Isend(buf.data(), int(buf.size()), MPI_DOUBLE, r, kTag, comm_, &requests_.emplace_back());
+  }
+  MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  for (int r = 0; r < size_; ++r) {
+    const auto ru = std::size_t(r);
+    for (int k = 0; k < recv_count_[ru]; ++k)
+      unpack(std::size_t(recv_first_[ru] + k), recv_buf_[ru].data() + std::size_t(k) * std::size_t(width));
+  }
+}
+
+template <class Pack, class Unpack> void Halo::reverse(int width, Pack&& pack, Unpack&& unpack) {
+  requests_.clear();
+  for (int r = 0; r < size_; ++r) {
+    const auto ru = std::size_t(r);
+    if (!send_index_[ru].empty()) {
+      recv_buf_[ru].resize(send_index_[ru].size() * std::size_t(width));
+      MPI_Irecv(recv_buf_[ru].data(), int(recv_buf_[ru].size()), MPI_DOUBLE, r, kTag + 1, comm_,
+                &requests_.emplace_back());
+    }
+  }
+  for (int r = 0; r < size_; ++r) {
+    const auto ru = std::size_t(r);
+    if (recv_count_[ru] == 0)
+      continue;
+    auto& buf = send_buf_[ru];
+    buf.resize(std::size_t(recv_count_[ru]) * std::size_t(width));
+    for (int k = 0; k < recv_count_[ru]; ++k)
+      pack(std::size_t(recv_first_[ru] + k), buf.data() + std::size_t(k) * std::size_t(width));
+    MPI_Isend(buf.data(), int(buf.size()), MPI_DOUBLE, r, kTag + 1, comm_,
+              &requests_.emplace_back());
+  }
+  MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  for (int r = 0; r < size_; ++r) {
+    const auto  ru  = std::size_t(r);
+    const auto& idx = send_index_[ru];
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      unpack(idx[k], recv_buf_[ru].data() + k * std::size_t(width));
+  }
+}
+
+void Halo::refresh(ParticleStore& p) {
+  const bool heat = p.has_heat();
+  const std::size_t base = p.n_local;
+  forward(
+      heat ? 10 : 9,
+      [&](std::uint32_t i, const Vec3& shift, double* d) {
+        const Vec3 x = p.x[i] + shift;
+        d[0] = x.x, d[1] = x.y, d[2] = x.z;
+        d[3] = p.v[i].x, d[4] = p.v[i].y, d[5] = p.v[i].z;
+        d[6] = p.omega[i].x, d[7] = p.omega[i].y, d[8] = p.omega[i].z;
+        if (heat)
+          d[9] = p.temperature[i];
+      },
+      [&](std::size_t k, const double* d) {
+        const std::size_t g = base + k;
+        p.x[g]              = {d[0], d[1], d[2]};
+        p.v[g]              = {d[3], d[4], d[5]};
+        p.omega[g]          = {d[6], d[7], d[8]};
+        if (heat)
+          p.temperature[g] = d[9];
+      });
+}
+
+void Halo::fold_forces(ParticleStore& p) {
+  const std::size_t base = p.n_local;
+  reverse(
+      6,
+      [&](std::size_t k, double* d) {
+        const std::size_t g = base + k;
+        d[0] = p.force[g].x, d[1] = p.force[g].y, d[2] = p.force[g].z;
+        d[3] = p.torque[g].x, d[4] = p.torque[g].y, d[5] = p.torque[g].z;
+        p.force[g] = {}, p.torque[g] = {};
+      },
+      [&](std::uint32_t i, const double* d) {
+        p.force[i] += Vec3{d[0], d[1], d[2]};
+        p.torque[i] += Vec3{d[3], d[4], d[5]};
+      });
+}
+
+void Halo::fold_heat(const ParticleStore& p, double* rate, double* conductance) {
+  const std::size_t base = p.n_local;
+  reverse(
+      conductance ? 2 : 1,
+      [&](std::size_t k, double* d) {
+        d[0]       = rate[base + k];
+        rate[base + k] = 0;
+        if (conductance) {
+          d[1]                  = conductance[base + k];
+          conductance[base + k] = 0;
+        }
+      },
+      [&](std::uint32_t i, const double* d) {
+        rate[i] += d[0];
+        if (conductance)
+          conductance[i] += d[1];
+      });
+}
+
+void Halo::refresh_temperatures(ParticleStore& p) {
+  const std::size_t base = p.n_local;
+  forward(
+      1, [&](std::uint32_t i, const Vec3&, double* d) { d[0] = p.temperature[i]; },
+      [&](std::size_t k, const double* d) { p.temperature[base + k] = d[0]; });
+}
+
+ParticleStore Halo::gather(const ParticleStore& p, int root) const {
+  Parcel mine;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    p.owned_to_parcel(i, mine);
+  int              bytes = int(mine.bytes.size());
+  std::vector<int> count(usize()), disp(usize());
+  MPI_Gather(&bytes, 1, MPI_INT, count.data(), 1, MPI_INT, root, comm_);
+  int total = 0;
+  for (std::size_t r = 0; r < usize(); ++r)
+    disp[r] = total, total += count[r];
+  std::vector<char> all(rank_ == root ? std::size_t(total) : 0);
+  MPI_Gatherv(mine.bytes.data(), bytes, MPI_CHAR, all.data(), count.data(), disp.data(), MPI_CHAR,
+              root, comm_);
+  ParticleStore out;
+  out.with_heat = p.has_heat();
+  if (rank_ != root)
+    return out;
+  ParcelReader in(all);
+  while (!in.done())
+    out.owned_from_parcel(in);
+  std::vector<std::uint32_t> order(out.n_local);
+  for (std::uint32_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return out.id[a] < out.id[b]; });
+  out.permute(order);
+  return out;
+}
+
+bool Halo::any(bool local) const {
+  int in = local ? 1 : 0, out = 0;
+  MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm_);
+  return out != 0;
+}
+
+double Halo::max(double local) const {
+  double out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return out;
+}
+
+double Halo::sum(double local) const {
+  double out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  return out;
+}
+
+long long Halo::sum(long long local) const {
+  long long out = 0;
+  MPI_Allreduce(&local, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+  return out;
+}
+
+void Halo::sum(std::span<double> values) const {
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_DOUBLE, MPI_SUM, comm_);
+}
+
+void Halo::check(const std::string& error) const {
+  int mine = error.empty() ? size_ : rank_, first = size_;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm_);
+  if (first == size_)
+    return;
+  int length = int(error.size());
+  MPI_Bcast(&length, 1, MPI_INT, first, comm_);
+  std::string message = error;
+  message.resize(std::size_t(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, first, comm_);
+  throw RunError(message);
+}
+
+} // namespace pulvis::dem

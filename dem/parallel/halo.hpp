@@ -1,0 +1,134 @@
+#pragma once
+/// @file halo.hpp
+/// @brief Domain decomposition of the particles over MPI ranks: migration, halo copies, and the
+/// messages of every step.
+///
+/// Each rank owns the particles of its slab along x (slabs.hpp) and computes their motion and
+/// heat. At each neighbour-list build (all ranks build together):
+///   1. migrate(): owned particles outside the slab go to their rank with everything they carry
+///      (state, heat, their contact histories with every wall, and the histories of the pairs
+///      they list: a pair is listed on the rank of its lower-id particle, NeighborList);
+///   2. exchange_ghosts(): every owned particle within the interaction cut-off
+///      (2 r_max + reach + skin) of another rank's slab is sent there as a halo copy, with the
+///      shift of the periodic box when the slabs meet across a periodic x face (also to its own
+///      rank when its slab spans almost the whole box). Periodic y and z stay images on each
+///      rank (NeighborList), made of owned particles and halo copies alike.
+/// Between builds the set of copies is fixed: refresh() sends the owners' positions, velocities
+/// and temperatures to their copies each step, fold_forces() sends the copies' forces and
+/// torques back, and fold_heat() the heat rates and conductances of their thermal links. A pair
+/// across ranks is computed once, on the rank of its lower id, as within a rank: both particles
+/// get the same force and the same joules with opposite signs, so momentum and energy balance
+/// exactly as on one rank.
+///
+/// Rebalancing (rebalance()): when the largest rank holds more than 10 % above the mean, the
+/// slab bounds move to the quantiles of the particles' x at the next build (recursive bisection
+/// on one axis): the powder travels with the blade, and the bounds follow it.
+
+#include "dem/heat/heat_integrator.hpp"
+#include "dem/neighbors/neighbor_list.hpp"
+#include "dem/parallel/slabs.hpp"
+#include "dem/particles/domain.hpp"
+#include "dem/particles/particles.hpp"
+#include "dem/walls/wall.hpp"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace pulvis::dem {
+
+class Halo final : public HeatExchange {
+public:
+  /// Particles of `domain` over the ranks of `comm` (duplicated: the halo's messages never meet
+  /// the caller's).
+  Halo(MPI_Comm comm, const Domain& domain);
+  ~Halo() override;
+  Halo(const Halo&)            = delete;
+  Halo& operator=(const Halo&) = delete;
+
+  [[nodiscard]] int          rank() const { return rank_; }
+  [[nodiscard]] int          size() const { return size_; }
+  [[nodiscard]] const Slabs& slabs() const { return slabs_; }
+  [[nodiscard]] MPI_Comm     comm() const { return comm_; }
+  /// The domain a rank's neighbour list sees: periodic x (across ranks) is the halo's.
+  [[nodiscard]] Domain local_domain() const;
+
+  /// Every rank holds every particle (a scene as read): balances the slabs over them and keeps
+  /// this rank's.
+  void distribute(ParticleStore& p);
+  /// Moves the slab bounds to the particles' quantiles if the ranks' counts differ by more than
+  /// 10 % from their mean (collective; call before migrate()).
+  void rebalance(const ParticleStore& p);
+  /// Sends the owned particles outside this rank's slab to their ranks and takes in the ones that
+  /// arrive (appended), with their wall states and pair histories. Particles flagged in `remove`
+  /// (size n_local) leave the run. `list` must have stashed its histories
+  /// (NeighborList::stash_histories). Walls' per-particle data follow: kept particles keep
+  /// theirs, heat deposits of departed ones become orphans (no joule lost).
+  void migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
+               const std::vector<char>& remove);
+  /// Makes this build's halo copies (the neighbour list's add_halo hook); `cut`: the list's
+  /// interaction cut-off.
+  void exchange_ghosts(ParticleStore& p, double cut);
+
+  /// Owners' positions (shifted), velocities, spins and temperatures into their copies.
+  void refresh(ParticleStore& p);
+  /// The copies' forces and torques added to their owners (and zeroed).
+  void fold_forces(ParticleStore& p);
+  /// Per-particle heat sums of the copies (entries [n_local, n_local + n_remote) of `rate` and,
+  /// if not null, `conductance`) added to their owners' and zeroed.
+  void fold_heat(const ParticleStore& p, double* rate, double* conductance) override;
+  /// Owners' temperatures into their copies (between heat sub-steps).
+  void refresh_temperatures(ParticleStore& p) override;
+
+  /// Every rank's owned particles, by ascending id, on rank `root` (an empty store elsewhere):
+  /// for output, which is the same whatever the rank count. Collective.
+  [[nodiscard]] ParticleStore gather(const ParticleStore& p, int root = 0) const;
+
+  // Collectives over the ranks.
+  [[nodiscard]] bool        any(bool local) const;
+  [[nodiscard]] double      max(double local) const override;
+  [[nodiscard]] double      sum(double local) const;
+  [[nodiscard]] long long   sum(long long local) const;
+  void                      sum(std::span<double> values) const;
+  /// Throws RunError on every rank if `error` is not empty on any: the lowest such rank's message.
+  void check(const std::string& error) const;
+
+  /// Messages of the last migration and ghost exchange, for reports.
+  [[nodiscard]] std::size_t migrated() const { return migrated_; }
+  [[nodiscard]] std::size_t n_rebalanced() const { return rebalanced_; }
+
+private:
+  /// Doubles per copy: forward (owner to copy) or reverse.
+  template <class Pack, class Unpack>
+  void forward(int width, Pack&& pack, Unpack&& unpack);
+  template <class Pack, class Unpack>
+  void reverse(int width, Pack&& pack, Unpack&& unpack);
+  void balance(const ParticleStore& p, bool every_rank_has_all);
+  [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
+  /// Sends out[r] to rank r; returns what arrived, rank by rank (rcount bytes from rank r at
+  /// rdisp[r]).
+  [[nodiscard]] std::vector<char> all_to_all(const std::vector<Parcel>& out,
+                                             std::vector<int>& rcount,
+                                             std::vector<int>& rdisp) const;
+
+  MPI_Comm comm_  = MPI_COMM_NULL;
+  int      rank_  = 0;
+  int      size_  = 1;
+  Domain   domain_;
+  Slabs    slabs_;
+  // Copies sent to rank r at the last build: owned index and shift; copies received from rank r
+  // are ghosts [recv_first_[r], recv_first_[r] + recv_count_[r]) after n_local.
+  std::vector<std::vector<std::uint32_t>> send_index_;
+  std::vector<std::vector<Vec3>>          send_shift_;
+  std::vector<int>                        recv_first_, recv_count_;
+  std::vector<std::vector<double>>        send_buf_, recv_buf_;
+  std::vector<MPI_Request>                requests_;
+  std::size_t                             migrated_   = 0;
+  std::size_t                             rebalanced_ = 0;
+  bool                                    want_balance_ = false;
+};
+
+} // namespace pulvis::dem

@@ -1,0 +1,217 @@
+// The domain decomposition (dem/parallel/halo.hpp) against one rank, on 1 to 4 ranks (ctest runs
+// this binary under mpirun -np 1, 2, 3 and 4). Every rank also runs the scene alone (no
+// decomposition); the decomposed run gathered by id must match it.
+//
+// Theory. A decomposition changes what each rank computes, not the physics: every pair is
+// listed once (on the rank of its lower id), gets the same force with opposite signs, and the
+// same joules; particles carry their wall and pair histories when they change rank. What differs
+// is the order of the floating-point sums of each particle's forces (contributions from another
+// rank arrive after the local ones), a perturbation of ~1e-16 relative per step. Chaos amplifies
+// it: in the periodic gas by ~e per 130 steps (tests/verification/test_periodic.cpp measured the
+// same amplification for a change of memory order), so after 800 steps the runs differ by
+// ~1e-10 R; we allow 1e-9 R on positions and the test_periodic bound on velocities. A physics
+// error (a pair missed or counted twice across a rank boundary, a history lost in a migration)
+// changes positions by ~dt^2 F/m per step, orders of magnitude more.
+// - Momentum: no gravity, no walls: P is conserved to round-off, 1e-12 of sum |p_i|, as on one
+//   rank.
+// - Heat: the ledger of all ranks closes to round-off (1e-12 of the turnover), and the
+//   temperatures follow the one-rank run to the same relative 1e-9 as positions.
+// - The particle count is conserved, and particles leaving an open end are counted once.
+#include "../verification/heat_common.hpp"
+#include "../verification/periodic_gas.hpp"
+
+#include "dem/engine/solver.hpp"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace pulvis;
+using namespace pulvis::dem;
+using namespace pulvis::dem::verification;
+
+namespace {
+
+int n_ranks() {
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+/// Every rank's particles, by id, on every rank.
+ParticleStore gathered(const Solver& s) {
+  if (!s.decomposed())
+    return s.particles();
+  ParticleStore p = s.halo()->gather(s.particles(), 0);
+  // Rank 0 holds them; the others receive rank 0's copy.
+  Parcel bytes;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    p.owned_to_parcel(i, bytes);
+  int size = int(bytes.bytes.size());
+  MPI_Bcast(&size, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  bytes.bytes.resize(std::size_t(size));
+  MPI_Bcast(bytes.bytes.data(), size, MPI_CHAR, 0, MPI_COMM_WORLD);
+  ParticleStore all;
+  all.with_heat = s.particles().has_heat();
+  ParcelReader in(bytes.bytes);
+  while (!in.done())
+    all.owned_from_parcel(in);
+  return all;
+}
+
+long long total(const Solver& s) {
+  return s.decomposed() ? s.halo()->sum((long long)s.particles().n_local)
+                        : (long long)s.particles().n_local;
+}
+
+} // namespace
+
+TEST(Decomposition, GasMatchesOneRank) {
+  const GasScene s  = make_gas();
+  SolverSettings st = gas_settings(s, {0, 0, 0});
+  Solver         alone(st, store(s, identity(s.x.size()), {}), {});
+  st.decomposition = MPI_COMM_WORLD;
+  Solver split(st, store(s, identity(s.x.size()), {}), {});
+  EXPECT_EQ(split.decomposed(), n_ranks() > 1);
+  auto momentum = [](const ParticleStore& p, double& scale) {
+    Vec3 tot;
+    scale = 0;
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      tot += p.v[i] * p.mass(i), scale += norm(p.v[i]) * p.mass(i);
+    return tot;
+  };
+  double     scale0 = 0;
+  const Vec3 p0     = momentum(gathered(split), scale0);
+  for (long k = 1; k <= kSteps; ++k) {
+    alone.step();
+    split.step();
+    ASSERT_EQ(total(split), (long long)s.x.size()) << "step " << k;
+    if (k % 100 == 0) {
+      double     scale = 0;
+      const Vec3 pk    = momentum(gathered(split), scale);
+      ASSERT_LT(norm(pk - p0), 1e-12 * scale) << "step " << k;
+    }
+  }
+  const ById a = by_id(alone.particles()), b = by_id(gathered(split));
+  EXPECT_LT(max_position_difference(a, b, s.box), 1e-9 * kR);
+  EXPECT_LT(max_difference(a.v, b.v), dv_tolerance(s));
+  EXPECT_LT(max_difference(a.w, b.w), 2.5 * dv_tolerance(s) / kR);
+  // The gas crossed rank boundaries: with 800 steps of ~0.5 R travel and slabs a few R wide.
+  if (split.decomposed()) {
+    EXPECT_GT(split.neighbors().n_builds(), 10u);
+  }
+  const Energies ea = alone.energies(), eb = split.energies();
+  EXPECT_NEAR(eb.kinetic(), ea.kinetic(), 1e-9 * ea.kinetic());
+}
+
+TEST(Decomposition, SlidingHeatedBedMatchesOneRank) {
+  // A bed of 12 x 12 x 6 spheres, periodic in x and y, on a floor at 600 K, the whole bed
+  // sliding along x at 0.3 m/s: contacts persist while the particles change rank, so pair and
+  // wall histories must travel with them; heat flows from the floor and between particles
+  // across rank boundaries.
+  auto make = [](bool split) {
+    Bed b = make_bed(true, 12, 6, 0.05);
+    for (std::size_t i = 0; i < b.particles.n_local; ++i)
+      b.particles.v[i].x += 0.3;
+    b.walls[0].thermal.mode        = WallThermal::Mode::fixed;
+    b.walls[0].thermal.temperature = 600;
+    if (split)
+      b.settings.decomposition = MPI_COMM_WORLD;
+    return Solver(b.settings, std::move(b.particles), std::move(b.walls));
+  };
+  Solver alone = make(false), split = make(true);
+  const auto n = total(alone);
+  const double r = 30e-6;
+  double       worst_imbalance = 0;
+  for (long k = 1; k <= 3000; ++k) {
+    alone.step();
+    split.step();
+    if (k % 500 == 0) {
+      ASSERT_EQ(total(split), n) << "step " << k;
+      // The global ledger: every rank's entries summed (one reference temperature).
+      const auto&  l = split.heat_ledger();
+      double e[4] = {l.stored(split.particles()) - l.stored_initial, l.net_in(), l.turnover,
+                     split.walls()[0].heat.into_powder};
+      if (split.decomposed())
+        split.halo()->sum(e);
+      if (e[2] > 0)
+        worst_imbalance = std::max(worst_imbalance, std::abs(e[0] - e[1]) / e[2]);
+      EXPECT_NEAR(e[3], alone.walls()[0].heat.into_powder,
+                  1e-9 * std::abs(alone.walls()[0].heat.into_powder));
+    }
+  }
+  EXPECT_LT(worst_imbalance, 1e-12);
+  const ParticleStore a = alone.particles(), b = gathered(split);
+  const ById          xa = by_id(a), xb = by_id(b);
+  const double        side = 12 * 2 * 45e-6 * 1.02;
+  double              dx = 0;
+  for (std::size_t q = 0; q < xa.x.size(); ++q)
+    for (int d = 0; d < 3; ++d) {
+      double diff = xa.x[q][d] - xb.x[q][d];
+      if (d < 2)
+        diff -= side * std::round(diff / side);
+      dx = std::max(dx, std::abs(diff));
+    }
+  EXPECT_LT(dx, 1e-9 * r);
+  double dt_max = 0;
+  for (std::size_t i = 0; i < a.n_local; ++i)
+    dt_max = std::max(dt_max, std::abs(a.temperature[index_of(a, std::uint32_t(i))] -
+                                       b.temperature[index_of(b, std::uint32_t(i))]));
+  EXPECT_LT(dt_max, 1e-9 * 600);
+  // The floor, hotter than every particle, heated the bed.
+  EXPECT_GT(alone.walls()[0].heat.into_powder, 0.0);
+}
+
+TEST(Decomposition, SlabsFollowTheParticlesAndOpenEndsRemove) {
+  // A cloud in the first quarter of a long open box, thrown along +x: the slabs move with it
+  // (rebalancing), and the particles that pass the far end leave the run, each counted once.
+  auto make = [](bool split) {
+    const GasScene gas = make_gas();
+    SolverSettings st  = gas_settings(gas, {0, 0, 0});
+    st.domain.upper.x  = 4 * gas.box;
+    st.domain.periodic = {false, true, true};
+    ParticleStore p    = store(gas, identity(gas.x.size()), {});
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      p.v[i].x += 30.0;
+    if (split)
+      st.decomposition = MPI_COMM_WORLD;
+    return Solver(st, std::move(p), {});
+  };
+  Solver alone = make(false), split = make(true);
+  // Until the cloud has travelled 3.5 boxes: its rear half has not yet passed the end at 4.
+  const GasScene gas   = make_gas();
+  const long     steps = long(std::ceil(3.5 * gas.box / (30.0 * gas.dt)));
+  for (long k = 0; k < steps; ++k) {
+    alone.step();
+    split.step();
+  }
+  const long long removed = split.decomposed() ? split.halo()->sum((long long)split.n_removed())
+                                               : (long long)split.n_removed();
+  EXPECT_GT(alone.n_removed(), 0u);
+  EXPECT_EQ(removed, (long long)alone.n_removed());
+  EXPECT_EQ(total(split), total(alone));
+  if (split.decomposed()) {
+    EXPECT_GT(split.halo()->n_rebalanced(), 1u);
+    std::vector<long long> n(static_cast<std::size_t>(n_ranks()), 0);
+    long long              mine = (long long)split.particles().n_local;
+    MPI_Allgather(&mine, 1, MPI_LONG_LONG, n.data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD);
+    const double mean = double(total(split)) / n_ranks();
+    for (auto c : n)
+      EXPECT_LT(double(c), 1.25 * mean + 8) << "ranks hold unequal shares";
+  }
+}
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank != 0) // one report
+    delete ::testing::UnitTest::GetInstance()->listeners().Release(
+        ::testing::UnitTest::GetInstance()->listeners().default_result_printer());
+  const int result = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return result;
+}
