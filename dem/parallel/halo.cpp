@@ -4,15 +4,32 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 
 namespace pulvis::dem {
 
 namespace {
 constexpr int kTag = 7301; // the halo's messages (on its own communicator)
+
+/// Adds the wall time of its scope to a counter.
+class Stopwatch {
+public:
+  explicit Stopwatch(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  Stopwatch(const Stopwatch&)            = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+private:
+  double&                               total_;
+  std::chrono::steady_clock::time_point start_;
+};
 } // namespace
 
 std::vector<char> Halo::all_to_all(const std::vector<Parcel>& out, std::vector<int>& rcount,
                                    std::vector<int>& rdisp) const {
+  const Stopwatch watch(comm_seconds_);
   // One all-to-all of the byte counts, one of the bytes.
   std::vector<int> scount(usize()), sdisp(usize());
   rcount.assign(usize(), 0);
@@ -89,6 +106,7 @@ void Halo::distribute(ParticleStore& p) {
 }
 
 void Halo::rebalance(const ParticleStore& p) {
+  const Stopwatch watch(comm_seconds_);
   std::vector<long long> n(usize());
   long long              mine = (long long)p.n_local;
   MPI_Allgather(&mine, 1, MPI_LONG_LONG, n.data(), 1, MPI_LONG_LONG, comm_);
@@ -215,6 +233,7 @@ void Halo::exchange_ghosts(ParticleStore& p, double cut) {
 }
 
 template <class Pack, class Unpack> void Halo::forward(int width, Pack&& pack, Unpack&& unpack) {
+  const Stopwatch watch(comm_seconds_);
   requests_.clear();
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
@@ -244,6 +263,7 @@ template <class Pack, class Unpack> void Halo::forward(int width, Pack&& pack, U
 }
 
 template <class Pack, class Unpack> void Halo::reverse(int width, Pack&& pack, Unpack&& unpack) {
+  const Stopwatch watch(comm_seconds_);
   requests_.clear();
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
@@ -368,30 +388,35 @@ ParticleStore Halo::gather(const ParticleStore& p, int root) const {
 }
 
 bool Halo::any(bool local) const {
+  const Stopwatch watch(comm_seconds_);
   int in = local ? 1 : 0, out = 0;
   MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm_);
   return out != 0;
 }
 
 double Halo::max(double local) const {
+  const Stopwatch watch(comm_seconds_);
   double out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
   return out;
 }
 
 double Halo::sum(double local) const {
+  const Stopwatch watch(comm_seconds_);
   double out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_SUM, comm_);
   return out;
 }
 
 long long Halo::sum(long long local) const {
+  const Stopwatch watch(comm_seconds_);
   long long out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   return out;
 }
 
 void Halo::sum(std::span<double> values) const {
+  const Stopwatch watch(comm_seconds_);
   MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_DOUBLE, MPI_SUM, comm_);
 }
 

@@ -96,8 +96,10 @@ public:
   /// Throws RunError on every rank if `error` is not empty on any: the lowest such rank's message.
   void check(const std::string& error) const;
 
-  /// Messages of the last migration and ghost exchange, for reports.
+  /// Particles this rank sent away at the last migration.
   [[nodiscard]] std::size_t migrated() const { return migrated_; }
+  /// Wall time this rank spent in the halo's messages and collectives, waiting included [s].
+  [[nodiscard]] double comm_seconds() const { return comm_seconds_; }
   [[nodiscard]] std::size_t n_rebalanced() const { return rebalanced_; }
 
 private:
@@ -128,7 +130,7 @@ private:
   std::vector<MPI_Request>                requests_;
   std::size_t                             migrated_   = 0;
   std::size_t                             rebalanced_ = 0;
-  bool                                    want_balance_ = false;
+  mutable double                          comm_seconds_ = 0;
 };
 
 } // namespace pulvis::dem

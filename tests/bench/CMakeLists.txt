@@ -5,3 +5,6 @@ set_target_properties(bench_dense_bed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(bench_clump_bed ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.cpp)
 target_link_libraries(bench_clump_bed PRIVATE pulvis::dem)
 set_target_properties(bench_clump_bed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(bench_ranks ${CMAKE_CURRENT_SOURCE_DIR}/ranks.cpp)
+target_link_libraries(bench_ranks PRIVATE pulvis::dem)
+set_target_properties(bench_ranks PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
