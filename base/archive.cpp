@@ -84,8 +84,31 @@ ArchiveWriter::~ArchiveWriter() {
   if (file_ < 0)
     return;
   H5Fclose(hid_t(file_));
+  if (tmp_.empty()) // in memory
+    return;
   std::error_code ec;
   std::filesystem::remove(tmp_, ec);
+}
+
+ArchiveWriter ArchiveWriter::in_memory() {
+  ArchiveWriter w;
+  Handle        fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  H5Pset_fapl_core(fapl.id, 1 << 20, 0); // grows by 1 MiB, never written to disk
+  w.path_ = "(memory)";
+  w.file_ = H5Fcreate("pulvis-memory-archive", H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+  if (w.file_ < 0)
+    throw RunError("cannot create an archive in memory");
+  return w;
+}
+
+std::vector<std::uint8_t> ArchiveWriter::image() const {
+  PULVIS_CHECK(file_ >= 0 && tmp_.empty(), "image() of an archive that is not in memory");
+  H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL);
+  const ssize_t length = H5Fget_file_image(hid_t(file_), nullptr, 0);
+  PULVIS_CHECK(length > 0, "cannot take the image of an archive in memory");
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(length));
+  H5Fget_file_image(hid_t(file_), bytes.data(), bytes.size());
+  return bytes;
 }
 
 void ArchiveWriter::write(const std::string& name, int kind, const void* data, std::size_t n) {
@@ -161,6 +184,20 @@ ArchiveReader::ArchiveReader(std::filesystem::path path) : path_(std::move(path)
   if (file_ < 0)
     throw InputError(
         fmt::format("{}: cannot open the checkpoint file (truncated?)", path_.string()));
+}
+
+ArchiveReader::ArchiveReader(std::span<const std::uint8_t> image, std::filesystem::path name)
+    : path_(std::move(name)) {
+  QuietErrors quiet;
+  Handle      fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  H5Pset_fapl_core(fapl.id, 1 << 20, 0);
+  // The library copies the image (no callbacks): the span need not outlive the reader.
+  if (image.empty() ||
+      H5Pset_file_image(fapl.id, const_cast<std::uint8_t*>(image.data()), image.size()) < 0)
+    throw InputError(fmt::format("{}: an empty or unreadable part", path_.string()));
+  file_ = H5Fopen("pulvis-memory-archive", H5F_ACC_RDONLY, fapl.id);
+  if (file_ < 0)
+    throw InputError(fmt::format("{}: cannot read the part (truncated?)", path_.string()));
 }
 
 ArchiveReader::~ArchiveReader() {

@@ -34,6 +34,10 @@ public:
   ~ArchiveWriter(); ///< without commit(): closes and removes the temporary file
   ArchiveWriter(const ArchiveWriter&)            = delete;
   ArchiveWriter& operator=(const ArchiveWriter&) = delete;
+  ArchiveWriter(ArchiveWriter&& other) noexcept
+      : path_(std::move(other.path_)), tmp_(std::move(other.tmp_)), file_(other.file_) {
+    other.file_ = -1;
+  }
 
   void put(const std::string& name, std::span<const double> data);
   void put(const std::string& name, std::span<const std::int64_t> data);
@@ -52,11 +56,17 @@ public:
   void put(const std::string& name, const std::vector<std::string>& texts);
 
   [[nodiscard]] bool active() const { return file_ >= 0; }
+  /// An archive in memory (no file): for the part of a checkpoint one MPI rank holds, which
+  /// image() turns into bytes that another archive stores (ArchiveReader(image, name) reads it).
+  [[nodiscard]] static ArchiveWriter in_memory();
+  /// The bytes of an in-memory archive, as an HDF5 file image.
+  [[nodiscard]] std::vector<std::uint8_t> image() const;
   /// Closes the file and renames it onto the final path (no-op when inactive); throws RunError
   /// naming the file if it cannot.
   void commit();
 
 private:
+  ArchiveWriter() = default;
   void write(const std::string& name, int kind, const void* data, std::size_t n);
 
   std::filesystem::path path_, tmp_;
@@ -67,6 +77,8 @@ class ArchiveReader {
 public:
   /// Opens `path`; throws InputError naming it if it is missing or not an HDF5 file.
   explicit ArchiveReader(std::filesystem::path path);
+  /// Reads an image made by ArchiveWriter::image(); `name` stands for the file in messages.
+  ArchiveReader(std::span<const std::uint8_t> image, std::filesystem::path name);
   ~ArchiveReader();
   ArchiveReader(const ArchiveReader&)            = delete;
   ArchiveReader& operator=(const ArchiveReader&) = delete;

@@ -100,7 +100,6 @@ void PlateExchange::deposit_window() {
     p.z    = upper_.z;
     points.push_back(p);
     joules.push_back(-d.energy); // what the powder gained, the substrate lost
-    deposited_ -= d.energy;
     d = {};
   };
   for (auto& d : heat.deposits)
@@ -108,6 +107,20 @@ void PlateExchange::deposit_window() {
   for (auto& d : heat.orphans)
     take(d);
   heat.orphans.clear();
+  if (solver_.decomposed()) { // every rank's deposits, in rank order: each deposits its FE part
+    std::vector<double> mine;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      mine.insert(mine.end(), {points[k].x, points[k].y, points[k].z, joules[k]});
+    const auto all = solver_.halo()->all_gather(mine);
+    points.clear();
+    joules.clear();
+    for (std::size_t k = 0; k + 3 < all.size(); k += 4) {
+      points.push_back({all[k], all[k + 1], all[k + 2]});
+      joules.push_back(all[k + 3]);
+    }
+  }
+  for (double q : joules)
+    deposited_ += q;
   substrate_.deposit(points, joules);
 }
 

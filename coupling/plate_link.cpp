@@ -78,9 +78,10 @@ private:
 /// outside (heater, substrate surface, gas and radiation of the particles, particles removed).
 /// The plate exchange is internal: the substrate receives exactly what the particles lose.
 std::vector<double> PlateLink::row() const {
-  const auto&  ledger      = solver_.heat_ledger();
+  const auto   totals      = solver_.totals(); // every rank's particles (collective)
+  const auto&  ledger      = totals.ledger;
   const auto   acc         = substrate_.account();
-  const double d_p         = ledger.stored(solver_.particles()) - ledger.stored_initial;
+  const double d_p         = totals.stored - ledger.stored_initial;
   const double d_s         = acc.stored_change;
   double       other_walls = 0;
   for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
@@ -93,12 +94,9 @@ std::vector<double> PlateLink::row() const {
   // Relative to the energy turned over, but at least a millionth of the energy both models store
   // (relative to 0 K): before any real exchange the substrate's solver round-off (~1e-18 J) is
   // not an imbalance of the coupling.
-  double capacity = 0;
-  for (double c : solver_.particles().heat_capacity)
-    capacity += c;
   const double stored_total =
       std::abs(acc.stored_energy) +
-      std::abs(ledger.stored(solver_.particles()) + ledger.reference_temperature * capacity);
+      std::abs(totals.stored + ledger.reference_temperature * totals.heat_capacity);
   const double turnover  = std::max(ledger.turnover + std::abs(acc.heat_in.dirichlet) +
                                         std::abs(surface) + std::abs(exchange_.deposited()),
                                     1e-6 * stored_total);

@@ -9,6 +9,8 @@
 #include "base/error.hpp"
 #include "base/output_file.hpp"
 
+#include <mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <csignal>
@@ -24,9 +26,12 @@ Run::Run(Scene& scene, RunOptions options)
               std::move(scene.dem.bodies)),
       progress_(ds_.t_end) {
   const double dt = solver_.dt();
-  log_info("pulvis: {} particles, {} walls, dt = {:.4g} s, {} steps to t = {:g} s",
-           solver_.particles().n_local, solver_.walls().size(), dt, long(std::ceil(ds_.t_end / dt)),
-           ds_.t_end);
+  const auto   n  = solver_.totals().particles; // every rank's
+  log_info("pulvis: {} particles, {} walls, dt = {:.4g} s, {} steps to t = {:g} s{}", n,
+           solver_.walls().size(), dt, long(std::ceil(ds_.t_end / dt)), ds_.t_end,
+           solver_.decomposed() ? fmt::format(" (particles in {} slabs along x, one per rank)",
+                                              solver_.halo()->size())
+                                : "");
   substrate_ = make_substrate_link(scene_, solver_);
 
   // With MPI every rank runs the same particles and its part of the substrate: all compute the
@@ -54,7 +59,7 @@ Run::Run(Scene& scene, RunOptions options)
     motion_end_ = std::max(motion_end_, w.motion().end_time());
   check_every_ = std::max(1L, long(ds_.output.interval / dt / 10));
   expect_end(phase_ == Phase::settle ? ds_.phases.settle_max_time : 0.0);
-  record_.particles_initial = solver_.particles().n_local;
+  record_.particles_initial = n;
   next_checkpoint_          = ds_.output.checkpoint_interval;
   if (!options_.restart.empty())
     resume(options_.restart);
@@ -176,7 +181,8 @@ void Run::step() {
 }
 
 bool Run::watch_phases() {
-  const double ke = kinetic_per_particle(solver_);
+  const double ke     = kinetic_per_particle(solver_);
+  const auto   totals = solver_.totals();
   if (phase_ == Phase::settle) {
     moved_ = moved_ || ke > ds_.phases.settle_ke;
     if ((moved_ && ke < ds_.phases.settle_ke) || solver_.time() >= ds_.phases.settle_max_time) {
@@ -188,7 +194,7 @@ bool Run::watch_phases() {
                solver_.time(), ke);
     }
   } else if (ds_.phases.stop_when_static && solver_.motion_time() >= motion_end_ &&
-             ke < ds_.phases.static_ke && solver_.particles().n_local > 0) {
+             ke < ds_.phases.static_ke && totals.particles > 0) {
     record_.stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J",
                                       ke, ds_.phases.static_ke);
     close_window();
@@ -196,9 +202,8 @@ bool Run::watch_phases() {
     snapshot();
     return true;
   }
-  progress_.update(
-      solver_.time(), solver_.steps(),
-      fmt::format("{} particles, {} contacts", solver_.particles().n_local, solver_.n_contacts()));
+  progress_.update(solver_.time(), solver_.steps(),
+                   fmt::format("{} particles, {} contacts", totals.particles, totals.contacts));
   return false;
 }
 
@@ -224,17 +229,25 @@ void Run::write_row() {
     series_->row(row);
 }
 
+const dem::ParticleStore& Run::output_particles() {
+  if (!solver_.decomposed())
+    return solver_.particles();
+  gathered_ = solver_.halo()->gather(solver_.particles(), 0);
+  return gathered_;
+}
+
 void Run::snapshot() {
   if (!vtk_)
     return;
+  const auto& particles = output_particles();
   if (writer_) {
-    dem::write_particles(*vtk_particles_, solver_.time(), solver_.particles(), &solver_.bodies());
+    dem::write_particles(*vtk_particles_, solver_.time(), particles, &solver_.bodies());
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
       dem::write_wall(vtk_walls_[k], solver_.time(), solver_.walls()[k]);
   }
   substrate_->snapshot(options_.out_dir, solver_.time());
   // The ParaView state and script follow the frames: ranges over all of them, the last one shown.
-  paraview_.include_particles(solver_.time(), solver_.particles());
+  paraview_.include_particles(solver_.time(), particles);
   substrate_->add_to_view(paraview_); // collective: every rank
   if (writer_)
     dem::write_paraview_files(options_.out_dir, paraview_);
@@ -250,17 +263,20 @@ void Run::report(const std::string& particle_file) {
   record_.wall_time_s =
       wall_time_before_ +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  auto summary = run_summary(scene_, solver_, *substrate_, record_);
+  const auto& particles = output_particles();
+  RunRecord   record    = record_;
+  if (solver_.decomposed()) // each rank counted its own
+    record.particle_steps = solver_.halo()->sum(record.particle_steps);
+  auto summary = run_summary(scene_, solver_, particles, *substrate_, record);
   if (!writer_)
     return;
   if (record_.status == "ok" && scene_.analysis.layer()) {
-    const auto& dom = ds_.settings.domain;
-    const auto  grains =
-        dem::grains_of(solver_.particles(), solver_.bodies(), ds_.shapes, dem::periods(dom));
+    const auto& dom    = ds_.settings.domain;
+    const auto  grains = dem::grains_of(particles, solver_.bodies(), ds_.shapes, dem::periods(dom));
     summary["analysis"] =
         analyze_layer(scene_.analysis, grains, dom, solver_.time(), options_.out_dir);
   }
-  dem::write_particle_file(solver_.particles(), particle_file);
+  dem::write_particle_file(particles, particle_file);
   if (!solver_.bodies().empty()) { // clumps: their bodies beside their sub-spheres
     std::string bodies = particle_file;
     bodies.replace(bodies.rfind("particles"), 9, "bodies");
@@ -301,7 +317,29 @@ void run_scene(Scene& scene, const RunOptions& options) {
     run_substrate_alone(scene, options.out_dir);
     return;
   }
+  choose_decomposition(scene);
   Run(scene, options).execute();
+}
+
+void choose_decomposition(Scene& scene) {
+  int mpi = 0, ranks = 1;
+  MPI_Initialized(&mpi);
+  if (mpi)
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (ranks < 2)
+    return;
+  // What is not decomposed yet runs as before: every rank holds every particle.
+  const char* why = nullptr;
+  if (!scene.dem.bodies.empty())
+    why = "clumps";
+  else if (scene.has_substrate && scene.coupling.scheme != CouplingScheme::explicit_staggered)
+    why = "the implicit coupling scheme (its thermal replay)";
+  if (why) {
+    log_info("pulvis: {} are not spread over ranks yet: each of the {} ranks runs every particle",
+             why, ranks);
+    return;
+  }
+  scene.dem.settings.decomposition = MPI_COMM_WORLD;
 }
 
 } // namespace pulvis::coupling

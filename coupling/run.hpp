@@ -93,6 +93,10 @@ private:
   /// (series.csv, the ParaView series) from `from`, so that the new folder holds the whole run.
   void adopt_output(const std::filesystem::path& from);
 
+  /// Every rank's particles on the writing rank (collective under a decomposition); the
+  /// solver's own otherwise.
+  const dem::ParticleStore& output_particles();
+
   Scene&                                scene_;
   const dem::DemScene&                  ds_;
   RunOptions                            options_;
@@ -108,6 +112,7 @@ private:
   dem::ParaviewView                     paraview_; ///< what open_in_paraview.pvsm/.py show
   Progress                              progress_;
   RunRecord                             record_;
+  dem::ParticleStore                    gathered_; // output_particles() under a decomposition
 
   Phase  phase_       = Phase::spread;
   bool   moved_       = false; // the powder started moving while settling
@@ -123,5 +128,9 @@ private:
 
 /// Runs the scene: a substrate alone, or Run(scene, options).execute().
 void run_scene(Scene& scene, const RunOptions& options);
+/// Under mpirun with several ranks: spreads the scene's particles over the ranks (slabs along x,
+/// dem/parallel/halo.hpp) unless it has what is not decomposed yet (clumps, the implicit coupling
+/// scheme), which then runs every particle on every rank, as one rank would.
+void choose_decomposition(Scene& scene);
 
 } // namespace pulvis::coupling

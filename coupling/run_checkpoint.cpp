@@ -55,8 +55,10 @@ void Run::write_checkpoint() {
   solver_.write_checkpoint(out, "dem");
   substrate_->write_checkpoint(out); // collective: gathers the field to the writing rank
 
+  const double particle_steps =
+      solver_.decomposed() ? solver_.halo()->sum(record_.particle_steps) : record_.particle_steps;
   out.put("run/schedule", std::vector<double>{next_row_, next_vtk_, next_checkpoint_,
-                                              record_.settle_end, record_.particle_steps});
+                                              record_.settle_end, particle_steps});
   const double wall =
       wall_time_before_ +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
@@ -125,12 +127,13 @@ void Run::resume(const std::filesystem::path& file) {
                                  written_by, scene_.file));
   }
 
-  const auto schedule    = in.doubles("run/schedule", 5);
-  next_row_              = schedule[0];
-  next_vtk_              = schedule[1];
-  next_checkpoint_       = schedule[2];
-  record_.settle_end     = schedule[3];
-  record_.particle_steps = schedule[4];
+  const auto schedule = in.doubles("run/schedule", 5);
+  next_row_           = schedule[0];
+  next_vtk_           = schedule[1];
+  next_checkpoint_    = schedule[2];
+  record_.settle_end  = schedule[3];
+  // Each rank counts its own particle-steps; the checkpoint holds all ranks' on rank 0.
+  record_.particle_steps = solver_.decomposed() && solver_.halo()->rank() != 0 ? 0.0 : schedule[4];
   wall_time_before_      = in.scalar("run/wall_time_s");
   const auto state       = in.int64s("run/state");
   in.require(state.size() == 5, "'run/state' is not the five entries of this version");

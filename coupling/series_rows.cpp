@@ -47,57 +47,45 @@ std::vector<std::string> series_columns(const dem::Solver& s) {
 }
 
 std::vector<double> series_row(const dem::Solver& s, Phase phase) {
+  // Over every rank of a decomposition (collective), so that the rows do not depend on it.
   const auto          e = s.energies();
-  const double        n = double(s.particles().n_local);
+  const auto          t = s.totals();
+  const double        n = double(t.particles);
   std::vector<double> r{s.time(),
                         double(s.steps()),
                         phase == Phase::settle ? 0.0 : 1.0,
                         n,
-                        double(s.n_contacts()),
+                        double(t.contacts),
                         e.translational,
                         e.rotational,
                         n > 0 ? e.kinetic() / n : 0.0,
-                        s.max_overlap_fraction(),
-                        double(s.n_removed()),
+                        t.max_overlap_fraction,
+                        double(t.removed),
                         e.gravitational,
                         e.elastic};
-  for (const auto& w : s.walls()) {
-    r.push_back(w.force.x);
-    r.push_back(w.force.y);
-    r.push_back(w.force.z);
+  for (const auto& f : t.wall_force) {
+    r.push_back(f.x);
+    r.push_back(f.y);
+    r.push_back(f.z);
   }
   if (s.has_heat()) {
-    const auto& p = s.particles();
-    const auto  t = temperature_stats(p);
-    r.push_back(t.mean);
-    r.push_back(t.min);
-    r.push_back(t.max);
-    const auto& ledger = s.heat_ledger();
+    r.push_back(t.temperature_mean);
+    r.push_back(t.temperature_min);
+    r.push_back(t.temperature_max);
     for (std::size_t k = 0; k < s.walls().size(); ++k)
-      r.push_back(k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0);
-    r.push_back(ledger.convection_in);
-    r.push_back(ledger.radiation_in);
-    r.push_back(ledger.removed_out);
-    r.push_back(ledger.stored(p) - ledger.stored_initial);
-    r.push_back(ledger.imbalance(p));
+      r.push_back(k < t.ledger.wall_in.size() ? t.ledger.wall_in[k] : 0.0);
+    r.push_back(t.ledger.convection_in);
+    r.push_back(t.ledger.radiation_in);
+    r.push_back(t.ledger.removed_out);
+    r.push_back(t.stored - t.ledger.stored_initial);
+    r.push_back(t.imbalance);
   }
   return r;
 }
 
 double kinetic_per_particle(const dem::Solver& s) {
-  // A clump is one particle: its translational energy counts once, its sub-spheres' not at all.
-  const auto& p = s.particles();
-  const auto& b = s.bodies();
-  double      k = 0;
-  std::size_t n = b.size();
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    if (!p.is_member(i)) {
-      k += 0.5 * p.mass(i) * norm2(p.v[i]);
-      ++n;
-    }
-  for (std::size_t j = 0; j < b.size(); ++j)
-    k += 0.5 * b.mass(j) * norm2(b.v[j]);
-  return n ? k / double(n) : 0.0;
+  const auto t = s.totals();
+  return t.n_free ? t.kinetic_free / double(t.n_free) : 0.0;
 }
 
 } // namespace pulvis::coupling

@@ -22,9 +22,10 @@ Json vec_json(const Vec3& v) {
 }
 } // namespace
 
-Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateLink& substrate,
-                 const RunRecord& record) {
-  const auto& ds = scene.dem;
+Json run_summary(const Scene& scene, const dem::Solver& solver, const dem::ParticleStore& p,
+                 const SubstrateLink& substrate, const RunRecord& record) {
+  const auto& ds     = scene.dem;
+  const auto  totals = solver.totals(); // over all ranks (collective)
   Json        j;
   j["pulvis_version"] = std::string(kVersion);
   j["scene"]          = scene.file;
@@ -50,7 +51,6 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
   j["contact_law"] = contact_law_json(ds.settings.contact);
   {
     // A particle's diameter: a sphere's, or a clump's volume-equivalent one (as in check).
-    const auto&         p      = solver.particles();
     const auto&         bodies = solver.bodies();
     std::vector<char>   used(ds.settings.materials.size(), 0), seen(bodies.size(), 0);
     std::vector<double> d;
@@ -78,28 +78,32 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
   }
   j["settle_end_time"]   = record.settle_end;
   j["particles_initial"] = record.particles_initial;
-  j["particles_final"]   = solver.particles().n_local;
-  j["particles_removed"] = solver.n_removed();
+  j["particles_final"]   = totals.particles;
+  j["particles_removed"] = totals.removed;
   const auto e           = solver.energies();
   j["final"]             = {{"ke_translational", e.translational},
                             {"ke_rotational", e.rotational},
-                            {"contacts", solver.n_contacts()},
-                            {"listed_pairs", solver.neighbors().n_pairs()},
+                            {"contacts", totals.contacts},
+                            {"listed_pairs", totals.listed_pairs},
                             {"list_builds", solver.neighbors().n_builds()},
-                            {"ghosts", solver.particles().n_ghost()},
-                            {"max_overlap_fraction", solver.max_overlap_fraction()}};
-  Json walls             = Json::array();
-  for (const auto& w : solver.walls())
+                            {"ghosts", totals.ghosts},
+                            {"max_overlap_fraction", totals.max_overlap_fraction}};
+  if (solver.decomposed())
+    j["ranks"] = solver.halo()->size();
+  Json walls = Json::array();
+  for (std::size_t k = 0; k < solver.walls().size(); ++k) {
+    const auto& w = solver.walls()[k];
     walls.push_back({{"name", w.name()},
-                     {"force", vec_json(w.force)},
-                     {"torque", vec_json(w.torque)},
+                     {"force", vec_json(totals.wall_force[k])},
+                     {"torque", vec_json(totals.wall_torque[k])},
                      {"position", vec_json(w.pose().translation)}});
+  }
   j["walls"] = walls;
   if (solver.has_heat()) {
-    const auto& p          = solver.particles();
-    const auto& ledger     = solver.heat_ledger();
-    const auto  t          = temperature_stats(p);
-    Json        heat_walls = Json::object();
+    const auto& ledger = totals.ledger;
+    const auto  t =
+        TemperatureStats{totals.temperature_mean, totals.temperature_min, totals.temperature_max};
+    Json heat_walls = Json::object();
     for (std::size_t k = 0; k < solver.walls().size(); ++k)
       heat_walls[solver.walls()[k].name()] = k < ledger.wall_in.size() ? ledger.wall_in[k] : 0.0;
     std::vector<double> sorted(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
@@ -128,14 +132,13 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
         {"convection_J", ledger.convection_in},
         {"radiation_J", ledger.radiation_in},
         {"removed_with_particles_J", ledger.removed_out},
-        {"energy_imbalance", ledger.imbalance(p)},
+        {"energy_imbalance", totals.imbalance},
         {"shortest_time_constant_s", solver.heat().shortest_time_constant()}};
   }
   substrate.summarize(j);
   if (scene.analysis.packing) {
     const auto& pk     = *scene.analysis.packing;
     const auto& dom    = ds.settings.domain;
-    const auto& p      = solver.particles();
     const auto  factor = dem::clump_volume_factors(p, solver.bodies(), ds.shapes);
     const auto  prof   = dem::packing_profile(p, pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
                                               dom.upper.y - dom.lower.y, factor);
@@ -149,7 +152,7 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const SubstrateL
                             {"height_m", pk.height},
                             {"bins", pk.bins}}}};
   }
-  j["memory_bytes"] = solver.bytes();
+  j["memory_bytes"] = totals.memory_bytes;
   return j;
 }
 

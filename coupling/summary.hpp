@@ -28,8 +28,12 @@ struct RunRecord {
   double      restart_time = 0; ///< its time [s]
 };
 
+/// The run's summary.json. Collective under a decomposition (every rank calls): counts, ledgers and
+/// loads are every rank's; `particles` are every rank's particles on the writing rank (the
+/// solver's own on one rank), for the distributions.
 [[nodiscard]] nlohmann::ordered_json run_summary(const Scene& scene, const dem::Solver& solver,
-                                                 const SubstrateLink& substrate,
-                                                 const RunRecord&     record);
+                                                 const dem::ParticleStore& particles,
+                                                 const SubstrateLink&      substrate,
+                                                 const RunRecord&          record);
 
 } // namespace pulvis::coupling

@@ -562,6 +562,110 @@ Energies Solver::energies() const {
   return e;
 }
 
+SolverTotals Solver::totals() const {
+  const auto&  p = particles_;
+  SolverTotals t;
+  t.particles            = p.n_local;
+  t.contacts             = n_contacts_;
+  t.removed              = n_removed_;
+  t.max_overlap_fraction = max_overlap_;
+  t.listed_pairs         = neighbors_.n_pairs();
+  t.ghosts               = p.n_ghost();
+  t.memory_bytes         = bytes();
+  for (const auto& w : walls_) {
+    t.wall_force.push_back(w.force);
+    t.wall_torque.push_back(w.torque);
+    t.wall_heat.push_back(w.heat.into_powder);
+  }
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (!p.is_member(i)) {
+      t.kinetic_free += 0.5 * p.mass(i) * norm2(p.v[i]);
+      ++t.n_free;
+    }
+  for (std::size_t j = 0; j < bodies_.size(); ++j)
+    t.kinetic_free += 0.5 * bodies_.mass(j) * norm2(bodies_.v[j]);
+  t.n_free += bodies_.size();
+  double t_sum = 0;
+  if (settings_.heat.enabled) {
+    t.ledger = ledger_;
+    t.stored = ledger_.stored(p);
+    for (double c : p.heat_capacity)
+      t.heat_capacity += c;
+    t.temperature_min = INFINITY;
+    t.temperature_max = -INFINITY;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      t.temperature_min = std::min(t.temperature_min, p.temperature[i]);
+      t.temperature_max = std::max(t.temperature_max, p.temperature[i]);
+      t_sum += p.temperature[i];
+    }
+  }
+  if (halo_) { // one vector of sums, one of maxima (a minimum as the maximum of its negative)
+    std::vector<double> sum{double(t.particles),
+                            double(t.contacts),
+                            double(t.removed),
+                            t.kinetic_free,
+                            double(t.n_free),
+                            t_sum,
+                            t.stored,
+                            t.ledger.stored_initial,
+                            t.ledger.convection_in,
+                            t.ledger.radiation_in,
+                            t.ledger.removed_out,
+                            t.ledger.turnover,
+                            double(t.listed_pairs),
+                            double(t.ghosts),
+                            double(t.memory_bytes),
+                            t.heat_capacity};
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      for (int d = 0; d < 3; ++d)
+        sum.push_back(t.wall_force[k][d]), sum.push_back(t.wall_torque[k][d]);
+      sum.push_back(t.wall_heat[k]);
+      sum.push_back(k < t.ledger.wall_in.size() ? t.ledger.wall_in[k] : 0.0);
+    }
+    halo_->sum(sum);
+    std::size_t at          = 0;
+    t.particles             = std::size_t(sum[at++]);
+    t.contacts              = std::size_t(sum[at++]);
+    t.removed               = std::size_t(sum[at++]);
+    t.kinetic_free          = sum[at++];
+    t.n_free                = std::size_t(sum[at++]);
+    t_sum                   = sum[at++];
+    t.stored                = sum[at++];
+    t.ledger.stored_initial = sum[at++];
+    t.ledger.convection_in  = sum[at++];
+    t.ledger.radiation_in   = sum[at++];
+    t.ledger.removed_out    = sum[at++];
+    t.ledger.turnover       = sum[at++];
+    t.listed_pairs          = std::size_t(sum[at++]);
+    t.ghosts                = std::size_t(sum[at++]);
+    t.memory_bytes          = std::size_t(sum[at++]);
+    t.heat_capacity         = sum[at++];
+    if (settings_.heat.enabled)
+      t.ledger.wall_in.assign(walls_.size(), 0.0);
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      for (int d = 0; d < 3; ++d)
+        t.wall_force[k][d] = sum[at++], t.wall_torque[k][d] = sum[at++];
+      t.wall_heat[k]  = sum[at++];
+      const double in = sum[at++];
+      if (settings_.heat.enabled)
+        t.ledger.wall_in[k] = in;
+    }
+    t.max_overlap_fraction = halo_->max(t.max_overlap_fraction);
+    t.temperature_max      = halo_->max(t.temperature_max);
+    t.temperature_min      = -halo_->max(-t.temperature_min);
+  }
+  if (settings_.heat.enabled) {
+    t.temperature_mean = t.particles ? t_sum / double(t.particles) : 0;
+    if (t.particles == 0)
+      t.temperature_min = t.temperature_max = 0;
+    t.imbalance =
+        t.ledger.turnover > 0
+            ? std::abs(t.stored - t.ledger.stored_initial - t.ledger.net_in()) / t.ledger.turnover
+            : 0;
+  }
+  return t;
+}
+
 std::size_t Solver::bytes() const {
   std::size_t b = particles_.bytes() * particles_.x.capacity() + neighbors_.bytes();
   for (const auto& w : walls_)

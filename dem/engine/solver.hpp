@@ -69,6 +69,27 @@ struct Energies {
   [[nodiscard]] double total() const { return kinetic() + gravitational + elastic; }
 };
 
+/// What a run reports of the solver's state, over all ranks of a decomposition (Solver::totals).
+struct SolverTotals {
+  std::size_t         particles            = 0; ///< owned particles (sub-spheres included)
+  std::size_t         contacts             = 0;
+  std::size_t         removed              = 0;
+  double              max_overlap_fraction = 0;
+  std::vector<Vec3>   wall_force, wall_torque; ///< per wall [N], [N m]
+  std::vector<double> wall_heat;               ///< Wall::heat.into_powder per wall [J]
+  /// Heat (with a scene with heat): the ledger's entries summed, its stored energy and
+  /// imbalance, and the particles' temperatures.
+  HeatLedger ledger;
+  double     stored = 0, imbalance = 0;
+  double     heat_capacity    = 0; ///< sum of the particles' C [J/K]
+  double     temperature_mean = 0, temperature_min = 0, temperature_max = 0;
+  /// Translational kinetic energy of the free spheres and the bodies [J], and their number: a
+  /// clump counts once (what "settled" and "static" are judged by).
+  double      kinetic_free = 0;
+  std::size_t n_free       = 0;
+  std::size_t listed_pairs = 0, ghosts = 0, memory_bytes = 0;
+};
+
 class Solver {
 public:
   /// `bodies`: the clumps whose sub-spheres are among `particles` (none: spheres only).
@@ -96,9 +117,11 @@ public:
   [[nodiscard]] const PairTable&         pairs() const { return pairs_; }
 
   /// Sums over all ranks under a decomposition (collective then: every rank calls).
-  [[nodiscard]] Energies    energies() const;
-  [[nodiscard]] std::size_t n_contacts() const { return n_contacts_; }
-  [[nodiscard]] std::size_t n_removed() const { return n_removed_; }
+  [[nodiscard]] Energies energies() const;
+  /// The same for what a run reports (collective under a decomposition).
+  [[nodiscard]] SolverTotals totals() const;
+  [[nodiscard]] std::size_t  n_contacts() const { return n_contacts_; }
+  [[nodiscard]] std::size_t  n_removed() const { return n_removed_; }
   /// Largest overlap / smaller radius seen in the last force evaluation.
   [[nodiscard]] double max_overlap_fraction() const { return max_overlap_; }
   /// How far beyond contact the contact law acts [m]: between particles (the neighbour list
@@ -149,9 +172,12 @@ private:
   /// Makes the wall's candidate list (Wall::candidates) from every owned particle.
   template <class Geometry> void find_wall_candidates(Wall& w, const Geometry& g, double reach);
   void                           check_state() const;
-  [[nodiscard]] std::string      unstable_message() const;
-  void                           set_reach();
-  void                           remove_outside(std::vector<char>& remove, std::size_t& n_out);
+  /// This process's part of write_checkpoint / read_checkpoint.
+  void                      write_state(ArchiveWriter& out, const std::string& prefix) const;
+  void                      read_state(const ArchiveReader& in, const std::string& prefix);
+  [[nodiscard]] std::string unstable_message() const;
+  void                      set_reach();
+  void                      remove_outside(std::vector<char>& remove, std::size_t& n_out);
 
   template <class F> void for_free(F&& f) {
     const auto& p = particles_;

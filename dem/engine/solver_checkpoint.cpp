@@ -10,6 +10,45 @@ namespace pulvis::dem {
 
 void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
   PULVIS_CHECK(record_ == nullptr, "a checkpoint cannot be written while a thermal record is open");
+  if (!halo_) {
+    write_state(out, prefix);
+    return;
+  }
+  // Decomposed: each rank's state as an archive of its own, stored whole by the writing rank
+  // (rank 0) under prefix/rank_<r>, with the rank count (a restart needs the same).
+  ArchiveWriter part = ArchiveWriter::in_memory();
+  write_state(part, "dem");
+  halo_->write_checkpoint(part, "halo");
+  const auto parts = halo_->gather_bytes(part.image(), 0);
+  out.put_int(prefix + "/ranks", halo_->size());
+  out.put(prefix + "/clock", std::vector<double>{t_, motion_origin_, settings_.dt}); // every rank's
+  for (std::size_t r = 0; r < parts.size(); ++r)
+    out.put(fmt::format("{}/rank_{}", prefix, r), std::span<const std::uint8_t>(parts[r]));
+}
+
+void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+  const bool split = in.has(prefix + "/ranks");
+  const int  here  = halo_ ? halo_->size() : 1;
+  if (split) {
+    const auto ranks = in.integer(prefix + "/ranks");
+    in.require(halo_ && ranks == here,
+               fmt::format("written by a run of {} ranks, its particles spread over them; "
+                           "continue it on {} ranks (mpirun -np {})",
+                           ranks, ranks, ranks));
+    const auto          name  = fmt::format("{}/rank_{}", prefix, halo_->rank());
+    const auto          bytes = in.uint8s(name);
+    const ArchiveReader part(bytes, in.path().string() + ":" + name);
+    read_state(part, "dem");
+    halo_->read_checkpoint(part, "halo");
+    return;
+  }
+  in.require(!halo_, fmt::format("written by a run that held every particle on each rank; this "
+                                 "run spreads them over {} ranks: continue it on one rank",
+                                 here));
+  read_state(in, prefix);
+}
+
+void Solver::write_state(ArchiveWriter& out, const std::string& prefix) const {
   out.put_int(prefix + "/contact_law", std::int64_t(law_.index()));
   out.put(prefix + "/clock", std::vector<double>{t_, motion_origin_, settings_.dt});
   out.put(prefix + "/counters",
@@ -34,7 +73,7 @@ void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) con
   out.put(prefix + "/ledger/wall_in", std::span<const double>(l.wall_in));
 }
 
-void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   in.require(in.integer(prefix + "/contact_law") == std::int64_t(law_.index()),
              "written with another contact law than the scene's");
   const auto n_walls = in.integer(prefix + "/walls/size");

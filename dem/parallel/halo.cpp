@@ -2,6 +2,8 @@
 
 #include "base/error.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -106,7 +108,7 @@ void Halo::distribute(ParticleStore& p) {
 }
 
 void Halo::rebalance(const ParticleStore& p) {
-  const Stopwatch watch(comm_seconds_);
+  const Stopwatch        watch(comm_seconds_);
   std::vector<long long> n(usize());
   long long              mine = (long long)p.n_local;
   MPI_Allgather(&mine, 1, MPI_LONG_LONG, n.data(), 1, MPI_LONG_LONG, comm_);
@@ -122,7 +124,7 @@ void Halo::rebalance(const ParticleStore& p) {
 void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
                    const std::vector<char>& remove) {
   PULVIS_ASSERT(p.n_ghost() == 0, "migrate() needs the ghosts dropped");
-  const std::size_t           n = p.n_local;
+  const std::size_t           n    = p.n_local;
   std::vector<char>           gone = remove.empty() ? std::vector<char>(n, 0) : remove;
   std::vector<Parcel>         out(usize());
   std::vector<CarriedHistory> carried;
@@ -134,8 +136,8 @@ void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& lis
     const int r = slabs_.owner(p.x[i].x);
     if (r == rank_)
       continue;
-    gone[i]     = 1;
-    Parcel& o   = out[std::size_t(r)];
+    gone[i]   = 1;
+    Parcel& o = out[std::size_t(r)];
     p.owned_to_parcel(i, o);
     for (const auto& w : walls)
       o.put(w.particle_state(i));
@@ -148,7 +150,7 @@ void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& lis
   }
   migrated_ = moved;
 
-  std::vector<int>  rcount, rdisp;
+  std::vector<int>        rcount, rdisp;
   const std::vector<char> rbuf = all_to_all(out, rcount, rdisp);
 
   // Drop what left (walls keep the rest's data, in order), then append what came.
@@ -202,9 +204,9 @@ void Halo::exchange_ghosts(ParticleStore& p, double cut) {
       for (int r = r0; r <= r1; ++r) {
         if (r == rank_ && s == 0)
           continue;
-        const auto [u, w] = px ? slabs_.clipped(r, lo, hi)
-                               : std::pair{slabs_.bound[std::size_t(r)],
-                                           slabs_.bound[std::size_t(r) + 1]};
+        const auto [u, w] =
+            px ? slabs_.clipped(r, lo, hi)
+               : std::pair{slabs_.bound[std::size_t(r)], slabs_.bound[std::size_t(r) + 1]};
         if (!(u < w))
           continue; // an empty slab
         const double gap = xs < u ? u - xs : (xs >= w ? xs - w : 0.0);
@@ -225,7 +227,7 @@ void Halo::exchange_ghosts(ParticleStore& p, double cut) {
   for (int r = 0; r < size_; ++r) {
     recv_first_[std::size_t(r)] = int(p.n_remote);
     ParcelReader in(std::span<const char>(rbuf).subspan(std::size_t(rdisp[std::size_t(r)]),
-                                                         std::size_t(rcount[std::size_t(r)])));
+                                                        std::size_t(rcount[std::size_t(r)])));
     while (!in.done())
       p.ghost_from_parcel(in);
     recv_count_[std::size_t(r)] = int(p.n_remote) - recv_first_[std::size_t(r)];
@@ -258,7 +260,8 @@ template <class Pack, class Unpack> void Halo::forward(int width, Pack&& pack, U
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
     for (int k = 0; k < recv_count_[ru]; ++k)
-      unpack(std::size_t(recv_first_[ru] + k), recv_buf_[ru].data() + std::size_t(k) * std::size_t(width));
+      unpack(std::size_t(recv_first_[ru] + k),
+             recv_buf_[ru].data() + std::size_t(k) * std::size_t(width));
   }
 }
 
@@ -294,7 +297,7 @@ template <class Pack, class Unpack> void Halo::reverse(int width, Pack&& pack, U
 }
 
 void Halo::refresh(ParticleStore& p) {
-  const bool heat = p.has_heat();
+  const bool        heat = p.has_heat();
   const std::size_t base = p.n_local;
   forward(
       heat ? 10 : 9,
@@ -337,7 +340,7 @@ void Halo::fold_heat(const ParticleStore& p, double* rate, double* conductance) 
   reverse(
       conductance ? 2 : 1,
       [&](std::size_t k, double* d) {
-        d[0]       = rate[base + k];
+        d[0]           = rate[base + k];
         rate[base + k] = 0;
         if (conductance) {
           d[1]                  = conductance[base + k];
@@ -387,30 +390,96 @@ ParticleStore Halo::gather(const ParticleStore& p, int root) const {
   return out;
 }
 
+std::vector<double> Halo::all_gather(std::span<const double> values) const {
+  const Stopwatch  watch(comm_seconds_);
+  int              n = int(values.size());
+  std::vector<int> count(usize()), disp(usize());
+  MPI_Allgather(&n, 1, MPI_INT, count.data(), 1, MPI_INT, comm_);
+  int total = 0;
+  for (std::size_t r = 0; r < usize(); ++r)
+    disp[r] = total, total += count[r];
+  std::vector<double> all(static_cast<std::size_t>(total));
+  MPI_Allgatherv(values.data(), n, MPI_DOUBLE, all.data(), count.data(), disp.data(), MPI_DOUBLE,
+                 comm_);
+  return all;
+}
+
+std::vector<std::vector<std::uint8_t>> Halo::gather_bytes(const std::vector<std::uint8_t>& bytes,
+                                                          int root) const {
+  const Stopwatch  watch(comm_seconds_);
+  int              n = int(bytes.size());
+  std::vector<int> count(usize()), disp(usize());
+  MPI_Gather(&n, 1, MPI_INT, count.data(), 1, MPI_INT, root, comm_);
+  int total = 0;
+  for (std::size_t r = 0; r < usize(); ++r)
+    disp[r] = total, total += count[r];
+  std::vector<std::uint8_t> all(rank_ == root ? std::size_t(total) : 0);
+  MPI_Gatherv(bytes.data(), n, MPI_BYTE, all.data(), count.data(), disp.data(), MPI_BYTE, root,
+              comm_);
+  std::vector<std::vector<std::uint8_t>> parts;
+  if (rank_ == root)
+    for (std::size_t r = 0; r < usize(); ++r)
+      parts.emplace_back(all.begin() + disp[r], all.begin() + disp[r] + count[r]);
+  return parts;
+}
+
+void Halo::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
+  out.put(prefix + "/slabs", std::span<const double>(slabs_.bound));
+  std::vector<std::int64_t> recv;
+  for (std::size_t r = 0; r < usize(); ++r) {
+    out.put(fmt::format("{}/send/{}/index", prefix, r),
+            std::span<const std::uint32_t>(send_index_[r]));
+    out.put(fmt::format("{}/send/{}/shift", prefix, r), std::span<const Vec3>(send_shift_[r]));
+    recv.push_back(recv_first_[r]);
+    recv.push_back(recv_count_[r]);
+  }
+  out.put(prefix + "/recv", std::span<const std::int64_t>(recv));
+  out.put(prefix + "/counters",
+          std::vector<std::int64_t>{std::int64_t(migrated_), std::int64_t(rebalanced_)});
+}
+
+void Halo::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+  in.get(prefix + "/slabs", slabs_.bound);
+  in.require(slabs_.bound.size() == usize() + 1, "the slabs are not one per rank");
+  const auto recv = in.int64s(prefix + "/recv");
+  in.require(recv.size() == 2 * usize(), "the halo's receive lists are not one per rank");
+  for (std::size_t r = 0; r < usize(); ++r) {
+    in.get(fmt::format("{}/send/{}/index", prefix, r), send_index_[r]);
+    in.get(fmt::format("{}/send/{}/shift", prefix, r), send_shift_[r]);
+    in.require(send_index_[r].size() == send_shift_[r].size(), "a send list without its shifts");
+    recv_first_[r] = int(recv[2 * r]);
+    recv_count_[r] = int(recv[2 * r + 1]);
+  }
+  const auto c = in.int64s(prefix + "/counters");
+  in.require(c.size() == 2, "the halo's counters");
+  migrated_   = std::size_t(c[0]);
+  rebalanced_ = std::size_t(c[1]);
+}
+
 bool Halo::any(bool local) const {
   const Stopwatch watch(comm_seconds_);
-  int in = local ? 1 : 0, out = 0;
+  int             in = local ? 1 : 0, out = 0;
   MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_LOR, comm_);
   return out != 0;
 }
 
 double Halo::max(double local) const {
   const Stopwatch watch(comm_seconds_);
-  double out = 0;
+  double          out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
   return out;
 }
 
 double Halo::sum(double local) const {
   const Stopwatch watch(comm_seconds_);
-  double out = 0;
+  double          out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_SUM, comm_);
   return out;
 }
 
 long long Halo::sum(long long local) const {
   const Stopwatch watch(comm_seconds_);
-  long long out = 0;
+  long long       out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   return out;
 }

@@ -24,6 +24,7 @@
 /// slab bounds move to the quantiles of the particles' x at the next build (recursive bisection
 /// on one axis): the powder travels with the blade, and the bounds follow it.
 
+#include "base/archive.hpp"
 #include "dem/heat/heat_integrator.hpp"
 #include "dem/neighbors/neighbor_list.hpp"
 #include "dem/parallel/slabs.hpp"
@@ -87,38 +88,45 @@ public:
   /// for output, which is the same whatever the rank count. Collective.
   [[nodiscard]] ParticleStore gather(const ParticleStore& p, int root = 0) const;
 
+  /// Every rank's `bytes` on rank `root` (empty elsewhere), in rank order.
+  [[nodiscard]] std::vector<std::vector<std::uint8_t>>
+  gather_bytes(const std::vector<std::uint8_t>& bytes, int root) const;
+  /// The slabs and this build's message lists (the steps until the next build use them).
+  void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
+  void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
+
   // Collectives over the ranks.
-  [[nodiscard]] bool        any(bool local) const;
-  [[nodiscard]] double      max(double local) const override;
-  [[nodiscard]] double      sum(double local) const;
-  [[nodiscard]] long long   sum(long long local) const;
-  void                      sum(std::span<double> values) const;
+  /// Every rank's `values`, concatenated in rank order, on every rank.
+  [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const;
+  [[nodiscard]] bool                any(bool local) const;
+  [[nodiscard]] double              max(double local) const override;
+  [[nodiscard]] double              sum(double local) const;
+  [[nodiscard]] long long           sum(long long local) const;
+  void                              sum(std::span<double> values) const;
   /// Throws RunError on every rank if `error` is not empty on any: the lowest such rank's message.
   void check(const std::string& error) const;
 
   /// Particles this rank sent away at the last migration.
   [[nodiscard]] std::size_t migrated() const { return migrated_; }
   /// Wall time this rank spent in the halo's messages and collectives, waiting included [s].
-  [[nodiscard]] double comm_seconds() const { return comm_seconds_; }
+  [[nodiscard]] double      comm_seconds() const { return comm_seconds_; }
   [[nodiscard]] std::size_t n_rebalanced() const { return rebalanced_; }
 
 private:
   /// Doubles per copy: forward (owner to copy) or reverse.
-  template <class Pack, class Unpack>
-  void forward(int width, Pack&& pack, Unpack&& unpack);
-  template <class Pack, class Unpack>
-  void reverse(int width, Pack&& pack, Unpack&& unpack);
-  void balance(const ParticleStore& p, bool every_rank_has_all);
-  [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
+  template <class Pack, class Unpack> void forward(int width, Pack&& pack, Unpack&& unpack);
+  template <class Pack, class Unpack> void reverse(int width, Pack&& pack, Unpack&& unpack);
+  void                                     balance(const ParticleStore& p, bool every_rank_has_all);
+  [[nodiscard]] std::size_t                usize() const { return std::size_t(size_); }
   /// Sends out[r] to rank r; returns what arrived, rank by rank (rcount bytes from rank r at
   /// rdisp[r]).
   [[nodiscard]] std::vector<char> all_to_all(const std::vector<Parcel>& out,
-                                             std::vector<int>& rcount,
-                                             std::vector<int>& rdisp) const;
+                                             std::vector<int>&          rcount,
+                                             std::vector<int>&          rdisp) const;
 
-  MPI_Comm comm_  = MPI_COMM_NULL;
-  int      rank_  = 0;
-  int      size_  = 1;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int      rank_ = 0;
+  int      size_ = 1;
   Domain   domain_;
   Slabs    slabs_;
   // Copies sent to rank r at the last build: owned index and shift; copies received from rank r
@@ -128,8 +136,8 @@ private:
   std::vector<int>                        recv_first_, recv_count_;
   std::vector<std::vector<double>>        send_buf_, recv_buf_;
   std::vector<MPI_Request>                requests_;
-  std::size_t                             migrated_   = 0;
-  std::size_t                             rebalanced_ = 0;
+  std::size_t                             migrated_     = 0;
+  std::size_t                             rebalanced_   = 0;
   mutable double                          comm_seconds_ = 0;
 };
 

@@ -43,7 +43,7 @@ struct Slabs {
   /// r N / P.
   [[nodiscard]] static Slabs balanced(int ranks, double lo, double hi,
                                       const std::vector<long long>& counts) {
-    Slabs s = uniform(ranks, lo, hi);
+    Slabs     s     = uniform(ranks, lo, hi);
     long long total = 0;
     for (auto c : counts)
       total += c;

@@ -35,6 +35,8 @@ template <class Store, class F> void for_fields(Store& p, F&& f) {
 
 void ParticleStore::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const {
   out.put_int(prefix + "/n_local", std::int64_t(n_local));
+  out.put(prefix + "/n_remote_heat",
+          std::vector<std::int64_t>{std::int64_t(n_remote), with_heat ? 1 : 0});
   for_fields(*this, [&](const char* name, const auto& field) {
     out.put(prefix + "/" + name, std::span(field));
   });
@@ -46,7 +48,14 @@ void ParticleStore::read_checkpoint(const ArchiveReader& in, const std::string& 
   const std::size_t n = x.size();
   in.require(local >= 0 && std::size_t(local) <= n,
              fmt::format("{} owned particles of {}", local, n));
-  n_local    = std::size_t(local);
+  n_local = std::size_t(local);
+  if (in.has(prefix + "/n_remote_heat")) {
+    const auto extra = in.int64s(prefix + "/n_remote_heat");
+    in.require(extra.size() == 2 && extra[0] >= 0 && std::size_t(extra[0]) <= n - n_local,
+               "the halo copies' count");
+    n_remote  = std::size_t(extra[0]);
+    with_heat = extra[1] != 0;
+  }
   auto sized = [&](const char* name, std::size_t have, std::size_t want, bool may_be_empty) {
     in.require(have == want || (may_be_empty && have == 0),
                fmt::format("'{}/{}' has {} entries for {} particles", prefix, name, have, want));
@@ -69,8 +78,9 @@ void ParticleStore::read_checkpoint(const ArchiveReader& in, const std::string& 
   sized("area", area.size(), n_local, true);
   sized("ghost_owner", ghost_owner.size(), n - n_local, false);
   sized("ghost_shift", ghost_shift.size(), n - n_local, false);
-  for (const auto o : ghost_owner)
-    in.require(o < n_local, fmt::format("a ghost of particle {} of {}", o, n_local));
+  for (std::size_t k = 0; k < ghost_owner.size(); ++k)
+    in.require(k < n_remote ? ghost_owner[k] == kRemote : ghost_owner[k] < n_local + n_remote,
+               fmt::format("a ghost of particle {} of {}", ghost_owner[k], n_local));
 }
 
 } // namespace pulvis::dem

@@ -56,18 +56,18 @@ Scene make_scene(const Options& o) {
   // FCC: four sites per cubic cell of edge a = sqrt(2) x nearest-neighbour distance.
   const double nn = 0.999 * 2 * kRLarge, a = std::sqrt(2.0) * nn;
   // Cells: nx x nx in the plane, nz high, nx = 3 nz (about).
-  const long   cells = (o.n + 3) / 4;
-  const long   nz    = std::max(1L, long(std::cbrt(double(cells) / 9.0)));
-  const long   nx    = std::max(1L, long(std::ceil(std::sqrt(double(cells) / double(nz)))));
-  Scene        s;
-  auto&        st = s.settings;
-  st.domain.lower = {0, 0, -4 * kRLarge};
-  st.domain.upper = {double(nx) * a, double(nx) * a, double(nz) * a + 40 * kRLarge};
-  st.domain.periodic = {true, true, false};
-  st.gravity         = {0, 0, -9.81};
-  st.dt              = 0.15 * rayleigh_time(kRSmall, kDensity, kYoungs, kPoisson);
-  st.skin            = 0.25 * kRSmall;
-  st.contact         = choose<Hertz, RestitutionDamping>();
+  const long cells = (o.n + 3) / 4;
+  const long nz    = std::max(1L, long(std::cbrt(double(cells) / 9.0)));
+  const long nx    = std::max(1L, long(std::ceil(std::sqrt(double(cells) / double(nz)))));
+  Scene      s;
+  auto&      st                 = s.settings;
+  st.domain.lower               = {0, 0, -4 * kRLarge};
+  st.domain.upper               = {double(nx) * a, double(nx) * a, double(nz) * a + 40 * kRLarge};
+  st.domain.periodic            = {true, true, false};
+  st.gravity                    = {0, 0, -9.81};
+  st.dt                         = 0.15 * rayleigh_time(kRSmall, kDensity, kYoungs, kPoisson);
+  st.skin                       = 0.25 * kRSmall;
+  st.contact                    = choose<Hertz, RestitutionDamping>();
   st.contact.get<RollingRole>() = RollingChoice::of<NoRolling>();
   Material m;
   m.name                = "glass-like";
@@ -85,15 +85,15 @@ Scene make_scene(const Options& o) {
   st.materials = {m};
   std::mt19937_64                        rng(o.seed);
   std::uniform_real_distribution<double> u(-1, 1);
-  const Vec3 basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
-  std::uint32_t id = 0;
+  const Vec3    basis[4] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::uint32_t id       = 0;
   for (long iz = 0; iz < nz && long(id) < o.n; ++iz)
     for (long iy = 0; iy < nx && long(id) < o.n; ++iy)
       for (long ix = 0; ix < nx && long(id) < o.n; ++ix)
         for (const auto& b : basis) {
           if (long(id) >= o.n)
             break;
-          const Vec3 x{(double(ix) + b.x + 0.25) * a, (double(iy) + b.y + 0.25) * a,
+          const Vec3   x{(double(ix) + b.x + 0.25) * a, (double(iy) + b.y + 0.25) * a,
                        kRLarge + (double(iz) + b.z) * a};
           const double r = (rng() & 1u) ? kRLarge : kRSmall;
           s.particles.add(x, {0.005 * u(rng), 0.005 * u(rng), 0.005 * u(rng)}, r, kDensity, 0,
@@ -112,8 +112,7 @@ Scene make_scene(const Options& o) {
 }
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 } // namespace
@@ -125,7 +124,7 @@ int main(int argc, char** argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   Options o;
   for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
+    const std::string a    = argv[k];
     auto              next = [&]() -> const char* {
       if (k + 1 >= argc) {
         std::fprintf(stderr, "bench_ranks: %s needs a value\n", a.c_str());
@@ -174,10 +173,10 @@ int main(int argc, char** argv) {
   const double t0 = now();
   s.run_steps(o.steps);
   MPI_Barrier(MPI_COMM_WORLD);
-  const double split = now() - t0;
-  const double comm  = (s.decomposed() ? s.halo()->comm_seconds() : 0.0) - comm0;
-  const double mine[3] = {comm / split, double(s.particles().n_remote),
-                          double(s.particles().n_local)};
+  const double        split   = now() - t0;
+  const double        comm    = (s.decomposed() ? s.halo()->comm_seconds() : 0.0) - comm0;
+  const double        mine[3] = {comm / split, double(s.particles().n_remote),
+                                 double(s.particles().n_local)};
   std::vector<double> all(std::size_t(3 * ranks));
   MPI_Gather(mine, 3, MPI_DOUBLE, all.data(), 3, MPI_DOUBLE, 0, MPI_COMM_WORLD);
   if (rank == 0) {

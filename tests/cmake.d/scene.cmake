@@ -24,6 +24,12 @@ if(TARGET pulvis_fem)
                      $<TARGET_FILE:regression_coupled>)
     set_tests_properties(regression_coupled_np2 PROPERTIES LABELS regression TIMEOUT 300
                          PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+    # `mpirun -np 2 pulvis run`: the particles spread over the ranks, the output as on 1 rank.
+    add_test(NAME regression_decomposed_run
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_decomposed_run.sh
+                     $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
+    set_tests_properties(regression_decomposed_run PROPERTIES LABELS regression TIMEOUT 600
+                         PROCESSORS 2)
   endif()
 endif()
 add_test(NAME regression_layer_analysis

@@ -121,9 +121,9 @@ TEST(Decomposition, SlidingHeatedBedMatchesOneRank) {
       b.settings.decomposition = MPI_COMM_WORLD;
     return Solver(b.settings, std::move(b.particles), std::move(b.walls));
   };
-  Solver alone = make(false), split = make(true);
-  const auto n = total(alone);
-  const double r = 30e-6;
+  Solver       alone = make(false), split = make(true);
+  const auto   n               = total(alone);
+  const double r               = 30e-6;
   double       worst_imbalance = 0;
   for (long k = 1; k <= 3000; ++k) {
     alone.step();
@@ -131,9 +131,9 @@ TEST(Decomposition, SlidingHeatedBedMatchesOneRank) {
     if (k % 500 == 0) {
       ASSERT_EQ(total(split), n) << "step " << k;
       // The global ledger: every rank's entries summed (one reference temperature).
-      const auto&  l = split.heat_ledger();
-      double e[4] = {l.stored(split.particles()) - l.stored_initial, l.net_in(), l.turnover,
-                     split.walls()[0].heat.into_powder};
+      const auto& l    = split.heat_ledger();
+      double      e[4] = {l.stored(split.particles()) - l.stored_initial, l.net_in(), l.turnover,
+                          split.walls()[0].heat.into_powder};
       if (split.decomposed())
         split.halo()->sum(e);
       if (e[2] > 0)
@@ -146,7 +146,7 @@ TEST(Decomposition, SlidingHeatedBedMatchesOneRank) {
   const ParticleStore a = alone.particles(), b = gathered(split);
   const ById          xa = by_id(a), xb = by_id(b);
   const double        side = 12 * 2 * 45e-6 * 1.02;
-  double              dx = 0;
+  double              dx   = 0;
   for (std::size_t q = 0; q < xa.x.size(); ++q)
     for (int d = 0; d < 3; ++d) {
       double diff = xa.x[q][d] - xb.x[q][d];

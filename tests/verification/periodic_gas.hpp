@@ -91,7 +91,8 @@ inline SolverSettings gas_settings(const GasScene& s, const Vec3& lower) {
 }
 
 /// The scene with particles inserted in `order`, positions shifted by `shift`.
-inline ParticleStore store(const GasScene& s, const std::vector<std::uint32_t>& order, const Vec3& shift) {
+inline ParticleStore store(const GasScene& s, const std::vector<std::uint32_t>& order,
+                           const Vec3& shift) {
   ParticleStore p;
   for (auto q : order) {
     p.add(s.x[q] + shift, s.v[q], s.r[q], kRho, 0, q);
