@@ -2,6 +2,7 @@
 
 #include "base/error.hpp"
 
+#include <atomic>
 #include <hdf5.h>
 
 #include <cstring>
@@ -68,6 +69,13 @@ struct Handle {
   Handle& operator=(const Handle&) = delete;
 };
 
+/// A name of its own for each archive in memory: HDF5 takes a second open of a name for the
+/// first file, even for the core driver.
+std::string memory_name() {
+  static std::atomic<long> next{0};
+  return fmt::format("pulvis-memory-archive-{}", next++);
+}
+
 } // namespace
 
 ArchiveWriter::ArchiveWriter(std::filesystem::path path, bool active)
@@ -95,7 +103,7 @@ ArchiveWriter ArchiveWriter::in_memory() {
   Handle        fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
   H5Pset_fapl_core(fapl.id, 1 << 20, 0); // grows by 1 MiB, never written to disk
   w.path_ = "(memory)";
-  w.file_ = H5Fcreate("pulvis-memory-archive", H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
+  w.file_ = H5Fcreate(memory_name().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
   if (w.file_ < 0)
     throw RunError("cannot create an archive in memory");
   return w;
@@ -195,7 +203,7 @@ ArchiveReader::ArchiveReader(std::span<const std::uint8_t> image, std::filesyste
   if (image.empty() ||
       H5Pset_file_image(fapl.id, const_cast<std::uint8_t*>(image.data()), image.size()) < 0)
     throw InputError(fmt::format("{}: an empty or unreadable part", path_.string()));
-  file_ = H5Fopen("pulvis-memory-archive", H5F_ACC_RDONLY, fapl.id);
+  file_ = H5Fopen(memory_name().c_str(), H5F_ACC_RDONLY, fapl.id);
   if (file_ < 0)
     throw InputError(fmt::format("{}: cannot read the part (truncated?)", path_.string()));
 }

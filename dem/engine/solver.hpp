@@ -173,8 +173,12 @@ private:
   template <class Geometry> void find_wall_candidates(Wall& w, const Geometry& g, double reach);
   void                           check_state() const;
   /// This process's part of write_checkpoint / read_checkpoint.
-  void                      write_state(ArchiveWriter& out, const std::string& prefix) const;
-  void                      read_state(const ArchiveReader& in, const std::string& prefix);
+  void write_state(ArchiveWriter& out, const std::string& prefix) const;
+  void read_state(const ArchiveReader& in, const std::string& prefix);
+  /// Reads the parts of a checkpoint written on another rank count and deals the particles out
+  /// over this run's ranks (the same physics, not the same bits: new lists and halo copies).
+  void                      read_redistributed(const std::vector<const ArchiveReader*>& parts,
+                                               const std::string&                       prefix);
   [[nodiscard]] std::string unstable_message() const;
   void                      set_reach();
   void                      remove_outside(std::vector<char>& remove, std::size_t& n_out);

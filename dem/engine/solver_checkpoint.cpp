@@ -3,6 +3,10 @@
 #include "dem/engine/solver.hpp"
 
 #include "base/error.hpp"
+#include "dem/particles/reorder.hpp"
+
+#include <algorithm>
+#include <memory>
 
 #include <fmt/format.h>
 
@@ -31,21 +35,142 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
   const int  here  = halo_ ? halo_->size() : 1;
   if (split) {
     const auto ranks = in.integer(prefix + "/ranks");
-    in.require(halo_ && ranks == here,
-               fmt::format("written by a run of {} ranks, its particles spread over them; "
-                           "continue it on {} ranks (mpirun -np {})",
-                           ranks, ranks, ranks));
-    const auto          name  = fmt::format("{}/rank_{}", prefix, halo_->rank());
-    const auto          bytes = in.uint8s(name);
-    const ArchiveReader part(bytes, in.path().string() + ":" + name);
-    read_state(part, "dem");
-    halo_->read_checkpoint(part, "halo");
+    in.require(ranks >= 1, "no rank count");
+    in.require(bodies_.empty(), "written with the particles spread over ranks, the scene has "
+                                "clumps (never spread)");
+    if (halo_ && ranks == here) { // each rank its own part: the run continues bit for bit
+      const auto          name  = fmt::format("{}/rank_{}", prefix, halo_->rank());
+      const auto          bytes = in.uint8s(name);
+      const ArchiveReader part(bytes, in.path().string() + ":" + name);
+      read_state(part, "dem");
+      halo_->read_checkpoint(part, "halo");
+      return;
+    }
+    // Another rank count: every part is read, and the particles dealt out afresh.
+    std::vector<std::vector<std::uint8_t>>      bytes;
+    std::vector<std::unique_ptr<ArchiveReader>> readers;
+    for (std::int64_t r = 0; r < ranks; ++r) {
+      const auto name = fmt::format("{}/rank_{}", prefix, r);
+      bytes.push_back(in.uint8s(name));
+      readers.push_back(
+          std::make_unique<ArchiveReader>(bytes.back(), in.path().string() + ":" + name));
+    }
+    std::vector<const ArchiveReader*> parts;
+    for (const auto& r : readers)
+      parts.push_back(r.get());
+    read_redistributed(parts, "dem");
     return;
   }
-  in.require(!halo_, fmt::format("written by a run that held every particle on each rank; this "
-                                 "run spreads them over {} ranks: continue it on one rank",
-                                 here));
+  if (halo_) { // one part (a run on one rank, or every particle on every rank): dealt out
+    read_redistributed({&in}, prefix);
+    return;
+  }
   read_state(in, prefix);
+}
+
+void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
+                                const std::string&                       prefix) {
+  // Each part read into a solver of its own (this scene, no particles, no decomposition), then
+  // taken apart: the particles with their forces, their wall states and heat deposits, and the
+  // histories of the pairs they list; the sums of the ledger and the walls' heat go to rank 0.
+  SolverSettings alone = settings_;
+  alone.decomposition  = MPI_COMM_NULL;
+  const bool    heat   = settings_.heat.enabled;
+  ParticleStore all;
+  all.with_heat = heat;
+  std::vector<std::vector<WallParticleState>> states(walls_.size());
+  std::vector<std::vector<HeatDeposit>>       deposits(walls_.size()), orphans(walls_.size());
+  std::vector<double>                         into(walls_.size(), 0.0);
+  std::vector<CarriedHistory>                 histories;
+  HeatLedger                                  sums;
+  std::size_t                                 removed = 0;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    ParticleStore none;
+    none.with_heat = heat;
+    Solver part(alone, std::move(none), walls_);
+    part.read_state(*parts[k], prefix);
+    auto& q = part.particles_;
+    part.neighbors_.stash_histories(q);
+    Parcel one;
+    for (std::size_t i = 0; i < q.n_local; ++i) {
+      one.clear();
+      q.owned_to_parcel(i, one);
+      ParcelReader r(one.bytes);
+      all.owned_from_parcel(r);
+      all.force.back()  = q.force[i];
+      all.torque.back() = q.torque[i];
+      for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const auto& pw = part.walls_[w];
+        states[w].push_back(pw.particle_state(i));
+        deposits[w].push_back(i < pw.heat.deposits.size() ? pw.heat.deposits[i] : HeatDeposit{});
+      }
+      part.neighbors_.carried_histories(q.id[i], histories);
+    }
+    const auto& l = part.ledger_;
+    sums.stored_initial += l.stored_initial;
+    sums.convection_in += l.convection_in;
+    sums.radiation_in += l.radiation_in;
+    sums.removed_out += l.removed_out;
+    sums.turnover += l.turnover;
+    sums.wall_in.resize(l.wall_in.size(), 0.0);
+    for (std::size_t w = 0; w < l.wall_in.size(); ++w)
+      sums.wall_in[w] += l.wall_in[w];
+    removed += part.n_removed_;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      into[w] += part.walls_[w].heat.into_powder;
+      const auto& o = part.walls_[w].heat.orphans;
+      orphans[w].insert(orphans[w].end(), o.begin(), o.end());
+    }
+    if (k == 0) { // the clock, counters and walls' poses are every part's
+      t_              = part.t_;
+      steps_          = part.steps_;
+      motion_started_ = part.motion_started_;
+      motion_origin_  = part.motion_origin_;
+      floor_warned_   = part.floor_warned_;
+      softening_      = part.softening_;
+      pair_reach_     = part.pair_reach_;
+      wall_reach_     = part.wall_reach_;
+      heat_.set_last_step(part.heat_.shortest_time_constant(), part.heat_.substeps());
+      sums.reference_temperature = l.reference_temperature;
+      walls_                     = part.walls_;
+    }
+  }
+  {
+    std::vector<std::uint32_t> ids(all.id.begin(), all.id.begin() + long(all.n_local));
+    std::sort(ids.begin(), ids.end());
+    const auto twice = std::adjacent_find(ids.begin(), ids.end());
+    parts[0]->require(twice == ids.end(), fmt::format("particle {} is in two ranks' parts",
+                                                      twice == ids.end() ? 0 : *twice));
+  }
+  // This rank's share, with what belongs to each particle.
+  const bool lead = !halo_ || halo_->rank() == 0;
+  if (halo_) {
+    const auto other = halo_->others_of_all(all);
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      apply_keep(states[w], other);
+      apply_keep(deposits[w], other);
+    }
+    all.remove_if(other);
+  }
+  particles_                    = std::move(all);
+  ledger_                       = lead ? sums : HeatLedger{};
+  ledger_.reference_temperature = sums.reference_temperature;
+  if (heat)
+    ledger_.wall_in.resize(walls_.size(), 0.0);
+  n_removed_ = lead ? removed : 0;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    auto& wall = walls_[w];
+    wall.resize(particles_.n_local);
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      wall.set_particle_state(i, states[w][i]);
+    if (!wall.heat.deposits.empty())
+      wall.heat.deposits = deposits[w];
+    wall.heat.into_powder = lead ? into[w] : 0.0;
+    wall.heat.orphans     = lead ? orphans[w] : std::vector<HeatDeposit>{};
+  }
+  neighbors_.set_reach(pair_reach_);
+  neighbors_.restash(histories);
+  rebuild(); // this rank's list and halo copies; the forces are the checkpoint's
 }
 
 void Solver::write_state(ArchiveWriter& out, const std::string& prefix) const {

@@ -100,8 +100,17 @@ void NeighborList::save_history(const ParticleStore& p) {
 }
 
 void NeighborList::stash_histories(const ParticleStore& p) {
+  if (stashed_)
+    return;
   save_history(p);
   stashed_ = true;
+}
+
+void NeighborList::restash(std::span<const CarriedHistory> in) {
+  saved_.clear();
+  saved_twist_.clear();
+  stashed_ = true;
+  add_carried_histories(in);
 }
 
 void NeighborList::carried_histories(std::uint32_t id, std::vector<CarriedHistory>& out) const {

@@ -51,12 +51,15 @@ public:
                                    const std::function<void(ParticleStore&)>& add_halo = {});
 
   /// Keeps the histories of the pairs in contact by pair id now, for the next build(), so that
-  /// particles can move between ranks before it (carried_histories, add_carried_histories).
+  /// particles can move between ranks before it (carried_histories, add_carried_histories); a
+  /// no-op while a stash waits for its build.
   void stash_histories(const ParticleStore& p);
   /// The stashed histories of the pairs whose lower id is `id`, for its particle's new rank.
   void carried_histories(std::uint32_t id, std::vector<CarriedHistory>& out) const;
   /// Adds histories that arrived with particles to the stash.
   void add_carried_histories(std::span<const CarriedHistory> in);
+  /// Replaces the stash by `in` (a state read back on another rank count), for the next build.
+  void restash(std::span<const CarriedHistory> in);
   /// A lower bound for the largest radius of the particles the list sees (on one of several
   /// ranks, the largest of all ranks: halo copies may be larger than any owned particle).
   void set_radius_bound(double r) { radius_bound_ = r; }

@@ -97,14 +97,18 @@ void Halo::balance(const ParticleStore& p, bool every_rank_has_all) {
 }
 
 void Halo::distribute(ParticleStore& p) {
-  PULVIS_ASSERT(p.n_ghost() == 0, "distribute() before any ghost");
+  p.remove_if(others_of_all(p));
+}
+
+std::vector<char> Halo::others_of_all(ParticleStore& p) {
+  PULVIS_ASSERT(p.n_ghost() == 0, "others_of_all() before any ghost");
   for (std::size_t i = 0; i < p.n_local; ++i)
     p.x[i] = domain_.wrap(p.x[i]);
   balance(p, true);
   std::vector<char> other(p.n_local, 0);
   for (std::size_t i = 0; i < p.n_local; ++i)
     other[i] = slabs_.owner(p.x[i].x) != rank_;
-  p.remove_if(other);
+  return other;
 }
 
 void Halo::rebalance(const ParticleStore& p) {

@@ -60,6 +60,9 @@ public:
   /// Every rank holds every particle (a scene as read): balances the slabs over them and keeps
   /// this rank's.
   void distribute(ParticleStore& p);
+  /// Balances the slabs over `p`, which every rank holds whole; returns the flags of the
+  /// particles that are another rank's (for the caller to drop, with what it keeps beside them).
+  [[nodiscard]] std::vector<char> others_of_all(ParticleStore& p);
   /// Moves the slab bounds to the particles' quantiles if the ranks' counts differ by more than
   /// 10 % from their mean (collective; call before migrate()).
   void rebalance(const ParticleStore& p);

@@ -6,7 +6,8 @@
 # softening, rolling resistance, fused block in the substrate), its implicit-coupling variant,
 # and coupled clumps. SIGTERM finishes the exchange window and leaves a checkpoint that continues
 # as exactly. Under mpirun (given): a 2-rank run (its particles spread over the ranks) restarted on
-# 2 ranks is bit for bit too; on 1 rank it is refused with the rank count. Refused with exit 2 and the reason: a truncated file, a
+# 2 ranks is bit for bit too; on 1 rank, and a 1-rank checkpoint on 2 ranks, it continues with the
+# same physics (the particles dealt out afresh). Refused with exit 2 and the reason: a truncated file, a
 # file that is not HDF5, a checkpoint of another scene. With --dem-only (a build without deal.II,
 # the sanitizer build) the same scenes without their substrates, and no MPI.
 #   test_restart.sh PULVIS SOURCE_DIR [MPIRUN | --dem-only]
@@ -211,14 +212,43 @@ if [ -n "$mpirun" ]; then
     --restart "$two/checkpoint.h5" 2>"$tmp/mpi3.err" || say FAIL "2-rank restart: $(tail -3 "$tmp/mpi3.err")"
   cmp -s "$tmp/mpi/ref/final_particles.csv" "$two/final_particles.csv" &&
     say ok "2 ranks -> 2 ranks: final state identical" || say FAIL "2 ranks -> 2 ranks: final state differs"
-  # The particles were spread over the 2 ranks (slabs along x): the checkpoint holds each rank's
-  # part and continues on 2 ranks only; 1 rank refuses it with the reason, exit 2.
   "$pulvis" run "$blade" --out "$one" -q --no-vtk "${sets[@]}" --restart "$one/checkpoint.h5" \
-    2>"$tmp/mpi4.err"
-  rc=$?
-  [ $rc -eq 2 ] && grep -q "written by a run of 2 ranks" "$tmp/mpi4.err" &&
-    say ok "2 ranks -> 1 rank: refused with the rank count (exit 2)" ||
-    say FAIL "2 ranks -> 1 rank: exit $rc, $(tail -2 "$tmp/mpi4.err")"
+    2>"$tmp/mpi4.err" || say FAIL "2 ranks -> 1 rank restart: $(tail -3 "$tmp/mpi4.err")"
+  # The same physics: the continuation on 1 rank is as far from the 2-rank run as an
+  # uninterrupted 1-rank run is (the substrate's solves round differently on another partition,
+  # and the powder's temperatures and softened contacts follow), and the ledger closes.
+  "$pulvis" run "$blade" --out "$tmp/mpi/ref1" -q --no-vtk "${sets[@]}" 2>"$tmp/mpi5.err" ||
+    say FAIL "1-rank run: $(tail -3 "$tmp/mpi5.err")"
+  # And the other way: a 1-rank run's checkpoint continued on 2 ranks (its particles dealt out).
+  short1=$tmp/mpi/short1
+  "$pulvis" run "$blade" --out "$short1" -q --no-vtk "${sets[@]}" --set time.end=0.008 \
+    2>"$tmp/mpi6.err" || say FAIL "1-rank short run: $(tail -3 "$tmp/mpi6.err")"
+  "${mpi[@]}" "$pulvis" run "$blade" --out "$short1" -q --no-vtk "${sets[@]}" \
+    --restart "$short1/checkpoint.h5" 2>"$tmp/mpi7.err" ||
+    say FAIL "1 rank -> 2 ranks restart: $(tail -3 "$tmp/mpi7.err")"
+  for cont in "$one" "$short1"; do
+  /usr/bin/python3 - "$tmp/mpi/ref/summary.json" "$cont/summary.json" "$tmp/mpi/ref1/summary.json" <<'PY' || fail=1
+import json, sys
+two, cont, one = (json.load(open(p)) for p in sys.argv[1:4])
+def diff(a, b, *k):
+    for part in k:
+        a, b = a[part], b[part]
+    return abs(a - b)
+noise_p = diff(two, one, "heat", "temperature_mean_K")
+noise_s = diff(two, one, "substrate", "temperature_mean_K")
+d_p = diff(two, cont, "heat", "temperature_mean_K")
+d_s = diff(two, cont, "substrate", "temperature_mean_K")
+ledger = cont["coupling"]["energy_imbalance"]
+ok = (d_p <= 3 * noise_p + 1e-9 * 300 and d_s <= 3 * noise_s + 1e-9 * 300 and ledger < 1e-9
+      # particles leave over the open end in either run: as many within 1 % (or the 1-rank spread)
+      and diff(two, cont, "particles_final") <= max(0.01 * two["particles_final"],
+                                                     3 * diff(two, one, "particles_final")))
+what = "2 ranks -> 1 rank" if cont.get("ranks") is None else "1 rank -> 2 ranks"
+print(("ok" if ok else "FAIL") + f": {what}: particles {cont['particles_final']} vs {two['particles_final']}; powder mean T off by {d_p:.3g} K (1 vs 2 ranks: "
+      f"{noise_p:.3g} K), substrate by {d_s:.3g} K ({noise_s:.3g} K), ledger {ledger:.2e}")
+sys.exit(0 if ok else 1)
+PY
+  done
   /usr/bin/python3 - "$tmp/mpi/ref/summary.json" <<'PY' || fail=1
 import json, sys
 s = json.load(open(sys.argv[1]))
