@@ -5,19 +5,6 @@
 
 namespace pulvis::coupling {
 
-TemperatureStats temperature_stats(const dem::ParticleStore& p) {
-  if (p.n_local == 0)
-    return {};
-  TemperatureStats t{0, INFINITY, -INFINITY};
-  for (std::size_t i = 0; i < p.n_local; ++i) {
-    t.min = std::min(t.min, p.temperature[i]);
-    t.max = std::max(t.max, p.temperature[i]);
-    t.mean += p.temperature[i];
-  }
-  t.mean /= double(p.n_local);
-  return t;
-}
-
 std::vector<std::string> series_columns(const dem::Solver& s) {
   std::vector<std::string> c{"time",
                              "step",

@@ -16,8 +16,6 @@ enum class Phase { settle, spread };
 struct TemperatureStats {
   double mean = 0, min = 0, max = 0;
 };
-/// Mean, min and max temperature of the owned particles (zeros without particles).
-[[nodiscard]] TemperatureStats temperature_stats(const dem::ParticleStore& p);
 
 [[nodiscard]] std::vector<std::string> series_columns(const dem::Solver& s);
 [[nodiscard]] std::vector<double>      series_row(const dem::Solver& s, Phase phase);
