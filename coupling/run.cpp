@@ -181,8 +181,8 @@ void Run::step() {
 }
 
 bool Run::watch_phases() {
-  const double ke     = kinetic_per_particle(solver_);
-  const auto   totals = solver_.totals();
+  const auto   totals = solver_.totals(); // collective: once per check
+  const double ke     = kinetic_per_particle(totals);
   if (phase_ == Phase::settle) {
     moved_ = moved_ || ke > ds_.phases.settle_ke;
     if ((moved_ && ke < ds_.phases.settle_ke) || solver_.time() >= ds_.phases.settle_max_time) {

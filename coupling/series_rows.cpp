@@ -70,8 +70,7 @@ std::vector<double> series_row(const dem::Solver& s, Phase phase) {
   return r;
 }
 
-double kinetic_per_particle(const dem::Solver& s) {
-  const auto t = s.totals();
+double kinetic_per_particle(const dem::SolverTotals& t) {
   return t.n_free ? t.kinetic_free / double(t.n_free) : 0.0;
 }
 

@@ -23,6 +23,7 @@ struct TemperatureStats {
 /// Translational kinetic energy per particle: what "settled" and "static" are judged by. Spin is
 /// left out: a sphere resting on a plate may keep spinning about the contact normal (unless the
 /// scene uses `contact.twisting: friction`) while the bed does not move.
-[[nodiscard]] double kinetic_per_particle(const dem::Solver& s);
+/// From the solver's totals (dem::Solver::totals, over all ranks).
+[[nodiscard]] double kinetic_per_particle(const dem::SolverTotals& t);
 
 } // namespace pulvis::coupling

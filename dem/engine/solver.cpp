@@ -650,9 +650,11 @@ SolverTotals Solver::totals() const {
       if (settings_.heat.enabled)
         t.ledger.wall_in[k] = in;
     }
-    t.max_overlap_fraction = halo_->max(t.max_overlap_fraction);
-    t.temperature_max      = halo_->max(t.temperature_max);
-    t.temperature_min      = -halo_->max(-t.temperature_min);
+    double most[3] = {t.max_overlap_fraction, t.temperature_max, -t.temperature_min};
+    halo_->max(most);
+    t.max_overlap_fraction = most[0];
+    t.temperature_max      = most[1];
+    t.temperature_min      = -most[2];
   }
   if (settings_.heat.enabled) {
     t.temperature_mean = t.particles ? t_sum / double(t.particles) : 0;

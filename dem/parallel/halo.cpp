@@ -132,7 +132,6 @@ void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& lis
   std::vector<char>           gone = remove.empty() ? std::vector<char>(n, 0) : remove;
   std::vector<Parcel>         out(usize());
   std::vector<CarriedHistory> carried;
-  std::size_t                 moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (gone[i])
       continue;
@@ -150,9 +149,7 @@ void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& lis
     o.put(std::uint32_t(carried.size()));
     for (const auto& c : carried)
       o.put(c);
-    ++moved;
   }
-  migrated_ = moved;
 
   std::vector<int>        rcount, rdisp;
   const std::vector<char> rbuf = all_to_all(out, rcount, rdisp);
@@ -438,8 +435,7 @@ void Halo::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const
     recv.push_back(recv_count_[r]);
   }
   out.put(prefix + "/recv", std::span<const std::int64_t>(recv));
-  out.put(prefix + "/counters",
-          std::vector<std::int64_t>{std::int64_t(migrated_), std::int64_t(rebalanced_)});
+  out.put(prefix + "/counters", std::vector<std::int64_t>{std::int64_t(rebalanced_)});
 }
 
 void Halo::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
@@ -455,9 +451,8 @@ void Halo::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
     recv_count_[r] = int(recv[2 * r + 1]);
   }
   const auto c = in.int64s(prefix + "/counters");
-  in.require(c.size() == 2, "the halo's counters");
-  migrated_   = std::size_t(c[0]);
-  rebalanced_ = std::size_t(c[1]);
+  in.require(c.size() == 1, "the halo's counters");
+  rebalanced_ = std::size_t(c[0]);
 }
 
 bool Halo::any(bool local) const {
@@ -472,6 +467,11 @@ double Halo::max(double local) const {
   double          out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
   return out;
+}
+
+void Halo::max(std::span<double> values) const {
+  const Stopwatch watch(comm_seconds_);
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_DOUBLE, MPI_MAX, comm_);
 }
 
 double Halo::sum(double local) const {

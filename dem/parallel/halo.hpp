@@ -53,7 +53,6 @@ public:
   [[nodiscard]] int          rank() const { return rank_; }
   [[nodiscard]] int          size() const { return size_; }
   [[nodiscard]] const Slabs& slabs() const { return slabs_; }
-  [[nodiscard]] MPI_Comm     comm() const { return comm_; }
   /// The domain a rank's neighbour list sees: periodic x (across ranks) is the halo's.
   [[nodiscard]] Domain local_domain() const;
 
@@ -103,14 +102,14 @@ public:
   [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const;
   [[nodiscard]] bool                any(bool local) const;
   [[nodiscard]] double              max(double local) const override;
-  [[nodiscard]] double              sum(double local) const;
-  [[nodiscard]] long long           sum(long long local) const;
-  void                              sum(std::span<double> values) const;
+  /// Element-wise maxima over the ranks, in place (one collective for several values).
+  void                    max(std::span<double> values) const;
+  [[nodiscard]] double    sum(double local) const;
+  [[nodiscard]] long long sum(long long local) const;
+  void                    sum(std::span<double> values) const;
   /// Throws RunError on every rank if `error` is not empty on any: the lowest such rank's message.
   void check(const std::string& error) const;
 
-  /// Particles this rank sent away at the last migration.
-  [[nodiscard]] std::size_t migrated() const { return migrated_; }
   /// Wall time this rank spent in the halo's messages and collectives, waiting included [s].
   [[nodiscard]] double      comm_seconds() const { return comm_seconds_; }
   [[nodiscard]] std::size_t n_rebalanced() const { return rebalanced_; }
@@ -139,7 +138,6 @@ private:
   std::vector<int>                        recv_first_, recv_count_;
   std::vector<std::vector<double>>        send_buf_, recv_buf_;
   std::vector<MPI_Request>                requests_;
-  std::size_t                             migrated_     = 0;
   std::size_t                             rebalanced_   = 0;
   mutable double                          comm_seconds_ = 0;
 };

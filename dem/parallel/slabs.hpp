@@ -18,7 +18,6 @@ namespace pulvis::dem {
 struct Slabs {
   std::vector<double> bound; ///< P + 1 entries, ascending
 
-  [[nodiscard]] int ranks() const { return int(bound.size()) - 1; }
   /// The rank whose slab holds x.
   [[nodiscard]] int owner(double x) const {
     const auto it = std::upper_bound(bound.begin() + 1, bound.end() - 1, x);
