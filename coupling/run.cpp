@@ -229,19 +229,19 @@ void Run::write_row() {
     series_->row(row);
 }
 
-const dem::ParticleStore& Run::output_particles() {
+Run::OutputState Run::output_state() {
   if (!solver_.decomposed())
-    return solver_.particles();
-  gathered_ = solver_.halo()->gather(solver_.particles(), 0);
-  return gathered_;
+    return {solver_.particles(), solver_.bodies()};
+  gathered_ = solver_.gather(0);
+  return {gathered_.particles, gathered_.bodies};
 }
 
 void Run::snapshot() {
   if (!vtk_)
     return;
-  const auto& particles = output_particles();
+  const auto [particles, bodies] = output_state();
   if (writer_) {
-    dem::write_particles(*vtk_particles_, solver_.time(), particles, &solver_.bodies());
+    dem::write_particles(*vtk_particles_, solver_.time(), particles, &bodies);
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
       dem::write_wall(vtk_walls_[k], solver_.time(), solver_.walls()[k]);
   }
@@ -263,24 +263,24 @@ void Run::report(const std::string& particle_file) {
   record_.wall_time_s =
       wall_time_before_ +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
-  const auto& particles = output_particles();
-  RunRecord   record    = record_;
+  const auto [particles, bodies] = output_state();
+  RunRecord record               = record_;
   if (solver_.decomposed()) // each rank counted its own
     record.particle_steps = solver_.halo()->sum(record.particle_steps);
-  auto summary = run_summary(scene_, solver_, particles, *substrate_, record);
+  auto summary = run_summary(scene_, solver_, particles, bodies, *substrate_, record);
   if (!writer_)
     return;
   if (record_.status == "ok" && scene_.analysis.layer()) {
     const auto& dom    = ds_.settings.domain;
-    const auto  grains = dem::grains_of(particles, solver_.bodies(), ds_.shapes, dem::periods(dom));
+    const auto  grains = dem::grains_of(particles, bodies, ds_.shapes, dem::periods(dom));
     summary["analysis"] =
         analyze_layer(scene_.analysis, grains, dom, solver_.time(), options_.out_dir);
   }
   dem::write_particle_file(particles, particle_file);
-  if (!solver_.bodies().empty()) { // clumps: their bodies beside their sub-spheres
-    std::string bodies = particle_file;
-    bodies.replace(bodies.rfind("particles"), 9, "bodies");
-    dem::write_body_file(solver_.bodies(), ds_.shapes, bodies);
+  if (!bodies.empty()) { // clumps: their bodies beside their sub-spheres
+    std::string body_file = particle_file;
+    body_file.replace(body_file.rfind("particles"), 9, "bodies");
+    dem::write_body_file(bodies, ds_.shapes, body_file);
   }
   write_text_atomically(options_.out_dir / "summary.json", summary.dump(2) + "\n");
 }
@@ -330,9 +330,7 @@ void choose_decomposition(Scene& scene) {
     return;
   // What is not decomposed yet runs as before: every rank holds every particle.
   const char* why = nullptr;
-  if (!scene.dem.bodies.empty())
-    why = "clumps";
-  else if (scene.has_substrate && scene.coupling.scheme != CouplingScheme::explicit_staggered)
+  if (scene.has_substrate && scene.coupling.scheme != CouplingScheme::explicit_staggered)
     why = "the implicit coupling scheme (its thermal replay)";
   if (why) {
     log_info("pulvis: {} are not spread over ranks yet: each of the {} ranks runs every particle",

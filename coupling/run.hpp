@@ -93,9 +93,13 @@ private:
   /// (series.csv, the ParaView series) from `from`, so that the new folder holds the whole run.
   void adopt_output(const std::filesystem::path& from);
 
-  /// Every rank's particles on the writing rank (collective under a decomposition); the
-  /// solver's own otherwise.
-  const dem::ParticleStore& output_particles();
+  /// Every rank's particles and bodies on the writing rank (collective under a decomposition);
+  /// the solver's own otherwise.
+  struct OutputState {
+    const dem::ParticleStore& particles;
+    const dem::BodyStore&     bodies;
+  };
+  OutputState output_state();
 
   Scene&                                scene_;
   const dem::DemScene&                  ds_;
@@ -112,7 +116,7 @@ private:
   dem::ParaviewView                     paraview_; ///< what open_in_paraview.pvsm/.py show
   Progress                              progress_;
   RunRecord                             record_;
-  dem::ParticleStore                    gathered_; // output_particles() under a decomposition
+  dem::Solver::Gathered                 gathered_; // output_state() under a decomposition
 
   Phase  phase_       = Phase::spread;
   bool   moved_       = false; // the powder started moving while settling

@@ -23,7 +23,8 @@ Json vec_json(const Vec3& v) {
 } // namespace
 
 Json run_summary(const Scene& scene, const dem::Solver& solver, const dem::ParticleStore& p,
-                 const SubstrateLink& substrate, const RunRecord& record) {
+                 const dem::BodyStore& bodies, const SubstrateLink& substrate,
+                 const RunRecord& record) {
   const auto& ds     = scene.dem;
   const auto  totals = solver.totals(); // over all ranks (collective)
   Json        j;
@@ -51,7 +52,6 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const dem::Parti
   j["contact_law"] = contact_law_json(ds.settings.contact);
   {
     // A particle's diameter: a sphere's, or a clump's volume-equivalent one (as in check).
-    const auto&         bodies = solver.bodies();
     std::vector<char>   used(ds.settings.materials.size(), 0), seen(bodies.size(), 0);
     std::vector<double> d;
     for (std::size_t i = 0; i < p.n_local; ++i) {
@@ -139,7 +139,7 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const dem::Parti
   if (scene.analysis.packing) {
     const auto& pk     = *scene.analysis.packing;
     const auto& dom    = ds.settings.domain;
-    const auto  factor = dem::clump_volume_factors(p, solver.bodies(), ds.shapes);
+    const auto  factor = dem::clump_volume_factors(p, bodies, ds.shapes);
     const auto  prof   = dem::packing_profile(p, pk.x0, pk.x1, pk.bins, pk.z0, pk.height,
                                               dom.upper.y - dom.lower.y, factor);
     j["packing"]       = {{"x_m", prof.x},

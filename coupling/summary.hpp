@@ -29,11 +29,10 @@ struct RunRecord {
 };
 
 /// The run's summary.json. Collective under a decomposition (every rank calls): counts, ledgers and
-/// loads are every rank's; `particles` are every rank's particles on the writing rank (the
+/// loads are every rank's; `particles` and `bodies` are every rank's on the writing rank (the
 /// solver's own on one rank), for the distributions.
-[[nodiscard]] nlohmann::ordered_json run_summary(const Scene& scene, const dem::Solver& solver,
-                                                 const dem::ParticleStore& particles,
-                                                 const SubstrateLink&      substrate,
-                                                 const RunRecord&          record);
+[[nodiscard]] nlohmann::ordered_json
+run_summary(const Scene& scene, const dem::Solver& solver, const dem::ParticleStore& particles,
+            const dem::BodyStore& bodies, const SubstrateLink& substrate, const RunRecord& record);
 
 } // namespace pulvis::coupling

@@ -6,6 +6,7 @@
 
 #include "base/error.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace pulvis::dem {
@@ -48,19 +49,51 @@ std::uint32_t BodyStore::add(const Vec3& com, const Vec3& vel,
   return std::uint32_t(x.size() - 1);
 }
 
-void BodyStore::remove_if(const std::vector<char>& remove, ParticleStore& p) {
-  PULVIS_ASSERT(remove.size() == size(), "BodyStore::remove_if sizes");
-  std::vector<std::uint32_t> renumber(size(), ParticleStore::kFree);
-  for (std::size_t b = 0, k = 0; b < size(); ++b)
-    if (!remove[b])
-      renumber[b] = std::uint32_t(k++);
+void BodyStore::erase_if(const std::vector<char>& remove) {
+  PULVIS_ASSERT(remove.size() == size(), "BodyStore::erase_if sizes");
   apply_keep(x, remove), apply_keep(v, remove), apply_keep(q, remove), apply_keep(rot, remove);
   apply_keep(l, remove), apply_keep(omega, remove), apply_keep(inv_inertia, remove);
   apply_keep(inv_mass, remove), apply_keep(force, remove), apply_keep(torque, remove);
   apply_keep(id, remove), apply_keep(shape, remove), apply_keep(scale, remove);
+}
+
+void BodyStore::remove_if(const std::vector<char>& remove, ParticleStore& p) {
+  std::vector<std::uint32_t> renumber(size(), ParticleStore::kFree);
+  for (std::size_t b = 0, k = 0; b < size(); ++b)
+    if (!remove[b])
+      renumber[b] = std::uint32_t(k++);
+  erase_if(remove);
   for (std::size_t i = 0; i < p.body.size(); ++i)
     if (p.body[i] != ParticleStore::kFree)
       p.body[i] = renumber[p.body[i]];
+}
+
+void BodyStore::to_parcel(std::size_t b, Parcel& out) const {
+  // Eigen's types are not trivially copyable: their coefficients travel.
+  std::array<double, 4> qc{q[b].x(), q[b].y(), q[b].z(), q[b].w()};
+  std::array<double, 9> rc{};
+  Eigen::Map<Eigen::Matrix3d>(rc.data()) = rot[b];
+  out.put(x[b]), out.put(v[b]), out.put(qc), out.put(rc), out.put(l[b]), out.put(omega[b]);
+  out.put(inv_inertia[b]), out.put(inv_mass[b]), out.put(force[b]), out.put(torque[b]);
+  out.put(id[b]), out.put(shape[b]), out.put(scale[b]);
+}
+
+void BodyStore::from_parcel(ParcelReader& in) {
+  x.push_back(in.take<Vec3>());
+  v.push_back(in.take<Vec3>());
+  const auto qc = in.take<std::array<double, 4>>();
+  q.emplace_back(qc[3], qc[0], qc[1], qc[2]);
+  const auto rc = in.take<std::array<double, 9>>();
+  rot.push_back(Eigen::Map<const Eigen::Matrix3d>(rc.data()));
+  l.push_back(in.take<Vec3>());
+  omega.push_back(in.take<Vec3>());
+  inv_inertia.push_back(in.take<Vec3>());
+  inv_mass.push_back(in.take<double>());
+  force.push_back(in.take<Vec3>());
+  torque.push_back(in.take<Vec3>());
+  id.push_back(in.take<std::uint32_t>());
+  shape.push_back(in.take<std::uint16_t>());
+  scale.push_back(in.take<double>());
 }
 
 void kick_bodies(BodyStore& b, double h) {

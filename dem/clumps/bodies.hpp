@@ -19,6 +19,7 @@
 /// 12 (2012) 140): each touching pair of sub-spheres of two bodies is one contact with its own
 /// history; docs/clumps.md states what that implies (the stiffening where flat faces meet).
 
+#include "dem/particles/parcel.hpp"
 #include "dem/particles/particles.hpp"
 
 #include "base/archive.hpp"
@@ -57,6 +58,12 @@ struct BodyStore {
                     std::uint16_t shape_index, double shape_scale = 1);
   /// Removes the bodies flagged in `remove` and renumbers `p.body` to match.
   void remove_if(const std::vector<char>& remove, ParticleStore& p);
+  /// Removes the bodies flagged in `remove`, leaving every particle's `body` as it is (for a
+  /// caller that holds body ids there meanwhile).
+  void erase_if(const std::vector<char>& remove);
+  /// Body b's whole state, bit for bit (moving it to another rank); from_parcel appends it.
+  void to_parcel(std::size_t b, Parcel& out) const;
+  void from_parcel(ParcelReader& in);
   /// Every field under `prefix` (bodies_checkpoint.cpp), bit for bit.
   void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
   void read_checkpoint(const ArchiveReader& in, const std::string& prefix);

@@ -74,11 +74,16 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
     int ranks = 1;
     MPI_Comm_size(settings_.decomposition, &ranks);
     if (ranks > 1) {
-      PULVIS_CHECK(bodies_.empty(),
-                   "clumps are not decomposed over ranks yet: run a scene with clumps on one rank");
       PULVIS_CHECK(particles_.n_ghost() == 0, "a decomposition needs particles without ghosts");
       halo_ = std::make_shared<Halo>(settings_.decomposition, settings_.domain);
-      halo_->distribute(particles_);
+      if (bodies_.empty()) {
+        halo_->distribute(particles_);
+      } else {
+        for (std::size_t i = 0; i < particles_.n_local; ++i)
+          if (particles_.is_member(i))
+            body_reach_ = std::max(body_reach_, norm(particles_.body_offset[i]));
+        distribute_bodies();
+      }
       neighbors_.set_radius_bound(r_max_);
       for (auto& w : walls_)
         w.resize(particles_.n_local);
@@ -189,9 +194,14 @@ void Solver::rebuild() {
     // with this build's halo copies.
     neighbors_.stash_histories(p);
     p.clear_ghosts();
-    halo_->rebalance(p);
-    halo_->migrate(p, walls_, neighbors_, remove);
-    const double cut = 2 * r_max_ + pair_reach_ + settings_.skin;
+    if (bodies_.empty()) {
+      halo_->rebalance(p);
+      halo_->migrate(p, walls_, neighbors_, remove);
+    } else {
+      migrate_with_bodies(remove);
+    }
+    // A sub-sphere lies up to body_reach_ outside its body's slab.
+    const double cut = 2 * r_max_ + pair_reach_ + settings_.skin + body_reach_;
     order            = neighbors_.build(p, halo_->local_domain(), settings_.skin, {},
                                         [&](ParticleStore& q) { halo_->exchange_ghosts(q, cut); });
   } else {

@@ -145,6 +145,15 @@ public:
   /// Memory held by particles, lists and histories [bytes].
   [[nodiscard]] std::size_t bytes() const;
 
+  /// Every rank's owned particles by ascending id and their bodies by ascending id (the
+  /// sub-spheres' `body` indexing these), on rank `root`; empty elsewhere. Collective under a
+  /// decomposition; for output, which is then the same whatever the rank count.
+  struct Gathered {
+    ParticleStore particles;
+    BodyStore     bodies;
+  };
+  [[nodiscard]] Gathered gather(int root = 0) const;
+
   /// The decomposition over ranks (nullptr: this process holds every particle).
   [[nodiscard]] const Halo* halo() const { return halo_.get(); }
   [[nodiscard]] bool        decomposed() const { return halo_ != nullptr; }
@@ -181,7 +190,14 @@ private:
                                                const std::string&                       prefix);
   [[nodiscard]] std::string unstable_message() const;
   void                      set_reach();
-  void                      remove_outside(std::vector<char>& remove, std::size_t& n_out);
+  // Clumps over ranks (body_migration.cpp).
+  /// Per owned particle the x that decides its rank: its own, a sub-sphere's body's centre.
+  [[nodiscard]] std::vector<double> owner_keys() const;
+  /// Keeps this rank's bodies and their sub-spheres of a scene every rank holds whole.
+  void distribute_bodies();
+  /// Rebalances and moves bodies with their sub-spheres (and free particles) to their ranks.
+  void migrate_with_bodies(const std::vector<char>& remove);
+  void remove_outside(std::vector<char>& remove, std::size_t& n_out);
 
   template <class F> void for_free(F&& f) {
     const auto& p = particles_;
@@ -219,6 +235,7 @@ private:
   bool                  floor_warned_ = false;
   std::shared_ptr<Halo> halo_;      // with a decomposition over several ranks
   double                r_max_ = 0; // largest radius of all ranks' particles
+  double body_reach_           = 0; // farthest sub-sphere centre from its body's centre of mass
 };
 
 } // namespace pulvis::dem

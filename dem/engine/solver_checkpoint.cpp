@@ -36,8 +36,6 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
   if (split) {
     const auto ranks = in.integer(prefix + "/ranks");
     in.require(ranks >= 1, "no rank count");
-    in.require(bodies_.empty(), "written with the particles spread over ranks, the scene has "
-                                "clumps (never spread)");
     if (halo_ && ranks == here) { // each rank its own part: the run continues bit for bit
       const auto          name  = fmt::format("{}/rank_{}", prefix, halo_->rank());
       const auto          bytes = in.uint8s(name);
@@ -47,6 +45,10 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
       return;
     }
     // Another rank count: every part is read, and the particles dealt out afresh.
+    in.require(bodies_.empty(),
+               fmt::format("written on {} ranks, read on {}: a run with clumps continues on the "
+                           "rank count it was written on (run it with mpirun -np {})",
+                           ranks, here, ranks));
     std::vector<std::vector<std::uint8_t>>      bytes;
     std::vector<std::unique_ptr<ArchiveReader>> readers;
     for (std::int64_t r = 0; r < ranks; ++r) {
@@ -62,6 +64,9 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
     return;
   }
   if (halo_) { // one part (a run on one rank, or every particle on every rank): dealt out
+    in.require(bodies_.empty(), fmt::format("written on one rank, read on {}: a run with clumps "
+                                            "continues on the rank count it was written on (one)",
+                                            here));
     read_redistributed({&in}, prefix);
     return;
   }
@@ -204,7 +209,8 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   const auto n_walls = in.integer(prefix + "/walls/size");
   in.require(n_walls == std::int64_t(walls_.size()),
              fmt::format("it has {} walls, the scene {}", n_walls, walls_.size()));
-  const bool heat = settings_.heat.enabled;
+  const bool heat   = settings_.heat.enabled;
+  const bool clumps = particles_.has_clumps(); // the scene's (a rank may hold none of them)
   particles_.read_checkpoint(in, prefix + "/particles");
   auto& p = particles_;
   in.require(p.has_heat() == heat, heat ? "written without heat, the scene has heat"
@@ -218,8 +224,9 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   bodies_.read_checkpoint(in, prefix + "/bodies");
   in.get(prefix + "/bodies/images", images_);
   in.get(prefix + "/bodies/arms", arms_);
-  in.require(bodies_.empty() ? !p.has_clumps() : p.has_clumps(),
-             "bodies and sub-spheres do not match (clumps in one, not the other)");
+  in.require(p.body.size() == (clumps ? p.size() : 0) && (clumps || bodies_.empty()),
+             clumps ? "written without clumps, the scene has clumps"
+                    : "written with clumps, the scene has none");
   if (p.has_clumps()) {
     for (std::size_t i = 0; i < p.size(); ++i)
       in.require(

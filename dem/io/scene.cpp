@@ -272,10 +272,32 @@ double weighted_median(std::vector<std::pair<double, double>> sizes) {
   return sizes.empty() ? 0.0 : sizes.back().first;
 }
 
+/// A particle surface as a contact meets it: its material, the mass a contact on it moves and
+/// its radius of curvature. A sphere: its mass and radius. A sub-sphere of a clump: the body's
+/// mass times contact_mass_fraction (the body, not the sub-sphere, is what the contact pushes)
+/// and the sub-sphere's radius.
+struct ContactPartner {
+  std::size_t material = 0;
+  double      mass     = 0; ///< [kg]
+  double      radius   = 0; ///< [m]
+};
+
+/// The partners of the smallest bodies of shape `sh` (scaled by `scale`) of density `rho`.
+void add_clump_partners(std::vector<ContactPartner>& out, const ClumpShape& sh, double scale,
+                        double rho, std::size_t mat) {
+  const double body = rho * sh.properties.volume * scale * scale * scale;
+  for (std::size_t k = 0; k < sh.spheres.size(); ++k)
+    out.push_back({mat, body * contact_mass_fraction(sh, k), scale * sh.spheres.radius[k]});
+}
+
 /// Chooses or checks the time step from the stiffest contact the scene can have: the smallest
-/// particles, at the largest expected speed (time_step.hpp).
-void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<bool>& particle_mat,
-                      double d_min, double d_max, double v_insert) {
+/// particles, at the largest expected speed (time_step.hpp). Every pair of `partners` and every
+/// partner against every wall is a candidate; the Rayleigh time of a partner is that of a sphere
+/// of its radius and mass, pi r sqrt(rho_eff/G) / (0.1631 nu + 0.8766) with
+/// rho_eff = m / (4/3 pi r^3) (for a sphere its own density).
+void choose_time_step(DemScene& scene, const SceneNode& time,
+                      const std::vector<ContactPartner>& partners, double d_min, double d_max,
+                      double v_insert) {
   auto& st             = scene.settings;
   auto& ts             = scene.time_step;
   ts.smallest_diameter = d_min;
@@ -299,32 +321,32 @@ void choose_time_step(DemScene& scene, const SceneNode& time, const std::vector<
   ts.pair_closing_speed = 2 * ts.max_speed;
   ts.wall_closing_speed = ts.max_speed + v_wall;
 
-  const double r   = 0.5 * d_min;
   double       t_r = INFINITY, t_c = INFINITY;
-  const double f_e = st.heat.max_softening_factor(); // the stiffest state reachable
-  for (std::size_t a = 0; a < st.materials.size(); ++a) {
-    if (!particle_mat[a])
-      continue;
-    const Material& ma   = st.materials[a];
-    const double    mass = ma.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double f_e     = st.heat.max_softening_factor(); // the stiffest state reachable
+  auto         contact = [&](const Material& ma, const Material& mb, double m_star, double r_star,
+                     double speed) {
+    return st.contact.get<NormalRole>().visit(
+        [&]<class Normal>() { return Normal::contact_time(ma, mb, m_star, r_star, speed, f_e); });
+  };
+  for (std::size_t i = 0; i < partners.size(); ++i) {
+    const ContactPartner& a  = partners[i];
+    const Material&       ma = st.materials[a.material];
     st.contact.get<NormalRole>().visit([&]<class Normal>() {
-      if constexpr (Normal::rayleigh_limited)
-        t_r =
-            std::min(t_r, rayleigh_time(r, ma.density, f_e * ma.youngs_modulus, ma.poisson_ratio));
-    });
-    auto contact = [&](const Material& mb, double m_star, double r_star, double speed) {
-      return st.contact.get<NormalRole>().visit(
-          [&]<class Normal>() { return Normal::contact_time(ma, mb, m_star, r_star, speed, f_e); });
-    };
-    for (std::size_t b = 0; b < st.materials.size(); ++b)
-      if (particle_mat[b]) {
-        const Material& mb     = st.materials[b];
-        const double    mass_b = mb.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        t_c                    = std::min(
-                               t_c, contact(mb, mass * mass_b / (mass + mass_b), 0.5 * r, ts.pair_closing_speed));
+      if constexpr (Normal::rayleigh_limited) {
+        const double rho_eff = a.mass / (4.0 / 3.0 * std::numbers::pi * std::pow(a.radius, 3));
+        t_r                  = std::min(t_r,
+                                        rayleigh_time(a.radius, rho_eff, f_e * ma.youngs_modulus, ma.poisson_ratio));
       }
+    });
+    for (std::size_t j = i; j < partners.size(); ++j) {
+      const ContactPartner& b = partners[j];
+      t_c                     = std::min(t_c,
+                                         contact(ma, st.materials[b.material], a.mass * b.mass / (a.mass + b.mass),
+                                                 a.radius * b.radius / (a.radius + b.radius), ts.pair_closing_speed));
+    }
     for (const auto& w : scene.walls)
-      t_c = std::min(t_c, contact(st.materials[w.material()], mass, r, ts.wall_closing_speed));
+      t_c = std::min(
+          t_c, contact(ma, st.materials[w.material()], a.mass, a.radius, ts.wall_closing_speed));
   }
   ts.rayleigh           = std::isfinite(t_r) ? t_r : 0;
   ts.contact_time       = t_c;
@@ -487,8 +509,14 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   double                                 d_min = INFINITY, d_max = 0, v_insert = 0;
   std::vector<std::pair<double, double>> sizes; // (diameter, number weight), for the median
   std::vector<std::pair<Vec3, Vec3>>     regions;
-  std::vector<bool>                      particle_mat(st.materials.size(), false);
-  auto                                   read_temperature = [&](const SceneNode& n) {
+  std::vector<ContactPartner>            partners; // the time step's contacts
+  auto add_sphere_partner = [&](std::size_t mat, double diameter) {
+    const double r = 0.5 * diameter;
+    partners.push_back(
+        {mat, st.materials[mat].density * 4.0 / 3.0 * std::numbers::pi * r * r * r, r});
+  };
+  std::vector<bool> particle_mat(st.materials.size(), false);
+  auto              read_temperature = [&](const SceneNode& n) {
     if (!st.heat.enabled) {
       if (n.has("temperature"))
         n.fail("temperature", "a particle temperature needs a `heat` section in the scene");
@@ -540,6 +568,13 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         d_min = std::min(d_min, 2 * tmp.radius[i]);
         d_max = std::max(d_max, 2 * tmp.radius[i]);
       }
+      std::vector<double> smallest_scale(scene.shapes.size(), INFINITY);
+      for (std::size_t b = 0; b < tmp_bodies.size(); ++b)
+        smallest_scale[tmp_bodies.shape[b]] =
+            std::min(smallest_scale[tmp_bodies.shape[b]], tmp_bodies.scale[b]);
+      for (std::size_t c = 0; c < scene.shapes.size(); ++c)
+        if (std::isfinite(smallest_scale[c]))
+          add_clump_partners(partners, scene.shapes[c], smallest_scale[c], rho, mat);
       for (std::size_t b = 0; b < tmp_bodies.size(); ++b) {
         v_insert = std::max(v_insert, norm(tmp_bodies.v[b]));
         rep.volume += tmp_bodies.mass(b) / rho;
@@ -563,6 +598,9 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
                                : read_temperature(n);
       n.finish();
       check_file_particles(tmp, lines, file, scene.walls, st.domain, st.max_overlap_fraction);
+      if (tmp.n_local > 0)
+        add_sphere_partner(
+            mat, 2 * *std::min_element(tmp.radius.begin(), tmp.radius.begin() + tmp.n_local));
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min    = std::min(d_min, 2 * tmp.radius[i]);
         d_max    = std::max(d_max, 2 * tmp.radius[i]);
@@ -665,6 +703,14 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
                            "placed in it (enlarge the region or cut the distribution with max)",
                            extent, sampler->largest()));
     }
+    if (!source.clumps())
+      add_sphere_partner(mat, small);
+    else
+      for (std::size_t c = 0; c < source.shapes.size(); ++c) {
+        const auto& sh = scene.shapes[source.shapes[c]];
+        add_clump_partners(
+            partners, sh, sampler ? sampler->smallest() / sh.equivalent_diameter() : 1.0, rho, mat);
+      }
     d_min    = std::min(d_min, small);
     d_max    = std::max(d_max, large);
     v_insert = std::max(v_insert, norm(fill.velocity));
@@ -722,7 +768,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   // Time: end, step and the checks on it.
   const auto time = root.child("time");
   scene.t_end     = time.number("end", Range::positive());
-  choose_time_step(scene, time, particle_mat, d_min, d_max, v_insert);
+  choose_time_step(scene, time, partners, d_min, d_max, v_insert);
   scene.time_step.median_diameter = weighted_median(sizes);
   if (!sizes.empty()) {
     const auto [lo, hi]                        = std::minmax_element(sizes.begin(), sizes.end());

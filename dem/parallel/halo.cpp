@@ -82,14 +82,17 @@ Domain Halo::local_domain() const {
   return d;
 }
 
-void Halo::balance(const ParticleStore& p, bool every_rank_has_all) {
+void Halo::balance(const ParticleStore& p, bool every_rank_has_all,
+                   std::span<const double> owner_x) {
   // 1024 bins per rank: a bound lands within 1/1024 of a mean slab of its quantile.
   const double           lo = domain_.lower.x, hi = domain_.upper.x;
   const int              bins = 1024 * size_;
   std::vector<long long> counts(std::size_t(bins), 0);
   const double           scale = bins / (hi - lo);
-  for (std::size_t i = 0; i < p.n_local; ++i)
-    ++counts[std::size_t(std::clamp(int((p.x[i].x - lo) * scale), 0, bins - 1))];
+  for (std::size_t i = 0; i < p.n_local; ++i) {
+    const double x = owner_x.empty() ? p.x[i].x : owner_x[i];
+    ++counts[std::size_t(std::clamp(int((x - lo) * scale), 0, bins - 1))];
+  }
   if (!every_rank_has_all)
     MPI_Allreduce(MPI_IN_PLACE, counts.data(), bins, MPI_LONG_LONG, MPI_SUM, comm_);
   slabs_ = Slabs::balanced(size_, lo, hi, counts);
@@ -100,18 +103,18 @@ void Halo::distribute(ParticleStore& p) {
   p.remove_if(others_of_all(p));
 }
 
-std::vector<char> Halo::others_of_all(ParticleStore& p) {
+std::vector<char> Halo::others_of_all(ParticleStore& p, std::span<const double> owner_x) {
   PULVIS_ASSERT(p.n_ghost() == 0, "others_of_all() before any ghost");
   for (std::size_t i = 0; i < p.n_local; ++i)
     p.x[i] = domain_.wrap(p.x[i]);
-  balance(p, true);
+  balance(p, true, owner_x);
   std::vector<char> other(p.n_local, 0);
   for (std::size_t i = 0; i < p.n_local; ++i)
-    other[i] = slabs_.owner(p.x[i].x) != rank_;
+    other[i] = slabs_.owner(owner_x.empty() ? p.x[i].x : owner_x[i]) != rank_;
   return other;
 }
 
-void Halo::rebalance(const ParticleStore& p) {
+void Halo::rebalance(const ParticleStore& p, std::span<const double> owner_x) {
   const Stopwatch        watch(comm_seconds_);
   std::vector<long long> n(usize());
   long long              mine = (long long)p.n_local;
@@ -122,11 +125,11 @@ void Halo::rebalance(const ParticleStore& p) {
   const double mean = double(total) / size_;
   // Every rank sees the same counts, so all decide alike.
   if (double(most) > 1.1 * mean && double(most) - mean > 8)
-    balance(p, false);
+    balance(p, false, owner_x);
 }
 
 void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
-                   const std::vector<char>& remove) {
+                   const std::vector<char>& remove, std::span<const double> owner_x) {
   PULVIS_ASSERT(p.n_ghost() == 0, "migrate() needs the ghosts dropped");
   const std::size_t           n    = p.n_local;
   std::vector<char>           gone = remove.empty() ? std::vector<char>(n, 0) : remove;
@@ -136,7 +139,7 @@ void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& lis
     if (gone[i])
       continue;
     p.x[i]      = domain_.wrap(p.x[i]);
-    const int r = slabs_.owner(p.x[i].x);
+    const int r = slabs_.owner(owner_x.empty() ? p.x[i].x : owner_x[i]);
     if (r == rank_)
       continue;
     gone[i]   = 1;
@@ -376,7 +379,8 @@ ParticleStore Halo::gather(const ParticleStore& p, int root) const {
   MPI_Gatherv(mine.bytes.data(), bytes, MPI_CHAR, all.data(), count.data(), disp.data(), MPI_CHAR,
               root, comm_);
   ParticleStore out;
-  out.with_heat = p.has_heat();
+  out.with_heat   = p.has_heat();
+  out.with_clumps = p.has_clumps();
   if (rank_ != root)
     return out;
   ParcelReader in(all);

@@ -56,22 +56,33 @@ public:
   /// The domain a rank's neighbour list sees: periodic x (across ranks) is the halo's.
   [[nodiscard]] Domain local_domain() const;
 
+  // Where a particle belongs: by its x, or by `owner_x` where given (one value per owned
+  // particle, inside the box: a clump's sub-spheres go with their body's centre of mass).
+
   /// Every rank holds every particle (a scene as read): balances the slabs over them and keeps
   /// this rank's.
   void distribute(ParticleStore& p);
   /// Balances the slabs over `p`, which every rank holds whole; returns the flags of the
   /// particles that are another rank's (for the caller to drop, with what it keeps beside them).
-  [[nodiscard]] std::vector<char> others_of_all(ParticleStore& p);
+  [[nodiscard]] std::vector<char> others_of_all(ParticleStore&          p,
+                                                std::span<const double> owner_x = {});
   /// Moves the slab bounds to the particles' quantiles if the ranks' counts differ by more than
   /// 10 % from their mean (collective; call before migrate()).
-  void rebalance(const ParticleStore& p);
+  void rebalance(const ParticleStore& p, std::span<const double> owner_x = {});
   /// Sends the owned particles outside this rank's slab to their ranks and takes in the ones that
   /// arrive (appended), with their wall states and pair histories. Particles flagged in `remove`
   /// (size n_local) leave the run. `list` must have stashed its histories
   /// (NeighborList::stash_histories). Walls' per-particle data follow: kept particles keep
   /// theirs, heat deposits of departed ones become orphans (no joule lost).
   void migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
-               const std::vector<char>& remove);
+               const std::vector<char>& remove, std::span<const double> owner_x = {});
+  /// The rank whose slab holds x (x inside the box).
+  [[nodiscard]] int owner(double x) const { return slabs_.owner(x); }
+  /// Sends out[r] to rank r (every rank calls); returns what arrived, rank by rank (rcount bytes
+  /// from rank r at rdisp[r]).
+  [[nodiscard]] std::vector<char> all_to_all(const std::vector<Parcel>& out,
+                                             std::vector<int>&          rcount,
+                                             std::vector<int>&          rdisp) const;
   /// Makes this build's halo copies (the neighbour list's add_halo hook); `cut`: the list's
   /// interaction cut-off.
   void exchange_ghosts(ParticleStore& p, double cut);
@@ -118,13 +129,8 @@ private:
   /// Doubles per copy: forward (owner to copy) or reverse.
   template <class Pack, class Unpack> void forward(int width, Pack&& pack, Unpack&& unpack);
   template <class Pack, class Unpack> void reverse(int width, Pack&& pack, Unpack&& unpack);
-  void                                     balance(const ParticleStore& p, bool every_rank_has_all);
-  [[nodiscard]] std::size_t                usize() const { return std::size_t(size_); }
-  /// Sends out[r] to rank r; returns what arrived, rank by rank (rcount bytes from rank r at
-  /// rdisp[r]).
-  [[nodiscard]] std::vector<char> all_to_all(const std::vector<Parcel>& out,
-                                             std::vector<int>&          rcount,
-                                             std::vector<int>&          rdisp) const;
+  void balance(const ParticleStore& p, bool every_rank_has_all, std::span<const double> owner_x);
+  [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
 
   MPI_Comm comm_ = MPI_COMM_NULL;
   int      rank_ = 0;

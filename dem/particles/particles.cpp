@@ -42,7 +42,7 @@ void ParticleStore::add_member(const Vec3& pos, const Vec3& vel, double r, doubl
                                double exposed) {
   PULVIS_ASSERT(n_ghost() == 0, "add_member() with ghosts present");
   PULVIS_ASSERT(temperature.empty(), "add_member() after enable_heat()");
-  if (!has_clumps()) { // the free spheres added so far
+  if (body.empty()) { // the free spheres added so far
     body.assign(n_local, kFree);
     body_offset.assign(n_local, Vec3{});
     share.assign(n_local, 1.0);
@@ -50,6 +50,7 @@ void ParticleStore::add_member(const Vec3& pos, const Vec3& vel, double r, doubl
     for (std::size_t i = 0; i < n_local; ++i)
       area[i] = 4 * std::numbers::pi * radius[i] * radius[i];
   }
+  with_clumps = true;
   push_fields(pos, vel, r, 1.0 / body_mass, body_inv_inertia, mat, pid);
   body.push_back(b);
   body_offset.push_back(offset);
@@ -207,8 +208,10 @@ void ParticleStore::ghost_from_parcel(ParcelReader& in) {
   material.push_back(in.take<std::uint16_t>());
   if (has_heat())
     temperature.push_back(in.take<double>());
+  // A copy's body index is its owner rank's: here it must match no body (its sub-spheres still
+  // meet every body of this rank, and none of this rank's are its body's).
   if (has_clumps())
-    body.push_back(in.take<std::uint32_t>());
+    body.push_back(in.take<std::uint32_t>() == kFree ? kFree : kRemoteBody);
   ghost_owner.push_back(kRemote);
   ghost_shift.push_back({});
   ++n_remote;

@@ -42,6 +42,8 @@ struct ParticleStore {
 
   // Clumps (empty while every particle is a free sphere).
   static constexpr std::uint32_t kFree = 0xffffffffu; ///< `body` of a free sphere
+  /// `body` of a halo copy of another rank's sub-sphere (no body of this rank).
+  static constexpr std::uint32_t kRemoteBody = 0xfffffffeu;
   std::vector<std::uint32_t>     body;        ///< index of the body in the BodyStore, or kFree
   std::vector<Vec3>              body_offset; ///< centre in the body's principal frame [m]
   /// Fraction of its body's mass and heat capacity the sub-sphere carries (sum 1 over a body;
@@ -68,10 +70,13 @@ struct ParticleStore {
   /// Appends an owned sub-sphere of body `b`: `body_mass` and `body_inv_inertia` are its body's
   /// (see the file comment), `offset` its centre in the body frame, `share` and `exposed` as the
   /// fields. The first call turns the clump fields on (free spheres get kFree).
-  void               add_member(const Vec3& pos, const Vec3& vel, double r, double body_mass,
-                                double body_inv_inertia, std::uint16_t mat, std::uint32_t pid, std::uint32_t b,
-                                const Vec3& offset, double share_of_body, double exposed);
-  [[nodiscard]] bool has_clumps() const { return !body.empty(); }
+  void add_member(const Vec3& pos, const Vec3& vel, double r, double body_mass,
+                  double body_inv_inertia, std::uint16_t mat, std::uint32_t pid, std::uint32_t b,
+                  const Vec3& offset, double share_of_body, double exposed);
+  /// True once add_member() ran or with_clumps is set (a rank may hold no particle of a scene
+  /// with clumps, and still receives them).
+  [[nodiscard]] bool has_clumps() const { return with_clumps || !body.empty(); }
+  bool               with_clumps = false;
   /// True if particle i (owned or ghost) moves with a body.
   [[nodiscard]] bool is_member(std::size_t i) const { return !body.empty() && body[i] != kFree; }
   /// Drops all ghosts.

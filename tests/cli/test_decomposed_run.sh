@@ -11,6 +11,14 @@
 #   amplifies it, so positions are not compared; temperatures, dominated by the plate, are not
 #   sensitive to it at this level.)
 # - summary.json says the particles were spread over P ranks.
+# Clumps (tests/scenes/coupled_clumps.yaml: 150 bodies of two shapes settling on the coupled
+# plate) on 2 ranks against 1: every body once in final_bodies.csv with all its sub-spheres in
+# final_particles.csv, the same bodies remain, the coupled ledger closes (< 1e-9). Settling bodies
+# are chaotic: round-off of another summation order decorrelates the two runs' contacts, so their
+# mean temperatures differ by the run-to-run noise, measured on 1 rank by changing gravity by
+# 1e-12 and 1e-13 of itself: 3.1e-3 and 1.0e-3 K (powder), 5.6e-5 and 1.8e-5 K (substrate); 2 and
+# 3 ranks differ from 1 rank by 6.6e-4 and 1.3e-4 K. Allowed: three times the noise, 0.01 K and
+# 2e-4 K (a lost contact or joule across ranks shifts far more: each body carries 1/150 of it).
 #   test_decomposed_run.sh PULVIS SOURCE_DIR MPIRUN
 set -u
 pulvis=$1
@@ -60,4 +68,34 @@ check(led < 1e-9, f"coupled ledger on {np} ranks: {led:.2e}")
 sys.exit(0 if ok else 1)
 PY
 done
+
+clumps=$src/tests/scenes/coupled_clumps.yaml
+"$pulvis" run "$clumps" --out "$tmp/c1" -q --no-vtk 2>"$tmp/c1.err" ||
+  say FAIL "1-rank clump run: $(tail -3 "$tmp/c1.err")"
+"$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$clumps" --out "$tmp/c2" -q \
+  --no-vtk 2>"$tmp/c2.err" || say FAIL "2-rank clump run: $(tail -3 "$tmp/c2.err")"
+/usr/bin/python3 - "$tmp/c1" "$tmp/c2" <<'PY' || fail=1
+import csv, json, os, sys
+one, two = sys.argv[1], sys.argv[2]
+ok = True
+def check(cond, what):
+    global ok
+    print(("ok" if cond else "FAIL") + ": " + what)
+    ok = ok and cond
+s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (one, two))
+check(s2.get("ranks") == 2, "clumps: summary says 2 ranks")
+def bodies(d):
+    rows = list(csv.DictReader(open(os.path.join(d, "final_bodies.csv"))))
+    return [int(r["id"]) for r in rows]
+b1, b2 = bodies(one), bodies(two)
+check(b2 == sorted(set(b2)) and b1 == b2, f"final_bodies.csv: {len(b2)} bodies, each once, as on 1 rank")
+p1, p2 = (list(csv.reader(open(os.path.join(d, "final_particles.csv")))) for d in (one, two))
+check(len(p1) == len(p2), f"final_particles.csv: {len(p2) - 1} sub-spheres, as on 1 rank")
+dT = abs(s1["heat"]["temperature_mean_K"] - s2["heat"]["temperature_mean_K"])
+dS = abs(s1["substrate"]["temperature_mean_K"] - s2["substrate"]["temperature_mean_K"])
+check(dT < 1e-2 and dS < 2e-4, f"clumps: mean temperatures off by {dT:.2e} K (powder), {dS:.2e} K (substrate)")
+led = s2["coupling"]["energy_imbalance"]
+check(led < 1e-9, f"clumps: coupled ledger on 2 ranks {led:.2e}")
+sys.exit(0 if ok else 1)
+PY
 exit $fail

@@ -1,5 +1,5 @@
 # Verification tests: physics against analytic solutions, conservation laws and published values.
-foreach(topic energy oblique incline periodic twisting clumps cohesion)
+foreach(topic energy oblique incline periodic twisting clumps clump_time_step cohesion)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_${topic}.cpp)
     pulvis_add_test(NAME verification_${topic}
                     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/verification/test_${topic}.cpp

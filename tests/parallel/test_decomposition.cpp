@@ -17,10 +17,17 @@
 // - Heat: the ledger of all ranks closes to round-off (1e-12 of the turnover), and the
 //   temperatures follow the one-rank run to the same relative 1e-9 as positions.
 // - The particle count is conserved, and particles leaving an open end are counted once.
+// - Clumps: a body and all its sub-spheres live on the rank of its centre of mass; a heated bed
+//   of three-sphere bodies sliding along periodic x (bodies straddle rank boundaries and the
+//   periodic face) follows the one-rank run to the same 1e-9 R in its bodies' centres,
+//   orientations (1e-9 rad) and temperatures, with every body on exactly one rank, every
+//   sub-sphere with its body, one temperature per body, and the ledger of all ranks to 1e-12.
 #include "../verification/heat_common.hpp"
 #include "../verification/periodic_gas.hpp"
 
+#include "dem/clumps/clump_shape.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/io/clump_insertion.hpp"
 
 #include <gtest/gtest.h>
 #include <mpi.h>
@@ -201,6 +208,94 @@ TEST(Decomposition, SlabsFollowTheParticlesAndOpenEndsRemove) {
     for (auto c : n)
       EXPECT_LT(double(c), 1.25 * mean + 8) << "ranks hold unequal shares";
   }
+}
+
+TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
+  constexpr double kRs = 30e-6, kRho = 2500;
+  auto             make = [](bool split) {
+    Bed           b = make_bed(true, 8, 1, 0.05); // its settings, floor and material
+    ClumpTemplate t;
+    t.name   = "crooked rod";
+    t.center = {{0, 0, 0}, {1.2 * kRs, 0, 0}, {2.2 * kRs, 0.3 * kRs, 0.2 * kRs}};
+    t.radius = {kRs, 0.7 * kRs, 0.5 * kRs};
+    const std::vector<ClumpShape> shapes{make_clump_shape(t)};
+    ParticleStore                 p;
+    BodyStore                     bodies;
+    std::uint32_t                 next = 0, next_body = 0;
+    ClumpFill                     fill;
+    fill.region.name  = "bed";
+    fill.region.lower = {0, 0, 0.2 * kRs};
+    fill.region.upper = {b.settings.domain.upper.x, b.settings.domain.upper.y, 16 * kRs};
+    fill.region.density  = kRho;
+    fill.region.count    = 200;
+    fill.region.velocity = {0.3, 0, -0.1}; // sliding along x while it falls on the floor
+    fill.region.seed     = 5;
+    fill.shapes          = {0};
+    fill.fractions       = {1.0};
+    b.walls[0].thermal.mode        = WallThermal::Mode::fixed;
+    b.walls[0].thermal.temperature = 600;
+    fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, b.walls,
+                                   b.settings.domain);
+    std::vector<double> t0(p.n_local);
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      t0[i] = 300 + 20.0 * (p.body[i] % 9); // one temperature per body
+    enable_heat(p, t0, b.settings.materials);
+    if (split)
+      b.settings.decomposition = MPI_COMM_WORLD;
+    return Solver(b.settings, std::move(p), std::move(b.walls), std::move(bodies));
+  };
+  Solver     alone = make(false), split = make(true);
+  const auto n     = total(alone);
+  const auto side  = alone.settings().domain.length().x;
+  double     worst = 0;
+  for (long k = 1; k <= 3000; ++k) {
+    alone.step();
+    split.step();
+    if (k % 500 == 0) {
+      ASSERT_EQ(total(split), n) << "step " << k;
+      const auto& l    = split.heat_ledger();
+      double      e[3] = {l.stored(split.particles()) - l.stored_initial, l.net_in(), l.turnover};
+      if (split.decomposed())
+        split.halo()->sum(e);
+      if (e[2] > 0)
+        worst = std::max(worst, std::abs(e[0] - e[1]) / e[2]);
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  const auto a = alone.gather(), g = split.gather();
+  if (split.decomposed() && split.halo()->rank() != 0)
+    return; // rank 0 holds the gathered run
+  ASSERT_EQ(a.bodies.size(), g.bodies.size());
+  ASSERT_EQ(g.particles.n_local, a.particles.n_local);
+  double dx = 0, dq = 0, d_temp = 0;
+  for (std::size_t b = 0; b < a.bodies.size(); ++b) {
+    ASSERT_EQ(a.bodies.id[b], g.bodies.id[b]);
+    for (int d = 0; d < 3; ++d) {
+      double diff = a.bodies.x[b][d] - g.bodies.x[b][d];
+      if (d < 2)
+        diff -= side * std::round(diff / side);
+      dx = std::max(dx, std::abs(diff));
+    }
+    dq = std::max(dq, a.bodies.q[b].angularDistance(g.bodies.q[b]));
+  }
+  // Every sub-sphere with its body (the same body id), one temperature per body.
+  std::vector<double> tb(g.bodies.size(), -1);
+  for (std::size_t i = 0; i < g.particles.n_local; ++i) {
+    ASSERT_EQ(a.particles.id[i], g.particles.id[i]);
+    ASSERT_EQ(a.bodies.id[a.particles.body[i]], g.bodies.id[g.particles.body[i]]);
+    auto& t = tb[g.particles.body[i]];
+    if (t < 0)
+      t = g.particles.temperature[i];
+    EXPECT_EQ(g.particles.temperature[i], t);
+    d_temp = std::max(d_temp, std::abs(a.particles.temperature[i] - g.particles.temperature[i]));
+  }
+  std::printf("clump bed on %d ranks: %zu bodies, centres within %.3g R, orientations %.3g rad, "
+              "temperatures %.3g K of one rank\n",
+              n_ranks(), g.bodies.size(), dx / kRs, dq, d_temp);
+  EXPECT_LT(dx, 1e-9 * kRs);
+  EXPECT_LT(dq, 1e-9);
+  EXPECT_LT(d_temp, 1e-9 * 600);
+  EXPECT_GT(alone.walls()[0].heat.into_powder, 0.0);
 }
 
 int main(int argc, char** argv) {
