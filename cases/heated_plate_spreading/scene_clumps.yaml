@@ -8,13 +8,14 @@
 # 0.7 mm^3 of union volumes, the ten templates of cases/shapes/pa12_mix/ (generated with
 # `pulvis clump` from the superquadrics in cases/shapes/README.md) in equal number fractions, each
 # body scaled to a volume-equivalent diameter drawn from the same PA2200-like distribution.
-# About 11000 bodies, 113000 sub-spheres, and the step is set by the smallest sub-sphere
-# (3.4e-7 s, 2.9e6 steps to t_max): measured 50 steps/s while the powder falls on a 2-core machine,
-# so the whole run takes about a day there (the chapter's runs were of that order too). For a
-# first look, end it early (--set time.end=0.1) or thin the powder (--set
-# particles.0.bulk_volume=0.2e-9); MPI decomposition of the particles is issue 13.
+# About 11000 bodies, 113000 sub-spheres; the step is set by the smallest bodies' contacts
+# (6.6e-7 s, docs/clumps.md "Time step"; 3e5 steps until the powder is static near 0.2 s).
+# Measured on a 2-core machine, two ranks (mpirun -np 2, the bodies spread over them): 208 steps/s
+# while the powder falls, 89 at 21 000 contacts, 48 at 30 000, so the run takes one to two hours
+# there. For a first look, end it early (--set time.end=0.1) or thin the powder (--set
+# particles.0.bulk_volume=0.2e-9).
 #
-#   ./build/pulvis run cases/heated_plate_spreading/scene_clumps.yaml
+#   mpirun -np 2 ./build/pulvis run cases/heated_plate_spreading/scene_clumps.yaml
 pulvis: 1
 title: "Heated-plate spreading, PA12 clumps (ten shapes of ten sub-spheres) at 393 K over a steel plate heated to 430 K with a fused PA12 block, alpha = 2, E0* = 1e4 Pa, v = 50 mm/s"
 
