@@ -9,6 +9,7 @@
 #include "dem/engine/solver.hpp"
 
 #include "dem/clumps/bodies.hpp"
+#include "dem/particles/reorder.hpp"
 
 #include "base/error.hpp"
 
@@ -93,12 +94,7 @@ Solver::Gathered Solver::gather(int root) const {
   if (halo_) {
     out.particles = halo_->gather(mine, root);
   } else {
-    std::vector<std::uint32_t> order(mine.n_local);
-    for (std::uint32_t i = 0; i < order.size(); ++i)
-      order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return mine.id[a] < mine.id[b]; });
-    mine.permute(order);
+    mine.permute(ascending_order(mine.id, mine.n_local));
     out.particles = std::move(mine);
   }
   Parcel parcel;
@@ -118,14 +114,9 @@ Solver::Gathered Solver::gather(int root) const {
     while (!in.done())
       all.from_parcel(in);
   }
-  // By ascending id, as the particles.
-  std::vector<std::uint32_t> order(all.size());
-  for (std::uint32_t b = 0; b < order.size(); ++b)
-    order[b] = b;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return all.id[a] < all.id[b]; });
+  // By ascending id, as the particles (through parcels: the bodies' one field list).
   Parcel sorted;
-  for (const auto b : order)
+  for (const auto b : ascending_order(all.id, all.size()))
     all.to_parcel(b, sorted);
   ParcelReader in(sorted.bytes);
   while (!in.done())

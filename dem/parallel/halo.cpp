@@ -1,5 +1,7 @@
 #include "dem/parallel/halo.hpp"
 
+#include "dem/particles/reorder.hpp"
+
 #include "base/error.hpp"
 
 #include <fmt/format.h>
@@ -386,12 +388,7 @@ ParticleStore Halo::gather(const ParticleStore& p, int root) const {
   ParcelReader in(all);
   while (!in.done())
     out.owned_from_parcel(in);
-  std::vector<std::uint32_t> order(out.n_local);
-  for (std::uint32_t i = 0; i < order.size(); ++i)
-    order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return out.id[a] < out.id[b]; });
-  out.permute(order);
+  out.permute(ascending_order(out.id, out.n_local));
   return out;
 }
 

@@ -2,7 +2,9 @@
 /// @file reorder.hpp
 /// @brief Reordering per-particle arrays: new index k holds old index order[k].
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 namespace pulvis::dem {
@@ -22,6 +24,17 @@ template <class T> void apply_order(std::vector<T>& a, const std::vector<std::ui
   for (std::size_t k = 0; k < order.size(); ++k)
     out[k] = a[order[k]];
   a.swap(out);
+}
+
+/// The order (for apply_order) that sorts the first n entries of `key` ascending, e.g. particles
+/// or bodies by id.
+inline std::vector<std::uint32_t> ascending_order(const std::vector<std::uint32_t>& key,
+                                                  std::size_t                       n) {
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), std::uint32_t(0));
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  return order;
 }
 
 /// Keeps the entries whose flag in `remove` is 0, in order. An empty array stays empty.

@@ -18,10 +18,11 @@
 //   temperatures follow the one-rank run to the same relative 1e-9 as positions.
 // - The particle count is conserved, and particles leaving an open end are counted once.
 // - Clumps: a body and all its sub-spheres live on the rank of its centre of mass; a heated bed
-//   of three-sphere bodies sliding along periodic x (bodies straddle rank boundaries and the
-//   periodic face) follows the one-rank run to the same 1e-9 R in its bodies' centres,
-//   orientations (1e-9 rad) and temperatures, with every body on exactly one rank, every
-//   sub-sphere with its body, one temperature per body, and the ledger of all ranks to 1e-12.
+//   of five-sphere bodies (a large sphere with a chain of small ones) sliding along periodic x
+//   (bodies straddle rank boundaries and the periodic face) follows the one-rank run within 10
+//   times the spread a one-ulp nudge of the velocities gives (the test says why), with every body
+//   on exactly one rank, every sub-sphere with its body, one temperature per body, and the ledger
+//   of all ranks to 1e-12.
 #include "../verification/heat_common.hpp"
 #include "../verification/periodic_gas.hpp"
 
@@ -210,14 +211,46 @@ TEST(Decomposition, SlabsFollowTheParticlesAndOpenEndsRemove) {
   }
 }
 
+namespace {
+/// How far two gathered clump runs are apart: bodies' centres (periodic in x and y of length
+/// `side`) [m], orientations [rad], temperatures [K].
+struct ClumpDistance {
+  double x = 0, q = 0, t = 0;
+};
+ClumpDistance distance(const Solver::Gathered& a, const Solver::Gathered& g, double side) {
+  ClumpDistance d;
+  for (std::size_t b = 0; b < a.bodies.size(); ++b) {
+    for (int k = 0; k < 3; ++k) {
+      double diff = a.bodies.x[b][k] - g.bodies.x[b][k];
+      if (k < 2)
+        diff -= side * std::round(diff / side);
+      d.x = std::max(d.x, std::abs(diff));
+    }
+    d.q = std::max(d.q, a.bodies.q[b].angularDistance(g.bodies.q[b]));
+  }
+  for (std::size_t i = 0; i < g.particles.n_local; ++i)
+    d.t = std::max(d.t, std::abs(a.particles.temperature[i] - g.particles.temperature[i]));
+  return d;
+}
+} // namespace
+
 TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
+  // Bodies of a large sphere with a chain of small ones (a "lollipop"): a small sub-sphere reaches
+  // 2.6 R beyond its body's centre, far more than the contact distance of two small ones (0.6 R)
+  // falls short of the halo's 2 R, so a halo without the bodies' reach misses contacts (measured:
+  // an overlap of 148 % on 2 ranks, centres 2 R apart on 3).
+  // Tolerance from the run's own sensitivity: the one-rank run again with every body's velocity
+  // one ulp off; the decomposition (another order of the same sums) may differ from one rank by
+  // at most 10 times that (measured: 0.05 to 0.08 times it), and by 1e-9 R (the gas's bound) where
+  // the nudge does less.
   constexpr double kRs = 30e-6, kRho = 2500;
-  auto             make = [](bool split) {
+  auto             make = [](bool split, bool nudge) {
     Bed           b = make_bed(true, 8, 1, 0.05); // its settings, floor and material
     ClumpTemplate t;
-    t.name   = "crooked rod";
-    t.center = {{0, 0, 0}, {1.2 * kRs, 0, 0}, {2.2 * kRs, 0.3 * kRs, 0.2 * kRs}};
-    t.radius = {kRs, 0.7 * kRs, 0.5 * kRs};
+    t.name   = "lollipop";
+    t.center = {
+        {0, 0, 0}, {1.1 * kRs, 0, 0}, {1.5 * kRs, 0, 0}, {1.9 * kRs, 0, 0}, {2.3 * kRs, 0, 0}};
+    t.radius = {kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs};
     const std::vector<ClumpShape> shapes{make_clump_shape(t)};
     ParticleStore                 p;
     BodyStore                     bodies;
@@ -228,7 +261,7 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
     fill.region.upper = {b.settings.domain.upper.x, b.settings.domain.upper.y, 16 * kRs};
     fill.region.density  = kRho;
     fill.region.count    = 200;
-    fill.region.velocity = {0.3, 0, -0.1}; // sliding along x while it falls on the floor
+    fill.region.velocity = {0.3, 0, -0.4}; // sliding along x while it falls on the floor
     fill.region.seed     = 5;
     fill.shapes          = {0};
     fill.fractions       = {1.0};
@@ -236,6 +269,9 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
     b.walls[0].thermal.temperature = 600;
     fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, b.walls,
                                    b.settings.domain);
+    if (nudge)
+      for (auto& v : bodies.v)
+        v.z = std::nextafter(v.z, 0.0);
     std::vector<double> t0(p.n_local);
     for (std::size_t i = 0; i < p.n_local; ++i)
       t0[i] = 300 + 20.0 * (p.body[i] % 9); // one temperature per body
@@ -244,21 +280,17 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
       b.settings.decomposition = MPI_COMM_WORLD;
     return Solver(b.settings, std::move(p), std::move(b.walls), std::move(bodies));
   };
-  Solver     alone = make(false), split = make(true);
+  Solver     alone = make(false, false), nudged = make(false, true), split = make(true, false);
   const auto n     = total(alone);
   const auto side  = alone.settings().domain.length().x;
   double     worst = 0;
   for (long k = 1; k <= 3000; ++k) {
     alone.step();
+    nudged.step();
     split.step();
     if (k % 500 == 0) {
       ASSERT_EQ(total(split), n) << "step " << k;
-      const auto& l    = split.heat_ledger();
-      double      e[3] = {l.stored(split.particles()) - l.stored_initial, l.net_in(), l.turnover};
-      if (split.decomposed())
-        split.halo()->sum(e);
-      if (e[2] > 0)
-        worst = std::max(worst, std::abs(e[0] - e[1]) / e[2]);
+      worst = std::max(worst, split.totals().imbalance); // all ranks' ledger (collective)
     }
   }
   EXPECT_LT(worst, 1e-12);
@@ -267,17 +299,8 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
     return; // rank 0 holds the gathered run
   ASSERT_EQ(a.bodies.size(), g.bodies.size());
   ASSERT_EQ(g.particles.n_local, a.particles.n_local);
-  double dx = 0, dq = 0, d_temp = 0;
-  for (std::size_t b = 0; b < a.bodies.size(); ++b) {
+  for (std::size_t b = 0; b < a.bodies.size(); ++b)
     ASSERT_EQ(a.bodies.id[b], g.bodies.id[b]);
-    for (int d = 0; d < 3; ++d) {
-      double diff = a.bodies.x[b][d] - g.bodies.x[b][d];
-      if (d < 2)
-        diff -= side * std::round(diff / side);
-      dx = std::max(dx, std::abs(diff));
-    }
-    dq = std::max(dq, a.bodies.q[b].angularDistance(g.bodies.q[b]));
-  }
   // Every sub-sphere with its body (the same body id), one temperature per body.
   std::vector<double> tb(g.bodies.size(), -1);
   for (std::size_t i = 0; i < g.particles.n_local; ++i) {
@@ -287,14 +310,17 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
     if (t < 0)
       t = g.particles.temperature[i];
     EXPECT_EQ(g.particles.temperature[i], t);
-    d_temp = std::max(d_temp, std::abs(a.particles.temperature[i] - g.particles.temperature[i]));
   }
-  std::printf("clump bed on %d ranks: %zu bodies, centres within %.3g R, orientations %.3g rad, "
-              "temperatures %.3g K of one rank\n",
-              n_ranks(), g.bodies.size(), dx / kRs, dq, d_temp);
-  EXPECT_LT(dx, 1e-9 * kRs);
-  EXPECT_LT(dq, 1e-9);
-  EXPECT_LT(d_temp, 1e-9 * 600);
+  const ClumpDistance d = distance(a, g, side), ulp = distance(a, nudged.gather(), side);
+  std::printf("clump bed on %d ranks (%zu bodies, %zu contacts at the end): centres within %.3g R, "
+              "orientations %.3g rad, temperatures %.3g K of one rank; one ulp of velocity: "
+              "%.3g R, %.3g rad, %.3g K\n",
+              n_ranks(), g.bodies.size(), alone.n_contacts(), d.x / kRs, d.q, d.t, ulp.x / kRs,
+              ulp.q, ulp.t);
+  EXPECT_GT(ulp.x, 0.0); // the nudge was felt
+  EXPECT_LT(d.x, std::max(10 * ulp.x, 1e-9 * kRs));
+  EXPECT_LT(d.q, std::max(10 * ulp.q, 1e-9));
+  EXPECT_LT(d.t, std::max(10 * ulp.t, 1e-9 * 600));
   EXPECT_GT(alone.walls()[0].heat.into_powder, 0.0);
 }
 

@@ -27,7 +27,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 using namespace pulvis;
@@ -37,49 +39,44 @@ namespace {
 
 constexpr double kD = 40e-6; // volume-equivalent diameter of every body [m]
 
-/// A scene of two bodies of `spheres` ("[x, y, z, r]" rows) with the given contact settings.
-DemScene scene(const std::string& spheres, double friction, double restitution) {
-  const std::string text = R"(pulvis: 1
+/// x as YAML reads it back exactly.
+std::string num(double x) {
+  std::ostringstream out;
+  out << std::setprecision(17) << x;
+  return out.str();
+}
+
+/// A scene of two particles of diameter d: bodies of the template `spheres` ("[x, y, z, r]" rows,
+/// scaled to the volume-equivalent d), or spheres if `spheres` is empty.
+DemScene two_particles(const std::string& spheres, double d, double friction, double restitution) {
+  const bool  clumps = !spheres.empty();
+  std::string text   = R"(pulvis: 1
 domain: {lower: [-1e-3, -1e-3, -1e-3], upper: [1e-3, 1e-3, 1e-3]}
 gravity: [0, 0, 0]
 contact: {normal: hertz, damping: restitution}
 materials:
   powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, friction: )" +
-                           std::to_string(friction) + ", restitution: " +
-                           std::to_string(restitution) + R"(}
-templates:
-  - name: body
-    spheres: )" + spheres + R"(
-particles:
+                     num(friction) + ", restitution: " + num(restitution) + "}\n";
+  if (clumps)
+    text += "templates:\n  - name: body\n    spheres: " + spheres + "\n";
+  text += R"(particles:
   - material: powder
-    templates: {body: 1}
     region: {lower: [-0.5e-3, -0.5e-3, -0.5e-3], upper: [0.5e-3, 0.5e-3, 0.5e-3]}
     count: 2
-    diameter: {distribution: constant, value: 40e-6}
-time: {end: 0.01, max_speed: 0.5}
 )";
+  if (clumps)
+    text += "    templates: {body: 1}\n";
+  text += "    diameter: {distribution: constant, value: " + num(d) +
+          "}\ntime: {end: 0.01, max_speed: 0.5}\n";
   return read_dem_scene(SceneNode::load_string(text, "clump_time_step.yaml"), false);
 }
 
-/// The same scene with spheres of diameter d instead of bodies.
+DemScene scene(const std::string& spheres, double friction, double restitution) {
+  return two_particles(spheres, kD, friction, restitution);
+}
+
 DemScene sphere_scene(double d, double friction, double restitution) {
-  const std::string text = R"(pulvis: 1
-domain: {lower: [-1e-3, -1e-3, -1e-3], upper: [1e-3, 1e-3, 1e-3]}
-gravity: [0, 0, 0]
-contact: {normal: hertz, damping: restitution}
-materials:
-  powder: {density: 1000, youngs_modulus: 1.0e6, poisson_ratio: 0.3, friction: )" +
-                           std::to_string(friction) + ", restitution: " +
-                           std::to_string(restitution) + R"(}
-particles:
-  - material: powder
-    region: {lower: [-0.5e-3, -0.5e-3, -0.5e-3], upper: [0.5e-3, 0.5e-3, 0.5e-3]}
-    count: 2
-    diameter: {distribution: constant, value: )" +
-                           std::to_string(d) + R"(}
-time: {end: 0.01, max_speed: 0.5}
-)";
-  return read_dem_scene(SceneNode::load_string(text, "spheres.yaml"), false);
+  return two_particles("", d, friction, restitution);
 }
 
 const std::string kSphere = "[[0, 0, 0, 10e-6]]";
@@ -98,12 +95,12 @@ struct Collision {
 /// otherwise head on along x. `spin`: with spins and a tilt. `refine` divides the step. The run
 /// ends when the bodies have parted and recede, or after `window` seconds if positive.
 Collision collide(const DemScene& sc, bool tip, bool spin, int refine = 1, double window = 0) {
-  SolverSettings s  = sc.settings;
-  s.dt              = sc.settings.dt / refine;
-  const auto&  sh   = sc.shapes[0];
-  const double v    = 0.5 * sc.time_step.pair_closing_speed;
-  const double half = 0.5 * (sh.spheres.center.back().x - sh.spheres.center.front().x) +
-                      sh.spheres.radius.back();
+  SolverSettings s = sc.settings;
+  s.dt             = sc.settings.dt / refine;
+  const auto&  sh  = sc.shapes[0];
+  const double v   = 0.5 * sc.time_step.pair_closing_speed;
+  const double half =
+      0.5 * (sh.spheres.center.back().x - sh.spheres.center.front().x) + sh.spheres.radius.back();
   ClumpPlacement a, b;
   a.scale = b.scale = kD / sh.equivalent_diameter();
   const double len  = a.scale * half; // half length of a body
@@ -122,20 +119,21 @@ Collision collide(const DemScene& sc, bool tip, bool spin, int refine = 1, doubl
   if (spin) {
     a.angular_velocity = {0.2 * v / r, -0.1 * v / r, 0.3 * v / r};
     b.angular_velocity = {-0.1 * v / r, 0.2 * v / r, 0.1 * v / r};
-    a.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized()));
+    a.orientation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 3).normalized()));
   }
   ParticleStore p;
   BodyStore     bodies;
   std::uint32_t next = 0;
   add_clump(p, bodies, sh, 0, a, 1000, 0, next, 0);
   add_clump(p, bodies, sh, 0, b, 1000, 0, next, 1);
-  Solver      solver(s, std::move(p), {}, std::move(bodies));
+  Solver       solver(s, std::move(p), {}, std::move(bodies));
   const double e0 = solver.energies().total();
   Collision    c;
-  c.shortest       = SIZE_MAX;
-  std::size_t run  = 0;
-  bool        done = false;
-  const long steps = window > 0 ? std::lround(window / s.dt) : 200000L * refine;
+  c.shortest        = SIZE_MAX;
+  std::size_t run   = 0;
+  bool        done  = false;
+  const long  steps = window > 0 ? std::lround(window / s.dt) : 200000L * refine;
   for (long k = 0; k < steps && !done; ++k) {
     solver.step();
     if (solver.n_contacts() > 0) {
@@ -178,10 +176,9 @@ TEST(ClumpTimeStep, MassFractionOfOneSphereIsOneAndOfADumbbellItsClosedForm) {
   // (p_y^2 + p_z^2)/I_axis + p_x^2/I_perp, i.e. f(v_x) = r^2 (1 - v_x^2)/I_axis + (d/2 + r v_x)^2/
   // I_perp, a concave parabola with its top at v_x = d I_axis / (2 r (I_perp - I_axis)) (or the
   // end v_x = 1).
-  const double vx = std::min(1.0, d * axis / (2 * r * (perp - axis)));
-  const double f  = r * r * (1 - vx * vx) / axis + (d / 2 + r * vx) * (d / 2 + r * vx) / perp;
-  const double expected =
-      std::min(1 / (1 + u.volume * d * d / 4 / perp), 3.5 / (1 + u.volume * f));
+  const double vx       = std::min(1.0, d * axis / (2 * r * (perp - axis)));
+  const double f        = r * r * (1 - vx * vx) / axis + (d / 2 + r * vx) * (d / 2 + r * vx) / perp;
+  const double expected = std::min(1 / (1 + u.volume * d * d / 4 / perp), 3.5 / (1 + u.volume * f));
   // The surface maximum is sampled (2000 directions): within 1e-4 relative here.
   for (std::size_t k = 0; k < 2; ++k)
     EXPECT_NEAR(contact_mass_fraction(sh, k), expected, 1e-4 * expected);
@@ -221,8 +218,8 @@ TEST(ClumpTimeStep, RodCollisionsAtTheAutomaticStepAreResolvedAndConserveEnergy)
 }
 
 TEST(ClumpTimeStep, RodCollisionWithFrictionAndSpinConvergesAtTheAutomaticStep) {
-  const DemScene  rods = scene(kRod, 0.5, 0.5);
-  const double    v    = rods.time_step.pair_closing_speed;
+  const DemScene rods = scene(kRod, 0.5, 0.5);
+  const double   v    = rods.time_step.pair_closing_speed;
   // Over three contact times from first touch (the state while they still touch or roll on).
   const double    window    = 3 * rods.time_step.contact_time + 0.4 * 10e-6 / v;
   const Collision auto_step = collide(rods, true, true, 1, window);
