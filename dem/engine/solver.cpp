@@ -202,8 +202,9 @@ void Solver::rebuild() {
     }
     // A sub-sphere lies up to body_reach_ outside its body's slab.
     const double cut = 2 * r_max_ + pair_reach_ + settings_.skin + body_reach_;
-    order            = neighbors_.build(p, halo_->local_domain(), settings_.skin, {},
-                                        [&](ParticleStore& q) { halo_->exchange_ghosts(q, cut); });
+    neighbors_.set_halo_width(cut);
+    order = neighbors_.build(p, halo_->local_domain(), settings_.skin, {},
+                             [&](ParticleStore& q) { halo_->exchange_ghosts(q, cut); });
   } else {
     order = neighbors_.build(p, settings_.domain, settings_.skin, remove);
   }

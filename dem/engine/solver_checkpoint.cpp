@@ -228,9 +228,11 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
              clumps ? "written without clumps, the scene has clumps"
                     : "written with clumps, the scene has none");
   if (p.has_clumps()) {
+    // Halo copies of another rank's sub-spheres, and their periodic images, carry kRemoteBody.
     for (std::size_t i = 0; i < p.size(); ++i)
       in.require(
-          p.body[i] == ParticleStore::kFree || p.body[i] < bodies_.size(),
+          p.body[i] == ParticleStore::kFree || p.body[i] < bodies_.size() ||
+              (i >= p.n_local && p.body[i] == ParticleStore::kRemoteBody),
           fmt::format("particle {} belongs to body {} of {}", p.id[i], p.body[i], bodies_.size()));
     in.require(images_.size() == p.n_local && arms_.size() == p.n_local,
                "the sub-spheres' images and arms are not one per particle");

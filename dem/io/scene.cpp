@@ -506,7 +506,8 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   }
 
   // Particles: region fills and files, described (build_dem_scene inserts them).
-  double                                 d_min = INFINITY, d_max = 0, v_insert = 0;
+  double d_min = INFINITY, d_max = 0, v_insert = 0;
+  double d_body_min = INFINITY; // the smallest moving unit: a sphere, or a clump's equivalent size
   std::vector<std::pair<double, double>> sizes; // (diameter, number weight), for the median
   std::vector<std::pair<Vec3, Vec3>>     regions;
   std::vector<ContactPartner>            partners; // the time step's contacts
@@ -579,6 +580,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         v_insert = std::max(v_insert, norm(tmp_bodies.v[b]));
         rep.volume += tmp_bodies.mass(b) / rho;
         sizes.emplace_back(std::cbrt(6 / std::numbers::pi * tmp_bodies.mass(b) / rho), 1.0);
+        d_body_min = std::min(d_body_min, sizes.back().first);
       }
       rep.estimated_count  = double(tmp.n_local);
       rep.estimated_bodies = double(tmp_bodies.size());
@@ -602,9 +604,10 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         add_sphere_partner(
             mat, 2 * *std::min_element(tmp.radius.begin(), tmp.radius.begin() + tmp.n_local));
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
-        d_min    = std::min(d_min, 2 * tmp.radius[i]);
-        d_max    = std::max(d_max, 2 * tmp.radius[i]);
-        v_insert = std::max(v_insert, norm(tmp.v[i]));
+        d_min      = std::min(d_min, 2 * tmp.radius[i]);
+        d_body_min = std::min(d_body_min, 2 * tmp.radius[i]);
+        d_max      = std::max(d_max, 2 * tmp.radius[i]);
+        v_insert   = std::max(v_insert, norm(tmp.v[i]));
         rep.volume += 4.0 / 3.0 * std::numbers::pi * std::pow(tmp.radius[i], 3);
         sizes.emplace_back(2 * tmp.radius[i], 1.0);
       }
@@ -711,7 +714,14 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         add_clump_partners(
             partners, sh, sampler ? sampler->smallest() / sh.equivalent_diameter() : 1.0, rho, mat);
       }
-    d_min    = std::min(d_min, small);
+    d_min = std::min(d_min, small);
+    if (!source.clumps())
+      d_body_min = std::min(d_body_min, small);
+    else if (sampler)
+      d_body_min = std::min(d_body_min, sampler->smallest());
+    else
+      for (std::size_t c = 0; c < source.shapes.size(); ++c)
+        d_body_min = std::min(d_body_min, scene.shapes[source.shapes[c]].equivalent_diameter());
     d_max    = std::max(d_max, large);
     v_insert = std::max(v_insert, norm(fill.velocity));
     rep.estimated_count =
@@ -783,8 +793,10 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
   if (st.heat.enabled)
     estimate_thermal_times(scene, particle_mat);
 
-  // Neighbour list skin.
-  st.skin = 0.25 * d_min;
+  // Neighbour list skin: a quarter of the smallest moving unit, a sphere or a clump (whose
+  // sub-spheres move with it; a quarter of the smallest sub-sphere rebuilt the list of the PA12
+  // clump case every 11 steps while the powder fell).
+  st.skin = 0.25 * (std::isfinite(d_body_min) ? d_body_min : d_min);
   if (auto nb = root.optional_child("neighbor")) {
     st.skin = nb->number("skin", st.skin, Range::positive());
     nb->finish();

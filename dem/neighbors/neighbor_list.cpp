@@ -32,9 +32,10 @@ struct Grid {
       inv_h[k] = 1.0 / h;
     }
   }
-  [[nodiscard]] int coord(const Vec3& x, int k) const {
-    return std::clamp(int((x[k] - lo[k]) * inv_h[k]), 0, n[k] - 1);
+  [[nodiscard]] int coord(double a, int k) const {
+    return std::clamp(int((a - lo[k]) * inv_h[k]), 0, n[k] - 1);
   }
+  [[nodiscard]] int           coord(const Vec3& x, int k) const { return coord(x[k], k); }
   [[nodiscard]] std::uint32_t index(int cx, int cy, int cz) const {
     return std::uint32_t((cz * n[1] + cy) * n[0] + cx);
   }
@@ -42,6 +43,15 @@ struct Grid {
     return index(coord(x, 0), coord(x, 1), coord(x, 2));
   }
   [[nodiscard]] std::size_t size() const { return std::size_t(n[0]) * n[1] * n[2]; }
+  /// The distance along axis k from coordinate a (in cell `own`) to cell c's slab; 0 in its own.
+  /// A point clamped into an edge cell lies beyond that cell, farther than the gap says.
+  [[nodiscard]] double gap(double a, int c, int own, int k) const {
+    if (c > own)
+      return lo[k] + c / inv_h[k] - a;
+    if (c < own)
+      return a - (lo[k] + (c + 1) / inv_h[k]);
+    return 0;
+  }
 };
 
 /// Counting sort of the items [first, last) by cell_of: the items of cell c are
@@ -170,20 +180,33 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
                  "periodic length {} along axis {} is below twice the interaction range {}",
                  domain.upper[d] - domain.lower[d], d, 2 * cut);
 
-  // 1. One grid for the sort and the search: the owned particles' box, widened on periodic
-  // axes to hold the ghost images (within cut of the opposite face).
-  Vec3 lo = n ? p.x[0] : Vec3{}, hi = lo;
-  for (std::size_t i = 1; i < n; ++i)
+  // 1. One grid for the sort and the search: the owned particles' box, widened by the halo's
+  // width (the halo copies then fall in cells of their own instead of crowding the edge cells)
+  // and on periodic axes to hold the ghost images (within cut of the opposite face).
+  Vec3   lo = n ? p.x[0] : Vec3{}, hi = lo;
+  double r_sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r_sum += p.radius[i];
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p.x[i][k]);
       hi[k] = std::max(hi[k], p.x[i][k]);
     }
-  for (int d = 0; d < 3; ++d)
+  }
+  for (int d = 0; d < 3; ++d) {
+    lo[d] -= halo_width_;
+    hi[d] += halo_width_;
     if (domain.periodic[d]) {
       lo[d] = std::min(lo[d], domain.lower[d] - cut);
       hi[d] = std::max(hi[d], domain.upper[d] + cut);
     }
-  const Grid grid(lo, hi, n, cut);
+  }
+  // Cells of a mean pair's cut-off, but not below a third of the largest: of equal spheres, cells
+  // of the cut-off and a stencil of 3 x 3 x 3; of sizes far apart (a clump's sub-spheres, a wide
+  // distribution) finer cells, and each particle searches only as far as its own largest pair
+  // reaches, r_i + r_max + reach + skin. With cells of the largest cut-off the small spheres,
+  // the most numerous, would each test the partners of a 27-cell block of the largest size.
+  const double r_mean = n ? r_sum / double(n) : r_max;
+  const Grid   grid(lo, hi, n, std::max(cut / 3, 2 * r_mean + reach_ + skin));
 
   // 2. Sort owned particles by cell: owned index order is then cell order.
   cell_of_.resize(n);
@@ -240,7 +263,8 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
     offsets_[i]     = std::uint32_t(partner_.size());
     const Vec3   xi = x[i];
     const double ri = radius[i] + reach_ + skin;
-    const int    cx = grid.coord(xi, 0), cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
+    // The cells within i's largest pair range, reach_i; rows farther than it in y and z skipped.
+    const double reach_i = ri + r_max, reach2 = reach_i * reach_i;
     const auto   id_i = id[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
     const std::uint32_t body_i   = body ? body[i] : ParticleStore::kFree;
@@ -249,10 +273,17 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
       if (norm2(xi - x[b]) < rc * rc && (body_i == ParticleStore::kFree || body[b] != body_i))
         partner_.push_back(b);
     };
-    const int x0 = std::max(0, cx - 1), x1 = std::min(grid.n[0] - 1, cx + 1);
-    for (int z = std::max(0, cz - 1); z <= std::min(grid.n[2] - 1, cz + 1); ++z)
-      for (int y = std::max(0, cy - 1); y <= std::min(grid.n[1] - 1, cy + 1); ++y) {
-        const std::uint32_t c0 = grid.index(x0, y, z), c1 = grid.index(x1, y, z) + 1;
+    const int x_lo = grid.coord(xi.x - reach_i, 0), x_hi = grid.coord(xi.x + reach_i, 0);
+    const int y_lo = grid.coord(xi.y - reach_i, 1), y_hi = grid.coord(xi.y + reach_i, 1);
+    const int z_lo = grid.coord(xi.z - reach_i, 2), z_hi = grid.coord(xi.z + reach_i, 2);
+    const int cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
+    for (int z = z_lo; z <= z_hi; ++z) {
+      const double gz = grid.gap(xi.z, z, cz, 2);
+      for (int y = y_lo; y <= y_hi; ++y) {
+        const double gy = grid.gap(xi.y, y, cy, 1);
+        if (gy * gy + gz * gz > reach2 * (1 + 1e-12)) // (gaps rounded: a margin)
+          continue;
+        const std::uint32_t c0 = grid.index(x_lo, y, z), c1 = grid.index(x_hi, y, z) + 1;
         for (std::uint32_t b = std::max(owned_start[c0], std::uint32_t(i + 1)); b < owned_start[c1];
              ++b)
           consider(b);
@@ -260,6 +291,7 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
           if (id[ghost_items[s]] > id_i)
             consider(ghost_items[s]);
       }
+    }
     // Ascending partner order: neighbours close in memory are visited in order.
     std::sort(partner_.begin() + offsets_[i], partner_.end());
   }

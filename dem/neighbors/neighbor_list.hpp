@@ -63,6 +63,9 @@ public:
   /// A lower bound for the largest radius of the particles the list sees (on one of several
   /// ranks, the largest of all ranks: halo copies may be larger than any owned particle).
   void set_radius_bound(double r) { radius_bound_ = r; }
+  /// How far beyond the owned particles the halo copies reach (0 without halos), so that the
+  /// cells cover them.
+  void set_halo_width(double w) { halo_width_ = w; }
 
   /// True once the two largest displacements since the last build sum to the skin or more.
   /// Positions at the last build (owned particles, in the list's order): every particle is
@@ -134,6 +137,7 @@ private:
   double                     skin_         = 0;
   double                     reach_        = 0;
   double                     radius_bound_ = 0;
+  double                     halo_width_   = 0;
   bool                       stashed_      = false;
   std::size_t                n_builds_     = 0;
 };

@@ -7,7 +7,8 @@
 # and coupled clumps. SIGTERM finishes the exchange window and leaves a checkpoint that continues
 # as exactly. Under mpirun (given): a 2-rank run (its particles spread over the ranks) restarted on
 # 2 ranks is bit for bit too; on 1 rank, and a 1-rank checkpoint on 2 ranks, it continues with the
-# same physics (the particles dealt out afresh). Refused with exit 2 and the reason: a truncated file, a
+# same physics (the particles dealt out afresh); coupled clumps on 2 ranks continue on 2 bit for
+# bit (halo copies of sub-spheres in the checkpoint). Refused with exit 2 and the reason: a truncated file, a
 # file that is not HDF5, a checkpoint of another scene. With --dem-only (a build without deal.II,
 # the sanitizer build) the same scenes without their substrates, and no MPI.
 #   test_restart.sh PULVIS SOURCE_DIR [MPIRUN | --dem-only]
@@ -226,6 +227,20 @@ if [ -n "$mpirun" ]; then
   "${mpi[@]}" "$pulvis" run "$blade" --out "$short1" -q --no-vtk "${sets[@]}" \
     --restart "$short1/checkpoint.h5" 2>"$tmp/mpi7.err" ||
     say FAIL "1 rank -> 2 ranks restart: $(tail -3 "$tmp/mpi7.err")"
+  # Clumps on 2 ranks (bodies, their sub-spheres and halo copies of them in the checkpoint):
+  # continued on 2 ranks, bit for bit.
+  csets=(--set output.checkpoint_interval=2e-3 --set time.end=0.012)
+  "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/cref" -q --no-vtk "${csets[@]}" \
+    2>"$tmp/mpi8.err" || say FAIL "2-rank clump run: $(tail -3 "$tmp/mpi8.err")"
+  "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/ccut" -q --no-vtk "${csets[@]}" \
+    --set time.end=0.007 2>"$tmp/mpi9.err" || say FAIL "2-rank short clump run: $(tail -3 "$tmp/mpi9.err")"
+  "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/ccut" -q --no-vtk "${csets[@]}" \
+    --restart "$tmp/mpi/ccut/checkpoint.h5" 2>"$tmp/mpi10.err" ||
+    say FAIL "2-rank clump restart: $(tail -3 "$tmp/mpi10.err")"
+  for f in final_particles.csv final_bodies.csv series.csv; do
+    cmp -s "$tmp/mpi/cref/$f" "$tmp/mpi/ccut/$f" && say ok "clumps, 2 ranks -> 2 ranks: $f identical" ||
+      say FAIL "clumps, 2 ranks -> 2 ranks: $f differs"
+  done
   for cont in "$one" "$short1"; do
   /usr/bin/python3 - "$tmp/mpi/ref/summary.json" "$cont/summary.json" "$tmp/mpi/ref1/summary.json" <<'PY' || fail=1
 import json, sys

@@ -1,7 +1,7 @@
 // Neighbour search and the structures that make it fast: the pair list equals a brute-force
-// search (periodic images included) after every rebuild, contact history follows its pair
-// through the cell sort, PairStash finds what was stashed on both of its paths, and a moving
-// wall's candidate list holds every particle the wall touches.
+// search (periodic images included) after every rebuild, for sizes alike and far apart, contact
+// history follows its pair through the cell sort, PairStash finds what was stashed on both of its
+// paths, and a moving wall's candidate list holds every particle the wall touches.
 #include "dem/contact/models.hpp"
 #include "dem/contact/time_step.hpp"
 #include "dem/engine/solver.hpp"
@@ -133,6 +133,38 @@ TEST(NeighborList, EqualsBruteForceAcrossRebuildsWithPeriodicImages) {
     p.clear_ghosts();
     for (std::size_t i = 0; i < p.n_local; ++i) // move everything, across the periodic faces
       p.x[i] += Vec3{0.3e-3 * u(rng), -0.2e-3 * u(rng), 0.1e-3 * (u(rng) - 0.5)};
+  }
+}
+
+// Sizes twenty-fold apart, mostly small (as a clump's sub-spheres): the cells are then finer
+// than the largest cut-off, and each particle searches only as far as its own largest pair
+// reaches (rows beyond it skipped). A reach beyond contact adds to every pair's range.
+TEST(NeighborList, EqualsBruteForceWithSizesTwentyfoldApart) {
+  Domain d;
+  d.lower    = {0, 0, 0};
+  d.upper    = {1.2e-3, 0.6e-3, 0.8e-3};
+  d.periodic = {true, true, false};
+  std::mt19937                           rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  ParticleStore                          p;
+  for (std::uint32_t k = 0; k < 3000; ++k) {
+    const double r = k % 10 == 0 ? 40e-6 + 20e-6 * u(rng) : 3e-6 + 12e-6 * u(rng);
+    p.add({u(rng) * d.upper.x, u(rng) * d.upper.y, u(rng) * d.upper.z}, {}, r, 1000, 0, k);
+  }
+  const double skin = 2e-6, reach = 1.5e-6;
+  NeighborList nl;
+  nl.set_reach(reach);
+  for (int build = 0; build < 3; ++build) {
+    nl.build(p, d, skin);
+    const std::vector<Vec3>          x(p.x.begin(), p.x.begin() + long(p.n_local));
+    const std::vector<double>        r(p.radius.begin(), p.radius.begin() + long(p.n_local));
+    const std::vector<std::uint32_t> ids(p.id.begin(), p.id.begin() + long(p.n_local));
+    const auto                       truth = brute_force(x, r, ids, d, skin + reach);
+    EXPECT_GT(truth.size(), 1000u);
+    EXPECT_EQ(listed(nl, p), truth) << "build " << build;
+    p.clear_ghosts();
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      p.x[i] += Vec3{0.2e-3 * u(rng), 0.1e-3 * u(rng), 0.05e-3 * (u(rng) - 0.5)};
   }
 }
 
