@@ -4,7 +4,8 @@
 // owned there: the body's sums of forces and heat, its integration and its one temperature stay
 // on one rank. Sub-spheres reach at most body_reach_ beyond their body's slab, so the halo
 // widens its cut-off by that much (a pair of a sub-sphere and another rank's particle is then
-// seen by both ranks, and computed once, on the rank of its lower id, as for spheres). Halo
+// seen by both ranks, and computed once, on the rank of the particle that lists it, as for
+// spheres: listed_pair_key). Halo
 // copies of sub-spheres carry kRemoteBody, which matches no body of the receiving rank.
 #include "dem/engine/solver.hpp"
 

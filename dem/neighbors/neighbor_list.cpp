@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pulvis::dem {
 
@@ -99,7 +100,7 @@ void NeighborList::save_history(const ParticleStore& p) {
     for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
       if (!touching_[k])
         continue;
-      const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
+      const std::uint64_t key = listed_pair_key(p, i, partner_[k]);
       if (!is_zero(history_[k]))
         saved_.add({key, oriented(history_[k], p.id[i], p.id[partner_[k]])});
       if (twist && twist_[k] != 0)
@@ -180,13 +181,24 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
                  "periodic length {} along axis {} is below twice the interaction range {}",
                  domain.upper[d] - domain.lower[d], d, 2 * cut);
 
-  // 1. One grid for the sort and the search: the owned particles' box, widened by the halo's
-  // width (the halo copies then fall in cells of their own instead of crowding the edge cells)
-  // and on periodic axes to hold the ghost images (within cut of the opposite face).
-  Vec3   lo = n ? p.x[0] : Vec3{}, hi = lo;
-  double r_sum = 0;
+  // 1. Size classes, one grid each. Class e holds the radii in [2^(e-1), 2^e) (the exponent of
+  // frexp), each class's cells are as wide as the largest cut-off of a pair within it,
+  // 2 min(2^e, r_max) + reach + skin, and a pair of two classes is listed by the particle of the
+  // smaller: it searches the larger class's 3 x 3 x 3 cells. Of one class, as of equal spheres,
+  // the owned pair is listed by its lower index and the ghost pair by the lower id. Without
+  // classes, the most numerous small spheres (a clump's sub-spheres, a wide distribution) would
+  // each test the partners of a 27-cell block of the largest size. The rule reads only the two
+  // radii and ids, so both sides of a periodic face or a rank boundary agree on it (and
+  // listed_pair_key names the lister). The grids span the owned particles' box, widened by the
+  // halo's width (its copies then fall in cells of their own instead of crowding the edge
+  // cells) and on periodic axes to hold the ghost images (within cut of the opposite face).
+  Vec3 lo = n ? p.x[0] : Vec3{}, hi = lo;
+  int  e_lo = std::numeric_limits<int>::max(), e_hi = 0;
+  std::frexp(r_max, &e_hi);
+  exponent_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    r_sum += p.radius[i];
+    exponent_[i] = size_class(p.radius[i]);
+    e_lo         = std::min(e_lo, exponent_[i]);
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p.x[i][k]);
       hi[k] = std::max(hi[k], p.x[i][k]);
@@ -200,20 +212,32 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
       hi[d] = std::max(hi[d], domain.upper[d] + cut);
     }
   }
-  // Cells of a mean pair's cut-off, but not below a third of the largest: of equal spheres, cells
-  // of the cut-off and a stencil of 3 x 3 x 3; of sizes far apart (a clump's sub-spheres, a wide
-  // distribution) finer cells, and each particle searches only as far as its own largest pair
-  // reaches, r_i + r_max + reach + skin. With cells of the largest cut-off the small spheres,
-  // the most numerous, would each test the partners of a 27-cell block of the largest size.
-  const double r_mean = n ? r_sum / double(n) : r_max;
-  const Grid   grid(lo, hi, n, std::max(cut / 3, 2 * r_mean + reach_ + skin));
+  e_lo                = std::min(e_lo, e_hi);
+  const int n_classes = e_hi - e_lo + 1;
+  // A particle's class slot (a ghost smaller than every owned particle goes to the first).
+  auto                     slot = [&](int e) { return std::clamp(e - e_lo, 0, n_classes - 1); };
+  std::vector<std::size_t> in_class(n_classes, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    ++in_class[slot(exponent_[i])];
+  std::vector<Grid>          grids;
+  std::vector<double>        class_radius(n_classes);
+  std::vector<std::uint32_t> first_cell(n_classes + 1, 0);
+  for (int c = 0; c < n_classes; ++c) {
+    class_radius[c] = std::min(std::ldexp(1.0, e_lo + c), r_max);
+    grids.emplace_back(lo, hi, in_class[c], 2 * class_radius[c] + reach_ + skin);
+    first_cell[c + 1] = first_cell[c] + std::uint32_t(grids.back().size());
+  }
+  auto cell = [&](const Vec3& xb, int e) {
+    const int c = slot(e);
+    return first_cell[c] + grids[c].index(xb);
+  };
 
-  // 2. Sort owned particles by cell: owned index order is then cell order.
+  // 2. Sort owned particles by class and cell: owned index order is then cell order.
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    cell_of_[i] = grid.index(p.x[i]);
+    cell_of_[i] = cell(p.x[i], exponent_[i]);
   std::vector<std::uint32_t> order;
-  bin(cell_of_, 0, n, grid.size(), owned_start_, order, cell_fill_);
+  bin(cell_of_, 0, n, first_cell[n_classes], owned_start_, order, cell_fill_);
   p.permute(order);
   if (!remove.empty())
     for (auto& o : order)
@@ -240,14 +264,20 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
 
   // 4. Bin, then list pairs. Owned particles are in cell order, so the owned ones of the three
   // cells of a stencil row along x are one index range [start of the first, end of the last),
-  // and the partners b > i of i are its part above i: no test, and no visit of the owned pairs
-  // listed from the other side. Ghosts are binned apart and taken by id.
+  // and the partners b > i of i in its own class are its part above i: no test, and no visit of
+  // the owned pairs listed from the other side. In a larger class every owned particle is a
+  // partner. Ghosts are binned apart and taken by class, then id.
   const std::size_t m = p.size();
   cell_of_.resize(m);
-  for (std::size_t b = n; b < m; ++b)
-    cell_of_[b] = grid.index(p.x[b]);
+  exponent_.resize(m);
+  for (std::size_t i = 0; i < n; ++i)
+    exponent_[i] = size_class(p.radius[i]); // in the sorted order
+  for (std::size_t b = n; b < m; ++b) {
+    exponent_[b] = size_class(p.radius[b]);
+    cell_of_[b]  = cell(p.x[b], exponent_[b]);
+  }
   // owned_start_ is the sort's: the owned particles are now in its order.
-  bin(cell_of_, n, m, grid.size(), ghost_start_, ghost_items_, cell_fill_);
+  bin(cell_of_, n, m, first_cell[n_classes], ghost_start_, ghost_items_, cell_fill_);
 
   offsets_.assign(n + 1, 0);
   partner_.clear();
@@ -259,13 +289,13 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   const std::uint32_t* body        = p.has_clumps() ? p.body.data() : nullptr;
   const std::uint32_t *owned_start = owned_start_.data(), *ghost_start = ghost_start_.data(),
                       *ghost_items = ghost_items_.data();
+  const int* expo                  = exponent_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    offsets_[i]     = std::uint32_t(partner_.size());
-    const Vec3   xi = x[i];
-    const double ri = radius[i] + reach_ + skin;
-    // The cells within i's largest pair range, reach_i; rows farther than it in y and z skipped.
-    const double reach_i = ri + r_max, reach2 = reach_i * reach_i;
+    offsets_[i]       = std::uint32_t(partner_.size());
+    const Vec3   xi   = x[i];
+    const double ri   = radius[i] + reach_ + skin;
     const auto   id_i = id[i];
+    const int    e_i  = expo[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
     const std::uint32_t body_i   = body ? body[i] : ParticleStore::kFree;
     auto                consider = [&](std::uint32_t b) {
@@ -273,23 +303,33 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
       if (norm2(xi - x[b]) < rc * rc && (body_i == ParticleStore::kFree || body[b] != body_i))
         partner_.push_back(b);
     };
-    const int x_lo = grid.coord(xi.x - reach_i, 0), x_hi = grid.coord(xi.x + reach_i, 0);
-    const int y_lo = grid.coord(xi.y - reach_i, 1), y_hi = grid.coord(xi.y + reach_i, 1);
-    const int z_lo = grid.coord(xi.z - reach_i, 2), z_hi = grid.coord(xi.z + reach_i, 2);
-    const int cy = grid.coord(xi, 1), cz = grid.coord(xi, 2);
-    for (int z = z_lo; z <= z_hi; ++z) {
-      const double gz = grid.gap(xi.z, z, cz, 2);
-      for (int y = y_lo; y <= y_hi; ++y) {
-        const double gy = grid.gap(xi.y, y, cy, 1);
-        if (gy * gy + gz * gz > reach2 * (1 + 1e-12)) // (gaps rounded: a margin)
-          continue;
-        const std::uint32_t c0 = grid.index(x_lo, y, z), c1 = grid.index(x_hi, y, z) + 1;
-        for (std::uint32_t b = std::max(owned_start[c0], std::uint32_t(i + 1)); b < owned_start[c1];
-             ++b)
-          consider(b);
-        for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s)
-          if (id[ghost_items[s]] > id_i)
-            consider(ghost_items[s]);
+    for (int c = slot(e_i); c < n_classes; ++c) {
+      // The cells within i's largest pair range in class c; rows farther in y and z skipped.
+      const Grid&  g       = grids[c];
+      const double reach_c = ri + class_radius[c], reach2 = reach_c * reach_c * (1 + 1e-12);
+      const bool   own  = c == slot(e_i);
+      const int    x_lo = g.coord(xi.x - reach_c, 0), x_hi = g.coord(xi.x + reach_c, 0);
+      const int    y_lo = g.coord(xi.y - reach_c, 1), y_hi = g.coord(xi.y + reach_c, 1);
+      const int    z_lo = g.coord(xi.z - reach_c, 2), z_hi = g.coord(xi.z + reach_c, 2);
+      const int    cy = g.coord(xi, 1), cz = g.coord(xi, 2);
+      for (int z = z_lo; z <= z_hi; ++z) {
+        const double gz = g.gap(xi.z, z, cz, 2);
+        for (int y = y_lo; y <= y_hi; ++y) {
+          const double gy = g.gap(xi.y, y, cy, 1);
+          if (gy * gy + gz * gz > reach2) // (gaps rounded: a margin)
+            continue;
+          const std::uint32_t c0 = first_cell[c] + g.index(x_lo, y, z),
+                              c1 = first_cell[c] + g.index(x_hi, y, z) + 1;
+          for (std::uint32_t b = own ? std::max(owned_start[c0], std::uint32_t(i + 1))
+                                     : owned_start[c0];
+               b < owned_start[c1]; ++b)
+            consider(b);
+          for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s) {
+            const std::uint32_t b = ghost_items[s];
+            if (expo[b] > e_i || (expo[b] == e_i && id[b] > id_i))
+              consider(b);
+          }
+        }
       }
     }
     // Ascending partner order: neighbours close in memory are visited in order.
@@ -307,7 +347,7 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   if (!saved_.empty() || !saved_twist_.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
-        const std::uint64_t key = pair_key(p.id[i], p.id[partner_[k]]);
+        const std::uint64_t key = listed_pair_key(p, i, partner_[k]);
         if (const Saved* s = saved_.find(key)) {
           history_[k]  = oriented(s->h, p.id[i], p.id[partner_[k]]);
           touching_[k] = 1;
@@ -350,7 +390,7 @@ std::size_t NeighborList::bytes() const {
          twist_.capacity() * sizeof(double) + saved_twist_.bytes() +
          x_at_build_.capacity() * sizeof(Vec3) + saved_.bytes() +
          (owned_start_.capacity() + ghost_start_.capacity() + ghost_items_.capacity() +
-          cell_of_.capacity() + cell_fill_.capacity()) *
+          cell_of_.capacity() + cell_fill_.capacity() + exponent_.capacity()) *
              sizeof(std::uint32_t);
 }
 

@@ -3,14 +3,16 @@
 /// @brief Linked cells plus a Verlet list with a skin, periodic ghost images, spatial sorting,
 /// and the contact history that lives with the pairs.
 ///
-/// build() does, in order: wrap owned particles into the periodic box; sort them by cell (a
-/// counting sort, for cache locality); create ghost images of the particles within the cut-off of
-/// each periodic face (corner images included); bin owned and ghost particles into cells of edge
-/// >= 2 r_max + reach + skin; list each pair (i, b), i owned, with |x_i - x_b| < r_i + r_b + reach
-/// + skin (reach: how far beyond contact the contact law acts, 0 without cohesion), once: b owned
-/// with b > i, or b a ghost whose owner id is larger than id_i. The image pair (j, ghost of i) is
-/// then never listed twice. Two sub-spheres of one clump (ParticleStore::body) are never listed.
-/// The same rule serves MPI halos, whose ghosts also carry ids.
+/// build() does, in order: wrap owned particles into the periodic box; sort them by size class
+/// and cell (a counting sort, for cache locality); create ghost images of the particles within
+/// the cut-off of each periodic face (corner images included); bin owned and ghost particles into
+/// the cells of their size class (the binary exponent of the radius), of edge >= the largest
+/// pair cut-off within the class; list each pair (i, b), i owned, with |x_i - x_b| < r_i + r_b +
+/// reach + skin (reach: how far beyond contact the contact law acts, 0 without cohesion), once:
+/// by the particle of the smaller class, which searches the larger class's cells; of one class,
+/// b owned with b > i, or b a ghost whose owner id is larger than id_i. The image pair (j, ghost
+/// of i) is then never listed twice. Two sub-spheres of one clump (ParticleStore::body) are never
+/// listed. The same rule serves MPI halos, whose ghosts also carry ids (listed_pair_key).
 ///
 /// The list stays valid while the two largest displacements since the build sum below the skin
 /// (a pair not listed has closed in by at most the sum of its two displacements); no particle
@@ -22,6 +24,7 @@
 #include "dem/particles/domain.hpp"
 #include "dem/particles/particles.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -134,6 +137,7 @@ private:
   PairStash<SavedTwist>      saved_twist_; // with keep_twist_
   // Cell scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> owned_start_, ghost_start_, ghost_items_, cell_of_, cell_fill_;
+  std::vector<int>           exponent_; // each particle's size class (size_class)
   double                     skin_         = 0;
   double                     reach_        = 0;
   double                     radius_bound_ = 0;
@@ -145,6 +149,25 @@ private:
 /// Key of a pair of ids, symmetric.
 [[nodiscard]] inline std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
+}
+
+/// The size class of a radius: its binary exponent (r in [2^(e-1), 2^e)).
+[[nodiscard]] inline int size_class(double radius) {
+  int e = 0;
+  std::frexp(radius, &e);
+  return e;
+}
+
+/// Key of the pair of particles a and b, symmetric, with the id of the particle that lists the
+/// pair across ranks in the high 32 bits: of two size classes the smaller's, of one class the
+/// lower id. A particle that moves to another rank takes the histories of the pairs it lists
+/// (PairStash::for_lower_id of its id), and lists them there.
+[[nodiscard]] inline std::uint64_t listed_pair_key(const ParticleStore& p, std::size_t a,
+                                                   std::size_t b) {
+  const int  ea = size_class(p.radius[a]), eb = size_class(p.radius[b]);
+  const bool a_lists = ea != eb ? ea < eb : p.id[a] < p.id[b];
+  return a_lists ? (std::uint64_t(p.id[a]) << 32) | p.id[b]
+                 : (std::uint64_t(p.id[b]) << 32) | p.id[a];
 }
 
 } // namespace pulvis::dem

@@ -7,7 +7,8 @@
 /// heat. At each neighbour-list build (all ranks build together):
 ///   1. migrate(): owned particles outside the slab go to their rank with everything they carry
 ///      (state, heat, their contact histories with every wall, and the histories of the pairs
-///      they list: a pair is listed on the rank of its lower-id particle, NeighborList);
+///      they list: a pair is listed on the rank of its particle of the smaller size class, of one
+///      class the lower id: listed_pair_key);
 ///   2. exchange_ghosts(): every owned particle within the interaction cut-off
 ///      (2 r_max + reach + skin) of another rank's slab is sent there as a halo copy, with the
 ///      shift of the periodic box when the slabs meet across a periodic x face (also to its own
@@ -16,7 +17,7 @@
 /// Between builds the set of copies is fixed: refresh() sends the owners' positions, velocities
 /// and temperatures to their copies each step, fold_forces() sends the copies' forces and
 /// torques back, and fold_heat() the heat rates and conductances of their thermal links. A pair
-/// across ranks is computed once, on the rank of its lower id, as within a rank: both particles
+/// across ranks is computed once, on the rank of the particle that lists it: both particles
 /// get the same force and the same joules with opposite signs, so momentum and energy balance
 /// exactly as on one rank.
 ///
