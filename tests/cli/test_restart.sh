@@ -69,6 +69,15 @@ sys.exit(1 if bad else 0)
 PY
 }
 
+# files_equal NAME DIR_A DIR_B FILE...: each FILE is byte for byte the same in both folders.
+files_equal() {
+  local name=$1 a=$2 b=$3 f
+  shift 3
+  for f in "$@"; do
+    cmp -s "$a/$f" "$b/$f" && say ok "$name: $f identical" || say FAIL "$name: $f differs"
+  done
+}
+
 # killed NAME ROWS SCENE [--set ...]: uninterrupted run, then a run killed (SIGKILL) once it has
 # a checkpoint and has written ROWS rows of series.csv (more than at the checkpoint: rows and
 # frames the continued run must drop), continued from the checkpoint; both must end the same.
@@ -101,10 +110,8 @@ killed blade 11 "$blade" "${sets[@]}"
 "$pulvis" run "$blade" --out "$tmp/blade/elsewhere" -q "${sets[@]}" \
   --restart "$tmp/blade/killed/checkpoint.h5" 2>"$tmp/elsewhere.err" ||
   say FAIL "continued elsewhere: $(tail -2 "$tmp/elsewhere.err")"
-for f in series.csv particles.pvd wall_plate.pvd; do
-  cmp -s "$tmp/blade/ref/$f" "$tmp/blade/elsewhere/$f" && say ok "continued elsewhere: $f as uninterrupted" ||
-    say FAIL "continued elsewhere: $f differs"
-done
+files_equal "continued elsewhere, as uninterrupted" "$tmp/blade/ref" "$tmp/blade/elsewhere" \
+  series.csv particles.pvd wall_plate.pvd
 [ $dem_only = 1 ] ||
   killed blade_implicit 11 "$blade" "${sets[@]}" --set coupling.scheme=implicit --no-vtk
 killed clumps 6 "$clumps" --set output.checkpoint_interval=2e-3 --set time.end=0.012 --no-vtk
@@ -237,10 +244,8 @@ if [ -n "$mpirun" ]; then
   "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/ccut" -q --no-vtk "${csets[@]}" \
     --restart "$tmp/mpi/ccut/checkpoint.h5" 2>"$tmp/mpi10.err" ||
     say FAIL "2-rank clump restart: $(tail -3 "$tmp/mpi10.err")"
-  for f in final_particles.csv final_bodies.csv series.csv; do
-    cmp -s "$tmp/mpi/cref/$f" "$tmp/mpi/ccut/$f" && say ok "clumps, 2 ranks -> 2 ranks: $f identical" ||
-      say FAIL "clumps, 2 ranks -> 2 ranks: $f differs"
-  done
+  files_equal "clumps, 2 ranks -> 2 ranks" "$tmp/mpi/cref" "$tmp/mpi/ccut" \
+    final_particles.csv final_bodies.csv series.csv
   for cont in "$one" "$short1"; do
   /usr/bin/python3 - "$tmp/mpi/ref/summary.json" "$cont/summary.json" "$tmp/mpi/ref1/summary.json" <<'PY' || fail=1
 import json, sys
