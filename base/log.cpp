@@ -45,6 +45,11 @@ Progress::Progress(double t_end, double interval_s)
 void Progress::update(double t, long step, const std::string& extra) {
   if (log_level() < LogLevel::info)
     return;
+  if (!begun_) {
+    begun_     = true;
+    t0_        = t;
+    last_step_ = step;
+  }
   if (++calls_ % 64 != 0)
     return;
   const auto now = Clock::now();
@@ -66,7 +71,7 @@ void Progress::print(double t, long step, const std::string& extra, bool final) 
   const double rate    = window > 0 ? double(step - last_step_) / window : 0.0;
   const bool   guess   = expected_ > 0 && expected_ < t_end_;
   const double end     = guess ? std::max(expected_, t) : t_end_;
-  const double eta     = t > 0 ? elapsed * (end - t) / t : -1.0;
+  const double eta     = t > t0_ ? elapsed * (end - t) / (t - t0_) : -1.0;
   last_                = now;
   last_step_           = step;
   // Past the expected end the run goes on until it is static (at most t_end): no ETA to give.

@@ -51,6 +51,9 @@ private:
   Clock::time_point start_, last_;
   long              last_step_ = 0;
   long              calls_     = 0;
+  // The state at the first update: a restarted run's rate and ETA count from there.
+  bool   begun_ = false;
+  double t0_    = 0;
 };
 
 } // namespace pulvis

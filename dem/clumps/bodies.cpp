@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 namespace pulvis::dem {
 
@@ -63,8 +64,10 @@ void BodyStore::remove_if(const std::vector<char>& remove, ParticleStore& p) {
     if (!remove[b])
       renumber[b] = std::uint32_t(k++);
   erase_if(remove);
+  // Ghosts too (periodic images name their owner's body); halo copies of another rank's
+  // sub-spheres name none (kRemoteBody) and keep that.
   for (std::size_t i = 0; i < p.body.size(); ++i)
-    if (p.body[i] != ParticleStore::kFree)
+    if (p.body[i] < renumber.size())
       p.body[i] = renumber[p.body[i]];
 }
 
@@ -176,6 +179,15 @@ void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& perio
       if (periodic_length[a] > 0)
         image[i][a] = periodic_length[a] * std::round(d[a] / periodic_length[a]);
   }
+}
+
+void size_radii(const ParticleStore& p, const std::vector<double>& density_of_material,
+                std::vector<double>& size) {
+  size.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    size[i] = p.is_member(i) ? std::cbrt(3 / (4 * std::numbers::pi * p.inv_mass[i] *
+                                              density_of_material[p.material[i]]))
+                             : p.radius[i];
 }
 
 BodyEnergies body_energies(const BodyStore& b, const Vec3& gravity) {

@@ -94,6 +94,15 @@ void gather_loads(BodyStore& b, const ParticleStore& p, const Vec3& gravity,
 void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& periodic_length,
                    std::vector<Vec3>& image, std::vector<Vec3>& arm);
 
+/// The size of each particle (owned, halo copy and image) that contact depths are measured
+/// against (contact.max_overlap_fraction): a sphere's radius, a sub-sphere's body's
+/// volume-equivalent radius (3 M / (4 pi rho))^(1/3), from the body's mass M = rho V that the
+/// sub-sphere carries (ParticleStore), so that halo copies need no body. A clump is one particle:
+/// it passes through a wall or another particle when its depth nears its own size, not that of
+/// its smallest sub-sphere, which may sit deep in the body's union.
+void size_radii(const ParticleStore& p, const std::vector<double>& density_of_material,
+                std::vector<double>& size);
+
 /// Energies of the bodies.
 struct BodyEnergies {
   double translational = 0, rotational = 0, gravitational = 0;

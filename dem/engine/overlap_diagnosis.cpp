@@ -4,7 +4,9 @@
 
 #include "dem/walls/wall_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace pulvis::dem {
 
@@ -32,19 +34,51 @@ void for_wall_contacts(const ParticleStore& p, const std::vector<Wall>& walls, s
   }
 }
 
-std::string describe(const ParticleStore& p, std::size_t i) {
+std::string describe(const ParticleStore& p, std::size_t i, const double* size) {
   std::string s = fmt::format("particle {} at ({:.4g}, {:.4g}, {:.4g}) m, d = {:.3g} m", p.id[i],
                               p.x[i].x, p.x[i].y, p.x[i].z, 2 * p.radius[i]);
+  if (p.is_member(i))
+    s += fmt::format(" (a sub-sphere of a clump of d = {:.3g} m)", 2 * size[i]);
   if (!p.temperature.empty())
     s += fmt::format(", T = {:.1f} K", p.temperature[i]);
   return s;
+}
+
+/// The owned particles that move as one with particle k: the sub-spheres of its clump on this
+/// rank, or k itself (a sphere, or a halo copy of another rank's sub-sphere).
+std::vector<std::size_t> one_particle(const ParticleStore& p, std::size_t k) {
+  k = p.owner(std::uint32_t(k));
+  if (!p.is_member(k) || k >= p.n_local)
+    return {k};
+  std::vector<std::size_t> all;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (p.body[i] == p.body[k])
+      all.push_back(i);
+  return all;
+}
+
+/// The particles touching any of `group`, each given by one of its spheres.
+std::vector<std::size_t> touching(const ParticleStore& p, const NeighborList& pairs,
+                                  const std::vector<std::size_t>& group) {
+  std::vector<char> in(p.size(), 0);
+  for (const auto k : group)
+    in[k] = 1;
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    for (auto k = pairs.begin(i); k < pairs.end(i); ++k) {
+      const std::size_t j = p.owner(pairs.partner(k));
+      if (in[i] == in[j] || norm(p.x[i] - p.x[pairs.partner(k)]) >= p.radius[i] + p.radius[j])
+        continue;
+      out.push_back(in[i] ? j : i);
+    }
+  return out;
 }
 
 } // namespace
 
 std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
                              const std::vector<Wall>& walls, const SolverSettings& settings,
-                             double time) {
+                             double time, const double* size) {
   Deepest worst;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     for (auto k = pairs.begin(i); k < pairs.end(i); ++k) {
@@ -53,48 +87,62 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
         continue; // sub-spheres of one clump overlap by design
       const Vec3   d   = p.x[i] - p.x[j];
       const double gap = norm(d) - p.radius[i] - p.radius[j];
-      const double f   = -gap / std::min(p.radius[i], p.radius[j]);
+      const double f   = -gap / std::min({size[i], size[j], p.radius[i] + p.radius[j]});
       if (f > worst.fraction)
         worst = {f, i, long(j), 0, d / norm(d), {}};
     }
     for_wall_contacts(p, walls, i, [&](std::size_t w, const Vec3& q, const Vec3& n, double ov) {
-      if (ov / p.radius[i] > worst.fraction)
-        worst = {ov / p.radius[i], i, -1, w, n, q};
+      if (ov / size[i] > worst.fraction)
+        worst = {ov / size[i], i, -1, w, n, q};
     });
   }
   if (worst.fraction <= 0)
     return "no contact is that deep any more (it was resolved within the step): the time step "
            "is too large for the stiffness and speeds; lower time.step";
-  const std::size_t i = worst.i;
-  const std::string where =
-      fmt::format("the deepest contact, {:.0f} % of the smaller radius, is between {} and {}",
-                  100 * worst.fraction, describe(p, i),
-                  worst.j >= 0 ? describe(p, std::size_t(worst.j))
-                               : fmt::format("wall '{}'", walls[worst.wall].name()));
+  const std::size_t i     = worst.i;
+  const std::string where = fmt::format(
+      "the deepest contact, {:.0f} % of the smaller {}, is between {} and {}", 100 * worst.fraction,
+      p.has_clumps() ? "particle's radius" : "radius", describe(p, i, size),
+      worst.j >= 0 ? describe(p, std::size_t(worst.j), size)
+                   : fmt::format("wall '{}'", walls[worst.wall].name()));
 
-  // 1. A prescribed wall motion driving one of the contact's particles.
-  auto moving_wall_on = [&](std::size_t k, std::size_t& wall, double& speed) {
+  // 1. A prescribed wall motion driving one of the contact's particles (a clump by any of its
+  // sub-spheres), or a particle pressed on one of them.
+  auto moving_wall_on = [&](const std::vector<std::size_t>& group, std::size_t& wall,
+                            double& speed) {
     bool found = false;
-    for_wall_contacts(p, walls, k, [&](std::size_t w, const Vec3& q, const Vec3&, double) {
-      const double v = norm(walls[w].pose().velocity_at(q));
-      if (walls[w].motion().moves() && v > 0 && (!found || v > speed)) {
-        found = true;
-        wall  = w;
-        speed = v;
-      }
-    });
+    for (const auto k : group)
+      for_wall_contacts(p, walls, k, [&](std::size_t w, const Vec3& q, const Vec3&, double) {
+        const double v = norm(walls[w].pose().velocity_at(q));
+        if (walls[w].motion().moves() && v > 0 && (!found || v > speed)) {
+          found = true;
+          wall  = w;
+          speed = v;
+        }
+      });
     return found;
   };
+  std::vector<std::size_t> squeezed = one_particle(p, i);
+  if (worst.j >= 0)
+    for (const auto k : one_particle(p, std::size_t(worst.j)))
+      squeezed.push_back(k);
   std::size_t wall  = 0;
   double      speed = 0;
-  if (moving_wall_on(i, wall, speed) ||
-      (worst.j >= 0 && moving_wall_on(std::size_t(worst.j), wall, speed)))
+  std::string through;
+  bool        driven = moving_wall_on(squeezed, wall, speed);
+  for (const auto k : driven ? std::vector<std::size_t>{} : touching(p, pairs, squeezed))
+    if (moving_wall_on(one_particle(p, k), wall, speed)) {
+      driven  = true;
+      through = fmt::format(" through particle {}, which presses on it", p.id[k]);
+      break;
+    }
+  if (driven)
     return fmt::format(
         "{}; it is a kinematic squeeze: wall '{}' moves at {:.3g} m/s on a prescribed path and "
-        "drives it, and contact forces cannot slow a prescribed motion, so no smaller step "
+        "drives it{}, and contact forces cannot slow a prescribed motion, so no smaller step "
         "helps. Slow the wall, stiffen the particles, or, if powder is caught under wall '{}', "
         "widen the gap there to more than the largest particle (t = {:.6e} s)",
-        where, walls[wall].name(), speed, walls[wall].name(), time);
+        where, walls[wall].name(), speed, through, walls[wall].name(), time);
 
   // 2. The softening floor at the contact's temperature (the mean of its two sides, as the
   // contact law softens it; a conducting wall's side is its temperature at the contact).

@@ -56,7 +56,7 @@ struct ContactBlock {
   double fx[kSize], fy[kSize], fz[kSize];    // force on i
   double tix[kSize], tiy[kSize], tiz[kSize]; // torque on i
   double tjx[kSize], tjy[kSize], tjz[kSize]; // torque on j
-  double ovf[kSize];                         // overlap / smaller radius
+  double ovl[kSize];                         // overlap [m]
   double rad[kSize];                         // contact radius a, for conduction
   // Laws that act beyond contact (ContactLaw::reaches): in contact before and after this step,
   // as 0/1 doubles: a bool array in the loop leaves GCC 12 without a vector type for it, and the
@@ -139,7 +139,7 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
       b.mx[c] = h.rolling.x, b.my[c] = h.rolling.y, b.mz[c] = h.rolling.z;
     if constexpr (kTwist)
       b.tw[c] = h.twist;
-    b.ovf[c] = s.overlap / (rj < ri ? rj : ri);
+    b.ovl[c] = s.overlap;
     b.rad[c] = r.radius;
     if constexpr (Law::reaches)
       b.contact[c] = r.contact ? 1.0 : 0.0;
@@ -150,9 +150,10 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
 template <class Law> class BlockRunner {
 public:
   BlockRunner(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
-              PairHeat* heat)
+              PairHeat* heat, const double* size)
       : p_(p), list_(list), pairs_(pairs), dt_(dt), heat_(heat),
-        soften_(heat && heat->settings->softening), sums_(heat ? heat->sums : nullptr) {}
+        soften_(heat && heat->settings->softening), sums_(heat ? heat->sums : nullptr),
+        size_(size ? size : p.radius.data()) {}
 
   ContactBlock block;
   PairStats    stats;
@@ -247,7 +248,10 @@ private:
         h.rolling = {b.mx[c], b.my[c], b.mz[c]};
       if constexpr (Law::twisting_type::active)
         list_.twist(b.k[c]) = b.tw[c];
-      stats.max_overlap = std::max(stats.max_overlap, b.ovf[c]);
+      // Against the smaller particle's size (a clump's, not its sub-sphere's), and at most
+      // r_i + r_j, where the two centres would pass each other (for spheres: the smaller radius).
+      const double size = std::min(std::min(size_[i], size_[j]), b.ri[c] + b.rj[c]);
+      stats.max_overlap = std::max(stats.max_overlap, b.ovl[c] / size);
       if constexpr (Law::reaches) { // a pair within reach: in contact or not
         const bool contact     = b.contact[c] != 0;
         list_.touching(b.k[c]) = contact;
@@ -280,6 +284,7 @@ private:
   PairHeat*         heat_;
   bool              soften_;
   PairHeatSums*     sums_;
+  const double*     size_; // ParticleStore::radius, or size_radii() with clumps
   const PairParams* prm_[ContactBlock::kSize];
   const PairParams* first_   = nullptr; // parameters of the block's first contact
   bool              uniform_ = true;    // all contacts of the block have *first_
@@ -290,8 +295,8 @@ private:
 
 template <class Law>
 PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
-                         PairHeat* heat, double reach) {
-  BlockRunner<Law> run(p, list, pairs, dt, heat);
+                         PairHeat* heat, double reach, const double* size) {
+  BlockRunner<Law> run(p, list, pairs, dt, heat, size);
   ContactBlock&    b = run.block;
   // Pass 1: collect the touching pairs. Raw pointers and a local count: the flag stores are
   // char stores, which could alias anything, and would force reloads of members and vectors.
@@ -344,9 +349,12 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
 } // namespace
 
 PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
-                      const PairTable& pairs, double dt, PairHeat* heat, double reach) {
+                      const PairTable& pairs, double dt, PairHeat* heat, double reach,
+                      const double* size) {
   return std::visit(
-      [&]<class Law>(const Law&) { return pair_forces_of<Law>(p, list, pairs, dt, heat, reach); },
+      [&]<class Law>(const Law&) {
+        return pair_forces_of<Law>(p, list, pairs, dt, heat, reach, size);
+      },
       law);
 }
 

@@ -51,7 +51,8 @@ namespace pulvis::dem {
 
 /// What pair_forces reports besides the forces.
 struct PairStats {
-  double      max_overlap = 0; ///< largest overlap / smaller radius
+  /// Largest overlap / the smaller particle's size (`size`; at most r_i + r_j)
+  double      max_overlap = 0;
   std::size_t n_contacts  = 0; ///< touching pairs
 };
 
@@ -72,9 +73,10 @@ struct PairHeat {
 /// kernel per valid law of the registry, contact_laws.hpp, chosen here once per call). `reach`:
 /// how far beyond contact the law can act [m] (ContactLaw::reach, the largest over the scene's
 /// pairs); a law that acts beyond contact is evaluated on every listed pair within it, and keeps
-/// its pairs' touching flags by its own rule (an adhesive contact holds to its break).
+/// its pairs' touching flags by its own rule (an adhesive contact holds to its break). `size`:
+/// per particle the size its depths are measured against (size_radii(); nullptr: the radius).
 PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
-                      const PairTable& pairs, double dt, PairHeat* heat = nullptr,
-                      double reach = 0);
+                      const PairTable& pairs, double dt, PairHeat* heat = nullptr, double reach = 0,
+                      const double* size = nullptr);
 
 } // namespace pulvis::dem

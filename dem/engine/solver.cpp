@@ -140,6 +140,15 @@ void Solver::set_reach() {
   neighbors_.set_reach(pair_reach_);
 }
 
+void Solver::update_sizes() {
+  if (!particles_.has_clumps())
+    return;
+  std::vector<double> density;
+  for (const auto& m : settings_.materials)
+    density.push_back(m.density);
+  size_radii(particles_, density, size_radius_);
+}
+
 void Solver::start_motion() {
   if (motion_started_)
     return;
@@ -216,6 +225,7 @@ void Solver::rebuild() {
   }
   for (auto& w : walls_)
     w.reorder(order);
+  update_sizes();
   if (record_)
     record_->on_rebuild(order);
   n_removed_ += n_out;
@@ -291,10 +301,13 @@ void Solver::step() {
 
 std::string Solver::unstable_message() const {
   return std::string(fmt::format(
-      "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller radius "
+      "unstable at t = {:.6e} s (step {}): a contact overlaps {:.0f} % of the smaller {} "
       "(limit {:.0f} %): {}",
-      t_, steps_, 100 * max_overlap_, 100 * settings_.max_overlap_fraction,
-      diagnose_overlap(particles_, neighbors_, walls_, settings_, t_)));
+      t_, steps_, 100 * max_overlap_,
+      particles_.has_clumps() ? "particle's radius (a clump's: its volume-equivalent radius)"
+                              : "radius",
+      100 * settings_.max_overlap_fraction,
+      diagnose_overlap(particles_, neighbors_, walls_, settings_, t_, sizes())));
 }
 
 void Solver::record_thermal(ThermalRecord* record) {
@@ -367,7 +380,7 @@ template <bool Heat> void Solver::pair_forces() {
   PairHeat        heat{&settings_.heat, &heat_.links, &softening_,
                 Heat ? &heat_.begin_pair_sums(particles_.n_local + particles_.n_remote) : nullptr};
   const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
-                                       Heat ? &heat : nullptr, pair_reach_);
+                                       Heat ? &heat : nullptr, pair_reach_, sizes());
   max_overlap_      = std::max(max_overlap_, s.max_overlap);
   n_contacts_ += s.n_contacts;
 }
@@ -395,7 +408,8 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   std::size_t    n_touch = 0;
   // A law acting beyond contact sees the wall within its reach: the search inflates the sphere
   // by it, and the overlap is corrected back (negative: a gap).
-  const double reach = Law::reaches ? wall_reach_ : 0.0;
+  const double  reach = Law::reaches ? wall_reach_ : 0.0;
+  const double* size  = sizes();
   if (w.candidates_stale(0.5 * settings_.skin))
     find_wall_candidates(w, g, reach);
   for (const std::uint32_t i : w.candidates()) {
@@ -482,7 +496,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
       p.torque[i] += r.torque_i;
       w.force -= r.force;
       w.torque += cross(point - ref, -r.force) + r.torque_j;
-      max_ov = std::max(max_ov, c.overlap / ri);
+      max_ov = std::max(max_ov, c.overlap / size[i]);
       if constexpr (Law::reaches) {
         if (slots)
           next.bonded |= std::uint8_t(r.contact) << q;

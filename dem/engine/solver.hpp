@@ -47,7 +47,9 @@ struct SolverSettings {
   double                skin = 0;             ///< Verlet skin [m]
   ContactModels         contact;              ///< one model per role (dem/contact/models.hpp)
   std::vector<Material> materials;            ///< particles' and walls' materials
-  /// A contact deeper than this fraction of the smaller radius stops the run (instability).
+  /// A contact deeper than this fraction of the smaller radius stops the run (instability); a
+  /// clump's radius is its volume-equivalent one (size_radii), and a pair's depth counts at
+  /// least against r_i + r_j, where the centres would pass.
   double max_overlap_fraction = 0.5;
   /// The closing speed the time step was chosen for [m/s] (0: not known); a failure names a
   /// faster collision as its cause (overlap_diagnosis.hpp).
@@ -122,7 +124,8 @@ public:
   [[nodiscard]] SolverTotals totals() const;
   [[nodiscard]] std::size_t  n_contacts() const { return n_contacts_; }
   [[nodiscard]] std::size_t  n_removed() const { return n_removed_; }
-  /// Largest overlap / smaller radius seen in the last force evaluation.
+  /// Largest overlap / smaller radius (as max_overlap_fraction measures it) in the last force
+  /// evaluation.
   [[nodiscard]] double max_overlap_fraction() const { return max_overlap_; }
   /// How far beyond contact the contact law acts [m]: between particles (the neighbour list
   /// reaches this far beyond its skin) and between a particle and a wall. 0 without cohesion.
@@ -190,6 +193,12 @@ private:
                                                const std::string&                       prefix);
   [[nodiscard]] std::string unstable_message() const;
   void                      set_reach();
+  /// Per particle the size contact depths are measured against (size_radii): the radius of a
+  /// scene of spheres, the bodies' sizes with clumps (made again at each build).
+  [[nodiscard]] const double* sizes() const {
+    return size_radius_.empty() ? particles_.radius.data() : size_radius_.data();
+  }
+  void update_sizes();
   // Clumps over ranks (body_migration.cpp).
   /// Per owned particle the x that decides its rank: its own, a sub-sphere's body's centre.
   [[nodiscard]] std::vector<double> owner_keys() const;
@@ -214,8 +223,9 @@ private:
   ParticleStore         particles_;
   std::vector<Wall>     walls_;
   BodyStore             bodies_;
-  std::vector<Vec3>     images_; // periodic image of each sub-sphere relative to its body
-  std::vector<Vec3>     arms_;   // R s_i of each sub-sphere, from the last placement
+  std::vector<Vec3>     images_;      // periodic image of each sub-sphere relative to its body
+  std::vector<Vec3>     arms_;        // R s_i of each sub-sphere, from the last placement
+  std::vector<double>   size_radius_; // size_radii() with clumps, from the last build
   PairTable             pairs_;
   AnyContactLaw         law_;
   NeighborList          neighbors_;

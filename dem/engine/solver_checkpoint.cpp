@@ -270,6 +270,7 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   in.get(prefix + "/ledger/wall_in", ledger_.wall_in);
   in.require(ledger_.wall_in.size() == (heat ? walls_.size() : 0),
              "the ledger's wall entries are not one per wall");
+  update_sizes();
 }
 
 } // namespace pulvis::dem

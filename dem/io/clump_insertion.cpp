@@ -193,9 +193,14 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
 
 void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
                        const std::string& path, const std::vector<Wall>& walls,
-                       const Domain& domain, double max_overlap_fraction) {
-  const Placement place(p, walls, domain, 0.0);
-  auto            line_of = [&](std::size_t i) { return lines.at(p.body[i]); };
+                       const Domain& domain, double max_overlap_fraction, double density) {
+  const Placement     place(p, walls, domain, 0.0);
+  std::vector<double> size;
+  std::uint16_t       n_materials = 0;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    n_materials = std::max(n_materials, std::uint16_t(p.material[i] + 1));
+  size_radii(p, std::vector<double>(n_materials, density), size);
+  auto line_of = [&](std::size_t i) { return lines.at(p.body[i]); };
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const Vec3& x = p.x[i];
     for (int d = 0; d < 3; ++d)
@@ -204,10 +209,11 @@ void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
                          "the domain along {} ([{:g}, {:g}])",
                          path, line_of(i), x.x, x.y, x.z, "xyz"[d], domain.lower[d],
                          domain.upper[d]);
-    const auto clash = place.deepest(x, p.radius[i], p.body[i]);
+    const auto clash = place.deepest(x, p.radius[i], p.body[i], size[i], size.data());
     if (clash.fraction > max_overlap_fraction)
       throw InputError(fmt::format(
-          "{}:{}: a sub-sphere of this body {} {:.3g} % of the smaller radius; a contact deeper "
+          "{}:{}: a sub-sphere of this body {} {:.3g} % of the smaller body's size; a contact "
+          "deeper "
           "than contact.max_overlap_fraction = {:g} % stops the run as unstable at its first step",
           path, line_of(i),
           clash.particle >= 0

@@ -48,9 +48,11 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
 
 /// Checks bodies read from a file (`lines`: each body's line) as check_file_particles() checks
 /// spheres: every sub-sphere's centre inside the domain along its non-periodic axes, and no
-/// sub-sphere deeper than `max_overlap_fraction` of the smaller radius in another body or a wall.
+/// sub-sphere deeper than `max_overlap_fraction` in another body or a wall, measured as the run
+/// measures it (size_radii: against the smaller body's volume-equivalent radius; `density`: the
+/// bodies' material's).
 void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
                        const std::string& path, const std::vector<Wall>& walls,
-                       const Domain& domain, double max_overlap_fraction);
+                       const Domain& domain, double max_overlap_fraction, double density);
 
 } // namespace pulvis::dem

@@ -1,5 +1,7 @@
 #include "dem/io/placement.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace pulvis::dem {
@@ -88,11 +90,18 @@ bool Placement::overlaps(const Vec3& x, double r) const {
   return visit(x, r, ParticleStore::kFree, [](long, double) { return true; });
 }
 
-Placement::Clash Placement::deepest(const Vec3& x, double r, std::uint32_t skip_body) const {
+Placement::Clash Placement::deepest(const Vec3& x, double r, std::uint32_t skip_body,
+                                    double own_size, const double* size) const {
   Clash worst;
+  if (!size)
+    size = p_.radius.data();
+  if (!(own_size > 0))
+    own_size = r;
   (void)visit(x, r, skip_body, [&](long other, double overlap) {
-    // Relative to the smaller radius, as contact.max_overlap_fraction measures a contact.
-    const double smaller  = other >= 0 ? std::min(r, double(p_.radius[std::size_t(other)])) : r;
+    // As contact.max_overlap_fraction measures a contact (for spheres: the smaller radius).
+    const double smaller =
+        other >= 0 ? std::min({own_size, size[other], r + p_.radius[std::size_t(other)]})
+                   : own_size;
     const double fraction = overlap / smaller;
     if (fraction > worst.fraction) {
       worst.fraction = fraction;

@@ -26,14 +26,17 @@ public:
 
   /// The deepest overlap of a sphere (x, r) with the indexed particles and the walls, as a
   /// fraction of the smaller radius (a centre inside a solid wall counts more than 1); the
-  /// sub-spheres of body `skip_body` (the sphere's own) are left out.
+  /// sub-spheres of body `skip_body` (the sphere's own) are left out. With clumps, as the run
+  /// measures depths (size_radii): against the smaller of `own_size` (the sphere's body's) and
+  /// `size` of the other, at most r + r_other; against `own_size` for walls.
   struct Clash {
     double      fraction = 0;
     long        particle = -1; ///< the other particle's index, or -1 for a wall
     std::size_t wall     = 0;  ///< the wall's index when particle is -1
   };
   [[nodiscard]] Clash deepest(const Vec3& x, double r,
-                              std::uint32_t skip_body = ParticleStore::kFree) const;
+                              std::uint32_t skip_body = ParticleStore::kFree, double own_size = 0,
+                              const double* size = nullptr) const;
 
 private:
   [[nodiscard]] long          coord(double v) const;

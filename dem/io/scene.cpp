@@ -564,7 +564,7 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
       read_body_file(tmp, tmp_bodies, scene.shapes, source.body_file, rho, mat, tmp_id, tmp_body,
                      &lines);
       check_file_bodies(tmp, lines, source.body_file, scene.walls, st.domain,
-                        st.max_overlap_fraction);
+                        st.max_overlap_fraction, rho);
       for (std::size_t i = 0; i < tmp.n_local; ++i) {
         d_min = std::min(d_min, 2 * tmp.radius[i]);
         d_max = std::max(d_max, 2 * tmp.radius[i]);

@@ -8,6 +8,8 @@ pulvis_add_test(NAME unit_pair_kernel SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/t
 # with PULVIS_NATIVE, where GCC would otherwise fuse multiply-adds in the reference only).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "-ffp-contract=off")
+pulvis_add_test(NAME unit_overlap_limit SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_overlap_limit.cpp
+                LIBS pulvis::dem LABELS unit)
 pulvis_add_test(NAME unit_cube_root SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_cube_root.cpp
                 LIBS pulvis::dem LABELS unit)
 pulvis_add_test(NAME unit_packing SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_packing.cpp

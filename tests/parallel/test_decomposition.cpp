@@ -234,53 +234,61 @@ ClumpDistance distance(const Solver::Gathered& a, const Solver::Gathered& g, dou
 }
 } // namespace
 
+namespace {
+constexpr double kRs = 30e-6;
+
+/// A heated bed of bodies of a large sphere with a chain of small ones (a "lollipop": a small
+/// sub-sphere reaches 2.6 R beyond its body's centre) sliding along x while it falls on the
+/// floor; x periodic, or open at both ends (`open_x`), where the bodies leave at the far end.
+Solver lollipop_bed(bool split, bool nudge, bool open_x = false) {
+  constexpr double kRho         = 2500;
+  Bed              b            = make_bed(true, 8, 1, 0.05); // its settings, floor and material
+  b.settings.domain.periodic[0] = !open_x;
+  ClumpTemplate t;
+  t.name   = "lollipop";
+  t.center = {
+      {0, 0, 0}, {1.1 * kRs, 0, 0}, {1.5 * kRs, 0, 0}, {1.9 * kRs, 0, 0}, {2.3 * kRs, 0, 0}};
+  t.radius = {kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs};
+  const std::vector<ClumpShape> shapes{make_clump_shape(t)};
+  ParticleStore                 p;
+  BodyStore                     bodies;
+  std::uint32_t                 next = 0, next_body = 0;
+  ClumpFill                     fill;
+  fill.region.name               = "bed";
+  fill.region.lower              = {0, 0, 0.2 * kRs};
+  fill.region.upper              = {b.settings.domain.upper.x, b.settings.domain.upper.y, 16 * kRs};
+  fill.region.density            = kRho;
+  fill.region.count              = 200;
+  fill.region.velocity           = {0.3, 0, -0.4}; // sliding along x while it falls on the floor
+  fill.region.seed               = 5;
+  fill.shapes                    = {0};
+  fill.fractions                 = {1.0};
+  b.walls[0].thermal.mode        = WallThermal::Mode::fixed;
+  b.walls[0].thermal.temperature = 600;
+  fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, b.walls, b.settings.domain);
+  if (nudge)
+    for (auto& v : bodies.v)
+      v.z = std::nextafter(v.z, 0.0);
+  std::vector<double> t0(p.n_local);
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    t0[i] = 300 + 20.0 * (p.body[i] % 9); // one temperature per body
+  enable_heat(p, t0, b.settings.materials);
+  if (split)
+    b.settings.decomposition = MPI_COMM_WORLD;
+  return Solver(b.settings, std::move(p), std::move(b.walls), std::move(bodies));
+}
+} // namespace
+
 TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
-  // Bodies of a large sphere with a chain of small ones (a "lollipop"): a small sub-sphere reaches
-  // 2.6 R beyond its body's centre, far more than the contact distance of two small ones (0.6 R)
-  // falls short of the halo's 2 R, so a halo without the bodies' reach misses contacts (measured:
-  // an overlap of 148 % on 2 ranks, centres 2 R apart on 3).
+  // A small sub-sphere reaches 2.6 R beyond its body's centre, far more than the contact distance
+  // of two small ones (0.6 R) falls short of the halo's 2 R, so a halo without the bodies' reach
+  // misses contacts (measured: an overlap of 148 % on 2 ranks, centres 2 R apart on 3).
   // Tolerance from the run's own sensitivity: the one-rank run again with every body's velocity
   // one ulp off; the decomposition (another order of the same sums) may differ from one rank by
   // at most 10 times that (measured: 0.05 to 0.08 times it), and by 1e-9 R (the gas's bound) where
   // the nudge does less.
-  constexpr double kRs = 30e-6, kRho = 2500;
-  auto             make = [](bool split, bool nudge) {
-    Bed           b = make_bed(true, 8, 1, 0.05); // its settings, floor and material
-    ClumpTemplate t;
-    t.name   = "lollipop";
-    t.center = {
-        {0, 0, 0}, {1.1 * kRs, 0, 0}, {1.5 * kRs, 0, 0}, {1.9 * kRs, 0, 0}, {2.3 * kRs, 0, 0}};
-    t.radius = {kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs, 0.3 * kRs};
-    const std::vector<ClumpShape> shapes{make_clump_shape(t)};
-    ParticleStore                 p;
-    BodyStore                     bodies;
-    std::uint32_t                 next = 0, next_body = 0;
-    ClumpFill                     fill;
-    fill.region.name  = "bed";
-    fill.region.lower = {0, 0, 0.2 * kRs};
-    fill.region.upper = {b.settings.domain.upper.x, b.settings.domain.upper.y, 16 * kRs};
-    fill.region.density  = kRho;
-    fill.region.count    = 200;
-    fill.region.velocity = {0.3, 0, -0.4}; // sliding along x while it falls on the floor
-    fill.region.seed     = 5;
-    fill.shapes          = {0};
-    fill.fractions       = {1.0};
-    b.walls[0].thermal.mode        = WallThermal::Mode::fixed;
-    b.walls[0].thermal.temperature = 600;
-    fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, b.walls,
-                                   b.settings.domain);
-    if (nudge)
-      for (auto& v : bodies.v)
-        v.z = std::nextafter(v.z, 0.0);
-    std::vector<double> t0(p.n_local);
-    for (std::size_t i = 0; i < p.n_local; ++i)
-      t0[i] = 300 + 20.0 * (p.body[i] % 9); // one temperature per body
-    enable_heat(p, t0, b.settings.materials);
-    if (split)
-      b.settings.decomposition = MPI_COMM_WORLD;
-    return Solver(b.settings, std::move(p), std::move(b.walls), std::move(bodies));
-  };
-  Solver     alone = make(false, false), nudged = make(false, true), split = make(true, false);
+  Solver alone = lollipop_bed(false, false), nudged = lollipop_bed(false, true),
+         split     = lollipop_bed(true, false);
   const auto n     = total(alone);
   const auto side  = alone.settings().domain.length().x;
   double     worst = 0;
@@ -322,6 +330,33 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
   EXPECT_LT(d.q, std::max(10 * ulp.q, 1e-9));
   EXPECT_LT(d.t, std::max(10 * ulp.t, 1e-9 * 600));
   EXPECT_GT(alone.walls()[0].heat.into_powder, 0.0);
+}
+
+TEST(Decomposition, ClumpsLeavingAnOpenEndGoWithAllTheirSubSpheres) {
+  // The lollipop bed open along x: bodies that pass the far end leave the run with all their
+  // sub-spheres (a body goes as soon as one of its sub-spheres is out), on whichever rank, while
+  // halo copies of other ranks' sub-spheres are present there; the same bodies as on one rank.
+  Solver alone = lollipop_bed(false, false, true), split = lollipop_bed(true, false, true);
+  for (long k = 1; k <= 3000; ++k) {
+    alone.step();
+    split.step();
+  }
+  const long long removed = split.decomposed() ? split.halo()->sum((long long)split.n_removed())
+                                               : (long long)split.n_removed();
+  std::printf("%zu of 1000 sub-spheres left the run on one rank, %lld on %d ranks\n",
+              alone.n_removed(), removed, n_ranks());
+  EXPECT_GT(alone.n_removed(), 100u); // 20 bodies
+  EXPECT_EQ(removed, (long long)alone.n_removed());
+  EXPECT_EQ(total(split), total(alone));
+  const auto a = alone.gather(), g = split.gather();
+  if (split.decomposed() && split.halo()->rank() != 0)
+    return;
+  ASSERT_EQ(a.bodies.size(), g.bodies.size());
+  EXPECT_EQ(a.particles.n_local, 5 * a.bodies.size());
+  for (std::size_t b = 0; b < a.bodies.size(); ++b)
+    ASSERT_EQ(a.bodies.id[b], g.bodies.id[b]);
+  for (std::size_t i = 0; i < g.particles.n_local; ++i)
+    ASSERT_EQ(a.bodies.id[a.particles.body[i]], g.bodies.id[g.particles.body[i]]);
 }
 
 int main(int argc, char** argv) {
