@@ -11,10 +11,10 @@
 # About 11000 bodies, 113000 sub-spheres; the step is set by the smallest bodies' contacts
 # (6.6e-7 s, docs/clumps.md "Time step"; 3e5 steps until the powder is static near 0.2 s).
 # Measured on a 2-core machine, two ranks (mpirun -np 2, the bodies spread over them): about 270
-# steps/s while the powder falls and 150-160 in the dense bed (37 000 contacts), so the run takes
-# about 25 min there. Open defect: on two ranks it stops near t = 0.12 s, after the blade stops
-# (a body loses the plate, or a rank crashes; docs/clumps.md). For a first look, end it early
-# (--set time.end=0.1) or thin the powder (--set particles.0.bulk_volume=0.2e-9).
+# steps/s while the powder falls, 135-160 in the dense bed (36 000 contacts), 570 once most of
+# the powder has left over the far end; static at t = 0.193 s after 26 min 46 s (290 550 steps).
+# For a first look, end it early (--set time.end=0.1) or thin the powder
+# (--set particles.0.bulk_volume=0.2e-9).
 #
 #   mpirun -np 2 ./build/pulvis run cases/heated_plate_spreading/scene_clumps.yaml
 pulvis: 1

@@ -183,6 +183,7 @@ void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& perio
 
 void size_radii(const ParticleStore& p, const std::vector<double>& density_of_material,
                 std::vector<double>& size) {
+  // Once per list build, owned and ghosts (about 0.3 % of the PA12 clump case).
   size.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
     size[i] = p.is_member(i) ? std::cbrt(3 / (4 * std::numbers::pi * p.inv_mass[i] *

@@ -7,6 +7,7 @@
 //     radius is 12 % of the body's volume-equivalent radius, and the run goes on under a 50 %
 //     limit; a sphere of the sub-sphere's radius at the same depth stops it. Exact to round-off:
 //     the volume-equivalent radius is (3 V / 4 pi)^(1/3) of the union's volume.
+//     Bodies read from a file are refused by the same measure (check_file_bodies).
 // (3) A kinematic squeeze through a particle: a press moving down onto a large sphere drives it
 //     into a small one below it, whose plate contact is the deepest; the press touches only the
 //     large one, and the failure names the press and that particle.
@@ -15,6 +16,7 @@
 #include "dem/contact/time_step.hpp"
 #include "dem/engine/pair_kernel.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/io/clump_insertion.hpp"
 
 #include "base/error.hpp"
 
@@ -128,6 +130,25 @@ TEST(OverlapLimit, AClumpsDepthCountsAgainstItsVolumeEquivalentRadius) {
   Solver clump(settings(0.2 * kR), std::move(p), {floor_wall()}, std::move(bodies));
   EXPECT_NEAR(clump.max_overlap_fraction(), depth / r_eq, 1e-9 * depth / r_eq);
   EXPECT_NO_THROW(clump.run_steps(20));
+
+  // The same body as read from a file passes the check of file bodies; sunk to 0.6 of its
+  // volume-equivalent radius, it is refused.
+  {
+    ParticleStore  q;
+    BodyStore      qb;
+    std::uint32_t  id   = 0;
+    const Wall     fw   = floor_wall();
+    const Domain   dom  = settings(kR).domain;
+    ClumpPlacement deep = where;
+    deep.centre.z -= 0.6 * r_eq - depth;
+    add_clump(q, qb, shape, 0, where, kRho, 0, id, 0);
+    EXPECT_NO_THROW(check_file_bodies(q, {7}, "bodies.csv", {fw}, dom, 0.5, kRho));
+    ParticleStore d;
+    BodyStore     db;
+    id = 0;
+    add_clump(d, db, shape, 0, deep, kRho, 0, id, 0);
+    EXPECT_THROW(check_file_bodies(d, {7}, "bodies.csv", {fw}, dom, 0.5, kRho), InputError);
+  }
 
   ParticleStore s;
   s.add({0, 0, 0.2 * kR - depth}, {}, 0.2 * kR, kRho, 0, 0);
