@@ -13,6 +13,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <variant>
+#include <vector>
 
 namespace pulvis::coupling {
 
@@ -30,6 +32,34 @@ const char* wall_type(const dem::Wall& w) {
   default:
     return "mesh";
   }
+}
+
+/// The narrowest gap between each moving wall and each plane wall at the start: the least height
+/// of its surface's points above the plane (exact for boxes and meshes; a cylinder's 48-gon is
+/// within 0.2 % of its radius). A particle wider than the gap that is caught there is squeezed
+/// by a prescribed motion, which no contact force slows (docs/clumps.md, "Depth limit").
+Json wall_gaps(const std::vector<dem::Wall>& walls) {
+  Json out = Json::array();
+  for (const auto& m : walls) {
+    if (!m.motion().moves() || std::holds_alternative<dem::PlaneGeometry>(m.geometry()))
+      continue;
+    std::vector<Vec3>                         points;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+    dem::wall_surface(m.geometry(), points, triangles);
+    for (const auto& w : walls) {
+      const auto* plane = std::get_if<dem::PlaneGeometry>(&w.geometry());
+      if (!plane)
+        continue;
+      const Vec3 origin = w.pose().to_world(plane->point);
+      const Vec3 normal = w.pose().direction_to_world(plane->normal);
+      double     gap    = INFINITY;
+      for (const auto& q : points)
+        gap = std::min(gap, dot(m.pose().to_world(q) - origin, normal));
+      if (gap > 0 && std::isfinite(gap))
+        out.push_back({{"wall", m.name()}, {"above", w.name()}, {"gap_m", gap}});
+    }
+  }
+  return out;
 }
 
 /// The derived parameters of every pair of materials, for orientation with speed-dependent values
@@ -151,7 +181,9 @@ Json build(const Scene& scene) {
                      {"material", st.materials[w.material()].name},
                      {"moves", w.motion().moves()},
                      {"motion_ends_s", w.motion().end_time()}});
-  j["walls"]  = walls;
+  j["walls"] = walls;
+  if (Json gaps = wall_gaps(ds.walls); !gaps.empty())
+    j["wall_gaps"] = gaps;
   j["phases"] = {{"settle_max_time_s", ds.phases.settle_max_time},
                  {"settle_kinetic_energy_per_particle_J", ds.phases.settle_ke},
                  {"stop_when_static", ds.phases.stop_when_static},
@@ -327,6 +359,29 @@ std::string check_report(const Scene& scene) {
     s += fmt::format("wall             {} ({}, {}{})\n", w["name"].get<std::string>(),
                      w["type"].get<std::string>(), w["material"].get<std::string>(),
                      w["moves"].get<bool>() ? ", moving" : "");
+  if (j.contains("wall_gaps")) {
+    const double d_sphere = jpart["largest_diameter_m"].get<double>();
+    const double d_body   = jpart["largest_body_diameter_m"].get<double>();
+    const bool   clumps   = jpart["estimated_bodies"].get<double>() > 0;
+    for (const auto& g : j["wall_gaps"]) {
+      const double gap = g["gap_m"].get<double>();
+      std::string  fit;
+      if (d_sphere > gap)
+        fit = fmt::format(
+            "{} up to {:.3g} m{} do not fit under it: caught there, they are squeezed by its "
+            "prescribed motion (contact.max_overlap_fraction, docs/clumps.md \"Depth limit\")",
+            clumps ? "sub-spheres" : "particles", d_sphere,
+            clumps ? fmt::format(" (of clumps up to d_eq {:.3g} m)", d_body) : std::string());
+      else if (clumps && d_body > gap)
+        fit = fmt::format("clumps up to d_eq {:.3g} m are wider than it, their sub-spheres "
+                          "(up to {:.3g} m) are not",
+                          d_body, d_sphere);
+      else
+        fit = fmt::format("wider than the largest particle ({:.3g} m)", clumps ? d_body : d_sphere);
+      s += fmt::format("gap              {} {:.3g} m above {}: {}\n", g["wall"].get<std::string>(),
+                       gap, g["above"].get<std::string>(), fit);
+    }
+  }
   if (scene.has_substrate)
     s += substrate_lines(scene);
   return s;

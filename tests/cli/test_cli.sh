@@ -12,6 +12,13 @@ expect() { # expect CODE description command...
 }
 expect 0 "--help" "$pulvis" --help
 expect 0 "check of the default scene" "$pulvis" check "$src/cases/blade_spreading/scene.yaml"
+# The blade's 100 um gap above the plate, against the PSD's 130 um particles; then 200 um.
+grep -q "^gap  *blade 0.0001 m above plate: particles up to 0.00013 m do not fit" "$tmp/out" \
+  || { echo "FAIL: check lacks the blade's gap: $(grep gap "$tmp/out")"; fail=1; }
+expect 0 "check of a wider gap" "$pulvis" check "$src/cases/blade_spreading/scene.yaml" \
+  --set "walls.1.lower=[-0.3e-3, -0.1e-3, 0.2e-3]"
+grep -q "^gap  *blade 0.0002 m above plate: wider than the largest particle" "$tmp/out" \
+  || { echo "FAIL: check lacks the wider gap: $(grep gap "$tmp/out")"; fail=1; }
 expect 0 "check --json" "$pulvis" check --json "$src/cases/blade_spreading/scene.yaml"
 grep -q '"chosen_step_s"' "$tmp/out" || { echo "FAIL: json lacks chosen_step_s"; fail=1; }
 sed 's/poisson_ratio: 0.4/poisson_ration: 0.4/' "$src/cases/blade_spreading/scene.yaml" > "$tmp/bad.yaml"
