@@ -28,6 +28,16 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 say() { echo "$1: $2"; [ "$1" = ok ] || fail=1; }
+# The python comparisons below print one ok/FAIL line per check and exit 1 if any failed.
+cat >"$tmp/checks.py" <<'PY'
+ok = True
+def check(cond, what):
+    global ok
+    print(("ok" if cond else "FAIL") + ": " + what)
+    ok = ok and cond
+def status():
+    return 0 if ok else 1
+PY
 scene=$src/tests/scenes/paraview_blade.yaml
 sets=(--set particles.0.count=600 --set time.end=0.012)
 "$pulvis" run "$scene" --out "$tmp/one" -q "${sets[@]}" 2>"$tmp/one.err" ||
@@ -40,14 +50,10 @@ for f in series.csv summary.json final_particles.csv particles.pvd wall_blade.pv
   substrate/substrate.pvd open_in_paraview.pvsm; do
   [ -e "$two/$f" ] && say ok "$np ranks wrote $f" || say FAIL "$np ranks: no $f"
 done
-/usr/bin/python3 - "$tmp/one" "$two" "$np" <<'PY' || fail=1
+PYTHONPATH=$tmp /usr/bin/python3 - "$tmp/one" "$two" "$np" <<'PY' || fail=1
 import csv, glob, json, os, re, sys
+from checks import check, status
 one, two, np = sys.argv[1], sys.argv[2], int(sys.argv[3])
-ok = True
-def check(cond, what):
-    global ok
-    print(("ok" if cond else "FAIL") + ": " + what)
-    ok = ok and cond
 s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (one, two))
 check(s2.get("ranks") == np and "ranks" not in s1, f"summary: {np} ranks, 1 rank")
 r1, r2 = (list(csv.reader(open(os.path.join(d, "series.csv")))) for d in (one, two))
@@ -65,7 +71,7 @@ dS = abs(s1["substrate"]["temperature_mean_K"] - s2["substrate"]["temperature_me
 check(dT < 1e-6 and dS < 1e-6, f"mean temperatures: powder off by {dT:.2e} K, substrate by {dS:.2e} K")
 led = s2["coupling"]["energy_imbalance"]
 check(led < 1e-9, f"coupled ledger on {np} ranks: {led:.2e}")
-sys.exit(0 if ok else 1)
+sys.exit(status())
 PY
 done
 
@@ -74,14 +80,10 @@ clumps=$src/tests/scenes/coupled_clumps.yaml
   say FAIL "1-rank clump run: $(tail -3 "$tmp/c1.err")"
 "$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$clumps" --out "$tmp/c2" -q \
   --no-vtk 2>"$tmp/c2.err" || say FAIL "2-rank clump run: $(tail -3 "$tmp/c2.err")"
-/usr/bin/python3 - "$tmp/c1" "$tmp/c2" <<'PY' || fail=1
+PYTHONPATH=$tmp /usr/bin/python3 - "$tmp/c1" "$tmp/c2" <<'PY' || fail=1
 import csv, json, os, sys
+from checks import check, status
 one, two = sys.argv[1], sys.argv[2]
-ok = True
-def check(cond, what):
-    global ok
-    print(("ok" if cond else "FAIL") + ": " + what)
-    ok = ok and cond
 s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (one, two))
 check(s2.get("ranks") == 2, "clumps: summary says 2 ranks")
 def bodies(d):
@@ -96,6 +98,6 @@ dS = abs(s1["substrate"]["temperature_mean_K"] - s2["substrate"]["temperature_me
 check(dT < 1e-2 and dS < 2e-4, f"clumps: mean temperatures off by {dT:.2e} K (powder), {dS:.2e} K (substrate)")
 led = s2["coupling"]["energy_imbalance"]
 check(led < 1e-9, f"clumps: coupled ledger on 2 ranks {led:.2e}")
-sys.exit(0 if ok else 1)
+sys.exit(status())
 PY
 exit $fail
