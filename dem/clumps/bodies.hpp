@@ -27,6 +27,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -102,6 +103,11 @@ void member_images(const BodyStore& b, const ParticleStore& p, const Vec3& perio
 /// its smallest sub-sphere, which may sit deep in the body's union.
 void size_radii(const ParticleStore& p, const std::vector<double>& density_of_material,
                 std::vector<double>& size);
+/// The length a pair's depth is measured against: the smaller of the two sizes (size_radii), at
+/// most r_i + r_j, the depth at which the two centres would pass (for spheres: the smaller radius).
+[[nodiscard]] inline double pair_depth_scale(double size_i, double size_j, double r_i, double r_j) {
+  return std::min(std::min(size_i, size_j), r_i + r_j);
+}
 
 /// Energies of the bodies.
 struct BodyEnergies {

@@ -71,8 +71,7 @@ void Solver::migrate_with_bodies(const std::vector<char>& remove) {
     if (p.is_member(i)) {
       const auto it = std::lower_bound(index.begin(), index.end(),
                                        std::pair<std::uint32_t, std::uint32_t>{p.body[i], 0});
-      // Always on: in a release build a missing body would be read past the end (the 2-rank
-      // PA12 clump case has ended near t = 0.12 s with a segmentation fault, cause not found).
+      // Always on: in a release build a missing body would be read past the end.
       PULVIS_CHECK(
           it != index.end() && it->first == p.body[i],
           "internal error: sub-sphere {} arrived on a rank without its body {} (t = {:.6e} "

@@ -2,6 +2,7 @@
 /// @brief The cause of an overlap beyond the limit (overlap_diagnosis.hpp).
 #include "dem/engine/overlap_diagnosis.hpp"
 
+#include "dem/clumps/bodies.hpp"
 #include "dem/walls/wall_geometry.hpp"
 
 #include <algorithm>
@@ -87,7 +88,7 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
         continue; // sub-spheres of one clump overlap by design
       const Vec3   d   = p.x[i] - p.x[j];
       const double gap = norm(d) - p.radius[i] - p.radius[j];
-      const double f   = -gap / std::min({size[i], size[j], p.radius[i] + p.radius[j]});
+      const double f   = -gap / pair_depth_scale(size[i], size[j], p.radius[i], p.radius[j]);
       if (f > worst.fraction)
         worst = {f, i, long(j), 0, d / norm(d), {}};
     }

@@ -11,6 +11,8 @@
 
 #include "dem/engine/pair_kernel.hpp"
 
+#include "dem/clumps/bodies.hpp"
+
 #include "dem/contact/conduction.hpp"
 #include "dem/contact/contact_law.hpp"
 
@@ -248,9 +250,8 @@ private:
         h.rolling = {b.mx[c], b.my[c], b.mz[c]};
       if constexpr (Law::twisting_type::active)
         list_.twist(b.k[c]) = b.tw[c];
-      // Against the smaller particle's size (a clump's, not its sub-sphere's), and at most
-      // r_i + r_j, where the two centres would pass each other (for spheres: the smaller radius).
-      const double size = std::min(std::min(size_[i], size_[j]), b.ri[c] + b.rj[c]);
+      // Against the smaller particle's size (a clump's, not its sub-sphere's).
+      const double size = pair_depth_scale(size_[i], size_[j], b.ri[c], b.rj[c]);
       stats.max_overlap = std::max(stats.max_overlap, b.ovl[c] / size);
       if constexpr (Law::reaches) { // a pair within reach: in contact or not
         const bool contact     = b.contact[c] != 0;

@@ -213,8 +213,8 @@ void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
     if (clash.fraction > max_overlap_fraction)
       throw InputError(fmt::format(
           "{}:{}: a sub-sphere of this body {} {:.3g} % of the smaller body's size; a contact "
-          "deeper "
-          "than contact.max_overlap_fraction = {:g} % stops the run as unstable at its first step",
+          "deeper than contact.max_overlap_fraction = {:g} % stops the run as unstable at its "
+          "first step",
           path, line_of(i),
           clash.particle >= 0
               ? fmt::format("overlaps the body of line {} by", line_of(std::size_t(clash.particle)))

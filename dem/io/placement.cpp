@@ -1,6 +1,6 @@
 #include "dem/io/placement.hpp"
 
-#include <algorithm>
+#include "dem/clumps/bodies.hpp"
 
 #include <cmath>
 
@@ -100,7 +100,7 @@ Placement::Clash Placement::deepest(const Vec3& x, double r, std::uint32_t skip_
   (void)visit(x, r, skip_body, [&](long other, double overlap) {
     // As contact.max_overlap_fraction measures a contact (for spheres: the smaller radius).
     const double smaller =
-        other >= 0 ? std::min({own_size, size[other], r + p_.radius[std::size_t(other)]})
+        other >= 0 ? pair_depth_scale(own_size, size[other], r, p_.radius[std::size_t(other)])
                    : own_size;
     const double fraction = overlap / smaller;
     if (fraction > worst.fraction) {

@@ -7,6 +7,8 @@
 // - orientations are uniform: the mean of each body axis over many bodies is ~0 (3/sqrt(n));
 // - write_body_file then read_body_file gives the same bodies (centre, orientation, velocity,
 //   angular velocity, scale) and sub-spheres to round-off; a bad line is refused with its line.
+#include "../verification/verification_common.hpp"
+
 #include "dem/clumps/clump_shape.hpp"
 #include "dem/io/clump_insertion.hpp"
 
@@ -21,6 +23,7 @@
 
 using namespace pulvis;
 using namespace pulvis::dem;
+using pulvis::dem::verification::floor_wall;
 
 namespace {
 std::vector<ClumpShape> two_shapes() {
@@ -56,11 +59,6 @@ ClumpFill fill_spec() {
   return f;
 }
 
-Wall floor_wall() {
-  PlaneGeometry g;
-  g.normal = {0, 0, 1};
-  return Wall("floor", g, 0);
-}
 } // namespace
 
 TEST(ClumpInsertion, BodiesDoNotOverlapAndFollowTheFractions) {

@@ -11,6 +11,8 @@
 // (3) A kinematic squeeze through a particle: a press moving down onto a large sphere drives it
 //     into a small one below it, whose plate contact is the deepest; the press touches only the
 //     large one, and the failure names the press and that particle.
+#include "../verification/verification_common.hpp"
+
 #include "dem/clumps/clump_shape.hpp"
 #include "dem/contact/contact_laws.hpp"
 #include "dem/contact/time_step.hpp"
@@ -30,20 +32,14 @@
 
 using namespace pulvis;
 using namespace pulvis::dem;
+using pulvis::dem::verification::floor_wall;
 
 namespace {
 
 constexpr double kR = 1e-3, kRho = 2500;
 
 Material material() {
-  Material m;
-  m.name                = "glass";
-  m.density             = kRho;
-  m.youngs_modulus      = 1e8;
-  m.poisson_ratio       = 0.3;
-  m.friction            = 0.5;
-  m.damping.restitution = 0.5;
-  return m;
+  return verification::make_material(1e8, kRho, 0.3, 0.5, 0, 0.5);
 }
 
 SolverSettings settings(double r_min) {
@@ -56,12 +52,6 @@ SolverSettings settings(double r_min) {
   s.dt                   = 0.05 * rayleigh_time(r_min, kRho, 1e8, 0.3);
   s.max_overlap_fraction = 0.5;
   return s;
-}
-
-Wall floor_wall() {
-  PlaneGeometry g;
-  g.normal = {0, 0, 1};
-  return Wall("floor", g, 0);
 }
 
 } // namespace

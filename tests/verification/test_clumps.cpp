@@ -66,12 +66,6 @@ ClumpShape tripod(double r) {
   return make_clump_shape(t);
 }
 
-PlaneGeometry floor_plane() {
-  PlaneGeometry g;
-  g.normal = {0, 0, 1};
-  return g;
-}
-
 } // namespace
 
 TEST(Clumps, OneSphereClumpsFollowTheSphereEngine) {
@@ -111,9 +105,9 @@ TEST(Clumps, OneSphereClumpsFollowTheSphereEngine) {
   ParticleStore nudged = spheres;
   for (auto& w : nudged.omega)
     w.x = std::nextafter(w.x, 2 * w.x);
-  Solver a(s, spheres, {Wall("floor", floor_plane(), 0)});
-  Solver b(s, members, {Wall("floor", floor_plane(), 0)}, bodies);
-  Solver c(s, nudged, {Wall("floor", floor_plane(), 0)});
+  Solver a(s, spheres, {floor_wall()});
+  Solver b(s, members, {floor_wall()}, bodies);
+  Solver c(s, nudged, {floor_wall()});
   auto   largest_gap = [](const Solver& s1, const Solver& s2) {
     const ById pu = by_id(s1.particles()), pw = by_id(s2.particles());
     double     d = 0;
@@ -162,7 +156,7 @@ Incline dumbbell_on_incline(double theta, double mu, double d_over_r) {
   where.centre = {0, 0, kR * (1 - 1e-5)};
   // Identity: the long axis (the principal axis of the smallest moment, body x) down the slope.
   add_clump(p, bodies, shape, 0, where, kRho, 0, next, 0);
-  Solver     solver(s, std::move(p), {Wall("floor", floor_plane(), 0)}, std::move(bodies));
+  Solver     solver(s, std::move(p), {floor_wall()}, std::move(bodies));
   const long n  = 40000;
   double     st = 0, sv = 0, stt = 0, stv = 0;
   long       cnt  = 0;
@@ -283,7 +277,7 @@ TEST(Clumps, DumbbellOnIsothermalPlateRelaxesWithItsCapacityOverItsConductances)
   enable_heat(p, {t0, t0}, {m});
   const double c_body = kRho * c * shape.properties.volume;
   EXPECT_NEAR(p.heat_capacity[0] + p.heat_capacity[1], c_body, 1e-12 * c_body);
-  Wall w("plate", floor_plane(), 0);
+  Wall w                = floor_wall("plate");
   w.thermal.mode        = WallThermal::Mode::fixed;
   w.thermal.temperature = tw;
   Solver solver(s, std::move(p), {w}, std::move(bodies));
@@ -328,15 +322,15 @@ TEST(Clumps, HeatLedgerOfAClumpBedClosesToRoundOff) {
   BodyStore               bodies;
   std::uint32_t           next = 0, next_body = 0;
   ClumpFill               fill;
-  fill.region.name     = "bed";
-  fill.region.lower    = {-4 * kR, -4 * kR, 1 * kR};
-  fill.region.upper    = {4 * kR, 4 * kR, 12 * kR};
-  fill.region.density  = kRho;
-  fill.region.count    = 40;
-  fill.region.velocity = {0, 0, -0.05};
-  fill.shapes          = {0, 1};
-  fill.fractions       = {0.5, 0.5};
-  Wall plate("plate", floor_plane(), 0);
+  fill.region.name          = "bed";
+  fill.region.lower         = {-4 * kR, -4 * kR, 1 * kR};
+  fill.region.upper         = {4 * kR, 4 * kR, 12 * kR};
+  fill.region.density       = kRho;
+  fill.region.count         = 40;
+  fill.region.velocity      = {0, 0, -0.05};
+  fill.shapes               = {0, 1};
+  fill.fractions            = {0.5, 0.5};
+  Wall plate                = floor_wall("plate");
   plate.thermal.mode        = WallThermal::Mode::fixed;
   plate.thermal.temperature = 430;
   fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, {plate}, s.domain);

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace pulvis::dem::verification {
@@ -29,6 +31,17 @@ inline Material make_material(double youngs, double density, double poisson, dou
     m.damping.constant_a  = 0; // elastic: A = 0 (viscoelastic law), eta = 0 (others)
   }
   return m;
+}
+
+/// The plane z = 0 with its normal up.
+inline PlaneGeometry floor_plane() {
+  PlaneGeometry g;
+  g.normal = {0, 0, 1};
+  return g;
+}
+/// A wall of material 0 on floor_plane().
+inline Wall floor_wall(std::string name = "floor") {
+  return Wall(std::move(name), floor_plane(), 0);
 }
 
 inline double sphere_mass(double r, double density) {
