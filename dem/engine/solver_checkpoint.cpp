@@ -44,11 +44,7 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
       halo_->read_checkpoint(part, "halo");
       return;
     }
-    // Another rank count: every part is read, and the particles dealt out afresh.
-    in.require(bodies_.empty(),
-               fmt::format("written on {} ranks, read on {}: a run with clumps continues on the "
-                           "rank count it was written on (run it with mpirun -np {})",
-                           ranks, here, ranks));
+    // Another rank count: every part is read, and the particles (and bodies) dealt out afresh.
     std::vector<std::vector<std::uint8_t>>      bytes;
     std::vector<std::unique_ptr<ArchiveReader>> readers;
     for (std::int64_t r = 0; r < ranks; ++r) {
@@ -64,9 +60,6 @@ void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix)
     return;
   }
   if (halo_) { // one part (a run on one rank, or every particle on every rank): dealt out
-    in.require(bodies_.empty(), fmt::format("written on one rank, read on {}: a run with clumps "
-                                            "continues on the rank count it was written on (one)",
-                                            here));
     read_redistributed({&in}, prefix);
     return;
   }
@@ -77,12 +70,18 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
                                 const std::string&                       prefix) {
   // Each part read into a solver of its own (this scene, no particles, no decomposition), then
   // taken apart: the particles with their forces, their wall states and heat deposits, and the
-  // histories of the pairs they list; the sums of the ledger and the walls' heat go to rank 0.
+  // histories of the pairs they list; the bodies with their sub-spheres, each sub-sphere naming
+  // its body by its index in all parts' bodies; the sums of the ledger and the walls' heat go to
+  // rank 0.
   SolverSettings alone = settings_;
   alone.decomposition  = MPI_COMM_NULL;
   const bool    heat   = settings_.heat.enabled;
+  const bool    clumps = particles_.has_clumps();
   ParticleStore all;
-  all.with_heat = heat;
+  all.with_heat   = heat;
+  all.with_clumps = clumps;
+  BodyStore         all_bodies;
+  std::vector<Vec3> images, arms; // per sub-sphere, as the parts keep them
   std::vector<std::vector<WallParticleState>> states(walls_.size());
   std::vector<std::vector<HeatDeposit>>       deposits(walls_.size()), orphans(walls_.size());
   std::vector<double>                         into(walls_.size(), 0.0);
@@ -91,11 +90,21 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
   std::size_t                                 removed = 0;
   for (std::size_t k = 0; k < parts.size(); ++k) {
     ParticleStore none;
-    none.with_heat = heat;
+    none.with_heat   = heat;
+    none.with_clumps = clumps;
     Solver part(alone, std::move(none), walls_);
     part.read_state(*parts[k], prefix);
     auto& q = part.particles_;
     part.neighbors_.stash_histories(q);
+    const auto first_body = std::uint32_t(all_bodies.size());
+    {
+      Parcel bodies;
+      for (std::size_t b = 0; b < part.bodies_.size(); ++b)
+        part.bodies_.to_parcel(b, bodies);
+      ParcelReader r(bodies.bytes);
+      while (!r.done())
+        all_bodies.from_parcel(r);
+    }
     Parcel one;
     for (std::size_t i = 0; i < q.n_local; ++i) {
       one.clear();
@@ -104,6 +113,14 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
       all.owned_from_parcel(r);
       all.force.back()  = q.force[i];
       all.torque.back() = q.torque[i];
+      if (q.is_member(i)) {
+        all.body.back() = first_body + q.body[i];
+        images.push_back(part.images_[i]);
+        arms.push_back(part.arms_[i]);
+      } else if (clumps) {
+        images.push_back({});
+        arms.push_back({});
+      }
       for (std::size_t w = 0; w < walls_.size(); ++w) {
         const auto& pw = part.walls_[w];
         states[w].push_back(pw.particle_state(i));
@@ -147,17 +164,31 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
     parts[0]->require(twice == ids.end(), fmt::format("particle {} is in two ranks' parts",
                                                       twice == ids.end() ? 0 : *twice));
   }
-  // This rank's share, with what belongs to each particle.
+  // This rank's share, with what belongs to each particle; a body and all its sub-spheres go to
+  // the rank of its centre of mass (as distribute_bodies deals out a scene's bodies).
   const bool lead = !halo_ || halo_->rank() == 0;
+  particles_      = std::move(all);
+  bodies_         = std::move(all_bodies);
+  images_         = std::move(images);
+  arms_           = std::move(arms);
   if (halo_) {
-    const auto other = halo_->others_of_all(all);
+    for (auto& x : bodies_.x)
+      x = settings_.domain.wrap(x);
+    const auto other = halo_->others_of_all(particles_, owner_keys());
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       apply_keep(states[w], other);
       apply_keep(deposits[w], other);
     }
-    all.remove_if(other);
+    if (clumps) {
+      apply_keep(images_, other);
+      apply_keep(arms_, other);
+      std::vector<char> gone(bodies_.size(), 0);
+      for (std::size_t b = 0; b < bodies_.size(); ++b)
+        gone[b] = halo_->owner(bodies_.x[b].x) != halo_->rank();
+      bodies_.remove_if(gone, particles_);
+    }
+    particles_.remove_if(other);
   }
-  particles_                    = std::move(all);
   ledger_                       = lead ? sums : HeatLedger{};
   ledger_.reference_temperature = sums.reference_temperature;
   if (heat)

@@ -8,7 +8,8 @@
 # as exactly. Under mpirun (given): a 2-rank run (its particles spread over the ranks) restarted on
 # 2 ranks is bit for bit too; on 1 rank, and a 1-rank checkpoint on 2 ranks, it continues with the
 # same physics (the particles dealt out afresh); coupled clumps on 2 ranks continue on 2 bit for
-# bit (halo copies of sub-spheres in the checkpoint). Refused with exit 2 and the reason: a truncated file, a
+# bit (halo copies of sub-spheres in the checkpoint), and on 1 and 3 ranks, as a 1-rank clump
+# checkpoint on 2, with the same physics and every body and sub-sphere kept. Refused with exit 2 and the reason: a truncated file, a
 # file that is not HDF5, a checkpoint of another scene. With --dem-only (a build without deal.II,
 # the sanitizer build) the same scenes without their substrates, and no MPI.
 #   test_restart.sh PULVIS SOURCE_DIR [MPIRUN | --dem-only]
@@ -241,15 +242,22 @@ if [ -n "$mpirun" ]; then
     2>"$tmp/mpi8.err" || say FAIL "2-rank clump run: $(tail -3 "$tmp/mpi8.err")"
   "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/ccut" -q --no-vtk "${csets[@]}" \
     --set time.end=0.007 2>"$tmp/mpi9.err" || say FAIL "2-rank short clump run: $(tail -3 "$tmp/mpi9.err")"
+  cp -r "$tmp/mpi/ccut" "$tmp/mpi/c2to1" # for the continuations on 1 and 3 ranks below
+  cp -r "$tmp/mpi/ccut" "$tmp/mpi/c2to3"
   "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/ccut" -q --no-vtk "${csets[@]}" \
     --restart "$tmp/mpi/ccut/checkpoint.h5" 2>"$tmp/mpi10.err" ||
     say FAIL "2-rank clump restart: $(tail -3 "$tmp/mpi10.err")"
   files_equal "clumps, 2 ranks -> 2 ranks" "$tmp/mpi/cref" "$tmp/mpi/ccut" \
     final_particles.csv final_bodies.csv series.csv
-  for cont in "$one" "$short1"; do
-  /usr/bin/python3 - "$tmp/mpi/ref/summary.json" "$cont/summary.json" "$tmp/mpi/ref1/summary.json" <<'PY' || fail=1
-import json, sys
-two, cont, one = (json.load(open(p)) for p in sys.argv[1:4])
+  # The same physics on another rank count: a continuation is as far from the 2-rank run as an
+  # uninterrupted 1-rank run is (the substrate's solves round differently on another partition,
+  # and the powder's temperatures and softened contacts follow), and the ledger closes.
+  #   physics.py REF_2_RANKS CONTINUED REF_1_RANK WHAT [exact]
+  # exact: no particle can leave (a periodic box), so the count and the bodies are conserved.
+  cat >"$tmp/physics.py" <<'PY'
+import csv, json, os, sys
+two, cont, one = (json.load(open(os.path.join(p, "summary.json"))) for p in sys.argv[1:4])
+what, exact = sys.argv[4], len(sys.argv) > 5
 def diff(a, b, *k):
     for part in k:
         a, b = a[part], b[part]
@@ -259,16 +267,41 @@ noise_s = diff(two, one, "substrate", "temperature_mean_K")
 d_p = diff(two, cont, "heat", "temperature_mean_K")
 d_s = diff(two, cont, "substrate", "temperature_mean_K")
 ledger = cont["coupling"]["energy_imbalance"]
-ok = (d_p <= 3 * noise_p + 1e-9 * 300 and d_s <= 3 * noise_s + 1e-9 * 300 and ledger < 1e-9
-      # particles leave over the open end in either run: as many within 1 % (or the 1-rank spread)
-      and diff(two, cont, "particles_final") <= max(0.01 * two["particles_final"],
-                                                     3 * diff(two, one, "particles_final")))
-what = "2 ranks -> 1 rank" if cont.get("ranks") is None else "1 rank -> 2 ranks"
+ok = d_p <= 3 * noise_p + 1e-9 * 300 and d_s <= 3 * noise_s + 1e-9 * 300 and ledger < 1e-9
+if exact:
+    bodies = lambda p: sorted(r["id"] for r in csv.DictReader(open(os.path.join(p, "final_bodies.csv"))))
+    ok = ok and cont["particles_final"] == two["particles_final"] and bodies(sys.argv[2]) == bodies(sys.argv[1])
+else:  # particles leave over the open end in either run: as many within 1 % (or the 1-rank spread)
+    ok = ok and diff(two, cont, "particles_final") <= max(0.01 * two["particles_final"],
+                                                          3 * diff(two, one, "particles_final"))
 print(("ok" if ok else "FAIL") + f": {what}: particles {cont['particles_final']} vs {two['particles_final']}; powder mean T off by {d_p:.3g} K (1 vs 2 ranks: "
       f"{noise_p:.3g} K), substrate by {d_s:.3g} K ({noise_s:.3g} K), ledger {ledger:.2e}")
 sys.exit(0 if ok else 1)
 PY
+  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$one" "$tmp/mpi/ref1" "2 ranks -> 1 rank" || fail=1
+  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$short1" "$tmp/mpi/ref1" "1 rank -> 2 ranks" || fail=1
+  # Clumps on another rank count: every part's bodies with their sub-spheres dealt out afresh,
+  # each body to the rank of its centre of mass. The 2-rank checkpoint (t = 0.006 s) continued on
+  # 1 and on 3 ranks, and a 1-rank checkpoint on 2.
+  "$pulvis" run "$clumps" --out "$tmp/mpi/cref1" -q --no-vtk "${csets[@]}" 2>"$tmp/mpi11.err" ||
+    say FAIL "1-rank clump run: $(tail -3 "$tmp/mpi11.err")"
+  "$pulvis" run "$clumps" --out "$tmp/mpi/c2to1" -q --no-vtk "${csets[@]}" \
+    --restart "$tmp/mpi/c2to1/checkpoint.h5" 2>"$tmp/mpi13.err" ||
+    say FAIL "clumps, 2 ranks -> 1 rank restart: $(tail -3 "$tmp/mpi13.err")"
+  "$mpirun" -np 3 --oversubscribe --allow-run-as-root "$pulvis" run "$clumps" --out "$tmp/mpi/c2to3" \
+    -q --no-vtk "${csets[@]}" --restart "$tmp/mpi/c2to3/checkpoint.h5" 2>"$tmp/mpi14.err" ||
+    say FAIL "clumps, 2 ranks -> 3 ranks restart: $(tail -3 "$tmp/mpi14.err")"
+  "$pulvis" run "$clumps" --out "$tmp/mpi/c1to2" -q --no-vtk "${csets[@]}" --set time.end=0.007 \
+    2>"$tmp/mpi15.err" || say FAIL "1-rank short clump run: $(tail -3 "$tmp/mpi15.err")"
+  "${mpi[@]}" "$pulvis" run "$clumps" --out "$tmp/mpi/c1to2" -q --no-vtk "${csets[@]}" \
+    --restart "$tmp/mpi/c1to2/checkpoint.h5" 2>"$tmp/mpi16.err" ||
+    say FAIL "clumps, 1 rank -> 2 ranks restart: $(tail -3 "$tmp/mpi16.err")"
+  for to in 1 3; do
+    /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/cref" "$tmp/mpi/c2to$to" "$tmp/mpi/cref1" \
+      "clumps, 2 ranks -> $to" exact || fail=1
   done
+  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/cref" "$tmp/mpi/c1to2" "$tmp/mpi/cref1" \
+    "clumps, 1 rank -> 2 ranks" exact || fail=1
   /usr/bin/python3 - "$tmp/mpi/ref/summary.json" <<'PY' || fail=1
 import json, sys
 s = json.load(open(sys.argv[1]))
