@@ -14,4 +14,8 @@ if(NOT HDF5_IS_PARALLEL)
 endif()
 target_include_directories(pulvis_base SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(pulvis_base PRIVATE ${HDF5_C_DEFINITIONS})
-target_link_libraries(pulvis_base PRIVATE ${HDF5_C_LIBRARIES} MPI::MPI_C)
+target_link_libraries(pulvis_base PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(pulvis_base PUBLIC MPI::MPI_C) # archive.hpp: put_parts over a communicator
+# The C API from C++ (here and in every library above): without this, Open MPI's mpi.h pulls in
+# its deprecated C++ bindings.
+target_compile_definitions(pulvis_base PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)

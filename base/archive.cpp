@@ -167,18 +167,111 @@ void ArchiveWriter::put(const std::string& name, const std::vector<std::string>&
     put(fmt::format("{}/{}", name, k), texts[k]);
 }
 
-void ArchiveWriter::commit() {
-  if (file_ < 0)
+void ArchiveWriter::put_parts(const std::string& prefix, MPI_Comm comm,
+                              std::vector<std::uint8_t> part) {
+  PULVIS_CHECK(comm_ == MPI_COMM_NULL, "put_parts() twice on one archive");
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const std::uint64_t        mine = part.size();
+  std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size));
+  MPI_Allgather(&mine, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, comm);
+  int writers = active() ? 1 : 0, writer = active() ? rank : size;
+  MPI_Allreduce(MPI_IN_PLACE, &writers, 1, MPI_INT, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &writer, 1, MPI_INT, MPI_MIN, comm);
+  PULVIS_CHECK(writers == 1, "put_parts() needs exactly one writing rank, not {}", writers);
+  for (int r = 0; r < size; ++r)
+    part_names_.push_back(fmt::format("{}/rank_{}", prefix, r));
+  comm_        = comm;
+  writer_rank_ = writer;
+  part_        = std::move(part);
+  if (!active())
     return;
-  const herr_t closed = H5Fclose(hid_t(file_));
-  file_               = -1;
+  // Contiguous and allocated now, without fill: the ranks' writes later only fill their bytes.
+  QuietErrors quiet;
+  Handle      lcpl{H5Pcreate(H5P_LINK_CREATE), H5Pclose};
+  H5Pset_create_intermediate_group(lcpl.id, 1);
+  Handle dcpl{H5Pcreate(H5P_DATASET_CREATE), H5Pclose};
+  H5Pset_layout(dcpl.id, H5D_CONTIGUOUS);
+  H5Pset_alloc_time(dcpl.id, H5D_ALLOC_TIME_EARLY);
+  H5Pset_fill_time(dcpl.id, H5D_FILL_TIME_NEVER);
+  for (int r = 0; r < size; ++r) {
+    const hsize_t dims[1] = {hsize_t(sizes[std::size_t(r)])};
+    Handle        space{H5Screate_simple(1, dims, nullptr), H5Sclose};
+    Handle set{H5Dcreate2(hid_t(file_), part_names_[std::size_t(r)].c_str(), info(kUInt8).file,
+                          space.id, lcpl.id, dcpl.id, H5P_DEFAULT),
+               H5Dclose};
+    if (set.id < 0)
+      throw RunError(fmt::format("{}: cannot make '{}' ({} bytes; disk full?)", tmp_.string(),
+                                 part_names_[std::size_t(r)], dims[0]));
+  }
+}
+
+int ArchiveWriter::write_parts() {
+  QuietErrors quiet;
+  int         rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  H5Pset_fapl_mpio(fapl.id, comm_, MPI_INFO_NULL);
+  // Opening, and closing, the file and its datasets are collective; each rank then writes its
+  // own dataset alone (independent transfer).
+  Handle file{H5Fopen(tmp_.c_str(), H5F_ACC_RDWR, fapl.id), H5Fclose};
+  if (file.id < 0)
+    return 0;
+  int ok = 1;
+  for (std::size_t r = 0; r < part_names_.size(); ++r) {
+    Handle set{H5Dopen2(file.id, part_names_[r].c_str(), H5P_DEFAULT), H5Dclose};
+    if (set.id < 0)
+      ok = 0;
+    else if (int(r) == rank && !part_.empty() &&
+             H5Dwrite(set.id, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, part_.data()) < 0)
+      ok = 0;
+  }
+  return ok;
+}
+
+void ArchiveWriter::commit() {
+  if (comm_ == MPI_COMM_NULL && file_ < 0)
+    return;
+  int closed = 1;
+  if (file_ >= 0) {
+    closed = H5Fclose(hid_t(file_)) >= 0 ? 1 : 0;
+    file_  = -1;
+  }
+  if (comm_ != MPI_COMM_NULL) {
+    // The writer's file is whole but for the parts: every rank writes its own, then the
+    // writer renames it. Every rank learns each outcome (no rank waits for one that threw).
+    MPI_Bcast(&closed, 1, MPI_INT, writer_rank_, comm_);
+    int written = closed ? write_parts() : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &written, 1, MPI_INT, MPI_MIN, comm_);
+    int         rank = 0;
+    std::string why;
+    MPI_Comm_rank(comm_, &rank);
+    int renamed = 0;
+    if (rank == writer_rank_) {
+      std::error_code ec;
+      if (closed && written)
+        std::filesystem::rename(tmp_, path_, ec);
+      renamed = closed && written && !ec;
+      if (!renamed)
+        std::filesystem::remove(tmp_, ec);
+    }
+    MPI_Bcast(&renamed, 1, MPI_INT, writer_rank_, comm_);
+    comm_ = MPI_COMM_NULL;
+    if (!renamed)
+      throw RunError(fmt::format("{}: cannot write the checkpoint file{}", path_.string(),
+                                 !closed    ? " (disk full?)"
+                                 : !written ? " (the ranks' parts through MPI-IO)"
+                                            : ": cannot rename it"));
+    return;
+  }
   std::error_code ec;
-  if (closed >= 0)
+  if (closed)
     std::filesystem::rename(tmp_, path_, ec);
-  if (closed < 0 || ec) {
+  if (!closed || ec) {
     std::filesystem::remove(tmp_, ec);
     throw RunError(fmt::format("{}: cannot write the checkpoint file{}", path_.string(),
-                               closed < 0 ? " (disk full?)" : ": " + ec.message()));
+                               !closed ? " (disk full?)" : ": " + ec.message()));
   }
 }
 

@@ -10,13 +10,17 @@
 ///
 /// Writing goes to `path.tmp`, which commit() renames onto `path`: a crash while writing keeps the
 /// previous file whole. A writer that is not `active` (an MPI rank that does not write) accepts
-/// and drops everything, so that collective code calls it the same way on every rank.
+/// and drops everything, so that collective code calls it the same way on every rank. The bulk of
+/// a decomposed run, one part per rank (put_parts), is written by every rank at once into the
+/// same file through parallel HDF5 (MPI-IO), not sent to the writing rank.
 ///
 /// Reading checks what it reads: a file that is not HDF5, a missing name, or a dataset of another
 /// element type throws InputError naming the file and the dataset (a truncated or foreign file
 /// is refused, not misread).
 
 #include "base/vec3.hpp"
+
+#include <mpi.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -35,8 +39,11 @@ public:
   ArchiveWriter(const ArchiveWriter&)            = delete;
   ArchiveWriter& operator=(const ArchiveWriter&) = delete;
   ArchiveWriter(ArchiveWriter&& other) noexcept
-      : path_(std::move(other.path_)), tmp_(std::move(other.tmp_)), file_(other.file_) {
+      : path_(std::move(other.path_)), tmp_(std::move(other.tmp_)), file_(other.file_),
+        comm_(other.comm_), writer_rank_(other.writer_rank_), part_(std::move(other.part_)),
+        part_names_(std::move(other.part_names_)) {
     other.file_ = -1;
+    other.comm_ = MPI_COMM_NULL;
   }
 
   void put(const std::string& name, std::span<const double> data);
@@ -55,6 +62,11 @@ public:
   /// Sequences of strings, as one string per element under name/0, name/1, ... plus name/size.
   void put(const std::string& name, const std::vector<std::string>& texts);
 
+  /// Collective over `comm`, of which exactly one rank holds the active writer: each rank's
+  /// `part` under prefix/rank_<r> (r its rank in comm), as uint8. The writing rank makes the
+  /// datasets now; every rank writes its own part in commit(), which is then collective too.
+  void put_parts(const std::string& prefix, MPI_Comm comm, std::vector<std::uint8_t> part);
+
   [[nodiscard]] bool active() const { return file_ >= 0; }
   /// An archive in memory (no file): for the part of a checkpoint one MPI rank holds, which
   /// image() turns into bytes that another archive stores (ArchiveReader(image, name) reads it).
@@ -62,15 +74,22 @@ public:
   /// The bytes of an in-memory archive, as an HDF5 file image.
   [[nodiscard]] std::vector<std::uint8_t> image() const;
   /// Closes the file and renames it onto the final path (no-op when inactive); throws RunError
-  /// naming the file if it cannot.
+  /// naming the file if it cannot. After put_parts: collective, every rank's part written first
+  /// (an error on any rank is every rank's).
   void commit();
 
 private:
   ArchiveWriter() = default;
   void write(const std::string& name, int kind, const void* data, std::size_t n);
+  /// commit()'s parallel part: every rank writes part_ into the closed file; 1 on success.
+  int write_parts();
 
-  std::filesystem::path path_, tmp_;
-  std::int64_t          file_ = -1; // hid_t
+  std::filesystem::path     path_, tmp_;
+  std::int64_t              file_        = -1;            // hid_t
+  MPI_Comm                  comm_        = MPI_COMM_NULL; // of put_parts
+  int                       writer_rank_ = 0;
+  std::vector<std::uint8_t> part_;       // this rank's part, written in commit()
+  std::vector<std::string>  part_names_; // every rank's dataset
 };
 
 class ArchiveReader {

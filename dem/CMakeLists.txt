@@ -17,8 +17,6 @@ pulvis_dem_library(heat DEPS pulvis_dem_contact pulvis_dem_particles pulvis_dem_
 # The domain decomposition over MPI ranks (Debian's Open MPI, as the substrate's).
 find_package(MPI REQUIRED COMPONENTS C)
 pulvis_dem_library(parallel DEPS pulvis_dem_heat pulvis_dem_neighbors MPI::MPI_C)
-# The C API from C++: without this, Open MPI's mpi.h pulls in its deprecated C++ bindings.
-target_compile_definitions(pulvis_dem_parallel PUBLIC OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
 pulvis_dem_library(engine DEPS pulvis_dem_heat pulvis_dem_neighbors pulvis_dem_clumps
                    pulvis_dem_parallel)
 pulvis_dem_library(shapes DEPS pulvis_dem_clumps pulvis_dem_walls)

@@ -18,16 +18,15 @@ void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) con
     write_state(out, prefix);
     return;
   }
-  // Decomposed: each rank's state as an archive of its own, stored whole by the writing rank
-  // (rank 0) under prefix/rank_<r>, with the rank count (a restart needs the same).
+  // Decomposed: each rank's state as an archive of its own, written by that rank under
+  // prefix/rank_<r> of the same file (parallel HDF5), with the rank count (on another count the
+  // parts are dealt out afresh).
   ArchiveWriter part = ArchiveWriter::in_memory();
   write_state(part, "dem");
   halo_->write_checkpoint(part, "halo");
-  const auto parts = halo_->gather_bytes(part.image(), 0);
   out.put_int(prefix + "/ranks", halo_->size());
   out.put(prefix + "/clock", std::vector<double>{t_, motion_origin_, settings_.dt}); // every rank's
-  for (std::size_t r = 0; r < parts.size(); ++r)
-    out.put(fmt::format("{}/rank_{}", prefix, r), std::span<const std::uint8_t>(parts[r]));
+  out.put_parts(prefix, halo_->communicator(), part.image());
 }
 
 void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {

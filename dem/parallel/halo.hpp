@@ -53,6 +53,7 @@ public:
 
   [[nodiscard]] int          rank() const { return rank_; }
   [[nodiscard]] int          size() const { return size_; }
+  [[nodiscard]] MPI_Comm     communicator() const { return comm_; }
   [[nodiscard]] const Slabs& slabs() const { return slabs_; }
   /// The domain a rank's neighbour list sees: periodic x (across ranks) is the halo's.
   [[nodiscard]] Domain local_domain() const;

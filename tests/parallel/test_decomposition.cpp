@@ -23,9 +23,13 @@
 //   times the spread a one-ulp nudge of the velocities gives (the test says why), with every body
 //   on exactly one rank, every sub-sphere with its body, one temperature per body, and the ledger
 //   of all ranks to 1e-12.
+// - Checkpoints: the ranks' parts of an archive (ArchiveWriter::put_parts) are written by every
+//   rank into one file through parallel HDF5 and read back byte for byte, beside what the writing
+//   rank stored alone; no temporary file is left.
 #include "../verification/heat_common.hpp"
 #include "../verification/periodic_gas.hpp"
 
+#include "base/archive.hpp"
 #include "dem/clumps/clump_shape.hpp"
 #include "dem/engine/solver.hpp"
 #include "dem/io/clump_insertion.hpp"
@@ -357,6 +361,37 @@ TEST(Decomposition, ClumpsLeavingAnOpenEndGoWithAllTheirSubSpheres) {
     ASSERT_EQ(a.bodies.id[b], g.bodies.id[b]);
   for (std::size_t i = 0; i < g.particles.n_local; ++i)
     ASSERT_EQ(a.bodies.id[a.particles.body[i]], g.bodies.id[g.particles.body[i]]);
+}
+
+TEST(Decomposition, ArchivePartsAreWrittenByEveryRankInParallel) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("pulvis_test_parts_np" + std::to_string(size) + ".h5");
+  // Parts of different sizes (one empty), each byte naming its rank and place.
+  auto part_of = [](int r) {
+    std::vector<std::uint8_t> bytes(r == 1 ? 0 : std::size_t(1000 * (r + 1) + 7));
+    for (std::size_t k = 0; k < bytes.size(); ++k)
+      bytes[k] = std::uint8_t((31 * r + 7 * k) % 251);
+    return bytes;
+  };
+  {
+    ArchiveWriter out(path, rank == 0);
+    out.put("before", 2.5);
+    out.put_parts("dem", MPI_COMM_WORLD, part_of(rank));
+    out.put_int("after", 42);
+    out.commit();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  const ArchiveReader in(path);
+  EXPECT_EQ(in.scalar("before"), 2.5);
+  EXPECT_EQ(in.integer("after"), 42);
+  for (int r = 0; r < size; ++r)
+    EXPECT_EQ(in.uint8s("dem/rank_" + std::to_string(r)), part_of(r)) << "part of rank " << r;
+  MPI_Barrier(MPI_COMM_WORLD);
+  if (rank == 0)
+    std::filesystem::remove(path);
 }
 
 int main(int argc, char** argv) {
