@@ -174,7 +174,13 @@ analysis:
 
 time:
   end: 1.0                         # t_max of the chapter; the run stops earlier once static
-  step: auto
+  # 2.5 times the automatic step (6.64e-7 s: 30 steps per contact of the smallest body's
+  # smallest sub-sphere, head-on at twice the free-fall speed over the domain, 0.44 m/s): 12 steps
+  # per such contact, 0.115 Rayleigh times, within the stable bound of 1.99e-6 s. The run takes
+  # 40 % of the steps; its packing, heat and temperatures against the automatic step's are within
+  # the spread between two seeds (docs/accuracy.md, "The clump case's step"). `step: auto` gives
+  # the automatic step.
+  step: 1.659e-6
 
 phases:
   settle:

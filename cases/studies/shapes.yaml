@@ -11,6 +11,7 @@ title: "Shape study: S1-S4 against spheres"
 scene: ../heated_plate_spreading/scene_clumps.yaml
 set:
   output.vtk_interval: 0
+  time.step: auto    # the scene's fixed step is for its own templates; each shape gets its own
   templates:
     - {name: sphere, file: ../shapes/sphere.txt}
     - {name: s1, file: ../shapes/s1_pa11.txt}
