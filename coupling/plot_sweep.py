@@ -12,6 +12,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -40,14 +41,22 @@ def stats(v):
     return m, s
 
 
+def sort_key(key):
+    """Groups in the order of their values: numbers as numbers (100 before 1000)."""
+    return tuple((0, number(k), "") if number(k) is not None else (1, 0.0, k) for k in key)
+
+
 ok = [r for r in rows if r["status"] == "ok"]
 bad = len(rows) - len(ok)
+# A parameter held at one value gets no panel and no legend entry: the title names it.
+swept = [p for p in params if len(values[p]) > 1] or params
+fixed = [p for p in params if p not in swept]
 for res in results:
-    fig, axes = plt.subplots(1, len(params), figsize=(4.2 * len(params), 3.6), squeeze=False)
-    for ax, p in zip(axes[0], params):
+    fig, axes = plt.subplots(1, len(swept), figsize=(4.2 * len(swept), 3.6), squeeze=False)
+    for ax, p in zip(axes[0], swept):
         order = values[p]
         numeric = all(number(v) is not None for v in order)
-        others = [q for q in params if q != p]
+        others = [q for q in swept if q != p]
         groups = {}
         for r in ok:
             y = number(r.get(res, ""))
@@ -55,7 +64,7 @@ for res in results:
                 continue
             key = tuple(r[q] for q in others)
             groups.setdefault(key, {}).setdefault(r[p], []).append(y)
-        for key, by_value in sorted(groups.items()):
+        for key, by_value in sorted(groups.items(), key=lambda g: sort_key(g[0])):
             xs, ms, ss = [], [], []
             for i, v in enumerate(order):
                 if v in by_value:
@@ -76,9 +85,11 @@ for res in results:
         if len(groups) > 1:
             ax.legend(fontsize=7)
     title = f"{study.get('title', '')}: {res} (mean ± std over {study.get('repeats', 1)} repeats)"
+    if fixed:
+        title += "; " + ", ".join(f"{p}={values[p][0]}" for p in fixed)
     if bad:
         title += f"; {bad} runs failed"
-    fig.suptitle(title, fontsize=10)
+    fig.suptitle(textwrap.fill(title, int(12 * 4.2 * len(swept))), fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "plots", f"{res}.png"), dpi=130)
     plt.close(fig)
