@@ -244,8 +244,7 @@ void ArchiveWriter::commit() {
     MPI_Bcast(&closed, 1, MPI_INT, writer_rank_, comm_);
     int written = closed ? write_parts() : 0;
     MPI_Allreduce(MPI_IN_PLACE, &written, 1, MPI_INT, MPI_MIN, comm_);
-    int         rank = 0;
-    std::string why;
+    int rank = 0;
     MPI_Comm_rank(comm_, &rank);
     int renamed = 0;
     if (rank == writer_rank_) {

@@ -27,16 +27,16 @@ std::vector<double> Solver::owner_keys() const {
   return key;
 }
 
-void Solver::distribute_bodies() {
+std::vector<char> Solver::keep_own_bodies() {
   auto& p = particles_;
   for (auto& x : bodies_.x)
     x = settings_.domain.wrap(x);
-  const std::vector<char> other = halo_->others_of_all(p, owner_keys());
-  std::vector<char>       gone(bodies_.size(), 0);
+  std::vector<char> other = halo_->others_of_all(p, owner_keys());
+  std::vector<char> gone(bodies_.size(), 0);
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     gone[b] = halo_->owner(bodies_.x[b].x) != halo_->rank();
   bodies_.remove_if(gone, p);
-  p.remove_if(other);
+  return other;
 }
 
 void Solver::migrate_with_bodies(const std::vector<char>& remove) {

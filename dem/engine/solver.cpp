@@ -82,7 +82,7 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
         for (std::size_t i = 0; i < particles_.n_local; ++i)
           if (particles_.is_member(i))
             body_reach_ = std::max(body_reach_, norm(particles_.body_offset[i]));
-        distribute_bodies();
+        particles_.remove_if(keep_own_bodies());
       }
       neighbors_.set_radius_bound(r_max_);
       for (auto& w : walls_)

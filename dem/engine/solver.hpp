@@ -202,8 +202,11 @@ private:
   // Clumps over ranks (body_migration.cpp).
   /// Per owned particle the x that decides its rank: its own, a sub-sphere's body's centre.
   [[nodiscard]] std::vector<double> owner_keys() const;
-  /// Keeps this rank's bodies and their sub-spheres of a scene every rank holds whole.
-  void distribute_bodies();
+  /// Of bodies and particles every rank holds whole (a scene as read, a checkpoint read on
+  /// another rank count): keeps this rank's bodies (each on the rank of its centre of mass) and
+  /// returns the flags of the particles that are another rank's, for the caller to drop with
+  /// what it keeps beside them.
+  [[nodiscard]] std::vector<char> keep_own_bodies();
   /// Rebalances and moves bodies with their sub-spheres (and free particles) to their ranks.
   void migrate_with_bodies(const std::vector<char>& remove);
   void remove_outside(std::vector<char>& remove, std::size_t& n_out);

@@ -164,16 +164,14 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
                                                       twice == ids.end() ? 0 : *twice));
   }
   // This rank's share, with what belongs to each particle; a body and all its sub-spheres go to
-  // the rank of its centre of mass (as distribute_bodies deals out a scene's bodies).
+  // the rank of its centre of mass (keep_own_bodies, as for a scene's bodies).
   const bool lead = !halo_ || halo_->rank() == 0;
   particles_      = std::move(all);
   bodies_         = std::move(all_bodies);
   images_         = std::move(images);
   arms_           = std::move(arms);
   if (halo_) {
-    for (auto& x : bodies_.x)
-      x = settings_.domain.wrap(x);
-    const auto other = halo_->others_of_all(particles_, owner_keys());
+    const auto other = clumps ? keep_own_bodies() : halo_->others_of_all(particles_);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       apply_keep(states[w], other);
       apply_keep(deposits[w], other);
@@ -181,10 +179,6 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
     if (clumps) {
       apply_keep(images_, other);
       apply_keep(arms_, other);
-      std::vector<char> gone(bodies_.size(), 0);
-      for (std::size_t b = 0; b < bodies_.size(); ++b)
-        gone[b] = halo_->owner(bodies_.x[b].x) != halo_->rank();
-      bodies_.remove_if(gone, particles_);
     }
     particles_.remove_if(other);
   }
