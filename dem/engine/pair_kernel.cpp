@@ -58,8 +58,8 @@ struct ContactBlock {
   double fx[kSize], fy[kSize], fz[kSize];    // force on i
   double tix[kSize], tiy[kSize], tiz[kSize]; // torque on i
   double tjx[kSize], tjy[kSize], tjz[kSize]; // torque on j
-  double ovl[kSize];                         // overlap [m]
-  double rad[kSize];                         // contact radius a, for conduction
+  double ovl[kSize]; // overlap [m]; after depth_block, overlap / pair_depth_scale
+  double rad[kSize]; // contact radius a, for conduction
   // Laws that act beyond contact (ContactLaw::reaches): in contact before and after this step,
   // as 0/1 doubles: a bool array in the loop leaves GCC 12 without a vector type for it, and the
   // whole adhesive law would run scalar (5x slower, tests/bench/dense_bed.cpp --cohesion).
@@ -148,6 +148,15 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
   }
 }
 
+/// Each contact's depth against the smaller particle's size (a clump's, not its sub-sphere's):
+/// its own loop, so that the division is made a vector at a time (in the scatter loop it held up
+/// every contact).
+PULVIS_SIMD_CLONES void depth_block(ContactBlock& b, const double* size) {
+  const std::size_t n = b.n;
+  for (std::size_t c = 0; c < n; ++c)
+    b.ovl[c] /= pair_depth_scale(size[b.i[c]], size[b.j[c]], b.ri[c], b.rj[c]);
+}
+
 /// Passes 2 and 3 for one block; owns the running sums of the current particle i.
 template <class Law> class BlockRunner {
 public:
@@ -171,24 +180,28 @@ public:
         radius_block<Law, false>(block, *first_);
       evaluate_block<Law, false>(block, *first_, dt_);
     }
+    depth_block(block, size_);
     scatter();
     block.n = 0;
   }
 
   /// Adds the sums of the last particle (call once, after the last flush).
   void finish() {
-    if (cur_ != kNone) {
-      p_.force[cur_] += fi_;
-      p_.torque[cur_] += ti_;
-      if (sums_) {
-        sums_->rate[cur_] += qi_;
-        sums_->conductance[cur_] += hi_;
-      }
-    }
+    if (cur_ != kNone)
+      add_sums(cur_, fi_, ti_, qi_, hi_);
   }
 
 private:
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  void add_sums(std::uint32_t i, const Vec3& f, const Vec3& t, double q, double h) {
+    p_.force[i] += f;
+    p_.torque[i] += t;
+    if (sums_) {
+      sums_->rate[i] += q;
+      sums_->conductance[i] += h;
+    }
+  }
 
   /// Pass 2a: partner state and histories into the block's arrays.
   void gather() {
@@ -228,54 +241,82 @@ private:
   }
 
   /// Pass 3: forces and torques to i and j, histories back to the list. i's own sums are kept
-  /// apart and added when the next particle starts, as the scalar loop did.
+  /// apart and added when the next particle starts, as the scalar loop did. The running sums
+  /// (i's, the largest depth, the heat turnover) live in locals for the loop: as members they
+  /// could alias the force and heat arrays for the compiler, and each contact's store to force[j]
+  /// forced them through memory, a chain of dependent loads and stores (the largest depth alone
+  /// was 17 % of this function's samples).
   void scatter() {
-    const ContactBlock& b = block;
+    const ContactBlock& b       = block;
+    Vec3* const         force   = p_.force.data();
+    Vec3* const         torque  = p_.torque.data();
+    const double* const temp    = heat_ ? p_.temperature.data() : nullptr;
+    double* const       rate    = sums_ ? sums_->rate : nullptr;
+    double* const       conduct = sums_ ? sums_->conductance : nullptr;
+    std::uint32_t       cur     = cur_;
+    Vec3                fi = fi_, ti = ti_;
+    double              qi = qi_, hi = hi_, turnover = 0;
+    double              max_depth  = stats.max_overlap;
+    std::size_t         n_contacts = 0;
+    // The links are written in place (ThermalLink is left unset by the resize): a push_back per
+    // contact kept the vector's end in memory, a load and a store on every link.
+    std::vector<ThermalLink>* links   = heat_ ? heat_->links : nullptr;
+    const std::size_t         first   = links ? links->size() : 0;
+    std::size_t               n_links = 0;
+    if (links)
+      links->resize(first + b.n);
+    ThermalLink* const link = links ? links->data() + first : nullptr;
     for (std::size_t c = 0; c < b.n; ++c) {
       const std::uint32_t i = b.i[c], j = b.j[c];
-      if (i != cur_) {
-        finish();
-        cur_ = i;
-        fi_ = ti_ = Vec3{};
-        qi_ = hi_ = 0;
+      if (i != cur) {
+        if (cur != kNone)
+          add_sums(cur, fi, ti, qi, hi);
+        cur = i;
+        fi = ti = Vec3{};
+        qi = hi = 0;
       }
       const Vec3 f{b.fx[c], b.fy[c], b.fz[c]};
-      fi_ += f;
-      ti_ += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
-      p_.force[j] -= f;
-      p_.torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
+      fi += f;
+      ti += Vec3{b.tix[c], b.tiy[c], b.tiz[c]};
+      force[j] -= f;
+      torque[j] += Vec3{b.tjx[c], b.tjy[c], b.tjz[c]};
       PairHistory& h = list_.history(b.k[c]);
       h.spring       = {b.sx[c], b.sy[c], b.sz[c]};
       if constexpr (Law::rolling_type::history)
         h.rolling = {b.mx[c], b.my[c], b.mz[c]};
       if constexpr (Law::twisting_type::active)
         list_.twist(b.k[c]) = b.tw[c];
-      // Against the smaller particle's size (a clump's, not its sub-sphere's).
-      const double size = pair_depth_scale(size_[i], size_[j], b.ri[c], b.rj[c]);
-      stats.max_overlap = std::max(stats.max_overlap, b.ovl[c] / size);
+      max_depth = std::max(max_depth, b.ovl[c]);
       if constexpr (Law::reaches) { // a pair within reach: in contact or not
         const bool contact     = b.contact[c] != 0;
         list_.touching(b.k[c]) = contact;
-        stats.n_contacts += contact;
+        n_contacts += contact;
         if (!contact)
           continue;
       }
       if (heat_ && prm_[c]->conduction > 0) {
         const std::uint32_t jo = p_.owner(j);
         const double        hc = contact_conductance(prm_[c]->conduction, b.rad[c]);
-        heat_->links->push_back({i, jo, hc});
-        if (sums_) { // the integrator's first pass over the links, done here (heat_integrator.hpp)
-          const double q = hc * (p_.temperature[jo] - p_.temperature[i]);
-          qi_ += q;
-          hi_ += hc;
-          sums_->rate[jo] -= q;
-          sums_->conductance[jo] += hc;
-          sums_->turnover += std::abs(q);
+        link[n_links++]        = {i, jo, hc};
+        if (rate) { // the integrator's first pass over the links, done here (heat_integrator.hpp)
+          const double q = hc * (temp[jo] - temp[i]);
+          qi += q;
+          hi += hc;
+          rate[jo] -= q;
+          conduct[jo] += hc;
+          turnover += std::abs(q);
         }
       }
     }
     if constexpr (!Law::reaches)
-      stats.n_contacts += b.n;
+      n_contacts = b.n;
+    if (links)
+      links->resize(first + n_links);
+    cur_ = cur, fi_ = fi, ti_ = ti, qi_ = qi, hi_ = hi;
+    stats.max_overlap = max_depth;
+    stats.n_contacts += n_contacts;
+    if (sums_)
+      sums_->turnover += turnover;
   }
 
   ParticleStore&    p_;

@@ -31,6 +31,10 @@
 namespace pulvis::dem {
 
 struct ThermalLink {
+  /// Left unset: the pair kernel sizes its links ahead of a block of contacts and writes them in
+  /// place (a value-initialising resize would write every slot twice).
+  ThermalLink() {} // NOLINT(modernize-use-equals-default): `= default` would zero on resize
+  ThermalLink(std::uint32_t i_, std::uint32_t j_, double h_) : i(i_), j(j_), h(h_) {}
   std::uint32_t i, j; ///< owned particle indices
   double        h;    ///< conductance [W/K]
 };
