@@ -11,7 +11,12 @@ title: "Shape study: S1-S4 against spheres"
 scene: ../heated_plate_spreading/scene_clumps.yaml
 set:
   output.vtk_interval: 0
-  time.step: auto    # the scene's fixed step is for its own templates; each shape gets its own
+  # The scene's fixed step is for its own templates; each shape gets its own automatic step at
+  # 12 steps per worst-case contact of its smallest sub-sphere: the scene's fixed step in relative
+  # form (docs/accuracy.md, "The clump case's step": 12 against 30, within the seed spread).
+  # The default 30: --set set.time.steps_per_contact=30
+  time.step: auto
+  time.steps_per_contact: 12
   templates:
     - {name: sphere, file: ../shapes/sphere.txt}
     - {name: s1, file: ../shapes/s1_pa11.txt}

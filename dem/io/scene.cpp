@@ -352,8 +352,12 @@ void choose_time_step(DemScene& scene, const SceneNode& time,
   ts.contact_time       = t_c;
   const double fraction = time.number("rayleigh_fraction", kDefaultRayleighFraction,
                                       Range{0.0, kMaxRayleighFraction, true, false});
+  // Steps per worst-case contact of the automatic step: the accuracy against cost trade of a
+  // scene's contacts (docs/accuracy.md measures it), bounded below by the stability refusal.
+  const double per_contact = time.number("steps_per_contact", kMinStepsPerContact,
+                                         Range::at_least(kMinStepsPerContactUser));
   const double auto_dt =
-      std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / kMinStepsPerContact);
+      std::min(std::isfinite(t_r) ? fraction * t_r : INFINITY, t_c / per_contact);
   ts.bound = std::min(std::isfinite(t_r) ? kMaxRayleighFraction * t_r : INFINITY,
                       t_c / kMinStepsPerContactUser);
   ts.automatic = !time.has("step") || time.text("step") == "auto";

@@ -107,6 +107,28 @@ TEST(Scene, TimeStepAboveBoundIsRefusedWithTheBound) {
                                              {fmt::format("time.step={:g}", 0.5 * bound)}, false));
 }
 
+// The automatic step is min(rayleigh_fraction t_R, t_c / steps_per_contact): where the contact
+// time binds (a fraction of the Rayleigh time far above it), the step is t_c / N exactly; fewer
+// than the refusal's 10 steps per contact are refused when read.
+TEST(Scene, StepsPerContactSetsTheAutomaticStep) {
+  const std::vector<std::string> contact_binds{"time.rayleigh_fraction=0.3"};
+  auto                           with = [&](const std::string& n) {
+    auto o = contact_binds;
+    o.push_back("time.steps_per_contact=" + n);
+    return o;
+  };
+  const auto  a  = coupling::load_scene(write_scene(kGood), with("30"), false);
+  const auto  b  = coupling::load_scene(write_scene(kGood), with("12"), false);
+  const auto& ta = a.dem.time_step;
+  ASSERT_LT(ta.contact_time / 30, 0.3 * ta.rayleigh) << "the test needs the contact time to bind";
+  EXPECT_DOUBLE_EQ(a.dem.settings.dt, ta.contact_time / 30);
+  EXPECT_DOUBLE_EQ(b.dem.settings.dt, std::min(0.3 * ta.rayleigh, ta.contact_time / 12));
+  EXPECT_LE(b.dem.settings.dt, b.dem.time_step.bound);
+  const auto msg = error_of(kGood, with("9"));
+  EXPECT_NE(msg.find("time.steps_per_contact = 9"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(">= 10"), std::string::npos) << msg;
+}
+
 TEST(Scene, UnknownMaterialAndChoice) {
   auto msg = error_of(replace(kGood, "- material: powder", "- material: powdr"));
   EXPECT_NE(msg.find("did you mean 'powder'"), std::string::npos) << msg;
