@@ -163,7 +163,9 @@ public:
   BlockRunner(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
               PairHeat* heat, const double* size)
       : p_(p), list_(list), pairs_(pairs), dt_(dt), heat_(heat),
-        soften_(heat && heat->settings->softening), sums_(heat ? heat->sums : nullptr),
+        soften_(heat && heat->settings->softening), links_only_(heat && heat->links_only),
+        sums_(heat && !links_only_ ? heat->sums : nullptr),
+        links_(heat && (heat->record_links || links_only_) ? heat->links : nullptr),
         size_(size ? size : p.radius.data()) {}
 
   ContactBlock block;
@@ -180,8 +182,12 @@ public:
         radius_block<Law, false>(block, *first_);
       evaluate_block<Law, false>(block, *first_, dt_);
     }
-    depth_block(block, size_);
-    scatter();
+    if (links_only_) {
+      scatter_links();
+    } else {
+      depth_block(block, size_);
+      scatter();
+    }
     block.n = 0;
   }
 
@@ -240,6 +246,19 @@ private:
                                 0.5 * (p_.temperature[b.i[c]] + p_.temperature[b.j[c]]));
   }
 
+  /// Pass 3 of PairHeat::links_only: the block's links, nothing else.
+  void scatter_links() {
+    const ContactBlock& b = block;
+    for (std::size_t c = 0; c < b.n; ++c) {
+      if constexpr (Law::reaches)
+        if (b.contact[c] == 0)
+          continue;
+      if (prm_[c]->conduction > 0)
+        links_->emplace_back(b.i[c], p_.owner(b.j[c]),
+                             contact_conductance(prm_[c]->conduction, b.rad[c]));
+    }
+  }
+
   /// Pass 3: forces and torques to i and j, histories back to the list. i's own sums are kept
   /// apart and added when the next particle starts, as the scalar loop did. The running sums
   /// (i's, the largest depth, the heat turnover) live in locals for the loop: as members they
@@ -260,7 +279,7 @@ private:
     std::size_t         n_contacts = 0;
     // The links are written in place (ThermalLink is left unset by the resize): a push_back per
     // contact kept the vector's end in memory, a load and a store on every link.
-    std::vector<ThermalLink>* links   = heat_ ? heat_->links : nullptr;
+    std::vector<ThermalLink>* links   = links_;
     const std::size_t         first   = links ? links->size() : 0;
     std::size_t               n_links = 0;
     if (links)
@@ -297,7 +316,8 @@ private:
       if (heat_ && prm_[c]->conduction > 0) {
         const std::uint32_t jo = p_.owner(j);
         const double        hc = contact_conductance(prm_[c]->conduction, b.rad[c]);
-        link[n_links++]        = {i, jo, hc};
+        if (link)
+          link[n_links++] = {i, jo, hc};
         if (rate) { // the integrator's first pass over the links, done here (heat_integrator.hpp)
           const double q = hc * (temp[jo] - temp[i]);
           qi += q;
@@ -319,20 +339,22 @@ private:
       sums_->turnover += turnover;
   }
 
-  ParticleStore&    p_;
-  NeighborList&     list_;
-  const PairTable&  pairs_;
-  double            dt_;
-  PairHeat*         heat_;
-  bool              soften_;
-  PairHeatSums*     sums_;
-  const double*     size_; // ParticleStore::radius, or size_radii() with clumps
-  const PairParams* prm_[ContactBlock::kSize];
-  const PairParams* first_   = nullptr; // parameters of the block's first contact
-  bool              uniform_ = true;    // all contacts of the block have *first_
-  std::uint32_t     cur_     = kNone;
-  Vec3              fi_, ti_;
-  double            qi_ = 0, hi_ = 0; // i's heat rate and conductance sums (with sums_)
+  ParticleStore&            p_;
+  NeighborList&             list_;
+  const PairTable&          pairs_;
+  double                    dt_;
+  PairHeat*                 heat_;
+  bool                      soften_;
+  bool                      links_only_; // PairHeat::links_only
+  PairHeatSums*             sums_;
+  std::vector<ThermalLink>* links_; // where the links go (null: not recorded this step)
+  const double*             size_;  // ParticleStore::radius, or size_radii() with clumps
+  const PairParams*         prm_[ContactBlock::kSize];
+  const PairParams*         first_   = nullptr; // parameters of the block's first contact
+  bool                      uniform_ = true;    // all contacts of the block have *first_
+  std::uint32_t             cur_     = kNone;
+  Vec3                      fi_, ti_;
+  double                    qi_ = 0, hi_ = 0; // i's heat rate and conductance sums (with sums_)
 };
 
 template <class Law>

@@ -65,6 +65,13 @@ struct PairHeat {
   ContactSoftening*         softening = nullptr; ///< with settings->softening
   /// Each link's H (T_j - T_i) and H also go into these sums (when given).
   PairHeatSums* sums = nullptr;
+  /// Appends the links to `links` (a step that needs them: heat sub-steps, a thermal record).
+  bool record_links = true;
+  /// Only the links, once more, after the step's forces: nothing else is written (forces,
+  /// histories, flags, sums). The same positions, flags and temperatures give the same links in
+  /// the same order as the step's own pass (a contact's radius depends on its depth, its
+  /// adhesive state and E*(T_ij), not on the tangential history).
+  bool links_only = false;
 };
 
 /// Adds the contact forces and torques of all touching listed pairs to p.force and p.torque

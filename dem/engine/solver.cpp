@@ -281,7 +281,9 @@ void Solver::step() {
   if (settings_.heat.enabled) {
     if (record_)
       record_->on_step(heat_, p, t_);
-    heat_.advance(p, walls_, settings_.heat, dt, ledger_);
+    heat_.advance(
+        p, walls_, settings_.heat, dt, ledger_,
+        links_recorded_ ? std::function<void()>{} : [this] { make_links(); });
     if (softening_.floored && !floor_warned_) {
       floor_warned_ = true;
       log_warn(
@@ -357,7 +359,12 @@ void Solver::compute_forces() {
   n_contacts_  = 0;
   heat_.links.clear();
   heat_.wall_links.clear();
-  if (settings_.heat.enabled)
+  // The links are kept only for what reads them: heat sub-steps and a thermal record. The sums
+  // of an ordinary step come out of the pair kernel directly (1.3 % of the dense bed's time with
+  // heat went into links no one read, docs/performance.md).
+  links_recorded_ =
+      settings_.heat.enabled && (keep_links_ || record_ || heat_.wants_links(settings_.dt));
+  if (links_recorded_)
     heat_.links.reserve(neighbors_.n_pairs());
   if (settings_.heat.enabled) {
     pair_forces<true>();
@@ -377,12 +384,23 @@ void Solver::compute_forces() {
 }
 
 template <bool Heat> void Solver::pair_forces() {
-  PairHeat        heat{&settings_.heat, &heat_.links, &softening_,
+  PairHeat heat{&settings_.heat, &heat_.links, &softening_,
                 Heat ? &heat_.begin_pair_sums(particles_.n_local + particles_.n_remote) : nullptr};
+  heat.record_links = links_recorded_;
   const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
                                        Heat ? &heat : nullptr, pair_reach_, sizes());
   max_overlap_      = std::max(max_overlap_, s.max_overlap);
   n_contacts_ += s.n_contacts;
+}
+
+void Solver::make_links() {
+  ++links_made_after_;
+  heat_.links.clear();
+  heat_.links.reserve(neighbors_.n_pairs());
+  PairHeat heat{&settings_.heat, &heat_.links, &softening_, nullptr};
+  heat.links_only = true;
+  (void)dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt, &heat, pair_reach_,
+                         sizes());
 }
 
 template <class Law, bool Heat> void Solver::wall_forces() {

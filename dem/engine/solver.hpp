@@ -169,15 +169,24 @@ public:
   /// Starts recording the thermal links of the following steps into `record` (thermal_replay.hpp);
   /// nullptr stops. The record must outlive the recording.
   void record_thermal(ThermalRecord* record);
+  /// Records every step's thermal links in heat().links (diagnostics); by default a step keeps
+  /// them only when its heat needs them (sub-steps, a thermal record).
+  void keep_links(bool on) { keep_links_ = on; }
+  /// Steps whose links were made after their forces (sub-steps that the last step did not
+  /// announce).
+  [[nodiscard]] std::size_t n_links_made_after() const { return links_made_after_; }
   /// Integrates the recorded window's heat balance again from its start, wall `wall` taking its
   /// temperatures from `t_wall`; the mechanics are not touched.
   void replay_thermal(ThermalRecord& record, std::uint32_t wall,
                       const ThermalRecord::WallTemperature& t_wall);
 
 private:
-  void                                 rebuild();
-  void                                 compute_forces();
-  template <bool Heat> void            pair_forces();
+  void                      rebuild();
+  void                      compute_forces();
+  template <bool Heat> void pair_forces();
+  /// The step's thermal links, by the pair kernel once more (PairHeat::links_only), for a step
+  /// whose pair pass did not record them and which turns out to need heat sub-steps.
+  void                                 make_links();
   template <class Law, bool Heat> void wall_forces();
   template <class Law, bool Heat, class Geometry>
   void wall_forces(Wall& w, std::uint32_t index, const Geometry& g);
@@ -243,7 +252,10 @@ private:
   double                wall_reach_     = 0;
   HeatIntegrator        heat_;
   HeatLedger            ledger_;
-  ThermalRecord*        record_ = nullptr;
+  ThermalRecord*        record_           = nullptr;
+  bool                  links_recorded_   = true; // this step's pair pass recorded its links
+  bool                  keep_links_       = false;
+  std::size_t           links_made_after_ = 0;
   ContactSoftening      softening_;
   bool                  floor_warned_ = false;
   std::shared_ptr<Halo> halo_;      // with a decomposition over several ranks

@@ -35,12 +35,13 @@ PairHeatSums& HeatIntegrator::begin_pair_sums(std::size_t n) {
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s,
-                             double dt, HeatLedger& ledger) {
+                             double dt, HeatLedger& ledger,
+                             const std::function<void()>& make_links) {
   wall_heat_.clear(); // rebuilt each step: a copied solver must not point at another's walls
   for (auto& w : walls)
     wall_heat_.push_back(&w.heat);
   // The solver's force loop summed this step's links (begin_pair_sums, from compute_forces).
-  integrate(p, links, wall_links, wall_heat_, s, dt, ledger, true);
+  integrate(p, links, wall_links, wall_heat_, s, dt, ledger, true, make_links);
 }
 
 void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step_links,
@@ -53,7 +54,8 @@ void HeatIntegrator::advance(ParticleStore& p, std::span<const ThermalLink> step
 void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> step_links,
                                std::span<const WallThermalLink> step_wall_links,
                                std::span<WallHeat* const> wall_heat, const HeatSettings& s,
-                               double dt, HeatLedger& ledger, bool summed) {
+                               double dt, HeatLedger& ledger, bool summed,
+                               const std::function<void()>& make_links) {
   const std::size_t n = p.n_local;
   PULVIS_ASSERT(!summed || (q_.size() == n + p.n_remote && g_.size() == n + p.n_remote),
                 "heat: the pair sums are for {} particles, the step has {}", q_.size(), n);
@@ -220,6 +222,10 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
   tau_min_        = g_min > 0 ? c_min / g_min : INFINITY;
   substeps_       = std::isfinite(tau_min_) ? std::max(1, int(std::ceil(2 * dt / tau_min_))) : 1;
   const double ds = dt / substeps_;
+  if (substeps_ > 1 && make_links) { // the sub-steps need the links the pair pass left out
+    make_links();
+    step_links = links;
+  }
   apply(first, ds);
   for (int sub = 1; sub < substeps_; ++sub) {
     if (exchange_)

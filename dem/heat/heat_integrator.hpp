@@ -25,6 +25,7 @@
 #include "dem/walls/wall.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -97,9 +98,14 @@ public:
   /// `links` (the solver calls both each step). The replay's advance does not use them.
   PairHeatSums& begin_pair_sums(std::size_t n);
   /// Advances temperatures over dt with the links of the step; walls receive their heat
-  /// (Wall::heat) and the ledger its entries.
+  /// (Wall::heat) and the ledger its entries. `make_links`: given when the step's pair pass did
+  /// not record its links (`links` is empty); called to make them if the step needs sub-steps.
   void advance(ParticleStore& p, std::vector<Wall>& walls, const HeatSettings& s, double dt,
-               HeatLedger& ledger);
+               HeatLedger& ledger, const std::function<void()>& make_links = {});
+  /// Whether a step of dt should record its links ahead: sub-steps begin where 2 dt exceeds the
+  /// shortest time constant, and the links are recorded from a factor 2 before (the last step's
+  /// constant; a step that needs them all the same makes them afterwards, see advance()).
+  [[nodiscard]] bool wants_links(double dt) const { return substeps_ > 1 || tau_min_ < 4 * dt; }
   /// The same with given links and wall heat records (indexed by wall): for a thermal replay.
   void advance(ParticleStore& p, std::span<const ThermalLink> links,
                std::span<const WallThermalLink> wall_links, std::span<WallHeat* const> wall_heat,
@@ -117,7 +123,8 @@ private:
   /// Both advance()s; `summed`: q_ and g_ hold the links' sums of begin_pair_sums already.
   void integrate(ParticleStore& p, std::span<const ThermalLink> links,
                  std::span<const WallThermalLink> wall_links, std::span<WallHeat* const> wall_heat,
-                 const HeatSettings& s, double dt, HeatLedger& ledger, bool summed);
+                 const HeatSettings& s, double dt, HeatLedger& ledger, bool summed,
+                 const std::function<void()>& make_links = {});
 
   std::vector<double>    q_, g_;
   PairHeatSums           pair_sums_;                 // filled by the pair kernel this step

@@ -776,7 +776,7 @@ int main(int argc, char** argv) try {
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       best_heat  = std::min(best_heat, secs);
-      heat_links = long(s.heat().links.size() + s.heat().wall_links.size());
+      heat_links = long(s.n_contacts()); // every contact conducts here
       std::printf("pulvis+heat run %d: %.3f s, %.4g particle-steps/s (%ld thermal links, "
                   "%d sub-step)\n",
                   k + 1, secs, double(o.n) * double(o.steps) / secs, heat_links,

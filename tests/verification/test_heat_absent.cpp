@@ -52,7 +52,7 @@ TEST(HeatAbsent, HeatWithoutSofteningLeavesTheMechanicsAlone) {
   Solver b(hot.settings, std::move(hot.particles), std::move(hot.walls));
   a.run_steps(8000);
   b.run_steps(8000);
-  ASSERT_GT(b.heat().links.size(), 0u);
+  ASSERT_GT(b.heat_ledger().turnover, 0.0) << "heat flowed";
   const ById ra = by_id(a.particles()), rb = by_id(b.particles());
   ASSERT_EQ(ra.x.size(), rb.x.size());
   for (std::size_t i = 0; i < ra.x.size(); ++i) {

@@ -44,7 +44,8 @@ TEST(HeatBed, InsulatedBedConservesThermalEnergy) {
   const double t_hi =
       *std::max_element(bed.particles.temperature.begin(), bed.particles.temperature.end());
   ASSERT_TRUE(bed.walls[0].thermal.mode == WallThermal::Mode::adiabatic);
-  Solver       solver(bed.settings, std::move(bed.particles), std::move(bed.walls));
+  Solver solver(bed.settings, std::move(bed.particles), std::move(bed.walls));
+  solver.keep_links(true); // to count them
   const double e0 = thermal_energy(solver), s0 = spread(solver.particles());
   const auto   builds0 = solver.neighbors().n_builds();
   double       drift = 0, worst_imbalance = 0, last_spread = s0;

@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 using namespace pulvis;
 using namespace pulvis::dem;
@@ -170,6 +171,43 @@ TEST(HeatStability, FastBed) {
   EXPECT_GT(max_sub, 1);
   EXPECT_LT(std::abs(thermal_energy(solver) - e0) / e0, 1e-12);
   EXPECT_LT(solver.heat_ledger().imbalance(solver.particles()), 1e-12);
+}
+
+// A step keeps its thermal links only when its heat needs them (Solver::keep_links): two spheres
+// meet with heat so fast that their first contact step needs sub-steps, which the step before
+// (no contact, no conductance) did not announce; the links are then made after the forces. The
+// run must equal, bit for bit, one that records every step's links.
+TEST(HeatStability, LinksMadeAfterTheForcesGiveTheSameRun) {
+  const double   r = 1e-3, dt = 1e-6, v = 0.01, gap = 1e-6;
+  const Material m   = thermal_material(1e8, 1000, 0.3, 1e-6, 5); // C = m c ~ 4e-12 J/K
+  auto           run = [&](bool keep) {
+    ParticleStore p;
+    p.add({0, 0, 0}, {v, 0, 0}, r, 1000, 0, 0);
+    p.add({2 * r + gap, 0, 0}, {-v, 0, 0}, r, 1000, 0, 1);
+    enable_heat(p, {500, 300}, {m});
+    auto solver = std::make_unique<Solver>(heat_settings({m}, dt, 0.1 * r), std::move(p),
+                                           std::vector<Wall>{});
+    solver->keep_links(keep);
+    return solver;
+  };
+  auto a = run(false), b = run(true);
+  int  max_sub = 0;
+  for (long k = 1; k <= 400; ++k) {
+    a->step();
+    b->step();
+    max_sub = std::max(max_sub, a->heat().substeps());
+    for (std::uint32_t id = 0; id < 2; ++id) {
+      ASSERT_EQ(temperature_of(*a, id), temperature_of(*b, id)) << "step " << k;
+      ASSERT_EQ(a->particles().x[index_of(a->particles(), id)].x,
+                b->particles().x[index_of(b->particles(), id)].x)
+          << "step " << k;
+    }
+  }
+  EXPECT_GT(max_sub, 1) << "the contact needed sub-steps";
+  EXPECT_GE(a->n_links_made_after(), 1u) << "the first contact step made its links afterwards";
+  EXPECT_EQ(b->n_links_made_after(), 0u);
+  EXPECT_LT(temperature_of(*a, 0) - temperature_of(*a, 1), 200) << "heat flowed";
+  EXPECT_LT(a->heat_ledger().imbalance(a->particles()), 1e-12);
 }
 
 } // namespace
