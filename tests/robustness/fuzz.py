@@ -482,6 +482,7 @@ class Generator:
               ('settle', ('particles', 0, 'diameter'), 'unit', 'mm')]
         I += [('settle', ('time',), 'step', v) for v in ('0', '-1e-6', '1e-3')]
         I += [('settle', ('time',), 'rayleigh_fraction', v) for v in ('0', '0.31')]
+        I += [('settle', ('time',), 'steps_per_contact', v) for v in ('9', 'many', 'nan')]
         I += [('settle', ('time',), 'max_speed', v) for v in ('-1',)]
         I += [('settle', (), 'neighbor', v) for v in ('{skin: -1e-6}',)]
         I += [('settle', ('phases',), 'settle', v)
