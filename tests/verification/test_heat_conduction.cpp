@@ -72,6 +72,7 @@ void two_spheres(const PairCase& pc) {
   const double t1 = 400, t2 = 300;
   enable_heat(p, {t1, t2}, s.materials);
   Solver solver(s, std::move(p), {});
+  solver.keep_links(true); // read below
   EXPECT_NEAR(capacity_of(solver, 0), c1, 1e-14 * c1);
   const double energy0   = thermal_energy(solver);
   const double common    = (c1 * t1 + c2 * t2) / (c1 + c2);
