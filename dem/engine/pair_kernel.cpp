@@ -279,12 +279,11 @@ private:
     std::size_t         n_contacts = 0;
     // The links are written in place (ThermalLink is left unset by the resize): a push_back per
     // contact kept the vector's end in memory, a load and a store on every link.
-    std::vector<ThermalLink>* links   = links_;
-    const std::size_t         first   = links ? links->size() : 0;
-    std::size_t               n_links = 0;
-    if (links)
-      links->resize(first + b.n);
-    ThermalLink* const link = links ? links->data() + first : nullptr;
+    const std::size_t first   = links_ ? links_->size() : 0;
+    std::size_t       n_links = 0;
+    if (links_)
+      links_->resize(first + b.n);
+    ThermalLink* const link = links_ ? links_->data() + first : nullptr;
     for (std::size_t c = 0; c < b.n; ++c) {
       const std::uint32_t i = b.i[c], j = b.j[c];
       if (i != cur) {
@@ -330,8 +329,8 @@ private:
     }
     if constexpr (!Law::reaches)
       n_contacts = b.n;
-    if (links)
-      links->resize(first + n_links);
+    if (links_)
+      links_->resize(first + n_links);
     cur_ = cur, fi_ = fi, ti_ = ti, qi_ = qi, hi_ = hi;
     stats.max_overlap = max_depth;
     stats.n_contacts += n_contacts;

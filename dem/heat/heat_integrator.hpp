@@ -89,7 +89,8 @@ class HeatIntegrator {
 public:
   /// The decomposition the links cross (nullptr: every link's particles are here).
   void set_exchange(HeatExchange* exchange) { exchange_ = exchange; }
-  /// Links of the current step (filled by the solver's force loops).
+  /// Links of the current step, filled by the solver's force loops when the step records them
+  /// (wants_links, a thermal record, Solver::keep_links); empty otherwise.
   std::vector<ThermalLink>     links;
   std::vector<WallThermalLink> wall_links;
 

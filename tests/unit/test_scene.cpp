@@ -120,9 +120,10 @@ TEST(Scene, StepsPerContactSetsTheAutomaticStep) {
   const auto  a  = coupling::load_scene(write_scene(kGood), with("30"), false);
   const auto  b  = coupling::load_scene(write_scene(kGood), with("12"), false);
   const auto& ta = a.dem.time_step;
-  ASSERT_LT(ta.contact_time / 30, 0.3 * ta.rayleigh) << "the test needs the contact time to bind";
+  ASSERT_LT(ta.contact_time / 12, 0.3 * ta.rayleigh) << "the test needs the contact time to bind";
   EXPECT_DOUBLE_EQ(a.dem.settings.dt, ta.contact_time / 30);
-  EXPECT_DOUBLE_EQ(b.dem.settings.dt, std::min(0.3 * ta.rayleigh, ta.contact_time / 12));
+  EXPECT_DOUBLE_EQ(b.dem.settings.dt, ta.contact_time / 12);
+  EXPECT_DOUBLE_EQ(b.dem.time_step.contact_time, ta.contact_time) << "N changes the step only";
   EXPECT_LE(b.dem.settings.dt, b.dem.time_step.bound);
   const auto msg = error_of(kGood, with("9"));
   EXPECT_NE(msg.find("time.steps_per_contact = 9"), std::string::npos) << msg;

@@ -190,12 +190,16 @@ TEST(HeatStability, LinksMadeAfterTheForcesGiveTheSameRun) {
     solver->keep_links(keep);
     return solver;
   };
-  auto a = run(false), b = run(true);
-  int  max_sub = 0;
+  auto         a = run(false), b = run(true);
+  const double e0 = thermal_energy(*a), common = 400; // equal capacities: the mean of 500 and 300
+  int          max_sub = 0;
   for (long k = 1; k <= 400; ++k) {
     a->step();
     b->step();
     max_sub = std::max(max_sub, a->heat().substeps());
+    // Monotone sub-steps (file head): neither sphere crosses the common temperature.
+    ASSERT_GE(temperature_of(*a, 0), common - 1e-9) << "step " << k;
+    ASSERT_LE(temperature_of(*a, 1), common + 1e-9) << "step " << k;
     for (std::uint32_t id = 0; id < 2; ++id) {
       ASSERT_EQ(temperature_of(*a, id), temperature_of(*b, id)) << "step " << k;
       ASSERT_EQ(a->particles().x[index_of(a->particles(), id)].x,
@@ -206,7 +210,9 @@ TEST(HeatStability, LinksMadeAfterTheForcesGiveTheSameRun) {
   EXPECT_GT(max_sub, 1) << "the contact needed sub-steps";
   EXPECT_GE(a->n_links_made_after(), 1u) << "the first contact step made its links afterwards";
   EXPECT_EQ(b->n_links_made_after(), 0u);
-  EXPECT_LT(temperature_of(*a, 0) - temperature_of(*a, 1), 200) << "heat flowed";
+  // With C/H far below dt the contact equalises the pair within its first steps.
+  EXPECT_LT(temperature_of(*a, 0) - temperature_of(*a, 1), 1e-6 * 200) << "heat flowed";
+  EXPECT_LT(std::abs(thermal_energy(*a) - e0) / e0, 1e-13) << "C T_0 + C T_1 conserved";
   EXPECT_LT(a->heat_ledger().imbalance(a->particles()), 1e-12);
 }
 
