@@ -326,18 +326,8 @@ void choose_decomposition(Scene& scene) {
   MPI_Initialized(&mpi);
   if (mpi)
     MPI_Comm_size(MPI_COMM_WORLD, &ranks);
-  if (ranks < 2)
-    return;
-  // What is not decomposed yet runs as before: every rank holds every particle.
-  const char* why = nullptr;
-  if (scene.has_substrate && scene.coupling.scheme != CouplingScheme::explicit_staggered)
-    why = "the implicit coupling scheme (its thermal replay)";
-  if (why) {
-    log_info("pulvis: {} are not spread over ranks yet: each of the {} ranks runs every particle",
-             why, ranks);
-    return;
-  }
-  scene.dem.settings.decomposition = MPI_COMM_WORLD;
+  if (ranks > 1)
+    scene.dem.settings.decomposition = MPI_COMM_WORLD;
 }
 
 } // namespace pulvis::coupling

@@ -133,8 +133,7 @@ private:
 /// Runs the scene: a substrate alone, or Run(scene, options).execute().
 void run_scene(Scene& scene, const RunOptions& options);
 /// Under mpirun with several ranks: spreads the scene's particles over the ranks (slabs along x,
-/// dem/parallel/halo.hpp) unless it has what is not decomposed yet (clumps, the implicit coupling
-/// scheme), which then runs every particle on every rank, as one rank would.
+/// dem/parallel/halo.hpp).
 void choose_decomposition(Scene& scene);
 
 } // namespace pulvis::coupling

@@ -197,6 +197,11 @@ void Solver::rebuild() {
       x = settings_.domain.wrap(x);
     place_members(bodies_, p, {}, arms_);
   }
+  std::vector<std::uint32_t> removed; // for a thermal replay, which moves temperatures by id
+  if (record_)
+    for (std::size_t i = 0; i < remove.size(); ++i)
+      if (remove[i])
+        removed.push_back(p.id[i]);
   std::vector<std::uint32_t> order;
   if (halo_) {
     // Histories by pair id first (they travel with the particles), then the moves, then the list
@@ -227,7 +232,7 @@ void Solver::rebuild() {
     w.reorder(order);
   update_sizes();
   if (record_)
-    record_->on_rebuild(order);
+    record_->on_rebuild(p, std::move(removed));
   n_removed_ += n_out;
 }
 
@@ -314,13 +319,10 @@ std::string Solver::unstable_message() const {
 
 void Solver::record_thermal(ThermalRecord* record) {
   PULVIS_CHECK(!record || settings_.heat.enabled, "a thermal record needs a scene with heat");
-  PULVIS_CHECK(!record || !halo_,
-               "a thermal replay (the implicit coupling scheme) is not decomposed over ranks yet: "
-               "run it on one rank, or with the explicit scheme");
   record_ = record;
   if (record_)
     record_->begin(particles_, ledger_, walls_,
-                   settings_.heat.convection && settings_.heat.ranz_marshall);
+                   settings_.heat.convection && settings_.heat.ranz_marshall, halo_.get());
 }
 
 void Solver::replay_thermal(ThermalRecord& record, std::uint32_t wall,

@@ -173,9 +173,9 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
     update_temperatures(ds);
   };
 
-  if (!summed) {
-    q_.resize(n);
-    g_.resize(n);
+  if (!summed) { // links to halo copies sum into their entries past n_local (fold_heat)
+    q_.resize(n + p.n_remote);
+    g_.resize(n + p.n_remote);
   }
   const Rates first = fluxes(true);
   if (exchange_) // links to halo copies: their rates and conductances to the owners' ranks

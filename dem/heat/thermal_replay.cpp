@@ -1,18 +1,51 @@
 #include "dem/heat/thermal_replay.hpp"
 
-#include "dem/particles/reorder.hpp"
-
 #include "base/error.hpp"
+
+#include <unordered_map>
 
 namespace pulvis::dem {
 
+namespace {
+/// Bytes of a vector's storage.
+template <class T> std::size_t held(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+/// How often a decomposed record compares its size with the limit (a collective): the window
+/// may pass the limit by this many steps' links before it stops.
+constexpr std::size_t kLimitEvery = 16;
+} // namespace
+
+std::size_t ThermalRecord::Build::bytes() const {
+  return held(id) + held(heat_capacity) + held(inv_heat_capacity) + held(radius) + held(material) +
+         held(body) + held(area) + held(removed) + lists.bytes();
+}
+
+ThermalRecord::Build ThermalRecord::take_build(const ParticleStore& p) const {
+  const auto n  = long(p.n_local);
+  auto       of = [n](const auto& v) { return std::vector(v.begin(), v.begin() + n); };
+  Build      b;
+  b.id                = of(p.id);
+  b.heat_capacity     = of(p.heat_capacity);
+  b.inv_heat_capacity = of(p.inv_heat_capacity);
+  b.radius            = of(p.radius);
+  b.material          = of(p.material);
+  if (!p.body.empty())
+    b.body = of(p.body);
+  if (!p.area.empty())
+    b.area = of(p.area);
+  b.n_remote = p.n_remote;
+  if (halo_)
+    b.lists = halo_->copy_lists();
+  return b;
+}
+
 void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
-                          const std::vector<Wall>& walls, bool velocities) {
-  const std::size_t n = p.n_local;
-  temperature_.assign(p.temperature.begin(), p.temperature.begin() + long(n));
-  heat_capacity_.assign(p.heat_capacity.begin(), p.heat_capacity.begin() + long(n));
-  radius_.assign(p.radius.begin(), p.radius.begin() + long(n));
-  material_.assign(p.material.begin(), p.material.begin() + long(n));
+                          const std::vector<Wall>& walls, bool velocities, Halo* halo) {
+  halo_  = halo;
+  start_ = take_build(p);
+  temperature_.assign(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
   ledger_ = ledger;
   wall_heat_.clear();
   for (const auto& w : walls)
@@ -23,13 +56,19 @@ void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
   wall_links_.clear();
   v_.clear();
   v_end_.clear();
-  orders_.clear();
-  pending_rebuild_ = -1;
+  builds_.clear();
+  pending_build_ = -1;
 }
 
-void ThermalRecord::on_rebuild(const std::vector<std::uint32_t>& order) {
-  orders_.push_back(order);
-  pending_rebuild_ = long(orders_.size()) - 1;
+void ThermalRecord::on_rebuild(const ParticleStore& p, std::vector<std::uint32_t> removed) {
+  if (pending_build_ >= 0) { // two builds before a step: the replay enters the later one only
+    auto& earlier = builds_.back().removed;
+    removed.insert(removed.begin(), earlier.begin(), earlier.end());
+    builds_.pop_back();
+  }
+  builds_.push_back(take_build(p));
+  builds_.back().removed = std::move(removed);
+  pending_build_         = long(builds_.size()) - 1;
 }
 
 void ThermalRecord::on_step(const HeatIntegrator& heat, const ParticleStore& p, double t) {
@@ -39,24 +78,113 @@ void ThermalRecord::on_step(const HeatIntegrator& heat, const ParticleStore& p, 
     v_.insert(v_.end(), p.v.begin(), p.v.begin() + long(p.n_local));
     v_end_.push_back(v_.size());
   }
-  steps_.push_back({links_.size(), wall_links_.size(), pending_rebuild_, t});
-  pending_rebuild_ = -1;
-  if (double(bytes()) > limit_)
+  steps_.push_back({links_.size(), wall_links_.size(), pending_build_, t});
+  pending_build_ = -1;
+  check_limit();
+}
+
+void ThermalRecord::check_limit() {
+  if (!std::isfinite(limit_))
+    return;
+  double held_bytes = double(bytes());
+  if (halo_) { // every rank decides alike, on the sum, every kLimitEvery steps
+    if (steps_.size() % kLimitEvery != 0)
+      return;
+    held_bytes = halo_->sum(held_bytes);
+  }
+  if (held_bytes > limit_)
     throw RunError(fmt::format(
         "the thermal record of an implicit coupling window holds {:.2f} GB after {} DEM steps, "
-        "above "
-        "its limit of {:.2f} GB (coupling.record_limit): a shorter coupling.macro_step needs less, "
-        "the explicit scheme none",
-        double(bytes()) / 1e9, steps_.size(), limit_ / 1e9));
+        "above its limit of {:.2f} GB (coupling.record_limit): a shorter coupling.macro_step "
+        "needs less, the explicit scheme none",
+        held_bytes / 1e9, steps_.size(), limit_ / 1e9));
 }
 
 std::size_t ThermalRecord::bytes() const {
-  std::size_t b = links_.capacity() * sizeof(ThermalLink) +
-                  wall_links_.capacity() * sizeof(WallThermalLink) + v_.capacity() * sizeof(Vec3) +
-                  steps_.capacity() * sizeof(Step);
-  for (const auto& o : orders_)
-    b += o.capacity() * sizeof(std::uint32_t);
+  std::size_t b = held(links_) + held(wall_links_) + held(v_) + held(steps_) + start_.bytes();
+  for (const auto& o : builds_)
+    b += o.bytes();
   return b;
+}
+
+void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLedger& ledger) {
+  ParticleStore& q = scratch_;
+  // Where each particle was before the build, by id.
+  std::unordered_map<std::uint32_t, std::uint32_t> before;
+  before.reserve(q.n_local);
+  for (std::uint32_t i = 0; i < q.n_local; ++i)
+    before.emplace(q.id[i], i);
+  // As Solver::rebuild: the energy of the particles that left the run leaves with them, summed
+  // in their order.
+  for (auto id : b.removed) {
+    const auto i = before.at(id);
+    ledger.removed_out += q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
+  }
+  // Which stay on this rank: kept[i]; the rest left the run or went to another rank, which
+  // receives their temperatures (in the first pass they travelled in the migration).
+  std::unordered_map<std::uint32_t, std::uint32_t> after;
+  after.reserve(b.id.size());
+  for (std::uint32_t k = 0; k < b.id.size(); ++k)
+    after.emplace(b.id[k], k);
+  std::vector<std::uint32_t> kept;
+  kept.reserve(q.n_local);
+  std::vector<double> left; // (id, T) of those that changed rank
+  for (std::uint32_t i = 0; i < q.n_local; ++i)
+    if (after.contains(q.id[i]))
+      kept.push_back(i);
+    else if (halo_)
+      left.insert(left.end(), {double(q.id[i]), q.temperature[i]});
+  PULVIS_ASSERT(halo_ || kept.size() + b.removed.size() == q.n_local,
+                "thermal replay: a build drops {} particles, {} of them recorded as removed",
+                q.n_local - kept.size(), b.removed.size());
+  std::unordered_map<std::uint32_t, double> arrived;
+  if (halo_) { // every rank rebuilds at the same step: one all-gather of the movers
+    const std::vector<double> all = halo_->all_gather(left);
+    for (std::size_t k = 0; k + 1 < all.size(); k += 2)
+      arrived.emplace(std::uint32_t(all[k]), all[k + 1]);
+  }
+  std::vector<double> t(b.id.size());
+  // The walls' heat records as in the first pass: the kept particles' deposits in their order,
+  // the others' become orphans (in their order), arrivals start empty; then the build's order.
+  std::vector<std::uint32_t> order(b.id.size());
+  std::uint32_t              n_arrived = 0;
+  for (std::size_t k = 0; k < b.id.size(); ++k) {
+    if (const auto it = before.find(b.id[k]); it != before.end()) {
+      t[k] = q.temperature[it->second];
+      continue;
+    }
+    const auto it = arrived.find(b.id[k]);
+    PULVIS_CHECK(it != arrived.end(),
+                 "thermal replay: particle {} appears at a build without arriving from a rank",
+                 b.id[k]);
+    t[k]     = it->second;
+    order[k] = std::uint32_t(kept.size()) + n_arrived++;
+  }
+  {
+    std::vector<std::uint32_t> slot(q.n_local, 0); // i's place among the kept
+    for (std::uint32_t s = 0; s < kept.size(); ++s)
+      slot[kept[s]] = s;
+    for (std::size_t k = 0; k < b.id.size(); ++k)
+      if (const auto it = before.find(b.id[k]); it != before.end())
+        order[k] = slot[it->second];
+  }
+  for (auto& w : walls) {
+    w.heat.reorder(kept);
+    if (w.thermal.mode == WallThermal::Mode::callback)
+      w.heat.deposits.resize(b.id.size());
+    w.heat.reorder(order);
+  }
+  q.id                = b.id;
+  q.heat_capacity     = b.heat_capacity;
+  q.inv_heat_capacity = b.inv_heat_capacity;
+  q.radius            = b.radius;
+  q.material          = b.material;
+  q.body              = b.body;
+  q.area              = b.area;
+  q.n_local           = b.id.size();
+  q.n_remote          = b.n_remote;
+  t.resize(q.n_local + q.n_remote); // the halo copies', sent each step
+  q.temperature = std::move(t);
 }
 
 void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger,
@@ -65,46 +193,44 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   PULVIS_CHECK(wall_heat_.size() == walls.size(), "thermal replay: {} walls recorded, {} now",
                wall_heat_.size(), walls.size());
   // The thermal fields of the window's start, in the start's order.
-  ParticleStore& q = scratch_;
-  q.temperature    = temperature_;
-  q.heat_capacity  = heat_capacity_;
-  q.radius         = radius_;
-  q.material       = material_;
-  q.inv_heat_capacity.resize(q.heat_capacity.size());
-  for (std::size_t i = 0; i < q.heat_capacity.size(); ++i)
-    q.inv_heat_capacity[i] = 1 / q.heat_capacity[i];
-  q.n_local = temperature_.size();
-  ledger    = ledger_;
+  ParticleStore& q    = scratch_;
+  q.with_heat         = true;
+  q.with_clumps       = p.has_clumps();
+  q.id                = start_.id;
+  q.heat_capacity     = start_.heat_capacity;
+  q.inv_heat_capacity = start_.inv_heat_capacity;
+  q.radius            = start_.radius;
+  q.material          = start_.material;
+  q.body              = start_.body;
+  q.area              = start_.area;
+  q.n_local           = start_.id.size();
+  q.n_remote          = start_.n_remote;
+  q.temperature       = temperature_;
+  q.temperature.resize(q.n_local + q.n_remote);
+  ledger = ledger_;
   for (std::size_t k = 0; k < walls.size(); ++k)
     walls[k].heat = wall_heat_[k];
   std::vector<WallHeat*> sinks;
   sinks.reserve(walls.size());
   for (auto& w : walls)
     sinks.push_back(&w.heat);
+  Halo* const           halo    = halo_;
+  const Halo::CopyLists present = halo ? halo->copy_lists() : Halo::CopyLists{};
+  if (halo)
+    halo->set_copy_lists(start_.lists);
 
   std::vector<WallThermalLink> wl;
   std::size_t                  l0 = 0, w0 = 0, v0 = 0;
   for (std::size_t k = 0; k < steps_.size(); ++k) {
     const Step& st = steps_[k];
-    if (st.rebuild >= 0) {
-      // As Solver::rebuild: the energy of the particles dropped leaves with them.
-      const auto&       order = orders_[std::size_t(st.rebuild)];
-      std::vector<char> kept(q.n_local, 0);
-      for (auto o : order)
-        kept[o] = 1;
-      for (std::size_t i = 0; i < q.n_local; ++i)
-        if (!kept[i])
-          ledger.removed_out +=
-              q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
-      apply_order(q.temperature, order);
-      apply_order(q.heat_capacity, order);
-      apply_order(q.inv_heat_capacity, order);
-      apply_order(q.radius, order);
-      apply_order(q.material, order);
-      q.n_local = order.size();
-      for (auto& w : walls)
-        w.heat.reorder(order);
+    if (st.build >= 0) {
+      const Build& b = builds_[std::size_t(st.build)];
+      enter_build(b, walls, ledger);
+      if (halo)
+        halo->set_copy_lists(b.lists);
     }
+    if (halo) // the owners' temperatures into their copies, as the step's refresh did
+      halo->refresh_temperatures(q);
     wl.assign(wall_links_.begin() + long(w0), wall_links_.begin() + long(st.wall_links_end));
     for (auto& l : wl)
       if (l.wall == wall)
@@ -117,9 +243,13 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
     l0 = st.links_end;
     w0 = st.wall_links_end;
   }
-  PULVIS_CHECK(q.n_local == p.n_local, "thermal replay ends with {} particles, the run has {}",
+  if (halo)
+    halo->set_copy_lists(present);
+  PULVIS_CHECK(q.n_local == p.n_local && std::equal(q.id.begin(), q.id.end(), p.id.begin(),
+                                                    p.id.begin() + long(p.n_local)),
+               "thermal replay ends with {} particles in another order than the run's {}",
                q.n_local, p.n_local);
-  std::copy(q.temperature.begin(), q.temperature.end(), p.temperature.begin());
+  std::copy(q.temperature.begin(), q.temperature.begin() + long(q.n_local), p.temperature.begin());
 }
 
 } // namespace pulvis::dem

@@ -7,21 +7,29 @@
 ///   C_i dT_i/dt = sum_links H (T_other - T_i) + sum_wall_links H (T_w(x_c, t) - T_i) + Q_gas +
 ///   Q_rad
 /// depends on the mechanics only through the links of each step (who touches whom, with which
-/// conductance H and contact point), the reorderings of the particle arrays at neighbour-list
-/// rebuilds (and the particles dropped there), and, for Ranz-Marshall convection, the velocities.
-/// The record keeps exactly these, step by step; a replay restores the particles' temperatures,
-/// the heat ledger and the walls' heat records of the window's start and calls the same
-/// integrator with the recorded inputs, the temperatures of one wall coming from a callback.
-/// Replaying with the recorded wall temperatures reproduces the first pass bit for bit.
+/// conductance H and contact point), the particles each neighbour-list build keeps, drops and
+/// orders (and, decomposed over ranks, which rank owns which particle and which copies go where),
+/// and, for Ranz-Marshall convection, the velocities. The record keeps exactly these, step by
+/// step: at every build the owned particles' ids and thermal constants (C, 1/C, r, material, and
+/// for clumps the body and the exposed area) in the build's order, the ids that left the run, and
+/// the halo's copy lists. A replay restores the particles' temperatures, the heat ledger and the
+/// walls' heat records of the window's start and calls the same integrator with the recorded
+/// inputs, the temperatures of one wall coming from a callback; at each recorded build it moves
+/// the temperatures by id (those of particles that changed rank go to their new rank in one
+/// all-gather), and each step it sends the owners' temperatures to their copies along that
+/// build's lists. Replaying with the recorded wall temperatures reproduces the first pass bit for
+/// bit, on any rank count.
 ///
 /// Approximation: the mechanics of the window used the first pass's temperatures (E*(T) with
 /// softening); a replay changes temperatures, not the contacts. Within one coupling window the
 /// temperature changes are small, and the next window's mechanics see the replayed state.
 ///
-/// Memory: one link is 16 bytes, so a window costs about steps x contacts x 16 bytes; bytes()
-/// lets the caller refuse a window that would not fit.
+/// Memory: one link is 16 bytes, so a window costs about steps x contacts x 16 bytes, and each
+/// build about 40 bytes per owned particle; bytes() lets the caller refuse a window that would
+/// not fit (decomposed: the sum over the ranks, checked every 16 steps, a collective).
 
 #include "dem/heat/heat_integrator.hpp"
+#include "dem/parallel/halo.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -35,46 +43,70 @@ public:
   /// Temperature [K] of the replayed wall at a contact point at time t.
   using WallTemperature = std::function<double(const Vec3& point, double t)>;
 
-  /// Starts a window: keeps the thermal state (of owned particles, the ledger, the walls' heat).
+  /// Starts a window: keeps the thermal state (of owned particles, the ledger, the walls' heat);
+  /// `halo`: the decomposition the particles are spread over (nullptr: one rank).
   void begin(const ParticleStore& p, const HeatLedger& ledger, const std::vector<Wall>& walls,
-             bool velocities);
-  /// The most bytes the record may hold; on_step throws RunError beyond it (default: no limit).
+             bool velocities, Halo* halo = nullptr);
+  /// The most bytes the record may hold (over all ranks); on_step throws RunError beyond it
+  /// (default: no limit).
   void set_limit(double bytes) { limit_ = bytes; }
-  /// A neighbour-list rebuild: new index k holds old index order[k] (dropped ones are absent).
-  void on_rebuild(const std::vector<std::uint32_t>& order);
+  /// A neighbour-list build, after it: `p` in the build's order; `removed`: the ids of the
+  /// particles that left the run at it, in their order before the build.
+  void on_rebuild(const ParticleStore& p, std::vector<std::uint32_t> removed);
   /// One step's links, taken when its heat is integrated (time t at the step's end).
   void on_step(const HeatIntegrator& heat, const ParticleStore& p, double t);
 
   /// Restores the window's start and integrates its steps again; the wall links of wall `wall`
-  /// take their temperature from `wall_temperature`, all others the recorded one.
+  /// take their temperature from `wall_temperature`, all others the recorded one. Decomposed:
+  /// every rank calls it (collective).
   void replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger, HeatIntegrator& heat,
               const HeatSettings& s, double dt, std::uint32_t wall,
               const WallTemperature& wall_temperature);
 
   [[nodiscard]] std::size_t steps() const { return steps_.size(); }
+  /// Bytes this rank's record holds.
   [[nodiscard]] std::size_t bytes() const;
 
 private:
+  /// The owned particles of one build, in its order: what a replay needs beside the
+  /// temperatures it integrates.
+  struct Build {
+    std::vector<std::uint32_t> id;
+    std::vector<double>        heat_capacity, inv_heat_capacity, radius;
+    std::vector<std::uint16_t> material;
+    std::vector<std::uint32_t> body; ///< clumps only
+    std::vector<double>        area; ///< clumps only
+    std::vector<std::uint32_t> removed;
+    std::size_t                n_remote = 0;
+    Halo::CopyLists            lists; ///< decomposed: the halo's copies of the build
+    [[nodiscard]] std::size_t  bytes() const;
+  };
   struct Step {
     std::size_t links_end = 0, wall_links_end = 0;
-    long        rebuild = -1; ///< index into orders_, or -1
-    double      time    = 0;
+    long        build = -1; ///< index into builds_, or -1
+    double      time  = 0;
   };
+  [[nodiscard]] Build take_build(const ParticleStore& p) const;
+  /// The replay's particles from the start state or a build (temperatures moved by id).
+  void enter_build(const Build& b, std::vector<Wall>& walls, HeatLedger& ledger);
+  void check_limit();
+
+  Halo* halo_ = nullptr; ///< its messages carry the replay's temperatures
   // The window's start.
-  std::vector<double>        temperature_, heat_capacity_, radius_;
-  std::vector<std::uint16_t> material_;
-  HeatLedger                 ledger_;
-  std::vector<WallHeat>      wall_heat_;
-  bool                       velocities_ = false;
+  Build                 start_;
+  std::vector<double>   temperature_;
+  HeatLedger            ledger_;
+  std::vector<WallHeat> wall_heat_;
+  bool                  velocities_ = false;
   // The steps.
-  std::vector<Step>                       steps_;
-  std::vector<ThermalLink>                links_;
-  std::vector<WallThermalLink>            wall_links_;
-  std::vector<Vec3>                       v_; ///< per step, n_local each (Ranz-Marshall)
-  std::vector<std::size_t>                v_end_;
-  std::vector<std::vector<std::uint32_t>> orders_;
-  long                                    pending_rebuild_ = -1;
-  double                                  limit_           = INFINITY;
+  std::vector<Step>            steps_;
+  std::vector<ThermalLink>     links_;
+  std::vector<WallThermalLink> wall_links_;
+  std::vector<Vec3>            v_; ///< per step, n_local each (Ranz-Marshall)
+  std::vector<std::size_t>     v_end_;
+  std::vector<Build>           builds_;
+  long                         pending_build_ = -1;
+  double                       limit_         = INFINITY;
   // Scratch of the replay.
   ParticleStore scratch_;
 };

@@ -63,12 +63,27 @@ Halo::Halo(MPI_Comm comm, const Domain& domain) : domain_(domain) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &size_);
   slabs_ = Slabs::uniform(size_, domain.lower.x, domain.upper.x);
-  send_index_.resize(usize());
-  send_shift_.resize(usize());
-  recv_first_.assign(usize(), 0);
-  recv_count_.assign(usize(), 0);
+  lists_.send_index.resize(usize());
+  lists_.send_shift.resize(usize());
+  lists_.recv_first.assign(usize(), 0);
+  lists_.recv_count.assign(usize(), 0);
   send_buf_.resize(usize());
   recv_buf_.resize(usize());
+}
+
+std::size_t Halo::CopyLists::bytes() const {
+  std::size_t b = (recv_first.capacity() + recv_count.capacity()) * sizeof(int);
+  for (const auto& i : send_index)
+    b += i.capacity() * sizeof(std::uint32_t);
+  for (const auto& s : send_shift)
+    b += s.capacity() * sizeof(Vec3);
+  return b;
+}
+
+void Halo::set_copy_lists(const CopyLists& lists) {
+  PULVIS_CHECK(lists.send_index.size() == usize() && lists.recv_first.size() == usize(),
+               "halo copy lists for {} ranks, the run has {}", lists.send_index.size(), size_);
+  lists_ = lists;
 }
 
 Halo::~Halo() {
@@ -195,8 +210,8 @@ void Halo::exchange_ghosts(ParticleStore& p, double cut) {
   const bool   px = domain_.periodic[0];
   const double L  = px ? hi - lo : 0.0;
   for (int r = 0; r < size_; ++r) {
-    send_index_[std::size_t(r)].clear();
-    send_shift_[std::size_t(r)].clear();
+    lists_.send_index[std::size_t(r)].clear();
+    lists_.send_shift[std::size_t(r)].clear();
   }
   const std::array<double, 3> shifts{0.0, -L, L};
   const int                   n_shifts = px ? 3 : 1;
@@ -217,26 +232,26 @@ void Halo::exchange_ghosts(ParticleStore& p, double cut) {
           continue; // an empty slab
         const double gap = xs < u ? u - xs : (xs >= w ? xs - w : 0.0);
         if (gap < cut) {
-          send_index_[std::size_t(r)].push_back(i);
-          send_shift_[std::size_t(r)].push_back(Vec3{s, 0, 0});
+          lists_.send_index[std::size_t(r)].push_back(i);
+          lists_.send_shift[std::size_t(r)].push_back(Vec3{s, 0, 0});
         }
       }
     }
   }
   std::vector<Parcel> out(usize());
   for (int r = 0; r < size_; ++r)
-    for (std::size_t k = 0; k < send_index_[std::size_t(r)].size(); ++k)
-      p.ghost_to_parcel(send_index_[std::size_t(r)][k], send_shift_[std::size_t(r)][k],
+    for (std::size_t k = 0; k < lists_.send_index[std::size_t(r)].size(); ++k)
+      p.ghost_to_parcel(lists_.send_index[std::size_t(r)][k], lists_.send_shift[std::size_t(r)][k],
                         out[std::size_t(r)]);
   std::vector<int>        rcount, rdisp;
   const std::vector<char> rbuf = all_to_all(out, rcount, rdisp);
   for (int r = 0; r < size_; ++r) {
-    recv_first_[std::size_t(r)] = int(p.n_remote);
+    lists_.recv_first[std::size_t(r)] = int(p.n_remote);
     ParcelReader in(std::span<const char>(rbuf).subspan(std::size_t(rdisp[std::size_t(r)]),
                                                         std::size_t(rcount[std::size_t(r)])));
     while (!in.done())
       p.ghost_from_parcel(in);
-    recv_count_[std::size_t(r)] = int(p.n_remote) - recv_first_[std::size_t(r)];
+    lists_.recv_count[std::size_t(r)] = int(p.n_remote) - lists_.recv_first[std::size_t(r)];
   }
 }
 
@@ -245,28 +260,28 @@ template <class Pack, class Unpack> void Halo::forward(int width, Pack&& pack, U
   requests_.clear();
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
-    if (recv_count_[ru] > 0) {
-      recv_buf_[ru].resize(std::size_t(recv_count_[ru]) * std::size_t(width));
+    if (lists_.recv_count[ru] > 0) {
+      recv_buf_[ru].resize(std::size_t(lists_.recv_count[ru]) * std::size_t(width));
       MPI_Irecv(recv_buf_[ru].data(), int(recv_buf_[ru].size()), MPI_DOUBLE, r, kTag, comm_,
                 &requests_.emplace_back());
     }
   }
   for (int r = 0; r < size_; ++r) {
     const auto  ru  = std::size_t(r);
-    const auto& idx = send_index_[ru];
+    const auto& idx = lists_.send_index[ru];
     if (idx.empty())
       continue;
     auto& buf = send_buf_[ru];
     buf.resize(idx.size() * std::size_t(width));
     for (std::size_t k = 0; k < idx.size(); ++k)
-      pack(idx[k], send_shift_[ru][k], buf.data() + k * std::size_t(width));
+      pack(idx[k], lists_.send_shift[ru][k], buf.data() + k * std::size_t(width));
     MPI_Isend(buf.data(), int(buf.size()), MPI_DOUBLE, r, kTag, comm_, &requests_.emplace_back());
   }
   MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
-    for (int k = 0; k < recv_count_[ru]; ++k)
-      unpack(std::size_t(recv_first_[ru] + k),
+    for (int k = 0; k < lists_.recv_count[ru]; ++k)
+      unpack(std::size_t(lists_.recv_first[ru] + k),
              recv_buf_[ru].data() + std::size_t(k) * std::size_t(width));
   }
 }
@@ -276,27 +291,28 @@ template <class Pack, class Unpack> void Halo::reverse(int width, Pack&& pack, U
   requests_.clear();
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
-    if (!send_index_[ru].empty()) {
-      recv_buf_[ru].resize(send_index_[ru].size() * std::size_t(width));
+    if (!lists_.send_index[ru].empty()) {
+      recv_buf_[ru].resize(lists_.send_index[ru].size() * std::size_t(width));
       MPI_Irecv(recv_buf_[ru].data(), int(recv_buf_[ru].size()), MPI_DOUBLE, r, kTag + 1, comm_,
                 &requests_.emplace_back());
     }
   }
   for (int r = 0; r < size_; ++r) {
     const auto ru = std::size_t(r);
-    if (recv_count_[ru] == 0)
+    if (lists_.recv_count[ru] == 0)
       continue;
     auto& buf = send_buf_[ru];
-    buf.resize(std::size_t(recv_count_[ru]) * std::size_t(width));
-    for (int k = 0; k < recv_count_[ru]; ++k)
-      pack(std::size_t(recv_first_[ru] + k), buf.data() + std::size_t(k) * std::size_t(width));
+    buf.resize(std::size_t(lists_.recv_count[ru]) * std::size_t(width));
+    for (int k = 0; k < lists_.recv_count[ru]; ++k)
+      pack(std::size_t(lists_.recv_first[ru] + k),
+           buf.data() + std::size_t(k) * std::size_t(width));
     MPI_Isend(buf.data(), int(buf.size()), MPI_DOUBLE, r, kTag + 1, comm_,
               &requests_.emplace_back());
   }
   MPI_Waitall(int(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
   for (int r = 0; r < size_; ++r) {
     const auto  ru  = std::size_t(r);
-    const auto& idx = send_index_[ru];
+    const auto& idx = lists_.send_index[ru];
     for (std::size_t k = 0; k < idx.size(); ++k)
       unpack(idx[k], recv_buf_[ru].data() + k * std::size_t(width));
   }
@@ -430,10 +446,11 @@ void Halo::write_checkpoint(ArchiveWriter& out, const std::string& prefix) const
   std::vector<std::int64_t> recv;
   for (std::size_t r = 0; r < usize(); ++r) {
     out.put(fmt::format("{}/send/{}/index", prefix, r),
-            std::span<const std::uint32_t>(send_index_[r]));
-    out.put(fmt::format("{}/send/{}/shift", prefix, r), std::span<const Vec3>(send_shift_[r]));
-    recv.push_back(recv_first_[r]);
-    recv.push_back(recv_count_[r]);
+            std::span<const std::uint32_t>(lists_.send_index[r]));
+    out.put(fmt::format("{}/send/{}/shift", prefix, r),
+            std::span<const Vec3>(lists_.send_shift[r]));
+    recv.push_back(lists_.recv_first[r]);
+    recv.push_back(lists_.recv_count[r]);
   }
   out.put(prefix + "/recv", std::span<const std::int64_t>(recv));
   out.put(prefix + "/counters", std::vector<std::int64_t>{std::int64_t(rebalanced_)});
@@ -445,11 +462,12 @@ void Halo::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
   const auto recv = in.int64s(prefix + "/recv");
   in.require(recv.size() == 2 * usize(), "the halo's receive lists are not one per rank");
   for (std::size_t r = 0; r < usize(); ++r) {
-    in.get(fmt::format("{}/send/{}/index", prefix, r), send_index_[r]);
-    in.get(fmt::format("{}/send/{}/shift", prefix, r), send_shift_[r]);
-    in.require(send_index_[r].size() == send_shift_[r].size(), "a send list without its shifts");
-    recv_first_[r] = int(recv[2 * r]);
-    recv_count_[r] = int(recv[2 * r + 1]);
+    in.get(fmt::format("{}/send/{}/index", prefix, r), lists_.send_index[r]);
+    in.get(fmt::format("{}/send/{}/shift", prefix, r), lists_.send_shift[r]);
+    in.require(lists_.send_index[r].size() == lists_.send_shift[r].size(),
+               "a send list without its shifts");
+    lists_.recv_first[r] = int(recv[2 * r]);
+    lists_.recv_count[r] = int(recv[2 * r + 1]);
   }
   const auto c = in.int64s(prefix + "/counters");
   in.require(c.size() == 1, "the halo's counters");

@@ -106,6 +106,21 @@ public:
   /// Every rank's `bytes` on rank `root` (empty elsewhere), in rank order.
   [[nodiscard]] std::vector<std::vector<std::uint8_t>>
   gather_bytes(const std::vector<std::uint8_t>& bytes, int root) const;
+  /// The halo copies of one build: copies sent to rank r are owned particles send_index[r] with
+  /// the shifts send_shift[r]; copies received from rank r are the ghosts [recv_first[r],
+  /// recv_first[r] + recv_count[r]) after n_local. The steps until the next build use them.
+  struct CopyLists {
+    std::vector<std::vector<std::uint32_t>> send_index;
+    std::vector<std::vector<Vec3>>          send_shift;
+    std::vector<int>                        recv_first, recv_count;
+    [[nodiscard]] std::size_t               bytes() const;
+  };
+  /// This build's lists, and lists to use instead (a thermal replay sets each recorded build's in
+  /// turn, then puts the present ones back: the messages of refresh_temperatures() and fold_heat()
+  /// follow them).
+  [[nodiscard]] const CopyLists& copy_lists() const { return lists_; }
+  void                           set_copy_lists(const CopyLists& lists);
+
   /// The slabs and this build's message lists (the steps until the next build use them).
   void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
   void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
@@ -134,20 +149,16 @@ private:
   void balance(const ParticleStore& p, bool every_rank_has_all, std::span<const double> owner_x);
   [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
 
-  MPI_Comm comm_ = MPI_COMM_NULL;
-  int      rank_ = 0;
-  int      size_ = 1;
-  Domain   domain_;
-  Slabs    slabs_;
-  // Copies sent to rank r at the last build: owned index and shift; copies received from rank r
-  // are ghosts [recv_first_[r], recv_first_[r] + recv_count_[r]) after n_local.
-  std::vector<std::vector<std::uint32_t>> send_index_;
-  std::vector<std::vector<Vec3>>          send_shift_;
-  std::vector<int>                        recv_first_, recv_count_;
-  std::vector<std::vector<double>>        send_buf_, recv_buf_;
-  std::vector<MPI_Request>                requests_;
-  std::size_t                             rebalanced_   = 0;
-  mutable double                          comm_seconds_ = 0;
+  MPI_Comm                         comm_ = MPI_COMM_NULL;
+  int                              rank_ = 0;
+  int                              size_ = 1;
+  Domain                           domain_;
+  Slabs                            slabs_;
+  CopyLists                        lists_;
+  std::vector<std::vector<double>> send_buf_, recv_buf_;
+  std::vector<MPI_Request>         requests_;
+  std::size_t                      rebalanced_   = 0;
+  mutable double                   comm_seconds_ = 0;
 };
 
 } // namespace pulvis::dem

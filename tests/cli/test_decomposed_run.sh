@@ -11,6 +11,7 @@
 #   amplifies it, so positions are not compared; temperatures, dominated by the plate, are not
 #   sensitive to it at this level.)
 # - summary.json says the particles were spread over P ranks.
+# The same scene with the implicit scheme on 2 ranks against 1 (below).
 # Clumps (tests/scenes/coupled_clumps.yaml: 150 bodies of two shapes settling on the coupled
 # plate) on 2 ranks against 1: every body once in final_bodies.csv with all its sub-spheres in
 # final_particles.csv, the same bodies remain, the coupled ledger closes (< 1e-9). Settling bodies
@@ -74,6 +75,40 @@ check(led < 1e-9, f"coupled ledger on {np} ranks: {led:.2e}")
 sys.exit(status())
 PY
 done
+
+# The implicit scheme on 2 ranks against 1: each window's particle heat is replayed over the
+# ranks (dem/heat/thermal_replay.hpp: temperatures moved with the migrations, halo copies sent
+# along each build's lists). The same checks as the explicit runs, at the same tolerances (the
+# mechanics are the explicit runs'; the replay repeats the first pass bit for bit on each rank),
+# and the implicit scheme's own: its iterations ran (more substrate solves than windows).
+"$pulvis" run "$scene" --out "$tmp/i1" -q --no-vtk "${sets[@]}" --set coupling.scheme=implicit \
+  2>"$tmp/i1.err" || say FAIL "1-rank implicit run: $(tail -3 "$tmp/i1.err")"
+"$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$scene" --out "$tmp/i2" -q \
+  --no-vtk "${sets[@]}" --set coupling.scheme=implicit 2>"$tmp/i2.err" ||
+  say FAIL "2-rank implicit run: $(tail -3 "$tmp/i2.err")"
+grep -q "not spread over ranks" "$tmp/i2.err" && say FAIL "implicit: the run was not spread"
+PYTHONPATH=$tmp /usr/bin/python3 - "$tmp/i1" "$tmp/i2" <<'PY' || fail=1
+import json, os, sys
+from checks import check, status
+one, two = sys.argv[1], sys.argv[2]
+s1, s2 = (json.load(open(os.path.join(d, "summary.json"))) for d in (one, two))
+check(s2.get("ranks") == 2, "implicit: summary says 2 ranks")
+check(s2["particles_final"] == s1["particles_final"] and
+      s2["particles_removed"] == s1["particles_removed"],
+      f"implicit: {s2['particles_final']} particles remain, as on 1 rank")
+c1, c2 = s1["coupling"], s2["coupling"]
+check(c2["max_iterations"] > 1 and c1["max_iterations"] > 1,
+      f"implicit: iterated (at most {c1['max_iterations']} and {c2['max_iterations']} per window, "
+      f"{c1['substrate_solves']} and {c2['substrate_solves']} solves)")
+dT = abs(s1["heat"]["temperature_mean_K"] - s2["heat"]["temperature_mean_K"])
+dS = abs(s1["substrate"]["temperature_mean_K"] - s2["substrate"]["temperature_mean_K"])
+check(dT < 1e-6 and dS < 1e-6,
+      f"implicit: mean temperatures off by {dT:.2e} K (powder), {dS:.2e} K (substrate)")
+check(c2["energy_imbalance"] < 1e-9 and c1["energy_imbalance"] < 1e-9,
+      f"implicit: coupled ledger {c1['energy_imbalance']:.2e} on 1 rank, "
+      f"{c2['energy_imbalance']:.2e} on 2")
+sys.exit(status())
+PY
 
 clumps=$src/tests/scenes/coupled_clumps.yaml
 "$pulvis" run "$clumps" --out "$tmp/c1" -q --no-vtk 2>"$tmp/c1.err" ||

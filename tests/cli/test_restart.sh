@@ -6,7 +6,7 @@
 # softening, rolling resistance, fused block in the substrate), its implicit-coupling variant,
 # and coupled clumps. SIGTERM finishes the exchange window and leaves a checkpoint that continues
 # as exactly. Under mpirun (given): a 2-rank run (its particles spread over the ranks) restarted on
-# 2 ranks is bit for bit too; on 1 rank, and a 1-rank checkpoint on 2 ranks, it continues with the
+# 2 ranks is bit for bit too (also with the implicit scheme); on 1 rank, and a 1-rank checkpoint on 2 ranks, it continues with the
 # same physics (the particles dealt out afresh); coupled clumps on 2 ranks continue on 2 bit for
 # bit (halo copies of sub-spheres in the checkpoint), and on 1 and 3 ranks, as a 1-rank clump
 # checkpoint on 2, with the same physics and every body and sub-sphere kept. Refused with exit 2 and the reason: a truncated file, a
@@ -221,6 +221,17 @@ if [ -n "$mpirun" ]; then
     --restart "$two/checkpoint.h5" 2>"$tmp/mpi3.err" || say FAIL "2-rank restart: $(tail -3 "$tmp/mpi3.err")"
   cmp -s "$tmp/mpi/ref/final_particles.csv" "$two/final_particles.csv" &&
     say ok "2 ranks -> 2 ranks: final state identical" || say FAIL "2 ranks -> 2 ranks: final state differs"
+  # The implicit scheme on 2 ranks (each window's particle heat replayed over the ranks), from
+  # its checkpoint at 6 ms: bit for bit.
+  isets=("${sets[@]}" --set coupling.scheme=implicit)
+  "${mpi[@]}" "$pulvis" run "$blade" --out "$tmp/mpi/iref" -q --no-vtk "${isets[@]}" \
+    2>"$tmp/mpi_i1.err" || say FAIL "2-rank implicit run: $(tail -3 "$tmp/mpi_i1.err")"
+  "${mpi[@]}" "$pulvis" run "$blade" --out "$tmp/mpi/icut" -q --no-vtk "${isets[@]}" \
+    --set time.end=0.008 2>"$tmp/mpi_i2.err" || say FAIL "2-rank short implicit run: $(tail -3 "$tmp/mpi_i2.err")"
+  "${mpi[@]}" "$pulvis" run "$blade" --out "$tmp/mpi/icut" -q --no-vtk "${isets[@]}" \
+    --restart "$tmp/mpi/icut/checkpoint.h5" 2>"$tmp/mpi_i3.err" ||
+    say FAIL "2-rank implicit restart: $(tail -3 "$tmp/mpi_i3.err")"
+  files_equal "implicit, 2 ranks -> 2 ranks" "$tmp/mpi/iref" "$tmp/mpi/icut" final_particles.csv series.csv
   "$pulvis" run "$blade" --out "$one" -q --no-vtk "${sets[@]}" --restart "$one/checkpoint.h5" \
     2>"$tmp/mpi4.err" || say FAIL "2 ranks -> 1 rank restart: $(tail -3 "$tmp/mpi4.err")"
   # The same physics: the continuation on 1 rank is as far from the 2-rank run as an

@@ -39,6 +39,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 using namespace pulvis;
 using namespace pulvis::dem;
@@ -244,7 +245,8 @@ constexpr double kRs = 30e-6;
 /// A heated bed of bodies of a large sphere with a chain of small ones (a "lollipop": a small
 /// sub-sphere reaches 2.6 R beyond its body's centre) sliding along x while it falls on the
 /// floor; x periodic, or open at both ends (`open_x`), where the bodies leave at the far end.
-Solver lollipop_bed(bool split, bool nudge, bool open_x = false) {
+Solver lollipop_bed(bool split, bool nudge, bool open_x = false,
+                    const std::function<double(const Vec3&, double)>& floor = {}) {
   constexpr double kRho         = 2500;
   Bed              b            = make_bed(true, 8, 1, 0.05); // its settings, floor and material
   b.settings.domain.periodic[0] = !open_x;
@@ -269,6 +271,10 @@ Solver lollipop_bed(bool split, bool nudge, bool open_x = false) {
   fill.fractions                 = {1.0};
   b.walls[0].thermal.mode        = WallThermal::Mode::fixed;
   b.walls[0].thermal.temperature = 600;
+  if (floor) {
+    b.walls[0].thermal.mode     = WallThermal::Mode::callback;
+    b.walls[0].thermal.at_point = floor;
+  }
   fill_region_clumps(p, bodies, fill, shapes, nullptr, next, next_body, b.walls, b.settings.domain);
   if (nudge)
     for (auto& v : bodies.v)
@@ -392,6 +398,199 @@ TEST(Decomposition, ArchivePartsAreWrittenByEveryRankInParallel) {
   MPI_Barrier(MPI_COMM_WORLD);
   if (rank == 0)
     std::filesystem::remove(path);
+}
+
+namespace {
+/// The floor's temperature in the replay tests: varying in space and time, as a coupled plate's.
+double floor_at(const Vec3& p, double t, double offset) {
+  return 400 + 2e5 * p.x - 3e5 * p.y + 50 * t + offset;
+}
+
+/// This rank's thermal state after a window.
+struct ThermalState {
+  std::vector<double>      temperature; ///< owned, in this rank's order
+  HeatLedger               ledger;
+  std::vector<HeatDeposit> deposits; ///< the floor's, per owned particle, then its orphans
+  double                   into_floor = 0;
+};
+ThermalState thermal_state(const Solver& s) {
+  const auto&  p = s.particles();
+  ThermalState w;
+  w.temperature.assign(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
+  w.ledger      = s.heat_ledger();
+  w.deposits    = s.walls()[0].heat.deposits;
+  const auto& o = s.walls()[0].heat.orphans;
+  w.deposits.insert(w.deposits.end(), o.begin(), o.end());
+  w.into_floor = s.walls()[0].heat.into_powder;
+  return w;
+}
+
+/// The first pass again, bit for bit: every temperature, ledger entry and deposit of this rank.
+void expect_identical(const ThermalState& a, const ThermalState& b) {
+  ASSERT_EQ(a.temperature.size(), b.temperature.size());
+  for (std::size_t i = 0; i < a.temperature.size(); ++i)
+    ASSERT_EQ(a.temperature[i], b.temperature[i]) << "particle " << i;
+  EXPECT_EQ(a.ledger.turnover, b.ledger.turnover);
+  EXPECT_EQ(a.ledger.removed_out, b.ledger.removed_out);
+  EXPECT_EQ(a.ledger.wall_in, b.ledger.wall_in);
+  EXPECT_EQ(a.into_floor, b.into_floor);
+  ASSERT_EQ(a.deposits.size(), b.deposits.size());
+  for (std::size_t k = 0; k < a.deposits.size(); ++k) {
+    EXPECT_EQ(a.deposits[k].energy, b.deposits[k].energy) << "deposit " << k;
+    EXPECT_EQ(a.deposits[k].weight, b.deposits[k].weight) << "deposit " << k;
+  }
+}
+
+/// Replays `record` with the floor `offset` kelvin warmer; returns the state.
+ThermalState replayed(Solver& s, ThermalRecord& record, double offset) {
+  s.replay_thermal(record, 0, [offset](const Vec3& p, double t) { return floor_at(p, t, offset); });
+  return thermal_state(s);
+}
+
+/// All ranks' heat through the floor and the ledger's |stored change - net in| / turnover.
+std::pair<double, double> floor_heat_and_imbalance(const Solver& s) {
+  const auto& l = s.heat_ledger();
+  double e[4] = {l.stored(s.particles()) - l.stored_initial, l.net_in(), l.turnover, l.wall_in[0]};
+  if (s.decomposed())
+    s.halo()->sum(e);
+  return {e[3], std::abs(e[0] - e[1]) / e[2]};
+}
+
+/// The changes of two replays (floor +1 K and +2 K) against the first pass: linear in the
+/// offset (no radiation, constant convection), to the round-off of the window's steps (each
+/// rounds every ~500 K temperature once, 1.1e-16 relative: 2500 steps, 1.4e-10 K).
+void expect_linear(const ThermalState& first, const ThermalState& one, const ThermalState& two) {
+  constexpr double kRoundOff = 2e-10;
+  for (std::size_t i = 0; i < first.temperature.size(); ++i) {
+    const double d1 = one.temperature[i] - first.temperature[i];
+    const double d2 = two.temperature[i] - first.temperature[i];
+    EXPECT_NEAR(d2, 2 * d1, 1e-9 * std::abs(d1) + kRoundOff) << "particle " << i;
+    EXPECT_GE(d1, -kRoundOff) << "a warmer floor cooled particle " << i;
+  }
+}
+
+/// Whether this rank's owned ids changed between two id lists (any rank: collective).
+bool ids_changed(const Solver& s, std::vector<std::uint32_t> before) {
+  const auto&                p = s.particles();
+  std::vector<std::uint32_t> now(p.id.begin(), p.id.begin() + long(p.n_local));
+  std::sort(before.begin(), before.end());
+  std::sort(now.begin(), now.end());
+  return s.halo()->any(before != now);
+}
+std::vector<std::uint32_t> owned_ids(const Solver& s) {
+  return {s.particles().id.begin(), s.particles().id.begin() + long(s.particles().n_local)};
+}
+} // namespace
+
+TEST(Decomposition, ThermalReplayReproducesTheWindowAndMatchesOneRank) {
+  // The implicit coupling's replay (dem/heat/thermal_replay.hpp) over ranks. The sliding heated
+  // bed with its floor's temperature from a callback (as a coupled plate's), its top layer thrown
+  // up out of a lowered domain: the window holds builds at which particles change rank (the bed
+  // slides 0.3 mm, a slab is 0.28 mm on 4 ranks) and leave the run.
+  // 1. A replay with the recorded floor repeats the first pass bit for bit on every rank: the
+  //    replay moves the temperatures as the migrations did and sends them to the halo copies
+  //    along each build's lists; any mistake there changes a temperature by ~H dt dT / C.
+  // 2. Replays with the floor 1 K and 2 K warmer are linear in the offset and keep the ledger of
+  //    all ranks closed (1e-12 of the turnover); they follow the same replays on one rank to the
+  //    bound of the first pass (1e-9 of 600 K: the runs differ by the order of sums).
+  double offset = 0;
+  auto   make   = [&offset](bool split) {
+    Bed          b            = make_bed(true, 12, 6, 0.05);
+    auto&        p            = b.particles;
+    const double top          = p.x[p.n_local - 1].z;
+    b.settings.domain.upper.z = top + 1.7e-3; // the thrown layer leaves during the window
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      p.v[i].x += 0.3;
+      if (p.x[i].z > top - 4e-5)
+        p.v[i].z = 1.0;
+    }
+    b.walls[0].thermal.mode     = WallThermal::Mode::callback;
+    b.walls[0].thermal.at_point = [&offset](const Vec3& x, double t) {
+      return floor_at(x, t, offset);
+    };
+    if (split)
+      b.settings.decomposition = MPI_COMM_WORLD;
+    return Solver(b.settings, std::move(b.particles), std::move(b.walls));
+  };
+  Solver alone = make(false), split = make(true);
+  alone.run_steps(3000);
+  split.run_steps(3000);
+  const auto    n0      = total(alone);
+  const auto    builds0 = alone.neighbors().n_builds();
+  const auto    ids0    = owned_ids(split);
+  ThermalRecord ra, rs;
+  alone.record_thermal(&ra);
+  split.record_thermal(&rs);
+  alone.run_steps(2500);
+  split.run_steps(2500);
+  alone.record_thermal(nullptr);
+  split.record_thermal(nullptr);
+  ASSERT_GT(alone.neighbors().n_builds(), builds0 + 1) << "the window must contain builds";
+  ASSERT_LT(total(split), n0) << "the window must drop particles";
+  ASSERT_EQ(total(split), total(alone));
+  if (split.decomposed()) {
+    ASSERT_TRUE(ids_changed(split, ids0)) << "particles must change rank in the window";
+  }
+  const ThermalState first = thermal_state(split), first_alone = thermal_state(alone);
+
+  expect_identical(replayed(split, rs, 0), first);
+  expect_identical(replayed(alone, ra, 0), first_alone);
+
+  const ThermalState one                  = replayed(split, rs, 1);
+  const auto [q1, imbalance1]             = floor_heat_and_imbalance(split);
+  const ThermalState one_alone            = replayed(alone, ra, 1);
+  const auto [q1_alone, imbalance1_alone] = floor_heat_and_imbalance(alone);
+  const auto         a = gathered(alone), g = gathered(split);
+  const ThermalState two      = replayed(split, rs, 2);
+  const auto [q2, imbalance2] = floor_heat_and_imbalance(split);
+  EXPECT_LE(imbalance1, 1e-12);
+  EXPECT_LE(imbalance2, 1e-12);
+  EXPECT_LE(imbalance1_alone, 1e-12);
+  expect_linear(first, one, two);
+  ASSERT_EQ(a.n_local, g.n_local);
+  double dt_max = 0, largest = 0;
+  for (std::uint32_t k = 0; k < a.n_local; ++k) {
+    const auto ia = index_of(a, a.id[k]), ig = index_of(g, a.id[k]);
+    dt_max = std::max(dt_max, std::abs(a.temperature[ia] - g.temperature[ig]));
+  }
+  for (std::size_t i = 0; i < first.temperature.size(); ++i)
+    largest = std::max(largest, one.temperature[i] - first.temperature[i]);
+  EXPECT_LT(dt_max, 1e-9 * 600) << "the replays on one rank and on " << n_ranks() << " differ";
+  EXPECT_GT(split.decomposed() ? split.halo()->max(largest) : largest, 1e-6)
+      << "the warmer floor must have reached some particles";
+  EXPECT_GT(q2 - q1, 0.0);
+  EXPECT_NEAR(q1, q1_alone, 1e-9 * std::abs(q1_alone));
+}
+
+TEST(Decomposition, ThermalReplayOfClumpsKeepsOneTemperaturePerBody) {
+  // The lollipop bed (bodies straddling ranks and the periodic face) on a floor whose
+  // temperature comes from a callback: a replay with the recorded floor repeats the first pass
+  // bit for bit; one 1 K warmer and one 2 K warmer are linear in the offset, keep every body's
+  // sub-spheres at one temperature and the ledger of all ranks closed. (A replay that treated a
+  // body's sub-spheres as free spheres would split their temperatures at once.)
+  const auto floor = [](const Vec3& x, double t) { return floor_at(x, t, 0); };
+  for (const bool split : {false, true}) {
+    Solver s = lollipop_bed(split, false, false, floor);
+    s.run_steps(1500);
+    ThermalRecord record;
+    s.record_thermal(&record);
+    s.run_steps(1500);
+    s.record_thermal(nullptr);
+    const ThermalState first = thermal_state(s);
+    expect_identical(replayed(s, record, 0), first);
+    const ThermalState one = replayed(s, record, 1);
+    EXPECT_LE(floor_heat_and_imbalance(s).second, 1e-12);
+    const auto&                     p = s.particles();
+    std::map<std::uint32_t, double> body_t;
+    for (std::size_t i = 0; i < p.n_local; ++i) {
+      ASSERT_TRUE(p.is_member(i));
+      const auto [it, fresh] = body_t.emplace(p.body[i], p.temperature[i]);
+      EXPECT_EQ(p.temperature[i], it->second) << "a body's sub-spheres differ, particle " << i;
+    }
+    const ThermalState two = replayed(s, record, 2);
+    EXPECT_LE(floor_heat_and_imbalance(s).second, 1e-12);
+    expect_linear(first, one, two);
+  }
 }
 
 int main(int argc, char** argv) {
