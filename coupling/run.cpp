@@ -8,6 +8,7 @@
 
 #include "base/error.hpp"
 #include "base/output_file.hpp"
+#include "base/stopwatch.hpp"
 
 #include <mpi.h>
 
@@ -170,10 +171,17 @@ void Run::stop_with(const std::string& status, const std::string& diagnosis) {
 
 void Run::step() {
   if (!window_open_) {
+    const Stopwatch watch(times_.substrate);
     substrate_->begin_window();
     window_open_ = true;
   }
-  solver_.step();
+  {
+    const double    messages = solver_.decomposed() ? solver_.halo()->comm_seconds() : 0.0;
+    const Stopwatch watch(times_.particles);
+    solver_.step();
+    if (solver_.decomposed())
+      times_.messages += solver_.halo()->comm_seconds() - messages;
+  }
   ++steps_run_;
   if (steps_run_ % substrate_->macro_steps() == 0)
     close_window();
@@ -222,8 +230,9 @@ void Run::output_due() {
 }
 
 void Run::write_row() {
-  auto       row     = series_row(solver_, phase_);
-  const auto coupled = substrate_->row();
+  const Stopwatch watch(times_.output);
+  auto            row     = series_row(solver_, phase_);
+  const auto      coupled = substrate_->row();
   row.insert(row.end(), coupled.begin(), coupled.end());
   if (series_)
     series_->row(row);
@@ -239,6 +248,7 @@ Run::OutputState Run::output_state() {
 void Run::snapshot() {
   if (!vtk_)
     return;
+  const Stopwatch watch(times_.output);
   const auto [particles, bodies] = output_state();
   if (writer_) {
     dem::write_particles(*vtk_particles_, solver_.time(), particles, &bodies);
@@ -254,8 +264,10 @@ void Run::snapshot() {
 }
 
 void Run::close_window() {
-  if (window_open_)
+  if (window_open_) {
+    const Stopwatch watch(times_.substrate);
     substrate_->end_window();
+  }
   window_open_ = false;
 }
 
@@ -265,8 +277,15 @@ void Run::report(const std::string& particle_file) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   const auto [particles, bodies] = output_state();
   RunRecord record               = record_;
-  if (solver_.decomposed()) // each rank counted its own
+  times_.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  const auto&         w = times_;
+  std::vector<double> mine{w.total, w.particles, w.messages, w.substrate, w.output};
+  if (solver_.decomposed()) { // each rank counted its own
     record.particle_steps = solver_.halo()->sum(record.particle_steps);
+    mine                  = solver_.halo()->all_gather(mine);
+  }
+  for (std::size_t k = 0; k + 4 < mine.size(); k += 5)
+    record.wall_times.push_back({mine[k], mine[k + 1], mine[k + 2], mine[k + 3], mine[k + 4]});
   auto summary = run_summary(scene_, solver_, particles, bodies, *substrate_, record);
   if (!writer_)
     return;

@@ -116,6 +116,7 @@ private:
   dem::ParaviewView                     paraview_; ///< what open_in_paraview.pvsm/.py show
   Progress                              progress_;
   RunRecord                             record_;
+  RunRecord::WallTimes                  times_;    // this rank's, filled as the run goes
   dem::Solver::Gathered                 gathered_; // output_state() under a decomposition
 
   Phase  phase_       = Phase::spread;

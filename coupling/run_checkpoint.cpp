@@ -5,6 +5,7 @@
 
 #include "base/archive.hpp"
 #include "base/error.hpp"
+#include "base/stopwatch.hpp"
 #include "base/version.hpp"
 
 #include <cmath>
@@ -46,8 +47,9 @@ std::vector<dem::VtkSeries::Frame> get_frames(const ArchiveReader& in, const std
 } // namespace
 
 void Run::write_checkpoint() {
-  const auto    path = options_.out_dir / kCheckpointFile;
-  ArchiveWriter out(path, writer_);
+  const Stopwatch watch(times_.output);
+  const auto      path = options_.out_dir / kCheckpointFile;
+  ArchiveWriter   out(path, writer_);
   out.put("format", std::string(kFormatName));
   out.put_int("format_version", kFormatVersion);
   out.put("program_version", std::string(kVersion));

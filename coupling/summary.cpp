@@ -43,6 +43,23 @@ Json run_summary(const Scene& scene, const dem::Solver& solver, const dem::Parti
     j["restarted_from"] = {{"checkpoint", record.restarted_from}, {"time_s", record.restart_time}};
   j["particle_steps_per_s"] =
       record.wall_time_s > 0 ? record.particle_steps / record.wall_time_s : 0.0;
+  if (!record.wall_times.empty()) { // each rank's, since this process started
+    Json parts;
+    auto column = [&](const char* key, auto get) {
+      Json v = Json::array();
+      for (const auto& w : record.wall_times)
+        v.push_back(get(w));
+      parts[key] = v;
+    };
+    using W = RunRecord::WallTimes;
+    column("total", [](const W& w) { return w.total; });
+    column("particles", [](const W& w) { return w.particles; });
+    column("of_which_messages", [](const W& w) { return w.messages; });
+    column("substrate", [](const W& w) { return w.substrate; });
+    column("output", [](const W& w) { return w.output; });
+    column("other", [](const W& w) { return w.total - w.particles - w.substrate - w.output; });
+    j["wall_time_breakdown_s"] = parts;
+  }
   j["time_step"]   = {{"chosen_s", solver.dt()},
                       {"automatic", ds.time_step.automatic},
                       {"rayleigh_time_s", ds.time_step.rayleigh},

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace pulvis::coupling {
 
@@ -26,6 +27,15 @@ struct RunRecord {
   std::size_t particles_initial = 0;
   std::string restarted_from;   ///< the checkpoint this run continued from (empty: none)
   double      restart_time = 0; ///< its time [s]
+  /// Where one rank's wall time went since this process started [s].
+  struct WallTimes {
+    double total     = 0;
+    double particles = 0; ///< DEM steps (forces, integration, heat, neighbour lists)
+    double messages  = 0; ///< of the particles' time: the decomposition's messages and waiting
+    double substrate = 0; ///< coupling windows: the exchange and the substrate's solves
+    double output    = 0; ///< series rows, ParaView frames, checkpoints
+  };
+  std::vector<WallTimes> wall_times; ///< one per rank, in rank order
 };
 
 /// The run's summary.json. Collective under a decomposition (every rank calls): counts, ledgers and

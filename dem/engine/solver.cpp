@@ -209,7 +209,7 @@ void Solver::rebuild() {
     neighbors_.stash_histories(p);
     p.clear_ghosts();
     if (bodies_.empty()) {
-      halo_->rebalance(p);
+      halo_->rebalance(p, {}, particle_loads());
       halo_->migrate(p, walls_, neighbors_, remove);
     } else {
       migrate_with_bodies(remove);
@@ -253,9 +253,13 @@ void Solver::step() {
   ++steps_;
   for (auto& w : walls_)
     w.set_time(t_ - motion_origin_, motion_started_);
-  bool stale = neighbors_.needs_rebuild(p);
-  if (halo_)
-    stale = halo_->any(stale); // all ranks build together
+  bool stale = false;
+  if (!halo_)
+    stale = neighbors_.needs_rebuild(p);
+  else if (decided_ahead_) // by the last step's last collective
+    stale = stale_ahead_, decided_ahead_ = false;
+  else
+    stale = stale_over_ranks(largest_displacements([&](std::size_t i) { return p.x[i]; }));
   if (stale) {
     if (halo_) { // one rank's failure stops every rank, with its message
       std::string error;
@@ -283,6 +287,22 @@ void Solver::step() {
     kick_bodies(bodies_, half);
     update_member_velocities(bodies_, p, arms_);
   }
+  // Over ranks, the step's checks ride on its last collective (the heat's sub-step count, if
+  // any): the largest overlap and, for the next step's rebuild decision, the two largest
+  // displacements its drift will give (computed ahead as the drift computes them; clumps, whose
+  // sub-spheres follow their bodies, decide at the drift).
+  std::array<double, 3> checks{max_overlap_, 0, 0};
+  const bool            ahead = halo_ && bodies_.empty();
+  if (ahead) {
+    const auto d = largest_displacements([&](std::size_t i) {
+      const Vec3 v = p.v[i] + p.force[i] * (half * p.inv_mass[i]);
+      return p.x[i] + v * dt;
+    });
+    checks[1] = d.first, checks[2] = d.second;
+  }
+  const std::span<const double> mine(checks.data(), ahead ? 3 : 1);
+  if (halo_ && settings_.heat.enabled)
+    halo_->carry(mine);
   if (settings_.heat.enabled) {
     if (record_)
       record_->on_step(heat_, p, t_);
@@ -299,11 +319,53 @@ void Solver::step() {
           settings_.heat.floor_temperature());
     }
   }
-  const double worst = halo_ ? halo_->max(max_overlap_) : max_overlap_;
+  double worst = max_overlap_;
+  if (halo_) {
+    const std::vector<double> all =
+        settings_.heat.enabled ? halo_->carried() : halo_->all_gather(mine);
+    PULVIS_ASSERT(all.size() == mine.size() * std::size_t(halo_->size()),
+                  "the step's checks: {} values from the ranks", all.size());
+    TwoLargest d;
+    for (std::size_t k = 0; k < all.size(); k += mine.size()) {
+      worst = std::max(worst, all[k]);
+      for (std::size_t m = 1; m < mine.size(); ++m) // every rank's two largest displacements
+        d.take(all[k + m]);
+    }
+    if (ahead) {
+      stale_ahead_   = neighbors_.stale_after(d.first, d.second);
+      decided_ahead_ = true;
+    }
+  }
   if (worst > settings_.max_overlap_fraction && halo_) {
     halo_->check(max_overlap_ > settings_.max_overlap_fraction ? unstable_message() : "");
   } else if (worst > settings_.max_overlap_fraction)
     throw RunError(unstable_message());
+}
+
+std::vector<std::uint32_t> Solver::particle_loads() const {
+  constexpr std::uint32_t    kParticle = 2, kPairContact = 3, kWallContact = 2;
+  const std::size_t          n = particles_.n_local;
+  std::vector<std::uint32_t> load(n, kParticle);
+  const auto&                offsets  = neighbors_.offsets();
+  const auto&                touching = neighbors_.touching_flags();
+  if (offsets.size() == n + 1) // the list of the last build: the present order
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
+        load[i] += touching[k] ? kPairContact : 0;
+  for (const auto& w : walls_)
+    if (w.n_particles() == n)
+      for (std::size_t i = 0; i < n; ++i)
+        load[i] += kWallContact * std::uint32_t(w.n_contacts(i));
+  return load;
+}
+
+bool Solver::stale_over_ranks(TwoLargest mine) const {
+  const double              local[2] = {mine.first, mine.second};
+  const std::vector<double> all      = halo_->all_gather(local);
+  TwoLargest                d;
+  for (double x : all)
+    d.take(x);
+  return neighbors_.stale_after(d.first, d.second);
 }
 
 std::string Solver::unstable_message() const {
@@ -368,18 +430,23 @@ void Solver::compute_forces() {
       settings_.heat.enabled && (keep_links_ || record_ || heat_.wants_links(settings_.dt));
   if (links_recorded_)
     heat_.links.reserve(neighbors_.n_pairs());
+  // Over ranks, the halo copies' forces (and heat sums) go back after the walls (which touch
+  // owned particles only): one message per step, which waits for the other ranks once.
   if (settings_.heat.enabled) {
     pair_forces<true>();
     p.fold_ghost_forces();
-    if (halo_)
-      halo_->fold_forces(p);
     std::visit([&]<class Law>(const Law&) { wall_forces<Law, true>(); }, law_);
+    if (halo_) {
+      auto& sums = heat_.pair_sums();
+      halo_->fold_forces(p, sums.rate, sums.conductance);
+      sums.folded = true;
+    }
   } else {
     pair_forces<false>();
     p.fold_ghost_forces();
+    std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
     if (halo_)
       halo_->fold_forces(p);
-    std::visit([&]<class Law>(const Law&) { wall_forces<Law, false>(); }, law_);
   }
   if (!bodies_.empty())
     gather_loads(bodies_, p, settings_.gravity, arms_);

@@ -34,6 +34,8 @@
 #include "dem/particles/particles.hpp"
 #include "dem/walls/wall.hpp"
 
+#include <array>
+#include <cmath>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -220,6 +222,36 @@ private:
   void migrate_with_bodies(const std::vector<char>& remove);
   void remove_outside(std::vector<char>& remove, std::size_t& n_out);
 
+  /// The two largest of a set of values (squared displacements since the last build).
+  struct TwoLargest {
+    double first = 0, second = 0;
+    void   take(double x) {
+        if (x > first)
+        second = first, first = x;
+      else if (x > second)
+        second = x;
+    }
+  };
+  /// Of the owned particles at positions x(i) (their next drift's, or their present ones).
+  template <class X> [[nodiscard]] TwoLargest largest_displacements(X&& x) const {
+    const auto& at_build = neighbors_.positions_at_build();
+    if (at_build.size() != particles_.n_local)
+      return {INFINITY, INFINITY};
+    TwoLargest d;
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      d.take(norm2(x(i) - at_build[i]));
+    return d;
+  }
+  /// Each owned particle's load for balancing the ranks (Halo::rebalance), in integer units from
+  /// the last force evaluation: 2 per particle, 3 per contact with a particle it lists, 2 per wall
+  /// contact. The weights follow the sampled profile of the heated-plate case (docs/
+  /// performance.md): the pair kernel costs about twice the per-particle work (integration,
+  /// lists, heat), the wall contacts a third of the pair work, at 1.8 contacts per particle.
+  [[nodiscard]] std::vector<std::uint32_t> particle_loads() const;
+  /// Whether the list needs a build, by every rank's two largest displacements (the rule of
+  /// NeighborList::needs_rebuild over all ranks' particles; collective).
+  [[nodiscard]] bool stale_over_ranks(TwoLargest mine) const;
+
   template <class F> void for_free(F&& f) {
     const auto& p = particles_;
     if (!p.has_clumps())
@@ -231,29 +263,31 @@ private:
           f(i);
   }
 
-  SolverSettings        settings_;
-  ParticleStore         particles_;
-  std::vector<Wall>     walls_;
-  BodyStore             bodies_;
-  std::vector<Vec3>     images_;      // periodic image of each sub-sphere relative to its body
-  std::vector<Vec3>     arms_;        // R s_i of each sub-sphere, from the last placement
-  std::vector<double>   size_radius_; // size_radii() with clumps, from the last build
-  PairTable             pairs_;
-  AnyContactLaw         law_;
-  NeighborList          neighbors_;
-  double                t_              = 0;
-  long                  steps_          = 0;
-  bool                  motion_started_ = false;
-  double                motion_origin_  = 0;
-  std::size_t           n_contacts_     = 0;
-  std::size_t           n_removed_      = 0;
-  double                max_overlap_    = 0;
-  double                pair_reach_     = 0;
-  double                wall_reach_     = 0;
-  HeatIntegrator        heat_;
-  HeatLedger            ledger_;
-  ThermalRecord*        record_           = nullptr;
-  bool                  links_recorded_   = true; // this step's pair pass recorded its links
+  SolverSettings      settings_;
+  ParticleStore       particles_;
+  std::vector<Wall>   walls_;
+  BodyStore           bodies_;
+  std::vector<Vec3>   images_;      // periodic image of each sub-sphere relative to its body
+  std::vector<Vec3>   arms_;        // R s_i of each sub-sphere, from the last placement
+  std::vector<double> size_radius_; // size_radii() with clumps, from the last build
+  PairTable           pairs_;
+  AnyContactLaw       law_;
+  NeighborList        neighbors_;
+  double              t_              = 0;
+  long                steps_          = 0;
+  bool                motion_started_ = false;
+  double              motion_origin_  = 0;
+  std::size_t         n_contacts_     = 0;
+  std::size_t         n_removed_      = 0;
+  double              max_overlap_    = 0;
+  double              pair_reach_     = 0;
+  double              wall_reach_     = 0;
+  HeatIntegrator      heat_;
+  HeatLedger          ledger_;
+  ThermalRecord*      record_         = nullptr;
+  bool                links_recorded_ = true; // this step's pair pass recorded its links
+  // Over ranks: the next step's rebuild decision, taken with this step's last collective.
+  bool                  decided_ahead_ = false, stale_ahead_ = false;
   bool                  keep_links_       = false;
   std::size_t           links_made_after_ = 0;
   ContactSoftening      softening_;

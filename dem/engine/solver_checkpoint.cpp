@@ -30,6 +30,7 @@ void Solver::write_checkpoint(ArchiveWriter& out, const std::string& prefix) con
 }
 
 void Solver::read_checkpoint(const ArchiveReader& in, const std::string& prefix) {
+  decided_ahead_   = false; // the first step decides at its drift, as the written run's did ahead
   const bool split = in.has(prefix + "/ranks");
   const int  here  = halo_ ? halo_->size() : 1;
   if (split) {

@@ -178,7 +178,9 @@ void HeatIntegrator::integrate(ParticleStore& p, std::span<const ThermalLink> st
     g_.resize(n + p.n_remote);
   }
   const Rates first = fluxes(true);
-  if (exchange_) // links to halo copies: their rates and conductances to the owners' ranks
+  // Links to halo copies: their rates and conductances to the owners' ranks (unless the pair
+  // sums went with the forces).
+  if (exchange_ && !(summed && pair_sums_.folded))
     exchange_->fold_heat(p, q_.data(), g_.data());
   // Sub-steps of at most tau_min / 2, tau_i = C_i / g_i: Gershgorin bounds the eigenvalues of
   // C^-1 L by 2 / tau_min, so ds <= tau_min / 2 keeps every Euler factor 1 - ds lambda in [0, 1]

@@ -70,6 +70,9 @@ struct PairHeatSums {
   double* rate        = nullptr; ///< sum of H (T_other - T_i) [W], per owned particle
   double* conductance = nullptr; ///< sum of H [W/K]
   double  turnover    = 0;       ///< sum of |H (T_j - T_i)| over the links [W]
+  /// The halo copies' entries were sent to their owners already (with the forces: Halo::
+  /// fold_forces), so advance() does not fold them again.
+  bool folded = false;
 };
 
 /// What the heat balance needs from a decomposition over ranks (dem/parallel/halo.hpp): links to
@@ -98,6 +101,8 @@ public:
   /// into; advance(p, walls, ...) of the same step starts from them instead of a pass over
   /// `links` (the solver calls both each step). The replay's advance does not use them.
   PairHeatSums& begin_pair_sums(std::size_t n);
+  /// This step's sums (after begin_pair_sums).
+  [[nodiscard]] PairHeatSums& pair_sums() { return pair_sums_; }
   /// Advances temperatures over dt with the links of the step; walls receive their heat
   /// (Wall::heat) and the ledger its entries. `make_links`: given when the step's pair pass did
   /// not record its links (`links` is empty); called to make them if the step needs sub-steps.

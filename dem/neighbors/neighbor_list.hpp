@@ -73,7 +73,12 @@ public:
   /// True once the two largest displacements since the last build sum to the skin or more.
   /// Positions at the last build (owned particles, in the list's order): every particle is
   /// within a skin of its entry while the list holds.
-  [[nodiscard]] bool                     needs_rebuild(const ParticleStore& p) const;
+  [[nodiscard]] bool needs_rebuild(const ParticleStore& p) const;
+  /// The same rule for the two largest squared displacements d1 >= d2 found elsewhere (over a
+  /// decomposition's ranks: every particle the list sees moves with its own rank's).
+  [[nodiscard]] bool stale_after(double d1, double d2) const {
+    return d1 >= skin_ * skin_ || std::sqrt(d1) + std::sqrt(d2) >= skin_;
+  }
   [[nodiscard]] const std::vector<Vec3>& positions_at_build() const { return x_at_build_; }
 
   [[nodiscard]] std::size_t n_pairs() const { return partner_.size(); }
@@ -105,6 +110,7 @@ public:
   [[nodiscard]] const std::vector<std::uint32_t>& partners() const { return partner_; }
   [[nodiscard]] std::vector<PairHistory>&         histories() { return history_; }
   [[nodiscard]] std::vector<std::uint8_t>&        touching_flags() { return touching_; }
+  [[nodiscard]] const std::vector<std::uint8_t>&  touching_flags() const { return touching_; }
   [[nodiscard]] const std::vector<std::uint32_t>& offsets() const { return offsets_; }
 
   /// Bytes held (capacity), for memory reports.

@@ -3,32 +3,18 @@
 #include "dem/particles/reorder.hpp"
 
 #include "base/error.hpp"
+#include "base/stopwatch.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
+#include <cmath>
 
 namespace pulvis::dem {
 
 namespace {
 constexpr int kTag = 7301; // the halo's messages (on its own communicator)
-
-/// Adds the wall time of its scope to a counter.
-class Stopwatch {
-public:
-  explicit Stopwatch(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
-  ~Stopwatch() {
-    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-  Stopwatch(const Stopwatch&)            = delete;
-  Stopwatch& operator=(const Stopwatch&) = delete;
-
-private:
-  double&                               total_;
-  std::chrono::steady_clock::time_point start_;
-};
 } // namespace
 
 std::vector<char> Halo::all_to_all(const std::vector<Parcel>& out, std::vector<int>& rcount,
@@ -99,8 +85,8 @@ Domain Halo::local_domain() const {
   return d;
 }
 
-void Halo::balance(const ParticleStore& p, bool every_rank_has_all,
-                   std::span<const double> owner_x) {
+void Halo::balance(const ParticleStore& p, bool every_rank_has_all, std::span<const double> owner_x,
+                   std::span<const std::uint32_t> load) {
   // 1024 bins per rank: a bound lands within 1/1024 of a mean slab of its quantile.
   const double           lo = domain_.lower.x, hi = domain_.upper.x;
   const int              bins = 1024 * size_;
@@ -108,7 +94,8 @@ void Halo::balance(const ParticleStore& p, bool every_rank_has_all,
   const double           scale = bins / (hi - lo);
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const double x = owner_x.empty() ? p.x[i].x : owner_x[i];
-    ++counts[std::size_t(std::clamp(int((x - lo) * scale), 0, bins - 1))];
+    counts[std::size_t(std::clamp(int((x - lo) * scale), 0, bins - 1))] +=
+        load.empty() ? 1 : load[i];
   }
   if (!every_rank_has_all)
     MPI_Allreduce(MPI_IN_PLACE, counts.data(), bins, MPI_LONG_LONG, MPI_SUM, comm_);
@@ -131,18 +118,26 @@ std::vector<char> Halo::others_of_all(ParticleStore& p, std::span<const double> 
   return other;
 }
 
-void Halo::rebalance(const ParticleStore& p, std::span<const double> owner_x) {
-  const Stopwatch        watch(comm_seconds_);
-  std::vector<long long> n(usize());
-  long long              mine = (long long)p.n_local;
-  MPI_Allgather(&mine, 1, MPI_LONG_LONG, n.data(), 1, MPI_LONG_LONG, comm_);
-  long long total = 0, most = 0;
-  for (auto c : n)
-    total += c, most = std::max(most, c);
+void Halo::rebalance(const ParticleStore& p, std::span<const double> owner_x,
+                     std::span<const std::uint32_t> load) {
+  const Stopwatch watch(comm_seconds_);
+  long long       mine[2] = {(long long)p.n_local, 0}; // particles, load
+  if (load.empty())
+    mine[1] = mine[0];
+  else
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      mine[1] += load[i];
+  std::vector<long long> all(2 * usize());
+  MPI_Allgather(mine, 2, MPI_LONG_LONG, all.data(), 2, MPI_LONG_LONG, comm_);
+  long long particles = 0, total = 0, most = 0;
+  for (std::size_t r = 0; r < usize(); ++r)
+    particles += all[2 * r], total += all[2 * r + 1], most = std::max(most, all[2 * r + 1]);
+  // Every rank sees the same loads, so all decide alike: rebalance beyond 2 % above the mean,
+  // and by more than 8 particles' worth.
   const double mean = double(total) / size_;
-  // Every rank sees the same counts, so all decide alike.
-  if (double(most) > 1.1 * mean && double(most) - mean > 8)
-    balance(p, false, owner_x);
+  const double unit = double(total) / double(std::max(1LL, particles));
+  if (double(most) > 1.02 * mean && double(most) - mean > 8 * unit)
+    balance(p, false, owner_x, load);
 }
 
 void Halo::migrate(ParticleStore& p, std::vector<Wall>& walls, NeighborList& list,
@@ -341,19 +336,30 @@ void Halo::refresh(ParticleStore& p) {
       });
 }
 
-void Halo::fold_forces(ParticleStore& p) {
-  const std::size_t base = p.n_local;
+void Halo::fold_forces(ParticleStore& p, double* rate, double* conductance) {
+  const std::size_t base  = p.n_local;
+  const int         width = 6 + (rate ? 1 : 0) + (conductance ? 1 : 0);
   reverse(
-      6,
+      width,
       [&](std::size_t k, double* d) {
         const std::size_t g = base + k;
         d[0] = p.force[g].x, d[1] = p.force[g].y, d[2] = p.force[g].z;
         d[3] = p.torque[g].x, d[4] = p.torque[g].y, d[5] = p.torque[g].z;
         p.force[g] = {}, p.torque[g] = {};
+        if (rate) {
+          d[6] = rate[g], rate[g] = 0;
+          if (conductance)
+            d[7] = conductance[g], conductance[g] = 0;
+        }
       },
       [&](std::uint32_t i, const double* d) {
         p.force[i] += Vec3{d[0], d[1], d[2]};
         p.torque[i] += Vec3{d[3], d[4], d[5]};
+        if (rate) {
+          rate[i] += d[6];
+          if (conductance)
+            conductance[i] += d[7];
+        }
       });
 }
 
@@ -482,10 +488,29 @@ bool Halo::any(bool local) const {
 }
 
 double Halo::max(double local) const {
+  if (!carry_.empty()) { // one all-gather for the maximum and the carried values
+    std::vector<double> mine{local};
+    mine.insert(mine.end(), carry_.begin(), carry_.end());
+    carry_.clear();
+    const std::size_t         width = mine.size();
+    const std::vector<double> all   = all_gather(mine);
+    carried_.clear();
+    double most = -INFINITY;
+    for (std::size_t k = 0; k < all.size(); k += width) {
+      most = std::max(most, all[k]);
+      carried_.insert(carried_.end(), all.begin() + long(k) + 1, all.begin() + long(k + width));
+    }
+    return most;
+  }
   const Stopwatch watch(comm_seconds_);
   double          out = 0;
   MPI_Allreduce(&local, &out, 1, MPI_DOUBLE, MPI_MAX, comm_);
   return out;
+}
+
+void Halo::carry(std::span<const double> values) {
+  carry_.assign(values.begin(), values.end());
+  carried_.clear();
 }
 
 void Halo::max(std::span<double> values) const {

@@ -21,9 +21,11 @@
 /// get the same force and the same joules with opposite signs, so momentum and energy balance
 /// exactly as on one rank.
 ///
-/// Rebalancing (rebalance()): when the largest rank holds more than 10 % above the mean, the
-/// slab bounds move to the quantiles of the particles' x at the next build (recursive bisection
-/// on one axis): the powder travels with the blade, and the bounds follow it.
+/// Rebalancing (rebalance()): when the largest rank's load is more than 2 % above the mean, the
+/// slab bounds move to the quantiles of the particles' loads along x at the next build (recursive
+/// bisection on one axis): the powder travels with the blade, and the bounds follow it. A
+/// particle's load counts its contacts (Solver::particle_loads): a heap costs more per particle
+/// than a layer on the plate or a particle in flight.
 
 #include "base/archive.hpp"
 #include "dem/heat/heat_integrator.hpp"
@@ -68,9 +70,11 @@ public:
   /// particles that are another rank's (for the caller to drop, with what it keeps beside them).
   [[nodiscard]] std::vector<char> others_of_all(ParticleStore&          p,
                                                 std::span<const double> owner_x = {});
-  /// Moves the slab bounds to the particles' quantiles if the ranks' counts differ by more than
-  /// 10 % from their mean (collective; call before migrate()).
-  void rebalance(const ParticleStore& p, std::span<const double> owner_x = {});
+  /// Moves the slab bounds to the quantiles of the particles' loads if the largest rank's load
+  /// is more than 2 % above the mean (collective; call before migrate()). `load`: each owned
+  /// particle's cost in integer units (Solver::particle_loads; empty: one per particle).
+  void rebalance(const ParticleStore& p, std::span<const double> owner_x = {},
+                 std::span<const std::uint32_t> load = {});
   /// Sends the owned particles outside this rank's slab to their ranks and takes in the ones that
   /// arrive (appended), with their wall states and pair histories. Particles flagged in `remove`
   /// (size n_local) leave the run. `list` must have stashed its histories
@@ -91,8 +95,9 @@ public:
 
   /// Owners' positions (shifted), velocities, spins and temperatures into their copies.
   void refresh(ParticleStore& p);
-  /// The copies' forces and torques added to their owners (and zeroed).
-  void fold_forces(ParticleStore& p);
+  /// The copies' forces and torques added to their owners (and zeroed); with `rate` (and
+  /// `conductance`), their heat sums too, in the same message (HeatExchange::fold_heat).
+  void fold_forces(ParticleStore& p, double* rate = nullptr, double* conductance = nullptr);
   /// Per-particle heat sums of the copies (entries [n_local, n_local + n_remote) of `rate` and,
   /// if not null, `conductance`) added to their owners' and zeroed.
   void fold_heat(const ParticleStore& p, double* rate, double* conductance) override;
@@ -130,6 +135,10 @@ public:
   [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const;
   [[nodiscard]] bool                any(bool local) const;
   [[nodiscard]] double              max(double local) const override;
+  /// Values the next max(double) carries (one collective for both: the heat's sub-step count and
+  /// the step's own checks); after it, carried() holds every rank's, in rank order.
+  void                                     carry(std::span<const double> values);
+  [[nodiscard]] const std::vector<double>& carried() const { return carried_; }
   /// Element-wise maxima over the ranks, in place (one collective for several values).
   void                    max(std::span<double> values) const;
   [[nodiscard]] double    sum(double local) const;
@@ -146,7 +155,8 @@ private:
   /// Doubles per copy: forward (owner to copy) or reverse.
   template <class Pack, class Unpack> void forward(int width, Pack&& pack, Unpack&& unpack);
   template <class Pack, class Unpack> void reverse(int width, Pack&& pack, Unpack&& unpack);
-  void balance(const ParticleStore& p, bool every_rank_has_all, std::span<const double> owner_x);
+  void balance(const ParticleStore& p, bool every_rank_has_all, std::span<const double> owner_x,
+               std::span<const std::uint32_t> load = {});
   [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
 
   MPI_Comm                         comm_ = MPI_COMM_NULL;
@@ -157,6 +167,7 @@ private:
   CopyLists                        lists_;
   std::vector<std::vector<double>> send_buf_, recv_buf_;
   std::vector<MPI_Request>         requests_;
+  mutable std::vector<double>      carry_, carried_; // max()'s: spent by the call
   std::size_t                      rebalanced_   = 0;
   mutable double                   comm_seconds_ = 0;
 };

@@ -95,8 +95,16 @@ public:
   // Contact history of owned particle i (resized/permuted with the particles).
   [[nodiscard]] ContactHistory& single(std::size_t i) { return single_[i]; }
   /// 1 while owned particle i touches this (single-contact) wall.
-  [[nodiscard]] std::uint8_t&     touching(std::size_t i) { return touching_[i]; }
-  [[nodiscard]] WallSlots&        slots(std::size_t i) { return slots_[i]; }
+  [[nodiscard]] std::uint8_t& touching(std::size_t i) { return touching_[i]; }
+  [[nodiscard]] WallSlots&    slots(std::size_t i) { return slots_[i]; }
+  /// Contacts of owned particle i with this wall at the last force evaluation.
+  [[nodiscard]] int n_contacts(std::size_t i) const {
+    return multi_ ? slots_[i].count : touching_[i];
+  }
+  /// Owned particles the wall keeps contact data for (the particles' count between builds).
+  [[nodiscard]] std::size_t n_particles() const {
+    return multi_ ? slots_.size() : touching_.size();
+  }
   void                            resize(std::size_t n);
   [[nodiscard]] WallParticleState particle_state(std::size_t i) const;
   void                            set_particle_state(std::size_t i, const WallParticleState& s);

@@ -260,21 +260,30 @@ if [ -n "$mpirun" ]; then
     say FAIL "2-rank clump restart: $(tail -3 "$tmp/mpi10.err")"
   files_equal "clumps, 2 ranks -> 2 ranks" "$tmp/mpi/cref" "$tmp/mpi/ccut" \
     final_particles.csv final_bodies.csv series.csv
-  # The same physics on another rank count: a continuation is as far from the 2-rank run as an
-  # uninterrupted 1-rank run is (the substrate's solves round differently on another partition,
-  # and the powder's temperatures and softened contacts follow), and the ledger closes.
-  #   physics.py REF_2_RANKS CONTINUED REF_1_RANK WHAT [exact]
+  # The same physics on another rank count: a continuation is as far from the 2-rank run as
+  # uninterrupted runs are from each other (the substrate's solves round differently on another
+  # partition, and the powder's temperatures and softened contacts follow: a chaotic flow turns
+  # round-off into run-to-run noise), and the ledger closes. The noise: the largest difference
+  # among the 2-rank run, the 1-rank run and, where given, 1-rank runs with gravity 1e-12 of
+  # itself off (one sample alone can be close by chance: 5e-4 K once, against 2e-2 K before).
+  #   physics.py REF_2_RANKS CONTINUED REF_1_RANK[,NUDGED...] WHAT [exact]
   # exact: no particle can leave (a periodic box), so the count and the bodies are conserved.
   cat >"$tmp/physics.py" <<'PY'
 import csv, json, os, sys
-two, cont, one = (json.load(open(os.path.join(p, "summary.json"))) for p in sys.argv[1:4])
+load = lambda p: json.load(open(os.path.join(p, "summary.json")))
+two, cont = load(sys.argv[1]), load(sys.argv[2])
+refs = [load(p) for p in sys.argv[3].split(",")]
+one = refs[0]
 what, exact = sys.argv[4], len(sys.argv) > 5
 def diff(a, b, *k):
     for part in k:
         a, b = a[part], b[part]
     return abs(a - b)
-noise_p = diff(two, one, "heat", "temperature_mean_K")
-noise_s = diff(two, one, "substrate", "temperature_mean_K")
+runs = [two] + refs
+def noise(*k):
+    return max(diff(a, b, *k) for a in runs for b in runs)
+noise_p = noise("heat", "temperature_mean_K")
+noise_s = noise("substrate", "temperature_mean_K")
 d_p = diff(two, cont, "heat", "temperature_mean_K")
 d_s = diff(two, cont, "substrate", "temperature_mean_K")
 ledger = cont["coupling"]["energy_imbalance"]
@@ -284,13 +293,18 @@ if exact:
     ok = ok and cont["particles_final"] == two["particles_final"] and bodies(sys.argv[2]) == bodies(sys.argv[1])
 else:  # particles leave over the open end in either run: as many within 1 % (or the 1-rank spread)
     ok = ok and diff(two, cont, "particles_final") <= max(0.01 * two["particles_final"],
-                                                          3 * diff(two, one, "particles_final"))
-print(("ok" if ok else "FAIL") + f": {what}: particles {cont['particles_final']} vs {two['particles_final']}; powder mean T off by {d_p:.3g} K (1 vs 2 ranks: "
-      f"{noise_p:.3g} K), substrate by {d_s:.3g} K ({noise_s:.3g} K), ledger {ledger:.2e}")
+                                                          3 * noise("particles_final"))
+print(("ok" if ok else "FAIL") + f": {what}: particles {cont['particles_final']} vs {two['particles_final']}; powder mean T off by {d_p:.3g} K (uninterrupted runs: "
+      f"{noise_p:.3g} K apart), substrate by {d_s:.3g} K ({noise_s:.3g} K), ledger {ledger:.2e}")
 sys.exit(0 if ok else 1)
 PY
-  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$one" "$tmp/mpi/ref1" "2 ranks -> 1 rank" || fail=1
-  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$short1" "$tmp/mpi/ref1" "1 rank -> 2 ranks" || fail=1
+  for g in -9.8100000000098 -9.8099999999902; do
+    "$pulvis" run "$blade" --out "$tmp/mpi/ref1_$g" -q --no-vtk "${sets[@]}" --set "gravity=[0, 0, $g]" \
+      2>"$tmp/mpi_g.err" || say FAIL "1-rank run, gravity $g: $(tail -3 "$tmp/mpi_g.err")"
+  done
+  refs=$tmp/mpi/ref1,$tmp/mpi/ref1_-9.8100000000098,$tmp/mpi/ref1_-9.8099999999902
+  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$one" "$refs" "2 ranks -> 1 rank" || fail=1
+  /usr/bin/python3 "$tmp/physics.py" "$tmp/mpi/ref" "$short1" "$refs" "1 rank -> 2 ranks" || fail=1
   # Clumps on another rank count: every part's bodies with their sub-spheres dealt out afresh,
   # each body to the rank of its centre of mass. The 2-rank checkpoint (t = 0.006 s) continued on
   # 1 and on 3 ranks, and a 1-rank checkpoint on 2.
