@@ -19,7 +19,7 @@ constexpr std::size_t kLimitEvery = 16;
 
 std::size_t ThermalRecord::Build::bytes() const {
   return held(id) + held(heat_capacity) + held(inv_heat_capacity) + held(radius) + held(material) +
-         held(body) + held(area) + held(removed) + lists.bytes();
+         held(body) + held(area) + held(removed);
 }
 
 ThermalRecord::Build ThermalRecord::take_build(const ParticleStore& p) const {
@@ -36,14 +36,16 @@ ThermalRecord::Build ThermalRecord::take_build(const ParticleStore& p) const {
   if (!p.area.empty())
     b.area = of(p.area);
   b.n_remote = p.n_remote;
-  if (halo_)
-    b.lists = halo_->copy_lists();
+  if (ranks_)
+    b.lists = ranks_->keep_lists();
   return b;
 }
 
 void ThermalRecord::begin(const ParticleStore& p, const HeatLedger& ledger,
-                          const std::vector<Wall>& walls, bool velocities, Halo* halo) {
-  halo_  = halo;
+                          const std::vector<Wall>& walls, bool velocities, ReplayExchange* ranks) {
+  ranks_ = ranks;
+  if (ranks_)
+    ranks_->forget_kept_lists();
   start_ = take_build(p);
   temperature_.assign(p.temperature.begin(), p.temperature.begin() + long(p.n_local));
   ledger_ = ledger;
@@ -87,10 +89,10 @@ void ThermalRecord::check_limit() {
   if (!std::isfinite(limit_))
     return;
   double held_bytes = double(bytes());
-  if (halo_) { // every rank decides alike, on the sum, every kLimitEvery steps
+  if (ranks_) { // every rank decides alike, on the sum, every kLimitEvery steps
     if (steps_.size() % kLimitEvery != 0)
       return;
-    held_bytes = halo_->sum(held_bytes);
+    held_bytes = ranks_->sum(held_bytes);
   }
   if (held_bytes > limit_)
     throw RunError(fmt::format(
@@ -101,7 +103,8 @@ void ThermalRecord::check_limit() {
 }
 
 std::size_t ThermalRecord::bytes() const {
-  std::size_t b = held(links_) + held(wall_links_) + held(v_) + held(steps_) + start_.bytes();
+  std::size_t b = held(links_) + held(wall_links_) + held(v_) + held(steps_) + start_.bytes() +
+                  (ranks_ ? ranks_->kept_bytes() : 0);
   for (const auto& o : builds_)
     b += o.bytes();
   return b;
@@ -132,14 +135,14 @@ void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLe
   for (std::uint32_t i = 0; i < q.n_local; ++i)
     if (after.contains(q.id[i]))
       kept.push_back(i);
-    else if (halo_)
+    else if (ranks_)
       left.insert(left.end(), {double(q.id[i]), q.temperature[i]});
-  PULVIS_ASSERT(halo_ || kept.size() + b.removed.size() == q.n_local,
+  PULVIS_ASSERT(ranks_ || kept.size() + b.removed.size() == q.n_local,
                 "thermal replay: a build drops {} particles, {} of them recorded as removed",
                 q.n_local - kept.size(), b.removed.size());
   std::unordered_map<std::uint32_t, double> arrived;
-  if (halo_) { // every rank rebuilds at the same step: one all-gather of the movers
-    const std::vector<double> all = halo_->all_gather(left);
+  if (ranks_) { // every rank rebuilds at the same step: one all-gather of the movers
+    const std::vector<double> all = ranks_->all_gather(left);
     for (std::size_t k = 0; k + 1 < all.size(); k += 2)
       arrived.emplace(std::uint32_t(all[k]), all[k + 1]);
   }
@@ -214,10 +217,9 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   sinks.reserve(walls.size());
   for (auto& w : walls)
     sinks.push_back(&w.heat);
-  Halo* const           halo    = halo_;
-  const Halo::CopyLists present = halo ? halo->copy_lists() : Halo::CopyLists{};
+  ReplayExchange* const halo = ranks_;
   if (halo)
-    halo->set_copy_lists(start_.lists);
+    halo->use_kept_lists(start_.lists);
 
   std::vector<WallThermalLink> wl;
   std::size_t                  l0 = 0, w0 = 0, v0 = 0;
@@ -227,7 +229,7 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
       const Build& b = builds_[std::size_t(st.build)];
       enter_build(b, walls, ledger);
       if (halo)
-        halo->set_copy_lists(b.lists);
+        halo->use_kept_lists(b.lists);
     }
     if (halo) // the owners' temperatures into their copies, as the step's refresh did
       halo->refresh_temperatures(q);
@@ -243,8 +245,7 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
     l0 = st.links_end;
     w0 = st.wall_links_end;
   }
-  if (halo)
-    halo->set_copy_lists(present);
+  // The lists in use are the window's last build's again, which the run has now.
   PULVIS_CHECK(q.n_local == p.n_local && std::equal(q.id.begin(), q.id.end(), p.id.begin(),
                                                     p.id.begin() + long(p.n_local)),
                "thermal replay ends with {} particles in another order than the run's {}",

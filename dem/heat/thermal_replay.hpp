@@ -29,7 +29,6 @@
 /// not fit (decomposed: the sum over the ranks, checked every 16 steps, a collective).
 
 #include "dem/heat/heat_integrator.hpp"
-#include "dem/parallel/halo.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -38,15 +37,33 @@
 
 namespace pulvis::dem {
 
+/// What a replay needs from a decomposition over ranks (dem/parallel/halo.hpp): the halo copies
+/// of each build of the window, kept where they were made, and collectives.
+class ReplayExchange : public HeatExchange {
+public:
+  /// Keeps the present build's copy lists (the owned particles sent to each rank as copies, the
+  /// ghosts received); returns their handle, valid until forget_kept_lists().
+  virtual std::size_t keep_lists() = 0;
+  /// Kept lists `handle` take the place of the present ones: the messages of
+  /// refresh_temperatures() and fold_heat() follow them.
+  virtual void use_kept_lists(std::size_t handle) = 0;
+  virtual void forget_kept_lists()                = 0;
+  /// Bytes the kept lists hold.
+  [[nodiscard]] virtual std::size_t kept_bytes() const = 0;
+  /// Every rank's `values`, concatenated in rank order, on every rank.
+  [[nodiscard]] virtual std::vector<double> all_gather(std::span<const double> values) const = 0;
+  [[nodiscard]] virtual double              sum(double local) const                          = 0;
+};
+
 class ThermalRecord {
 public:
   /// Temperature [K] of the replayed wall at a contact point at time t.
   using WallTemperature = std::function<double(const Vec3& point, double t)>;
 
   /// Starts a window: keeps the thermal state (of owned particles, the ledger, the walls' heat);
-  /// `halo`: the decomposition the particles are spread over (nullptr: one rank).
+  /// `ranks`: the decomposition the particles are spread over (nullptr: one rank).
   void begin(const ParticleStore& p, const HeatLedger& ledger, const std::vector<Wall>& walls,
-             bool velocities, Halo* halo = nullptr);
+             bool velocities, ReplayExchange* ranks = nullptr);
   /// The most bytes the record may hold (over all ranks); on_step throws RunError beyond it
   /// (default: no limit).
   void set_limit(double bytes) { limit_ = bytes; }
@@ -78,7 +95,7 @@ private:
     std::vector<double>        area; ///< clumps only
     std::vector<std::uint32_t> removed;
     std::size_t                n_remote = 0;
-    Halo::CopyLists            lists; ///< decomposed: the halo's copies of the build
+    std::size_t                lists    = 0; ///< decomposed: the build's copy lists (keep_lists)
     [[nodiscard]] std::size_t  bytes() const;
   };
   struct Step {
@@ -91,7 +108,7 @@ private:
   void enter_build(const Build& b, std::vector<Wall>& walls, HeatLedger& ledger);
   void check_limit();
 
-  Halo* halo_ = nullptr; ///< its messages carry the replay's temperatures
+  ReplayExchange* ranks_ = nullptr; ///< its messages carry the replay's temperatures
   // The window's start.
   Build                 start_;
   std::vector<double>   temperature_;

@@ -66,10 +66,22 @@ std::size_t Halo::CopyLists::bytes() const {
   return b;
 }
 
-void Halo::set_copy_lists(const CopyLists& lists) {
-  PULVIS_CHECK(lists.send_index.size() == usize() && lists.recv_first.size() == usize(),
-               "halo copy lists for {} ranks, the run has {}", lists.send_index.size(), size_);
-  lists_ = lists;
+std::size_t Halo::keep_lists() {
+  kept_.push_back(lists_);
+  return kept_.size() - 1;
+}
+
+void Halo::use_kept_lists(std::size_t handle) {
+  PULVIS_CHECK(handle < kept_.size(), "halo: no kept copy lists {} ({} kept)", handle,
+               kept_.size());
+  lists_ = kept_[handle];
+}
+
+std::size_t Halo::kept_bytes() const {
+  std::size_t b = kept_.capacity() * sizeof(CopyLists);
+  for (const auto& k : kept_)
+    b += k.bytes();
+  return b;
 }
 
 Halo::~Halo() {

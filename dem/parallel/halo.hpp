@@ -29,6 +29,7 @@
 
 #include "base/archive.hpp"
 #include "dem/heat/heat_integrator.hpp"
+#include "dem/heat/thermal_replay.hpp"
 #include "dem/neighbors/neighbor_list.hpp"
 #include "dem/parallel/slabs.hpp"
 #include "dem/particles/domain.hpp"
@@ -44,7 +45,7 @@
 
 namespace pulvis::dem {
 
-class Halo final : public HeatExchange {
+class Halo final : public ReplayExchange {
 public:
   /// Particles of `domain` over the ranks of `comm` (duplicated: the halo's messages never meet
   /// the caller's).
@@ -111,20 +112,11 @@ public:
   /// Every rank's `bytes` on rank `root` (empty elsewhere), in rank order.
   [[nodiscard]] std::vector<std::vector<std::uint8_t>>
   gather_bytes(const std::vector<std::uint8_t>& bytes, int root) const;
-  /// The halo copies of one build: copies sent to rank r are owned particles send_index[r] with
-  /// the shifts send_shift[r]; copies received from rank r are the ghosts [recv_first[r],
-  /// recv_first[r] + recv_count[r]) after n_local. The steps until the next build use them.
-  struct CopyLists {
-    std::vector<std::vector<std::uint32_t>> send_index;
-    std::vector<std::vector<Vec3>>          send_shift;
-    std::vector<int>                        recv_first, recv_count;
-    [[nodiscard]] std::size_t               bytes() const;
-  };
-  /// This build's lists, and lists to use instead (a thermal replay sets each recorded build's in
-  /// turn, then puts the present ones back: the messages of refresh_temperatures() and fold_heat()
-  /// follow them).
-  [[nodiscard]] const CopyLists& copy_lists() const { return lists_; }
-  void                           set_copy_lists(const CopyLists& lists);
+  // A thermal replay's view of the builds of its window (ReplayExchange).
+  std::size_t               keep_lists() override;
+  void                      use_kept_lists(std::size_t handle) override;
+  void                      forget_kept_lists() override { kept_.clear(); }
+  [[nodiscard]] std::size_t kept_bytes() const override;
 
   /// The slabs and this build's message lists (the steps until the next build use them).
   void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
@@ -132,7 +124,7 @@ public:
 
   // Collectives over the ranks.
   /// Every rank's `values`, concatenated in rank order, on every rank.
-  [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const;
+  [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const override;
   [[nodiscard]] bool                any(bool local) const;
   [[nodiscard]] double              max(double local) const override;
   /// Values the next max(double) carries (one collective for both: the heat's sub-step count and
@@ -141,7 +133,7 @@ public:
   [[nodiscard]] const std::vector<double>& carried() const { return carried_; }
   /// Element-wise maxima over the ranks, in place (one collective for several values).
   void                    max(std::span<double> values) const;
-  [[nodiscard]] double    sum(double local) const;
+  [[nodiscard]] double    sum(double local) const override;
   [[nodiscard]] long long sum(long long local) const;
   void                    sum(std::span<double> values) const;
   /// Throws RunError on every rank if `error` is not empty on any: the lowest such rank's message.
@@ -159,12 +151,22 @@ private:
                std::span<const std::uint32_t> load = {});
   [[nodiscard]] std::size_t usize() const { return std::size_t(size_); }
 
-  MPI_Comm                         comm_ = MPI_COMM_NULL;
-  int                              rank_ = 0;
-  int                              size_ = 1;
-  Domain                           domain_;
-  Slabs                            slabs_;
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int      rank_ = 0;
+  int      size_ = 1;
+  Domain   domain_;
+  Slabs    slabs_;
+  /// The halo copies of one build: copies sent to rank r are owned particles send_index[r] with
+  /// the shifts send_shift[r]; copies received from rank r are the ghosts [recv_first[r],
+  /// recv_first[r] + recv_count[r]) after n_local. The steps until the next build use them.
+  struct CopyLists {
+    std::vector<std::vector<std::uint32_t>> send_index;
+    std::vector<std::vector<Vec3>>          send_shift;
+    std::vector<int>                        recv_first, recv_count;
+    [[nodiscard]] std::size_t               bytes() const;
+  };
   CopyLists                        lists_;
+  std::vector<CopyLists>           kept_; // a thermal replay's window (keep_lists)
   std::vector<std::vector<double>> send_buf_, recv_buf_;
   std::vector<MPI_Request>         requests_;
   mutable std::vector<double>      carry_, carried_; // max()'s: spent by the call
