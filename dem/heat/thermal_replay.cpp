@@ -6,6 +6,19 @@
 
 namespace pulvis::dem {
 
+void ThermalRecord::IdIndex::index(std::span<const std::uint32_t> ids) {
+  for (std::uint32_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] >= slot_.size())
+      slot_.resize(std::size_t(ids[k]) + 1 + slot_.size() / 2, kNone);
+    slot_[ids[k]] = k;
+  }
+}
+
+void ThermalRecord::IdIndex::clear(std::span<const std::uint32_t> ids) {
+  for (auto id : ids)
+    slot_[id] = kNone;
+}
+
 namespace {
 /// Bytes of a vector's storage.
 template <class T> std::size_t held(const std::vector<T>& v) {
@@ -112,29 +125,25 @@ std::size_t ThermalRecord::bytes() const {
 
 void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLedger& ledger) {
   ParticleStore& q = scratch_;
-  // Where each particle was before the build, by id.
-  std::unordered_map<std::uint32_t, std::uint32_t> before;
-  before.reserve(q.n_local);
-  for (std::uint32_t i = 0; i < q.n_local; ++i)
-    before.emplace(q.id[i], i);
+  // Where each particle was before the build and is after it, by id (ids are dense: a table).
+  before_.index(std::span(q.id.data(), q.n_local));
+  after_.index(b.id);
   // As Solver::rebuild: the energy of the particles that left the run leaves with them, summed
   // in their order.
   for (auto id : b.removed) {
-    const auto i = before.at(id);
+    const auto i = before_.find(id);
+    PULVIS_ASSERT(i != IdIndex::kNone, "thermal replay: removed particle {} was not here", id);
     ledger.removed_out += q.heat_capacity[i] * (q.temperature[i] - ledger.reference_temperature);
   }
-  // Which stay on this rank: kept[i]; the rest left the run or went to another rank, which
-  // receives their temperatures (in the first pass they travelled in the migration).
-  std::unordered_map<std::uint32_t, std::uint32_t> after;
-  after.reserve(b.id.size());
-  for (std::uint32_t k = 0; k < b.id.size(); ++k)
-    after.emplace(b.id[k], k);
-  std::vector<std::uint32_t> kept;
+  // Which stay on this rank (kept, in their order, and their place among the kept); the rest left
+  // the run or went to another rank, which receives their temperatures (in the first pass they
+  // travelled in the migration).
+  std::vector<std::uint32_t> kept, place(q.n_local, 0);
   kept.reserve(q.n_local);
   std::vector<double> left; // (id, T) of those that changed rank
   for (std::uint32_t i = 0; i < q.n_local; ++i)
-    if (after.contains(q.id[i]))
-      kept.push_back(i);
+    if (after_.find(q.id[i]) != IdIndex::kNone)
+      place[i] = std::uint32_t(kept.size()), kept.push_back(i);
     else if (ranks_)
       left.insert(left.end(), {double(q.id[i]), q.temperature[i]});
   PULVIS_ASSERT(ranks_ || kept.size() + b.removed.size() == q.n_local,
@@ -146,14 +155,15 @@ void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLe
     for (std::size_t k = 0; k + 1 < all.size(); k += 2)
       arrived.emplace(std::uint32_t(all[k]), all[k + 1]);
   }
-  std::vector<double> t(b.id.size());
   // The walls' heat records as in the first pass: the kept particles' deposits in their order,
   // the others' become orphans (in their order), arrivals start empty; then the build's order.
+  std::vector<double>        t(b.id.size());
   std::vector<std::uint32_t> order(b.id.size());
   std::uint32_t              n_arrived = 0;
   for (std::size_t k = 0; k < b.id.size(); ++k) {
-    if (const auto it = before.find(b.id[k]); it != before.end()) {
-      t[k] = q.temperature[it->second];
+    if (const auto i = before_.find(b.id[k]); i != IdIndex::kNone) {
+      t[k]     = q.temperature[i];
+      order[k] = place[i];
       continue;
     }
     const auto it = arrived.find(b.id[k]);
@@ -163,14 +173,8 @@ void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLe
     t[k]     = it->second;
     order[k] = std::uint32_t(kept.size()) + n_arrived++;
   }
-  {
-    std::vector<std::uint32_t> slot(q.n_local, 0); // i's place among the kept
-    for (std::uint32_t s = 0; s < kept.size(); ++s)
-      slot[kept[s]] = s;
-    for (std::size_t k = 0; k < b.id.size(); ++k)
-      if (const auto it = before.find(b.id[k]); it != before.end())
-        order[k] = slot[it->second];
-  }
+  before_.clear(std::span(q.id.data(), q.n_local));
+  after_.clear(b.id);
   for (auto& w : walls) {
     w.heat.reorder(kept);
     if (w.thermal.mode == WallThermal::Mode::callback)

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 namespace pulvis::dem {
@@ -124,8 +125,22 @@ private:
   std::vector<Build>           builds_;
   long                         pending_build_ = -1;
   double                       limit_         = INFINITY;
+  /// Index by particle id (a table: ids are dense), filled and cleared for each build.
+  class IdIndex {
+  public:
+    static constexpr std::uint32_t kNone = 0xffffffffu;
+    void                           index(std::span<const std::uint32_t> ids);
+    void                           clear(std::span<const std::uint32_t> ids);
+    [[nodiscard]] std::uint32_t    find(std::uint32_t id) const {
+         return id < slot_.size() ? slot_[id] : kNone;
+    }
+
+  private:
+    std::vector<std::uint32_t> slot_;
+  };
   // Scratch of the replay.
   ParticleStore scratch_;
+  IdIndex       before_, after_;
 };
 
 } // namespace pulvis::dem
