@@ -321,8 +321,9 @@ void Solver::step() {
   }
   double worst = max_overlap_;
   if (halo_) {
-    const std::vector<double> all =
-        settings_.heat.enabled ? halo_->carried() : halo_->all_gather(mine);
+    std::vector<double>        gathered; // without heat: this step's own collective
+    const std::vector<double>& all =
+        settings_.heat.enabled ? halo_->carried() : (gathered = halo_->all_gather(mine));
     PULVIS_ASSERT(all.size() == mine.size() * std::size_t(halo_->size()),
                   "the step's checks: {} values from the ranks", all.size());
     TwoLargest d;

@@ -181,6 +181,11 @@ void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLe
       w.heat.deposits.resize(b.id.size());
     w.heat.reorder(order);
   }
+  load(b, std::move(t));
+}
+
+void ThermalRecord::load(const Build& b, std::vector<double> temperature) {
+  ParticleStore& q    = scratch_;
   q.id                = b.id;
   q.heat_capacity     = b.heat_capacity;
   q.inv_heat_capacity = b.inv_heat_capacity;
@@ -190,8 +195,8 @@ void ThermalRecord::enter_build(const Build& b, std::vector<Wall>& walls, HeatLe
   q.area              = b.area;
   q.n_local           = b.id.size();
   q.n_remote          = b.n_remote;
-  t.resize(q.n_local + q.n_remote); // the halo copies', sent each step
-  q.temperature = std::move(t);
+  temperature.resize(q.n_local + q.n_remote); // the halo copies', sent each step
+  q.temperature = std::move(temperature);
 }
 
 void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger,
@@ -200,20 +205,10 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   PULVIS_CHECK(wall_heat_.size() == walls.size(), "thermal replay: {} walls recorded, {} now",
                wall_heat_.size(), walls.size());
   // The thermal fields of the window's start, in the start's order.
-  ParticleStore& q    = scratch_;
-  q.with_heat         = true;
-  q.with_clumps       = p.has_clumps();
-  q.id                = start_.id;
-  q.heat_capacity     = start_.heat_capacity;
-  q.inv_heat_capacity = start_.inv_heat_capacity;
-  q.radius            = start_.radius;
-  q.material          = start_.material;
-  q.body              = start_.body;
-  q.area              = start_.area;
-  q.n_local           = start_.id.size();
-  q.n_remote          = start_.n_remote;
-  q.temperature       = temperature_;
-  q.temperature.resize(q.n_local + q.n_remote);
+  ParticleStore& q = scratch_;
+  q.with_heat      = true;
+  q.with_clumps    = p.has_clumps();
+  load(start_, temperature_);
   ledger = ledger_;
   for (std::size_t k = 0; k < walls.size(); ++k)
     walls[k].heat = wall_heat_[k];

@@ -107,6 +107,8 @@ private:
   [[nodiscard]] Build take_build(const ParticleStore& p) const;
   /// The replay's particles from the start state or a build (temperatures moved by id).
   void enter_build(const Build& b, std::vector<Wall>& walls, HeatLedger& ledger);
+  /// The replay's particles: build `b`'s constants with these owned temperatures.
+  void load(const Build& b, std::vector<double> temperature);
   void check_limit();
 
   ReplayExchange* ranks_ = nullptr; ///< its messages carry the replay's temperatures

@@ -16,7 +16,8 @@
 ///      rank (NeighborList), made of owned particles and halo copies alike.
 /// Between builds the set of copies is fixed: refresh() sends the owners' positions, velocities
 /// and temperatures to their copies each step, fold_forces() sends the copies' forces and
-/// torques back, and fold_heat() the heat rates and conductances of their thermal links. A pair
+/// torques back with the heat rates and conductances of their thermal links (one message), and
+/// fold_heat() the rates alone between heat sub-steps. A pair
 /// across ranks is computed once, on the rank of the particle that lists it: both particles
 /// get the same force and the same joules with opposite signs, so momentum and energy balance
 /// exactly as on one rank.
