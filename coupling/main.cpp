@@ -21,6 +21,7 @@
 #include "coupling/scene.hpp"
 #include "coupling/sweep_command.hpp"
 #include "dem/contact/contact_laws.hpp"
+#include "dem/parallel/message_transport.hpp"
 
 #include "base/error.hpp"
 #include "base/log.hpp"
@@ -39,6 +40,7 @@ namespace {
 
 int pulvis_main(int argc, char** argv) {
   using namespace pulvis;
+  dem::prefer_copied_messages(); // before MPI starts
 #ifdef PULVIS_HAVE_DEALII
   // MPI and PETSc for the substrate model (all ranks run the same particles).
   fem::ParallelSession parallel(argc, argv);

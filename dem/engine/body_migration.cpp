@@ -86,7 +86,7 @@ void Solver::migrate_with_bodies(const std::vector<char>& remove) {
 
 Solver::Gathered Solver::gather(int root) const {
   Gathered out;
-  if (halo_ && bodies_.empty()) {
+  if (halo_ && !particles_.has_clumps()) {
     out.particles = halo_->gather(particles_, root);
     return out;
   }

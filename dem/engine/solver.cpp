@@ -208,7 +208,7 @@ void Solver::rebuild() {
     // with this build's halo copies.
     neighbors_.stash_histories(p);
     p.clear_ghosts();
-    if (bodies_.empty()) {
+    if (!p.has_clumps()) { // the scene's, not this rank's bodies: the ranks' collectives match
       halo_->rebalance(p, {}, particle_loads());
       halo_->migrate(p, walls_, neighbors_, remove);
     } else {
@@ -292,7 +292,7 @@ void Solver::step() {
   // displacements its drift will give (computed ahead as the drift computes them; clumps, whose
   // sub-spheres follow their bodies, decide at the drift).
   std::array<double, 3> checks{max_overlap_, 0, 0};
-  const bool            ahead = halo_ && bodies_.empty();
+  const bool            ahead = halo_ && !p.has_clumps(); // alike on every rank
   if (ahead) {
     const auto d = largest_displacements([&](std::size_t i) {
       const Vec3 v = p.v[i] + p.force[i] * (half * p.inv_mass[i]);
@@ -323,7 +323,7 @@ void Solver::step() {
   if (halo_) {
     std::vector<double>        gathered; // without heat: this step's own collective
     const std::vector<double>& all =
-        settings_.heat.enabled ? halo_->carried() : (gathered = halo_->all_gather(mine));
+        settings_.heat.enabled ? halo_->carried() : (gathered = halo_->all_gather_equal(mine));
     PULVIS_ASSERT(all.size() == mine.size() * std::size_t(halo_->size()),
                   "the step's checks: {} values from the ranks", all.size());
     TwoLargest d;
@@ -344,7 +344,9 @@ void Solver::step() {
 }
 
 std::vector<std::uint32_t> Solver::particle_loads() const {
-  constexpr std::uint32_t    kParticle = 2, kPairContact = 3, kWallContact = 2;
+  // Units of about 3.7 ns on the machine of the fit (docs/performance.md): 26 ns a particle,
+  // 11 ns a listed pair, 28 ns more when it touches, 117 ns a wall contact.
+  constexpr std::uint32_t    kParticle = 7, kListedPair = 3, kPairContact = 8, kWallContact = 32;
   const std::size_t          n = particles_.n_local;
   std::vector<std::uint32_t> load(n, kParticle);
   const auto&                offsets  = neighbors_.offsets();
@@ -352,7 +354,7 @@ std::vector<std::uint32_t> Solver::particle_loads() const {
   if (offsets.size() == n + 1) // the list of the last build: the present order
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
-        load[i] += touching[k] ? kPairContact : 0;
+        load[i] += kListedPair + (touching[k] ? kPairContact : 0);
   for (const auto& w : walls_)
     if (w.n_particles() == n)
       for (std::size_t i = 0; i < n; ++i)
@@ -362,7 +364,7 @@ std::vector<std::uint32_t> Solver::particle_loads() const {
 
 bool Solver::stale_over_ranks(TwoLargest mine) const {
   const double              local[2] = {mine.first, mine.second};
-  const std::vector<double> all      = halo_->all_gather(local);
+  const std::vector<double> all      = halo_->all_gather_equal(local);
   TwoLargest                d;
   for (double x : all)
     d.take(x);

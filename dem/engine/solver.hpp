@@ -243,10 +243,11 @@ private:
     return d;
   }
   /// Each owned particle's load for balancing the ranks (Halo::rebalance), in integer units from
-  /// the last force evaluation: 2 per particle, 3 per contact with a particle it lists, 2 per wall
-  /// contact. The weights follow the sampled profile of the heated-plate case (docs/
-  /// performance.md): the pair kernel costs about twice the per-particle work (integration,
-  /// lists, heat), the wall contacts a third of the pair work, at 1.8 contacts per particle.
+  /// the last force evaluation: 7 per particle, 3 per pair it lists and 8 more if the pair
+  /// touches, 32 per wall contact. The weights are a least-squares fit of each rank's measured
+  /// compute time per step, between the builds of the full heated-plate case on two ranks, to
+  /// these four counts (docs/performance.md, "Balancing by measured costs"): deterministic, so a
+  /// run's decomposition, and its result, do not depend on the machine's timing.
   [[nodiscard]] std::vector<std::uint32_t> particle_loads() const;
   /// Whether the list needs a build, by every rank's two largest displacements (the rule of
   /// NeighborList::needs_rebuild over all ranks' particles; collective).

@@ -440,6 +440,14 @@ std::vector<double> Halo::all_gather(std::span<const double> values) const {
   return all;
 }
 
+std::vector<double> Halo::all_gather_equal(std::span<const double> values) const {
+  const Stopwatch     watch(comm_seconds_);
+  std::vector<double> all(values.size() * usize());
+  MPI_Allgather(values.data(), int(values.size()), MPI_DOUBLE, all.data(), int(values.size()),
+                MPI_DOUBLE, comm_);
+  return all;
+}
+
 std::vector<std::vector<std::uint8_t>> Halo::gather_bytes(const std::vector<std::uint8_t>& bytes,
                                                           int root) const {
   const Stopwatch  watch(comm_seconds_);
@@ -505,7 +513,7 @@ double Halo::max(double local) const {
     mine.insert(mine.end(), carry_.begin(), carry_.end());
     carry_.clear();
     const std::size_t         width = mine.size();
-    const std::vector<double> all   = all_gather(mine);
+    const std::vector<double> all   = all_gather_equal(mine);
     carried_.clear();
     double most = -INFINITY;
     for (std::size_t k = 0; k < all.size(); k += width) {

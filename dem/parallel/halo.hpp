@@ -126,6 +126,9 @@ public:
   // Collectives over the ranks.
   /// Every rank's `values`, concatenated in rank order, on every rank.
   [[nodiscard]] std::vector<double> all_gather(std::span<const double> values) const override;
+  /// The same when every rank gives as many values: one collective instead of two (the counts
+  /// need no message of their own). For the per-step checks.
+  [[nodiscard]] std::vector<double> all_gather_equal(std::span<const double> values) const;
   [[nodiscard]] bool                any(bool local) const;
   [[nodiscard]] double              max(double local) const override;
   /// Values the next max(double) carries (one collective for both: the heat's sub-step count and

@@ -17,6 +17,7 @@
 // Usage: mpirun -np P bench_ranks [--n N] [--steps S] [--warmup W] [--heat] [--seed K]
 #include "dem/contact/time_step.hpp"
 #include "dem/engine/solver.hpp"
+#include "dem/parallel/message_transport.hpp"
 
 #include <mpi.h>
 
@@ -118,6 +119,7 @@ double now() {
 } // namespace
 
 int main(int argc, char** argv) {
+  pulvis::dem::prefer_copied_messages(); // as `pulvis run` does
   MPI_Init(&argc, &argv);
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

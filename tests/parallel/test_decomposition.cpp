@@ -246,7 +246,8 @@ constexpr double kRs = 30e-6;
 /// sub-sphere reaches 2.6 R beyond its body's centre) sliding along x while it falls on the
 /// floor; x periodic, or open at both ends (`open_x`), where the bodies leave at the far end.
 Solver lollipop_bed(bool split, bool nudge, bool open_x = false,
-                    const std::function<double(const Vec3&, double)>& floor = {}) {
+                    const std::function<double(const Vec3&, double)>& floor = {},
+                    std::size_t                                       count = 200) {
   constexpr double kRho         = 2500;
   Bed              b            = make_bed(true, 8, 1, 0.05); // its settings, floor and material
   b.settings.domain.periodic[0] = !open_x;
@@ -264,7 +265,7 @@ Solver lollipop_bed(bool split, bool nudge, bool open_x = false,
   fill.region.lower              = {0, 0, 0.2 * kRs};
   fill.region.upper              = {b.settings.domain.upper.x, b.settings.domain.upper.y, 16 * kRs};
   fill.region.density            = kRho;
-  fill.region.count              = 200;
+  fill.region.count              = count;
   fill.region.velocity           = {0.3, 0, -0.4}; // sliding along x while it falls on the floor
   fill.region.seed               = 5;
   fill.shapes                    = {0};
@@ -340,6 +341,33 @@ TEST(Decomposition, SlidingHeatedClumpBedMatchesOneRank) {
   EXPECT_LT(d.q, std::max(10 * ulp.q, 1e-9));
   EXPECT_LT(d.t, std::max(10 * ulp.t, 1e-9 * 600));
   EXPECT_GT(alone.walls()[0].heat.into_powder, 0.0);
+}
+
+TEST(Decomposition, RanksWithoutBodiesTakePartInEveryCollective) {
+  // One body on every rank count: all ranks but one hold no body, and must still take part in
+  // the clump scene's collectives (its migration of bodies, its rebuild decision at the drift);
+  // a choice by the rank's own bodies left the empty ranks in other collectives (a hang on 2
+  // ranks, before). The body slides along the periodic x over the floor, heated from it.
+  Solver alone = lollipop_bed(false, false, false, {}, 1),
+         split = lollipop_bed(true, false, false, {}, 1);
+  ASSERT_EQ(total(alone), 5u);
+  for (long k = 1; k <= 3000; ++k) {
+    alone.step();
+    split.step();
+  }
+  EXPECT_EQ(total(split), 5u);
+  const auto a = alone.gather(), g = split.gather();
+  if (split.decomposed() && split.halo()->rank() != 0)
+    return;
+  ASSERT_EQ(g.bodies.size(), 1u);
+  // One body against the floor: the same sums in the same order on any rank count.
+  EXPECT_EQ(g.bodies.x[0].x, a.bodies.x[0].x);
+  EXPECT_EQ(g.bodies.x[0].z, a.bodies.x[0].z);
+  EXPECT_EQ(g.particles.temperature[0], a.particles.temperature[0]);
+  EXPECT_GT(alone.neighbors().n_builds(), 3u);
+  std::printf("one body on %d ranks: at x = %.3g m of the box's %.3g m at the end, %zu builds\n",
+              n_ranks(), a.bodies.x[0].x, alone.settings().domain.length().x,
+              alone.neighbors().n_builds());
 }
 
 TEST(Decomposition, ClumpsLeavingAnOpenEndGoWithAllTheirSubSpheres) {
