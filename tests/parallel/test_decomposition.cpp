@@ -17,6 +17,10 @@
 // - Heat: the ledger of all ranks closes to round-off (1e-12 of the turnover), and the
 //   temperatures follow the one-rank run to the same relative 1e-9 as positions.
 // - The particle count is conserved, and particles leaving an open end are counted once.
+// - The list's rebuild decision takes every rank's two largest displacements: two spheres flying
+//   at each other from two ranks, each its rank's only moving one, rebuild at the steps of one
+//   rank (a decision from each rank's own two rebuilt 73 steps late here, and fails the test).
+// - A clump scene's ranks without a body take part in every collective (one body on 1-4 ranks).
 // - Clumps: a body and all its sub-spheres live on the rank of its centre of mass; a heated bed
 //   of five-sphere bodies (a large sphere with a chain of small ones) sliding along periodic x
 //   (bodies straddle rank boundaries and the periodic face) follows the one-rank run within 10
@@ -117,6 +121,53 @@ TEST(Decomposition, GasMatchesOneRank) {
   }
   const Energies ea = alone.energies(), eb = split.energies();
   EXPECT_NEAR(eb.kinetic(), ea.kinetic(), 1e-9 * ea.kinetic());
+}
+
+TEST(Decomposition, RebuildsWhenTwoRanksFastestApproach) {
+  // The list holds while the two largest displacements since the build sum below the skin
+  // (NeighborList::needs_rebuild). Two spheres A and B fly at each other from two slabs, each the
+  // only moving sphere of its rank, among spheres at rest. Each rank alone would see
+  // d_A + 0 and rebuild twice as late as the rule allows, after A and B could have closed in by
+  // twice the skin unseen; over the ranks the decision takes every rank's two largest
+  // (Solver::stale_over_ranks, the checks carried ahead), so it rebuilds at the steps one rank
+  // does, and A and B collide as on one rank.
+  GasScene s;
+  s.box = 40 * kR;
+  for (int k = 0; k < 16; ++k) { // at rest, off A and B's line
+    s.x.push_back({(k + 0.5) * s.box / 16, 0.5 * s.box + 4 * kR, 0.5 * s.box});
+    s.v.push_back({});
+  }
+  const double u = 1.0;
+  s.x.push_back({0.5 * s.box - 3 * kR, 0.5 * s.box, 0.5 * s.box}); // A
+  s.v.push_back({u, 0, 0});
+  s.x.push_back({0.5 * s.box + 3 * kR, 0.5 * s.box, 0.5 * s.box}); // B
+  s.v.push_back({-u, 0, 0});
+  s.w.assign(s.x.size(), Vec3{});
+  s.r.assign(s.x.size(), kR);
+  s.dt               = make_gas().dt;
+  SolverSettings st  = gas_settings(s, {0, 0, 0});
+  const auto     ids = identity(s.x.size());
+  Solver         alone(st, store(s, ids, {}), {});
+  st.decomposition = MPI_COMM_WORLD;
+  Solver split(st, store(s, ids, {}), {});
+  // Until A and B have met (a gap of 4 R closing at 2 u) and flown apart again.
+  const long  steps        = long(std::ceil(4 * kR / (u * s.dt)));
+  std::size_t builds_alone = 0, first_wrong = 0;
+  for (long k = 1; k <= steps; ++k) {
+    alone.step();
+    split.step();
+    builds_alone = alone.neighbors().n_builds();
+    if (first_wrong == 0 && split.neighbors().n_builds() != builds_alone)
+      first_wrong = std::size_t(k);
+  }
+  EXPECT_EQ(first_wrong, 0u) << "the build counts parted at step " << first_wrong;
+  // With the skin of 0.1 R and 4 R to close, many builds (each after 0.05 R of travel).
+  EXPECT_GT(builds_alone, 40u);
+  const ById a = by_id(alone.particles()), b = by_id(gathered(split));
+  EXPECT_LT(a.v[16].x, 0.0); // A bounced off B
+  EXPECT_GT(a.v[17].x, 0.0);
+  EXPECT_LT(max_position_difference(a, b, s.box), 1e-9 * kR);
+  EXPECT_LT(max_difference(a.v, b.v), 1e-9 * u);
 }
 
 TEST(Decomposition, SlidingHeatedBedMatchesOneRank) {
