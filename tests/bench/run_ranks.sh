@@ -4,6 +4,7 @@
 #   tests/bench/run_ranks.sh --bed           # the bed only (bench_ranks; a few minutes)
 #   tests/bench/run_ranks.sh --case          # the heated-plate case only (about 9 minutes a round)
 #   tests/bench/run_ranks.sh --case --rounds 2
+#   tests/bench/run_ranks.sh --case --set time.end=0.05   # scene overrides, passed to pulvis run
 # The bed is bench_ranks (tests/bench/ranks.cpp: one rank and two in one run). The case is
 # `pulvis run cases/heated_plate_spreading/scene.yaml --no-vtk` on one rank and on two,
 # alternated round by round (this VM's speed drifts), each run's wall time and its per-rank
@@ -15,6 +16,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${PULVIS_BENCH_BUILD:-$root/build}"
 bed=1 case=1 rounds=1
+sets=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
   --bed) case=0 ;;
@@ -23,8 +25,12 @@ while [[ $# -gt 0 ]]; do
     rounds="$2"
     shift
     ;;
+  --set)
+    sets+=(--set "$2")
+    shift
+    ;;
   *)
-    echo "unknown option $1 (allowed: --bed, --case, --rounds N)" >&2
+    echo "unknown option $1 (allowed: --bed, --case, --rounds N, --set KEY=VALUE)" >&2
     exit 2
     ;;
   esac
@@ -60,9 +66,9 @@ EOF
   best1="float('inf')" best2="float('inf')"
   for ((r = 1; r <= rounds; ++r)); do
     echo "=== heated-plate case, round $r (load $(uptime | sed 's/.*load average: //'))"
-    "$build/pulvis" run "$scene" --out "$work/one_$r" -q --no-vtk
+    "$build/pulvis" run "$scene" --out "$work/one_$r" -q --no-vtk "${sets[@]}"
     report "$work/one_$r" "1 rank "
-    "${mpirun[@]}" "$build/pulvis" run "$scene" --out "$work/two_$r" -q --no-vtk
+    "${mpirun[@]}" "$build/pulvis" run "$scene" --out "$work/two_$r" -q --no-vtk "${sets[@]}"
     report "$work/two_$r" "2 ranks"
     best1=$(python3 -c "import json;print(min($best1, json.load(open('$work/one_$r/summary.json'))['wall_time_s']))")
     best2=$(python3 -c "import json;print(min($best2, json.load(open('$work/two_$r/summary.json'))['wall_time_s']))")
