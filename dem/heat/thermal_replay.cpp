@@ -216,9 +216,8 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
   sinks.reserve(walls.size());
   for (auto& w : walls)
     sinks.push_back(&w.heat);
-  ReplayExchange* const halo = ranks_;
-  if (halo)
-    halo->use_kept_lists(start_.lists);
+  if (ranks_)
+    ranks_->use_kept_lists(start_.lists);
 
   std::vector<WallThermalLink> wl;
   std::size_t                  l0 = 0, w0 = 0, v0 = 0;
@@ -227,11 +226,11 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
     if (st.build >= 0) {
       const Build& b = builds_[std::size_t(st.build)];
       enter_build(b, walls, ledger);
-      if (halo)
-        halo->use_kept_lists(b.lists);
+      if (ranks_)
+        ranks_->use_kept_lists(b.lists);
     }
-    if (halo) // the owners' temperatures into their copies, as the step's refresh did
-      halo->refresh_temperatures(q);
+    if (ranks_) // the owners' temperatures into their copies, as the step's refresh did
+      ranks_->refresh_temperatures(q);
     wl.assign(wall_links_.begin() + long(w0), wall_links_.begin() + long(st.wall_links_end));
     for (auto& l : wl)
       if (l.wall == wall)

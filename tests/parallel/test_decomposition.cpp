@@ -150,6 +150,9 @@ TEST(Decomposition, RebuildsWhenTwoRanksFastestApproach) {
   Solver         alone(st, store(s, ids, {}), {});
   st.decomposition = MPI_COMM_WORLD;
   Solver split(st, store(s, ids, {}), {});
+  if (n_ranks() == 2) { // the case the rule is for: A and B each on its own rank
+    ASSERT_NE(split.halo()->owner(s.x[16].x), split.halo()->owner(s.x[17].x));
+  }
   // Until A and B have met (a gap of 4 R closing at 2 u) and flown apart again.
   const long  steps        = long(std::ceil(4 * kR / (u * s.dt)));
   std::size_t builds_alone = 0, first_wrong = 0;
