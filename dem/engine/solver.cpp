@@ -133,6 +133,7 @@ void Solver::set_reach() {
     used[q.material[i]] = 1;
   }
   r_max_ = r_max;
+  neighbors_.set_class_reference(r_max);
   std::vector<std::uint16_t> walls;
   for (const auto& w : walls_)
     walls.push_back(w.material());

@@ -94,6 +94,7 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
     none.with_clumps = clumps;
     Solver part(alone, std::move(none), walls_);
     part.read_state(*parts[k], prefix);
+    part.neighbors_.set_class_reference(r_max_); // the keys of this run's classes
     auto& q = part.particles_;
     part.neighbors_.stash_histories(q);
     const auto first_body = std::uint32_t(all_bodies.size());

@@ -90,6 +90,20 @@ PairHistory oriented(const PairHistory& h, std::uint32_t id_first, std::uint32_t
 
 } // namespace
 
+namespace {
+/// listed_pair_key from the two particles' ids and size classes.
+std::uint64_t lister_key(std::uint32_t id_a, int class_a, std::uint32_t id_b, int class_b) {
+  const bool a_lists = class_a != class_b ? class_a < class_b : id_a < id_b;
+  return a_lists ? (std::uint64_t(id_a) << 32) | id_b : (std::uint64_t(id_b) << 32) | id_a;
+}
+} // namespace
+
+std::uint64_t NeighborList::listed_pair_key(const ParticleStore& p, std::size_t a,
+                                            std::size_t b) const {
+  return lister_key(p.id[a], size_class(p.radius[a], class_reference_), p.id[b],
+                    size_class(p.radius[b], class_reference_));
+}
+
 void NeighborList::save_history(const ParticleStore& p) {
   saved_.clear();
   saved_twist_.clear();
@@ -181,10 +195,10 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
                  "periodic length {} along axis {} is below twice the interaction range {}",
                  domain.upper[d] - domain.lower[d], d, 2 * cut);
 
-  // 1. Size classes, one grid each. Class e holds the radii in [2^(e-1), 2^e) (the exponent of
-  // frexp), each class's cells are as wide as the largest cut-off of a pair within it,
-  // 2 min(2^e, r_max) + reach + skin, and a pair of two classes is listed by the particle of the
-  // smaller: it searches the larger class's 3 x 3 x 3 cells. Of one class, as of equal spheres,
+  // 1. Size classes, one grid each. Class e <= 0 holds the radii in (r_ref 2^(e-1), r_ref 2^e]
+  // (size_class), each class's cells are as wide as the largest cut-off of a pair within it,
+  // 2 min(r_ref 2^e, r_max) + reach + skin, and a pair of two classes is listed by the particle of
+  // the smaller: it searches the larger class's 3 x 3 x 3 cells. Of one class, as of equal spheres,
   // the owned pair is listed by its lower index and the ghost pair by the lower id. Without
   // classes, the most numerous small spheres (a clump's sub-spheres, a wide distribution) would
   // each test the partners of a 27-cell block of the largest size. The rule reads only the two
@@ -192,13 +206,11 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   // listed_pair_key names the lister). The grids span the owned particles' box, widened by the
   // halo's width (its copies then fall in cells of their own instead of crowding the edge
   // cells) and on periodic axes to hold the ghost images (within cut of the opposite face).
-  Vec3 lo = n ? p.x[0] : Vec3{}, hi = lo;
-  int  e_lo = std::numeric_limits<int>::max(), e_hi = 0;
-  std::frexp(r_max, &e_hi);
-  exponent_.resize(n);
+  Vec3      lo = n ? p.x[0] : Vec3{}, hi = lo;
+  double    r_min = r_max;
+  const int e_hi  = size_class(r_max, class_reference_);
   for (std::size_t i = 0; i < n; ++i) {
-    exponent_[i] = size_class(p.radius[i]);
-    e_lo         = std::min(e_lo, exponent_[i]);
+    r_min = std::min(r_min, p.radius[i]);
     for (int k = 0; k < 3; ++k) {
       lo[k] = std::min(lo[k], p.x[i][k]);
       hi[k] = std::max(hi[k], p.x[i][k]);
@@ -212,30 +224,38 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
       hi[d] = std::max(hi[d], domain.upper[d] + cut);
     }
   }
-  e_lo                = std::min(e_lo, e_hi);
-  const int n_classes = e_hi - e_lo + 1;
+  const int  e_lo      = std::min(size_class(r_min, class_reference_), e_hi);
+  const int  n_classes = e_hi - e_lo + 1;
+  const bool one_class = n_classes == 1; // of the owned particles
   // A particle's class slot (a ghost smaller than every owned particle goes to the first).
-  auto                     slot = [&](int e) { return std::clamp(e - e_lo, 0, n_classes - 1); };
-  std::vector<std::size_t> in_class(n_classes, 0);
-  for (std::size_t i = 0; i < n; ++i)
+  auto slot = [&](int e) { return std::clamp(e - e_lo, 0, n_classes - 1); };
+  exponent_.resize(one_class ? 0 : n);
+  for (std::size_t i = 0; i < exponent_.size(); ++i)
+    exponent_[i] = size_class(p.radius[i], class_reference_);
+  std::vector<std::size_t> in_class(n_classes, one_class ? n : 0);
+  for (std::size_t i = 0; i < exponent_.size(); ++i)
     ++in_class[slot(exponent_[i])];
   std::vector<Grid>          grids;
   std::vector<double>        class_radius(n_classes);
   std::vector<std::uint32_t> first_cell(n_classes + 1, 0);
   for (int c = 0; c < n_classes; ++c) {
-    class_radius[c] = std::min(std::ldexp(1.0, e_lo + c), r_max);
+    // (the largest class reaches r_max, also where no reference is set)
+    class_radius[c] =
+        e_lo + c >= e_hi ? r_max : std::min(std::ldexp(class_reference_, e_lo + c), r_max);
     grids.emplace_back(lo, hi, in_class[c], 2 * class_radius[c] + reach_ + skin);
     first_cell[c + 1] = first_cell[c] + std::uint32_t(grids.back().size());
   }
-  auto cell = [&](const Vec3& xb, int e) {
-    const int c = slot(e);
+  auto cell = [&](const Vec3& xb, double radius) {
+    if (one_class)
+      return grids[0].index(xb);
+    const int c = slot(size_class(radius, class_reference_));
     return first_cell[c] + grids[c].index(xb);
   };
 
   // 2. Sort owned particles by class and cell: owned index order is then cell order.
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    cell_of_[i] = cell(p.x[i], exponent_[i]);
+    cell_of_[i] = cell(p.x[i], p.radius[i]);
   std::vector<std::uint32_t> order;
   bin(cell_of_, 0, n, first_cell[n_classes], owned_start_, order, cell_fill_);
   p.permute(order);
@@ -269,13 +289,16 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   // partner. Ghosts are binned apart and taken by class, then id.
   const std::size_t m = p.size();
   cell_of_.resize(m);
-  exponent_.resize(m);
-  for (std::size_t i = 0; i < n; ++i)
-    exponent_[i] = size_class(p.radius[i]); // in the sorted order
+  // The plain search needs every particle in one class, halo copies too: another rank may hold
+  // smaller ones, and there the smaller class lists the pair (the rule both sides must agree on).
+  bool single = one_class;
   for (std::size_t b = n; b < m; ++b) {
-    exponent_[b] = size_class(p.radius[b]);
-    cell_of_[b]  = cell(p.x[b], exponent_[b]);
+    cell_of_[b] = cell(p.x[b], p.radius[b]);
+    single      = single && size_class(p.radius[b], class_reference_) == e_hi;
   }
+  exponent_.resize(single ? 0 : m);
+  for (std::size_t b = 0; b < exponent_.size(); ++b) // the owned ones in the sorted order
+    exponent_[b] = size_class(p.radius[b], class_reference_);
   // owned_start_ is the sort's: the owned particles are now in its order.
   bin(cell_of_, n, m, first_cell[n_classes], ghost_start_, ghost_items_, cell_fill_);
 
@@ -290,12 +313,17 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   const std::uint32_t *owned_start = owned_start_.data(), *ghost_start = ghost_start_.data(),
                       *ghost_items = ghost_items_.data();
   const int* expo                  = exponent_.data();
+  // All in one class (a distribution narrower than a factor 2, the usual powder): cells of the
+  // full cut-off, i's 3 x 3 x 3 block, ghosts by id; the general search (the range and row tests
+  // of every cell row) cost the dilute bed a tenth more (docs/performance.md). Its grid is a
+  // copy: in the vector its cell counts could alias partner_'s entries for the compiler (int and
+  // uint32_t), and every append would reload them.
+  const Grid plain_grid = grids[0];
   for (std::size_t i = 0; i < n; ++i) {
     offsets_[i]       = std::uint32_t(partner_.size());
     const Vec3   xi   = x[i];
     const double ri   = radius[i] + reach_ + skin;
     const auto   id_i = id[i];
-    const int    e_i  = expo[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
     const std::uint32_t body_i   = body ? body[i] : ParticleStore::kFree;
     auto                consider = [&](std::uint32_t b) {
@@ -303,31 +331,48 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
       if (norm2(xi - x[b]) < rc * rc && (body_i == ParticleStore::kFree || body[b] != body_i))
         partner_.push_back(b);
     };
-    for (int c = slot(e_i); c < n_classes; ++c) {
-      // The cells within i's largest pair range in class c; rows farther in y and z skipped.
-      const Grid&  g       = grids[c];
-      const double reach_c = ri + class_radius[c], reach2 = reach_c * reach_c * (1 + 1e-12);
-      const bool   own  = c == slot(e_i);
-      const int    x_lo = g.coord(xi.x - reach_c, 0), x_hi = g.coord(xi.x + reach_c, 0);
-      const int    y_lo = g.coord(xi.y - reach_c, 1), y_hi = g.coord(xi.y + reach_c, 1);
-      const int    z_lo = g.coord(xi.z - reach_c, 2), z_hi = g.coord(xi.z + reach_c, 2);
-      const int    cy = g.coord(xi, 1), cz = g.coord(xi, 2);
-      for (int z = z_lo; z <= z_hi; ++z) {
-        const double gz = g.gap(xi.z, z, cz, 2);
-        for (int y = y_lo; y <= y_hi; ++y) {
-          const double gy = g.gap(xi.y, y, cy, 1);
-          if (gy * gy + gz * gz > reach2) // (gaps rounded: a margin)
-            continue;
-          const std::uint32_t c0 = first_cell[c] + g.index(x_lo, y, z),
-                              c1 = first_cell[c] + g.index(x_hi, y, z) + 1;
-          for (std::uint32_t b = own ? std::max(owned_start[c0], std::uint32_t(i + 1))
-                                     : owned_start[c0];
+    if (single) {
+      const Grid& g  = plain_grid;
+      const int   cx = g.coord(xi, 0), cy = g.coord(xi, 1), cz = g.coord(xi, 2);
+      const int   x0 = std::max(0, cx - 1), x1 = std::min(g.n[0] - 1, cx + 1);
+      for (int z = std::max(0, cz - 1); z <= std::min(g.n[2] - 1, cz + 1); ++z)
+        for (int y = std::max(0, cy - 1); y <= std::min(g.n[1] - 1, cy + 1); ++y) {
+          const std::uint32_t c0 = g.index(x0, y, z), c1 = g.index(x1, y, z) + 1;
+          for (std::uint32_t b = std::max(owned_start[c0], std::uint32_t(i + 1));
                b < owned_start[c1]; ++b)
             consider(b);
-          for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s) {
-            const std::uint32_t b = ghost_items[s];
-            if (expo[b] > e_i || (expo[b] == e_i && id[b] > id_i))
+          for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s)
+            if (id[ghost_items[s]] > id_i)
+              consider(ghost_items[s]);
+        }
+    } else {
+      const int e_i = expo[i];
+      for (int c = slot(e_i); c < n_classes; ++c) {
+        // The cells within i's largest pair range in class c; rows farther in y and z skipped.
+        const Grid&  g       = grids[c];
+        const double reach_c = ri + class_radius[c], reach2 = reach_c * reach_c * (1 + 1e-12);
+        const bool   own  = c == slot(e_i);
+        const int    x_lo = g.coord(xi.x - reach_c, 0), x_hi = g.coord(xi.x + reach_c, 0);
+        const int    y_lo = g.coord(xi.y - reach_c, 1), y_hi = g.coord(xi.y + reach_c, 1);
+        const int    z_lo = g.coord(xi.z - reach_c, 2), z_hi = g.coord(xi.z + reach_c, 2);
+        const int    cy = g.coord(xi, 1), cz = g.coord(xi, 2);
+        for (int z = z_lo; z <= z_hi; ++z) {
+          const double gz = g.gap(xi.z, z, cz, 2);
+          for (int y = y_lo; y <= y_hi; ++y) {
+            const double gy = g.gap(xi.y, y, cy, 1);
+            if (gy * gy + gz * gz > reach2) // (gaps rounded: a margin)
+              continue;
+            const std::uint32_t c0 = first_cell[c] + g.index(x_lo, y, z),
+                                c1 = first_cell[c] + g.index(x_hi, y, z) + 1;
+            for (std::uint32_t b = own ? std::max(owned_start[c0], std::uint32_t(i + 1))
+                                       : owned_start[c0];
+                 b < owned_start[c1]; ++b)
               consider(b);
+            for (std::uint32_t s = ghost_start[c0]; s < ghost_start[c1]; ++s) {
+              const std::uint32_t b = ghost_items[s];
+              if (expo[b] > e_i || (expo[b] == e_i && id[b] > id_i))
+                consider(b);
+            }
           }
         }
       }
@@ -347,7 +392,10 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   if (!saved_.empty() || !saved_twist_.empty())
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) {
-        const std::uint64_t key = listed_pair_key(p, i, partner_[k]);
+        // listed_pair_key, from the classes at hand (one class: all the same)
+        const std::uint32_t b   = partner_[k];
+        const std::uint64_t key = single ? lister_key(p.id[i], 0, p.id[b], 0)
+                                         : lister_key(p.id[i], exponent_[i], p.id[b], exponent_[b]);
         if (const Saved* s = saved_.find(key)) {
           history_[k]  = oriented(s->h, p.id[i], p.id[partner_[k]]);
           touching_[k] = 1;

@@ -6,8 +6,9 @@
 /// build() does, in order: wrap owned particles into the periodic box; sort them by size class
 /// and cell (a counting sort, for cache locality); create ghost images of the particles within
 /// the cut-off of each periodic face (corner images included); bin owned and ghost particles into
-/// the cells of their size class (the binary exponent of the radius), of edge >= the largest
-/// pair cut-off within the class; list each pair (i, b), i owned, with |x_i - x_b| < r_i + r_b +
+/// the cells of their size class (size_class: halvings below the scene's largest radius), of
+/// edge >= the largest pair cut-off within the class; list each pair (i, b), i owned, with
+/// |x_i - x_b| < r_i + r_b +
 /// reach + skin (reach: how far beyond contact the contact law acts, 0 without cohesion), once:
 /// by the particle of the smaller class, which searches the larger class's cells; of one class,
 /// b owned with b > i, or b a ghost whose owner id is larger than id_i. The image pair (j, ghost
@@ -66,6 +67,16 @@ public:
   /// A lower bound for the largest radius of the particles the list sees (on one of several
   /// ranks, the largest of all ranks: halo copies may be larger than any owned particle).
   void set_radius_bound(double r) { radius_bound_ = r; }
+  /// The radius the size classes count down from (size_class): the scene's largest, the same on
+  /// every rank and for the whole run (the classes decide which particle lists a pair, and so the
+  /// keys its history is kept under). 0, the default: one class.
+  void set_class_reference(double r) { class_reference_ = r; }
+  /// Key of the pair of particles a and b, symmetric, with the id of the particle that lists the
+  /// pair across ranks in the high 32 bits: of two size classes the smaller's, of one class the
+  /// lower id. A particle that moves to another rank takes the histories of the pairs it lists
+  /// (PairStash::for_lower_id of its id), and lists them there.
+  [[nodiscard]] std::uint64_t listed_pair_key(const ParticleStore& p, std::size_t a,
+                                              std::size_t b) const;
   /// How far beyond the owned particles the halo copies reach (0 without halos), so that the
   /// cells cover them.
   void set_halo_width(double w) { halo_width_ = w; }
@@ -144,12 +155,13 @@ private:
   // Cell scratch, kept between builds to avoid reallocations.
   std::vector<std::uint32_t> owned_start_, ghost_start_, ghost_items_, cell_of_, cell_fill_;
   std::vector<int>           exponent_; // each particle's size class (size_class)
-  double                     skin_         = 0;
-  double                     reach_        = 0;
-  double                     radius_bound_ = 0;
-  double                     halo_width_   = 0;
-  bool                       stashed_      = false;
-  std::size_t                n_builds_     = 0;
+  double                     skin_            = 0;
+  double                     reach_           = 0;
+  double                     radius_bound_    = 0;
+  double                     class_reference_ = 0;
+  double                     halo_width_      = 0;
+  bool                       stashed_         = false;
+  std::size_t                n_builds_        = 0;
 };
 
 /// Key of a pair of ids, symmetric.
@@ -157,23 +169,13 @@ private:
   return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
 }
 
-/// The size class of a radius: its binary exponent (r in [2^(e-1), 2^e)).
-[[nodiscard]] inline int size_class(double radius) {
-  int e = 0;
-  std::frexp(radius, &e);
-  return e;
-}
-
-/// Key of the pair of particles a and b, symmetric, with the id of the particle that lists the
-/// pair across ranks in the high 32 bits: of two size classes the smaller's, of one class the
-/// lower id. A particle that moves to another rank takes the histories of the pairs it lists
-/// (PairStash::for_lower_id of its id), and lists them there.
-[[nodiscard]] inline std::uint64_t listed_pair_key(const ParticleStore& p, std::size_t a,
-                                                   std::size_t b) {
-  const int  ea = size_class(p.radius[a]), eb = size_class(p.radius[b]);
-  const bool a_lists = ea != eb ? ea < eb : p.id[a] < p.id[b];
-  return a_lists ? (std::uint64_t(p.id[a]) << 32) | p.id[b]
-                 : (std::uint64_t(p.id[b]) << 32) | p.id[a];
+/// The size class of a radius against the scene's largest, r_ref: 0 for r in (r_ref / 2, r_ref],
+/// -k for r in (r_ref / 2^(k+1), r_ref / 2^k]. Counted from the largest radius, a distribution
+/// narrower than a factor 2 is one class wherever it lies (binary exponents of the radius put 30
+/// and 45 um spheres into two, and the two grids cost the dilute bed 30 %, docs/performance.md).
+/// r >= r_ref, and every r with r_ref = 0, is class 0.
+[[nodiscard]] inline int size_class(double radius, double reference) {
+  return radius < reference ? -std::ilogb(reference / radius) : 0;
 }
 
 } // namespace pulvis::dem

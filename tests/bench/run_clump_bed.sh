@@ -21,5 +21,13 @@ if ! command -v "${LIGGGHTS:-liggghts}" >/dev/null 2>&1; then
 else
   extra=(--liggghts "$(command -v "${LIGGGHTS:-liggghts}")")
 fi
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //')"
-exec "$build/bench/bench_clump_bed" --workdir "$work" "${extra[@]}" "$@"
+# Every run on one core, the codes alike (PULVIS_BENCH_CORE, default 0; `none`: not pinned): a
+# run the scheduler moves between this VM's two cores spread the timings by several per cent
+# (docs/performance.md, "Pinned to one core"). LIGGGHTS, started by the benchmark, inherits it.
+pin=()
+core="${PULVIS_BENCH_CORE:-0}"
+if [[ "$core" != none ]] && command -v taskset >/dev/null 2>&1; then
+  pin=(taskset -c "$core")
+fi
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //'); pinned: ${pin[*]:-no}"
+exec "${pin[@]}" "$build/bench/bench_clump_bed" --workdir "$work" "${extra[@]}" "$@"

@@ -24,13 +24,21 @@ if ! command -v "${LIGGGHTS:-liggghts}" >/dev/null 2>&1; then
 else
   extra=(--liggghts "$(command -v "${LIGGGHTS:-liggghts}")")
 fi
-echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //')"
+# Every run on one core, the codes alike (PULVIS_BENCH_CORE, default 0; `none`: not pinned): a
+# run the scheduler moves between this VM's two cores spread the timings by several per cent
+# (docs/performance.md, "Pinned to one core"). LIGGGHTS, started by the benchmark, inherits it.
+pin=()
+core="${PULVIS_BENCH_CORE:-0}"
+if [[ "$core" != none ]] && command -v taskset >/dev/null 2>&1; then
+  pin=(taskset -c "$core")
+fi
+echo "machine: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores; load: $(uptime | sed 's/.*load average: //'); pinned: ${pin[*]:-no}"
 if [[ "${1:-}" == "--all" ]]; then
   shift
   declare -A ratio
   for regime in dense dilute blade; do
     echo "=== regime $regime"
-    "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" --regime "$regime" "$@" |
+    "${pin[@]}" "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" --regime "$regime" "$@" |
       tee "$work/$regime.out"
     ratio[$regime]="$(sed -n 's/^ratio: //p' "$work/$regime.out")"
   done
@@ -43,4 +51,4 @@ if [[ "${1:-}" == "--all" ]]; then
   done
   exit 0
 fi
-exec "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" "$@"
+exec "${pin[@]}" "$build/bench/bench_dense_bed" --workdir "$work" "${extra[@]}" "$@"

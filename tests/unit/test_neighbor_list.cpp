@@ -154,6 +154,7 @@ TEST(NeighborList, EqualsBruteForceWithSizesTwentyfoldApart) {
   const double skin = 2e-6, reach = 1.5e-6;
   NeighborList nl;
   nl.set_reach(reach);
+  nl.set_class_reference(60e-6); // classes 0 (40-60 um) and -2 to -4 (3-15 um)
   for (int build = 0; build < 3; ++build) {
     nl.build(p, d, skin);
     const std::vector<Vec3>          x(p.x.begin(), p.x.begin() + long(p.n_local));
@@ -166,6 +167,18 @@ TEST(NeighborList, EqualsBruteForceWithSizesTwentyfoldApart) {
     for (std::size_t i = 0; i < p.n_local; ++i)
       p.x[i] += Vec3{0.2e-3 * u(rng), 0.1e-3 * u(rng), 0.05e-3 * (u(rng) - 0.5)};
   }
+}
+
+// Classes count halvings down from the reference radius, so a distribution narrower than a
+// factor 2 below it is one class, whatever powers of 2 it straddles.
+TEST(SizeClass, CountsHalvingsBelowTheReference) {
+  EXPECT_EQ(size_class(45e-6, 45e-6), 0);
+  EXPECT_EQ(size_class(30e-6, 45e-6), 0); // binary exponents -14 and -15
+  EXPECT_EQ(size_class(22.6e-6, 45e-6), 0);
+  EXPECT_EQ(size_class(22.5e-6, 45e-6), -1); // exactly half: the next class
+  EXPECT_EQ(size_class(3e-6, 48e-6), -4);
+  EXPECT_EQ(size_class(50e-6, 45e-6), 0); // above the reference, and without one
+  EXPECT_EQ(size_class(1e-6, 0), 0);
 }
 
 TEST(NeighborList, HistoryFollowsItsPairThroughTheSort) {
