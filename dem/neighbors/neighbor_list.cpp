@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace pulvis::dem {
 
@@ -88,14 +87,12 @@ PairHistory oriented(const PairHistory& h, std::uint32_t id_first, std::uint32_t
   return id_first < id_second ? h : PairHistory{-h.spring, -h.rolling};
 }
 
-} // namespace
-
-namespace {
 /// listed_pair_key from the two particles' ids and size classes.
 std::uint64_t lister_key(std::uint32_t id_a, int class_a, std::uint32_t id_b, int class_b) {
   const bool a_lists = class_a != class_b ? class_a < class_b : id_a < id_b;
   return a_lists ? (std::uint64_t(id_a) << 32) | id_b : (std::uint64_t(id_b) << 32) | id_a;
 }
+
 } // namespace
 
 std::uint64_t NeighborList::listed_pair_key(const ParticleStore& p, std::size_t a,

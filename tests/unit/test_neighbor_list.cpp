@@ -7,6 +7,7 @@
 #include "dem/engine/solver.hpp"
 #include "dem/neighbors/neighbor_list.hpp"
 #include "dem/neighbors/pair_stash.hpp"
+#include "dem/particles/parcel.hpp"
 
 #include <gtest/gtest.h>
 
@@ -179,6 +180,57 @@ TEST(SizeClass, CountsHalvingsBelowTheReference) {
   EXPECT_EQ(size_class(3e-6, 48e-6), -4);
   EXPECT_EQ(size_class(50e-6, 45e-6), 0); // above the reference, and without one
   EXPECT_EQ(size_class(1e-6, 0), 0);
+}
+
+// Two ranks' lists, simulated in one process: each holds one half of the particles along x and
+// the other half as halo copies. Together they must list every pair within range exactly once,
+// whatever search each takes: here the left half is all of one class (30-45 um: the plain
+// search), the right half one class or with 10 um spheres too, which puts smaller halo copies
+// into the left list (the general search, where the smaller class lists the pair).
+TEST(NeighborList, TwoRanksListEveryPairOnce) {
+  for (const bool small_right : {false, true}) {
+    Domain d;
+    d.lower    = {0, 0, 0};
+    d.upper    = {1.2e-3, 0.6e-3, 0.6e-3};
+    d.periodic = {false, false, false};
+    std::mt19937                           rng(small_right ? 5 : 4);
+    std::uniform_real_distribution<double> u(0, 1), r_big(30e-6, 45e-6);
+    std::vector<Vec3>                      x;
+    std::vector<double>                    r;
+    std::vector<std::uint32_t>             ids;
+    ParticleStore                          half[2];
+    for (std::uint32_t k = 0; k < 1500; ++k) {
+      const Vec3   xk{u(rng) * d.upper.x, u(rng) * d.upper.y, u(rng) * d.upper.z};
+      const int    side = xk.x < 0.5 * d.upper.x ? 0 : 1;
+      const double rk   = side == 1 && small_right && k % 3 == 0 ? 10e-6 : r_big(rng);
+      half[side].add(xk, {}, rk, 1000, 0, k);
+      x.push_back(xk), r.push_back(rk), ids.push_back(k);
+    }
+    const double                                      skin  = 4e-6;
+    const auto                                        truth = brute_force(x, r, ids, d, skin);
+    std::set<std::pair<std::uint32_t, std::uint32_t>> both;
+    std::size_t                                       n_listed = 0;
+    for (int side = 0; side < 2; ++side) {
+      ParticleStore& other = half[1 - side];
+      NeighborList   nl;
+      nl.set_class_reference(45e-6);
+      nl.set_radius_bound(45e-6);
+      nl.build(half[side], d, skin, {}, [&](ParticleStore& q) {
+        Parcel out;
+        for (std::uint32_t i = 0; i < other.n_local; ++i)
+          other.ghost_to_parcel(i, {}, out);
+        ParcelReader in(std::span<const char>(out.bytes));
+        while (!in.done())
+          q.ghost_from_parcel(in);
+      });
+      const auto mine = listed(nl, half[side]);
+      n_listed += mine.size();
+      both.insert(mine.begin(), mine.end());
+    }
+    EXPECT_GT(truth.size(), 1000u);
+    EXPECT_EQ(both, truth) << (small_right ? "with" : "without") << " small spheres on the right";
+    EXPECT_EQ(n_listed, truth.size()) << "a pair listed on both sides";
+  }
 }
 
 TEST(NeighborList, HistoryFollowsItsPairThroughTheSort) {
