@@ -156,6 +156,30 @@ Json build(const Scene& scene) {
                     {"chosen_step_s", ts.chosen},
                     {"automatic", ts.automatic},
                     {"steps_per_contact", ts.contact_time / ts.chosen}};
+  {
+    // The stiff core (overlap_core.hpp) for a sphere of the median diameter of the first
+    // material on a plane: its spring against the soft law's stiffness at the onset.
+    const auto& core = st.core;
+    Json        jc   = {{"enabled", core.enabled}};
+    if (core.enabled && !st.materials.empty() && ts.median_diameter > 0) {
+      const dem::Material& m      = st.materials[0];
+      const double         r      = 0.5 * ts.median_diameter;
+      const double         mass   = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      const double         w      = 2 * std::numbers::pi / (core.steps_per_period * ts.chosen);
+      const double         onset  = core.onset * st.max_overlap_fraction * r;
+      const double         e_star = dem::PairTable(st.materials, st.contact)(0, 0).e_star;
+      jc["onset_fraction_of_depth_limit"]          = core.onset;
+      jc["steps_per_period"]                       = core.steps_per_period;
+      jc["median_onset_overlap_m"]                 = onset;
+      jc["median_stiffness_N_per_m"]               = mass * w * w;
+      jc["median_soft_stiffness_at_onset_N_per_m"] = 2 * e_star * std::sqrt(r * onset);
+    }
+    j["contact_core"]  = jc;
+    const auto& lim    = st.damping_limit;
+    j["damping_limit"] = {{"enabled", lim.enabled},
+                          {"fraction", lim.fraction},
+                          {"contact_mass_fraction", lim.mass_fraction}};
+  }
   if (ds.settings.heat.enabled) {
     const auto& tt  = ds.thermal_times;
     auto        fin = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
@@ -333,6 +357,25 @@ std::string check_report(const Scene& scene) {
       ts["chosen_step_s"].get<double>(),
       ts["automatic"].get<bool>() ? "automatic" : "from the scene",
       ts["critical_step_s"].get<double>(), ts["steps_per_contact"].get<double>());
+  if (const auto& c = j["contact_core"]; c["enabled"].get<bool>() && c.contains("steps_per_period"))
+    s += fmt::format("stiff core       beyond {:.0f} % of the depth limit ({:.3g} m for a median "
+                     "sphere on a wall), a spring of {:g} steps' period: {:.3g} N/m, {:.3g} times "
+                     "the soft law's stiffness there\n",
+                     100 * c["onset_fraction_of_depth_limit"].get<double>(),
+                     c["median_onset_overlap_m"].get<double>(), c["steps_per_period"].get<double>(),
+                     c["median_stiffness_N_per_m"].get<double>(),
+                     c["median_stiffness_N_per_m"].get<double>() /
+                         c["median_soft_stiffness_at_onset_N_per_m"].get<double>());
+  else
+    s += "stiff core       off (contact.core: off)\n";
+  if (const auto& d = j["damping_limit"]; d["enabled"].get<bool>())
+    s += fmt::format("damping limit    c dt / m* <= {:.3g} normal, {:.3g} tangential (kappa {:g} "
+                     "times the lightest a contact finds a body, {:.3g} of its mass)\n",
+                     d["fraction"].get<double>() * d["contact_mass_fraction"].get<double>(),
+                     d["fraction"].get<double>() * d["contact_mass_fraction"].get<double>() * 2 / 7,
+                     d["fraction"].get<double>(), d["contact_mass_fraction"].get<double>());
+  else
+    s += "damping limit    off (contact.damping_limit: off)\n";
   if (j.contains("heat")) {
     const auto& h   = j["heat"];
     auto        val = [&](const char* k) {

@@ -4,17 +4,21 @@
 ///
 /// evaluate() runs the roles in order on one contact (the pair kernel and the walls call the same
 /// function): the normal model's elastic force F_el, stiffness k, tangential stiffness k_t and
-/// contact radius a; the damping model's coefficients c(k) and c(k_t) give
-///   F_n = max(0, F_el + c(k) xi_dot),  gamma_t = c(k_t)
+/// contact radius a; the damping model's coefficients c(k) and c(k_t), each at most what the step
+/// integrates (damping_limit.hpp), and, beyond an onset depth, the stiff core (overlap_core.hpp)
+/// give
+///   F_n = max(0, F_el + c(k) xi_dot + F_core),  gamma_t = c(k_t)
 /// (clipped at zero: a contact never pulls without adhesion, and it ends when the force returns to
 /// zero, as the restitution formulas of restitution.hpp assume; an adhesive law is not clipped
 /// and limits friction by |F_n + 2 F_c|); then the tangential force, the rolling torque and the
-/// twisting torque; a law that acts beyond contact (adhesion, van der Waals) decides first
-/// whether the pair is in contact (evaluate_reaching). Every model is branch free, so that the
+/// twisting torque; a law that acts beyond contact (adhesion, van der Waals) decides first whether
+/// the pair is in contact (evaluate_reaching). Every model is branch free, so that the
 /// whole law vectorises across contacts (pair_kernel.hpp).
 
 #include "dem/contact/contact_state.hpp"
+#include "dem/contact/damping_limit.hpp"
 #include "dem/contact/model_list.hpp"
+#include "dem/contact/overlap_core.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -112,8 +116,16 @@ private:
       e = Normal::elastic_at(p, xi, c.r_star, a);
     else
       e = Normal::elastic(p, xi, c.r_star);
-    const double f_n = e.force + Damping::coefficient(p, e.stiffness, c.m_star) * xi_dot;
-    NormalForce  nf;
+    double c_n = Damping::coefficient(p, e.stiffness, c.m_star);
+    double g_t = Damping::coefficient(p, e.k_t, c.m_star);
+    if constexpr (requires { p.damping_limit; }) { // what the step integrates (damping_limit.hpp)
+      c_n = limited_damping(c_n, p.damping_limit.normal, c.m_star, dt);
+      g_t = limited_damping(g_t, p.damping_limit.tangential, c.m_star, dt);
+    }
+    double f_n = e.force + c_n * xi_dot;
+    if constexpr (requires { p.core; }) // beyond its onset depth (overlap_core.hpp)
+      f_n += overlap_core_force(p.core, xi, xi_dot, c.depth_scale, c.m_star, dt);
+    NormalForce nf;
     if constexpr (adhesive) {
       nf.force = f_n;
       nf.load  = std::abs(f_n + 2 * e.adhesion);
@@ -123,7 +135,7 @@ private:
     }
     nf.stiffness         = e.stiffness;
     nf.k_t               = e.k_t;
-    nf.gamma_t           = Damping::coefficient(p, e.k_t, c.m_star);
+    nf.gamma_t           = g_t;
     nf.radius            = e.radius;
     const Vec3    f_t    = Tangential::force(p, c, nf, h.spring, dt);
     const Vec3    m_roll = Rolling::torque(p, c, nf, h.rolling, dt);

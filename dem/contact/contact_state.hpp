@@ -9,6 +9,7 @@
 #include "base/vec3.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace pulvis::dem {
 
@@ -23,6 +24,10 @@ struct ContactState {
   Vec3   v_rel;               ///< velocity of i relative to j at the contact point [m/s]
   Vec3   omega_rel;           ///< w_i - w_j [rad/s]
   double inv_inertia_sum = 0; ///< 1/I_i + 1/I_j [1/(kg m^2)] (1/I_i for a wall)
+  /// The length the run's depth limit measures this contact against [m] (pair_depth_scale; a
+  /// wall's: the particle's size); the stiff core starts at a fraction of it (overlap_core.hpp).
+  /// Infinite where no kernel sets it: no core.
+  double depth_scale = std::numeric_limits<double>::infinity();
   /// The contact existed at the previous step. Only laws that act beyond contact read it: an
   /// adhesive contact, once formed, holds down to a negative overlap (its break, jkr.hpp).
   bool bonded = false;

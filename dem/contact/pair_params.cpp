@@ -52,14 +52,18 @@ void soften(PairParams& p, double f) {
 }
 
 PairTable::PairTable(const std::vector<Material>& materials, const ContactModels& models,
-                     const ConductionOptions& heat)
+                     const ConductionOptions& heat, const OverlapCoreSettings& core,
+                     double max_overlap_fraction, const DampingLimitSettings& damping)
     : n_(materials.size()), table_(n_ * n_) {
   std::visit(
       [&]<class Law>(const Law&) {
         for (std::size_t i = 0; i < n_; ++i)
-          for (std::size_t j = i; j < n_; ++j)
-            table_[i * n_ + j] = table_[j * n_ + i] =
-                mix_for<Law>(materials[i], materials[j], heat);
+          for (std::size_t j = i; j < n_; ++j) {
+            PairParams p       = mix_for<Law>(materials[i], materials[j], heat);
+            p.core             = make_overlap_core(core, max_overlap_fraction, p.restitution);
+            p.damping_limit    = make_damping_limit(damping);
+            table_[i * n_ + j] = table_[j * n_ + i] = p;
+          }
       },
       make_contact_law(models));
 }

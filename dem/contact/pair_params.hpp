@@ -11,7 +11,9 @@
 
 #include "dem/contact/conduction.hpp"
 #include "dem/contact/contact_laws.hpp"
+#include "dem/contact/damping_limit.hpp"
 #include "dem/contact/material.hpp"
+#include "dem/contact/overlap_core.hpp"
 
 #include <cstddef>
 #include <vector>
@@ -25,6 +27,11 @@ struct CommonPairParams {
   double restitution = 1; ///< target restitution (mean of the two materials'), for the damping
   /// Conduction: H = conduction * a, conduction = 4 k_eff (a_real/a_sim) [W/(m K)].
   double conduction = 0;
+  /// The stiff core beyond the onset depth (overlap_core.hpp); not softened with E*(T): it
+  /// stands for the material the soft law stands in for, at the stiffness the step integrates.
+  OverlapCore core;
+  /// The largest damping the step integrates (damping_limit.hpp); not softened either.
+  DampingLimit damping_limit;
 };
 
 namespace detail {
@@ -69,8 +76,11 @@ void soften(PairParams& p, double f);
 class PairTable {
 public:
   PairTable() = default;
+  /// `core` and `max_overlap_fraction`: the stiff core of every pair (overlap_core.hpp);
+  /// `damping`: the damping limit (damping_limit.hpp); the defaults have neither.
   PairTable(const std::vector<Material>& materials, const ContactModels& models,
-            const ConductionOptions& heat = {});
+            const ConductionOptions& heat = {}, const OverlapCoreSettings& core = {},
+            double max_overlap_fraction = 1, const DampingLimitSettings& damping = {});
   [[nodiscard]] const PairParams& operator()(std::size_t i, std::size_t j) const {
     return table_[i * n_ + j];
   }

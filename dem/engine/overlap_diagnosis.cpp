@@ -137,12 +137,41 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
       through = fmt::format(" through particle {}, which presses on it", p.id[k]);
       break;
     }
+  // A contact closing far faster than the wall moves is not driven by it: the step lost the
+  // contact (a reversal growing from step to step), whatever wall is near.
+  Vec3 v_rel = p.v[i];
+  if (worst.j >= 0)
+    v_rel -= p.v[std::size_t(worst.j)];
+  else
+    v_rel -= walls[worst.wall].pose().velocity_at(worst.point);
+  const double closing = std::abs(dot(v_rel, worst.normal));
+  const double design  = settings.design_speed;
+  if (driven && closing > 10 * speed && design > 0 && closing > design)
+    return fmt::format(
+        "{}; they close at {:.3g} m/s, above the {:.3g} m/s the time step ({:.4g} s) was chosen "
+        "for and far faster than wall '{}' moves ({:.3g} m/s): not a squeeze by the wall but a "
+        "contact the step does not resolve. Lower time.step{}",
+        where, closing, design, settings.dt, walls[wall].name(), speed,
+        settings.damping_limit.enabled
+            ? ""
+            : ", or limit the damping to what the step integrates (contact.damping_limit)");
+  if (driven && settings.core.enabled)
+    return fmt::format(
+        "{}; it is a kinematic squeeze: wall '{}' moves at {:.3g} m/s on a prescribed path and "
+        "drives it{}, and contact forces cannot slow a prescribed motion. The contact's stiff "
+        "core (contact.core, from {:.0f} % of the depth limit) is the stiffest spring this step "
+        "integrates, a period of {:g} steps; a smaller time.step stiffens it (as 1/dt^2). Or "
+        "slow the wall, stiffen the particles, or, if powder is caught under wall '{}', widen "
+        "the gap there (t = {:.6e} s)",
+        where, walls[wall].name(), speed, through, 100 * settings.core.onset,
+        settings.core.steps_per_period, walls[wall].name(), time);
   if (driven)
     return fmt::format(
         "{}; it is a kinematic squeeze: wall '{}' moves at {:.3g} m/s on a prescribed path and "
         "drives it{}, and contact forces cannot slow a prescribed motion, so no smaller step "
-        "helps. Slow the wall, stiffen the particles, or, if powder is caught under wall '{}', "
-        "widen the gap there to more than the largest particle (t = {:.6e} s)",
+        "helps. Slow the wall, stiffen the particles, give the contacts a stiff core "
+        "(contact.core), or, if powder is caught under wall '{}', widen the gap there to more "
+        "than the largest particle (t = {:.6e} s)",
         where, walls[wall].name(), speed, through, walls[wall].name(), time);
 
   // 2. The softening floor at the contact's temperature (the mean of its two sides, as the
@@ -171,13 +200,6 @@ std::string diagnose_overlap(const ParticleStore& p, const NeighborList& pairs,
   }
 
   // 3. A closing speed above the one the step was chosen for.
-  Vec3 v_rel = p.v[i];
-  if (worst.j >= 0)
-    v_rel -= p.v[std::size_t(worst.j)];
-  else
-    v_rel -= walls[worst.wall].pose().velocity_at(worst.point);
-  const double closing = std::abs(dot(v_rel, worst.normal));
-  const double design  = settings.design_speed;
   if (design > 0 && closing > design)
     return fmt::format(
         "{}; they close at {:.3g} m/s, above the {:.3g} m/s the time step ({:.4g} s) was chosen "

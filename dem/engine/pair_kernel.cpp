@@ -58,8 +58,9 @@ struct ContactBlock {
   double fx[kSize], fy[kSize], fz[kSize];    // force on i
   double tix[kSize], tiy[kSize], tiz[kSize]; // torque on i
   double tjx[kSize], tjy[kSize], tjz[kSize]; // torque on j
-  double ovl[kSize]; // overlap [m]; after depth_block, overlap / pair_depth_scale
-  double rad[kSize]; // contact radius a, for conduction
+  double scale[kSize]; // pair_depth_scale: the depth limit's and the stiff core's length [m]
+  double ovl[kSize];   // overlap [m]; after depth_block, overlap / scale
+  double rad[kSize];   // contact radius a, for conduction
   // Laws that act beyond contact (ContactLaw::reaches): in contact before and after this step,
   // as 0/1 doubles: a bool array in the loop leaves GCC 12 without a vector type for it, and the
   // whole adhesive law would run scalar (5x slower, tests/bench/dense_bed.cpp --cohesion).
@@ -120,6 +121,7 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
     s.v_rel     = Vec3{b.dvx[c], b.dvy[c], b.dvz[c]} - cross(wi * s.arm_i + wj * s.arm_j, s.n);
     s.omega_rel = wi - wj;
     s.inv_inertia_sum = b.ii[c] + b.ij[c];
+    s.depth_scale     = b.scale[c];
     if constexpr (Law::reaches)
       s.bonded = b.bonded[c] != 0;
 
@@ -151,10 +153,10 @@ PULVIS_SIMD_CLONES void evaluate_block(ContactBlock& b, const PairParams uniform
 /// Each contact's depth against the smaller particle's size (a clump's, not its sub-sphere's):
 /// its own loop, so that the division is made a vector at a time (in the scatter loop it held up
 /// every contact).
-PULVIS_SIMD_CLONES void depth_block(ContactBlock& b, const double* size) {
+PULVIS_SIMD_CLONES void depth_block(ContactBlock& b) {
   const std::size_t n = b.n;
   for (std::size_t c = 0; c < n; ++c)
-    b.ovl[c] /= pair_depth_scale(size[b.i[c]], size[b.j[c]], b.ri[c], b.rj[c]);
+    b.ovl[c] /= b.scale[c];
 }
 
 /// Passes 2 and 3 for one block; owns the running sums of the current particle i.
@@ -185,7 +187,7 @@ public:
     if (links_only_) {
       scatter_links();
     } else {
-      depth_block(block, size_);
+      depth_block(block);
       scatter();
     }
     block.n = 0;
@@ -217,6 +219,7 @@ private:
     for (std::size_t c = 0; c < b.n; ++c) {
       const std::uint32_t i = b.i[c], j = b.j[c];
       b.ri[c] = p_.radius[i], b.rj[c] = p_.radius[j];
+      b.scale[c] = pair_depth_scale(size_[i], size_[j], b.ri[c], b.rj[c]);
       b.mi[c] = p_.inv_mass[i], b.mj[c] = p_.inv_mass[j];
       b.ii[c] = p_.inv_inertia[i], b.ij[c] = p_.inv_inertia[j];
       const Vec3 dv = p_.v[i] - p_.v[j];

@@ -16,8 +16,10 @@ namespace pulvis::dem {
 Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wall> walls,
                BodyStore bodies)
     : settings_(std::move(settings)), particles_(std::move(particles)), walls_(std::move(walls)),
-      bodies_(std::move(bodies)), pairs_(settings_.materials, settings_.contact,
-                                         ConductionOptions{settings_.heat.radius_exponent}),
+      bodies_(std::move(bodies)),
+      pairs_(settings_.materials, settings_.contact,
+             ConductionOptions{settings_.heat.radius_exponent}, settings_.core,
+             settings_.max_overlap_fraction, settings_.damping_limit),
       law_(make_contact_law(settings_.contact)) {
   PULVIS_CHECK(settings_.dt > 0, "time step must be positive, got {}", settings_.dt);
   PULVIS_CHECK(settings_.skin > 0, "Verlet skin must be positive, got {}", settings_.skin);
@@ -535,6 +537,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
       c.v_rel           = p.v[i] - cross(p.omega[i] * c.arm_i, c.n) - pose.velocity_at(point);
       c.omega_rel       = p.omega[i] - w_wall;
       c.inv_inertia_sum = p.inv_inertia[i];
+      c.depth_scale     = size[i];
       ContactHistory* h = nullptr;
       if (slots) {
         // Carry the history of the previous contact whose normal is closest (within ~25 deg).
@@ -649,23 +652,31 @@ Energies Solver::energies() const {
   e.gravitational += be.gravitational;
   std::visit(
       [&]<class Law>(const Law&) {
-        using N = typename Law::normal_type;
+        using N            = typename Law::normal_type;
+        const double* size = sizes();
+        const double  dt   = settings_.dt;
         for (std::size_t i = 0; i < p.n_local; ++i) {
           for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
             const std::uint32_t j    = neighbors_.partner(k);
             const double        rsum = p.radius[i] + p.radius[j];
             const double        dist = norm(p.x[i] - p.x[j]);
-            if (dist < rsum)
-              e.elastic += N::energy(pairs_(p.material[i], p.material[j]), rsum - dist,
-                                     p.radius[i] * p.radius[j] / rsum);
+            if (dist >= rsum)
+              continue;
+            const PairParams& pp = pairs_(p.material[i], p.material[j]);
+            e.elastic +=
+                N::energy(pp, rsum - dist, p.radius[i] * p.radius[j] / rsum) +
+                overlap_core_energy(pp.core, rsum - dist,
+                                    pair_depth_scale(size[i], size[j], p.radius[i], p.radius[j]),
+                                    1 / (p.inv_mass[i] + p.inv_mass[j]), dt);
           }
           for (const auto& w : walls_) {
             WallContact buf[kMaxWallContacts];
             const auto& pose = w.pose();
             const int   nc   = wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i], buf);
+            const PairParams& pp = pairs_(p.material[i], w.material());
             for (int q = 0; q < nc; ++q)
-              e.elastic +=
-                  N::energy(pairs_(p.material[i], w.material()), buf[q].overlap, p.radius[i]);
+              e.elastic += N::energy(pp, buf[q].overlap, p.radius[i]) +
+                           overlap_core_energy(pp.core, buf[q].overlap, size[i], p.mass(i), dt);
           }
         }
       },

@@ -53,6 +53,10 @@ struct SolverSettings {
   /// clump's radius is its volume-equivalent one (size_radii), and a pair's depth counts at
   /// least against r_i + r_j, where the centres would pass.
   double max_overlap_fraction = 0.5;
+  /// The stiff core of every contact beyond a fraction of that depth (overlap_core.hpp).
+  OverlapCoreSettings core;
+  /// The largest damping of a contact the step integrates (damping_limit.hpp).
+  DampingLimitSettings damping_limit;
   /// The closing speed the time step was chosen for [m/s] (0: not known); a failure names a
   /// faster collision as its cause (overlap_diagnosis.hpp).
   double design_speed = 0;

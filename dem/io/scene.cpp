@@ -467,16 +467,60 @@ HeatSettings read_heat(const SceneNode& n) {
 
 } // namespace
 
+namespace {
+/// contact.core (overlap_core.hpp): absent, the defaults; `off`; or a map of onset and
+/// steps_per_period.
+OverlapCoreSettings read_core(const SceneNode& contact) {
+  OverlapCoreSettings core;
+  core.enabled = true;
+  if (!contact.has("core"))
+    return core;
+  if (contact.entry("core").is_scalar()) {
+    (void)contact.choice("core", {"off"});
+    core.enabled = false;
+    return core;
+  }
+  const SceneNode n     = contact.child("core");
+  core.onset            = n.number("onset", core.onset, Range::unit_open());
+  core.steps_per_period = n.number("steps_per_period", core.steps_per_period, Range::at_least(10));
+  n.finish();
+  return core;
+}
+
+/// contact.damping_limit (damping_limit.hpp): absent, on with kappa 0.5; `off`; or a map with
+/// `fraction`.
+DampingLimitSettings read_damping_limit(const SceneNode& contact) {
+  DampingLimitSettings limit;
+  limit.enabled = true;
+  if (!contact.has("damping_limit"))
+    return limit;
+  if (contact.entry("damping_limit").is_scalar()) {
+    (void)contact.choice("damping_limit", {"off"});
+    limit.enabled = false;
+    return limit;
+  }
+  const SceneNode n = contact.child("damping_limit");
+  limit.fraction    = n.number("fraction", limit.fraction, Range{0.0, 1.0, true, false});
+  n.finish();
+  return limit;
+}
+} // namespace
+
 DemSceneDescription parse_dem_scene(const SceneNode& root) {
   DemSceneDescription description;
   DemScene&           scene = description.scene;
   scene.title               = root.text("title", "");
   auto& st                  = scene.settings;
 
-  // Contact laws first: materials are validated against them.
+  // Contact laws first: materials are validated against them. A scene without a contact
+  // section has the default core.
+  st.core.enabled          = true;
+  st.damping_limit.enabled = true;
   if (auto c = root.optional_child("contact")) {
     st.contact              = read_contact_models(*c);
     st.max_overlap_fraction = c->number("max_overlap_fraction", 0.5, Range::unit_open());
+    st.core                 = read_core(*c);
+    st.damping_limit        = read_damping_limit(*c);
     c->finish();
   }
 
@@ -529,7 +573,12 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
     }
     return n.number("temperature", Range::positive());
   };
-  scene.shapes     = read_templates(root);
+  scene.shapes = read_templates(root);
+  // The lightest a contact on a body can find it (damping_limit.hpp), over every template.
+  for (const auto& sh : scene.shapes)
+    for (std::size_t k = 0; k < sh.spheres.size(); ++k)
+      st.damping_limit.mass_fraction =
+          std::min(st.damping_limit.mass_fraction, contact_mass_fraction(sh, k));
   const auto plist = root.list("particles");
   for (std::size_t k = 0; k < plist.size(); ++k) {
     const auto&  n    = plist[k];

@@ -10,6 +10,8 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cp
   COMPILE_OPTIONS "-ffp-contract=off")
 pulvis_add_test(NAME unit_overlap_limit SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_overlap_limit.cpp
                 LIBS pulvis::dem LABELS unit)
+pulvis_add_test(NAME unit_overlap_core SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_overlap_core.cpp
+                LIBS pulvis::dem LABELS unit verification)
 pulvis_add_test(NAME unit_cube_root SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_cube_root.cpp
                 LIBS pulvis::dem LABELS unit)
 pulvis_add_test(NAME unit_packing SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_packing.cpp
