@@ -10,9 +10,11 @@
 # body scaled to a volume-equivalent diameter drawn from the same PA2200-like distribution.
 # About 11000 bodies, 113000 sub-spheres; the step is set by the smallest bodies' contacts
 # (6.6e-7 s, docs/clumps.md "Time step"; 3e5 steps until the powder is static near 0.2 s).
-# Measured on a 2-core machine, two ranks (mpirun -np 2, the bodies spread over them): about 270
-# steps/s while the powder falls, 135-160 in the dense bed (36 000 contacts), 570 once most of
-# the powder has left over the far end; static at t = 0.193 s after 26 min 46 s (290 550 steps).
+# Measured on a 2-core machine, two ranks (mpirun -np 2, the bodies spread over them), at the
+# step below: about 220 steps/s while the powder falls, 110-120 in the dense bed (37 000
+# contacts), 490 once most of the powder has left over the far end; static at t = 0.193 s after
+# 14 min 40 s (116 280 steps; docs/verification.md, "Squeezes, deep contacts and the step's
+# damping").
 # For a first look, end it early (--set time.end=0.1) or thin the powder
 # (--set particles.0.bulk_volume=0.2e-9).
 #
@@ -53,8 +55,11 @@ contact:
   rolling: elastic_plastic
   # With E0* = 1e4 Pa a stack of two particles higher than the 100 um gap, caught under the
   # blade's lower face, is squeezed far beyond small-strain Hertz before it rolls out (the blade is
-  # kinematic). Such a jam is physics of this soft model, not a numerical instability; the run
-  # stops only beyond 80 % of the smaller radius, where particles would start to pass through.
+  # kinematic). The run stops only beyond 80 % of the smaller radius, where particles would start
+  # to pass through; from half of that the contacts' stiff core resists (contact.core, default),
+  # and the damping limit (contact.damping_limit, default) keeps the light bodies' dashpots
+  # within what this step integrates (docs/clumps.md, "The squeeze that was a damping
+  # instability").
   max_overlap_fraction: 0.8
 
 materials:

@@ -12,7 +12,7 @@
 /// elastic contact resolves well. A clump is lighter at a contact than its mass: a force at a
 /// sub-sphere off the centre of mass also turns the body, 1/m_eff = 1/M + (c x n)^T I^-1 (c x n)
 /// (contact_mass_fraction, clump_shape.hpp: at least a fraction f of M; for the PA12 shapes of
-/// cases/shapes/pa12_mix, f = 0.2). With that fraction the limits are
+/// cases/shapes/pa12_mix, f = 0.4). With that fraction the limits are
 ///
 ///   c_n <= kappa f m* / dt,     gamma_t <= kappa (2/7) f m* / dt,
 ///

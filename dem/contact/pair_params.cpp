@@ -1,5 +1,6 @@
 #include "dem/contact/pair_params.hpp"
 
+#include <cmath>
 #include <variant>
 
 namespace pulvis::dem {
@@ -45,6 +46,9 @@ PairReport report_pair(const ContactModels& models, const PairParams& p, double 
 void soften(PairParams& p, double f) {
   p.e_star *= f;
   p.g_star *= f;
+  // The core stands for the real material, which softens by the same law: its spring by f, its
+  // dashpot by sqrt(f) (the same damping ratio).
+  p.core.w_dt *= std::sqrt(f);
   for_each_type(AllContactModels{}, [&]<class M>() {
     if constexpr (requires { M::soften(p, f); })
       M::soften(p, f);

@@ -27,8 +27,8 @@ struct CommonPairParams {
   double restitution = 1; ///< target restitution (mean of the two materials'), for the damping
   /// Conduction: H = conduction * a, conduction = 4 k_eff (a_real/a_sim) [W/(m K)].
   double conduction = 0;
-  /// The stiff core beyond the onset depth (overlap_core.hpp); not softened with E*(T): it
-  /// stands for the material the soft law stands in for, at the stiffness the step integrates.
+  /// The stiff core beyond the onset depth (overlap_core.hpp): it stands for the material the
+  /// soft law stands in for, at the stiffness the step integrates, and softens with it (soften).
   OverlapCore core;
   /// The largest damping the step integrates (damping_limit.hpp); not softened either.
   DampingLimit damping_limit;

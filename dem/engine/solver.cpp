@@ -340,6 +340,15 @@ void Solver::step() {
       decided_ahead_ = true;
     }
   }
+  if (settings_.core.enabled && !core_warned_ &&
+      worst > settings_.core.onset * settings_.max_overlap_fraction) {
+    core_warned_ = true; // `worst` is every rank's: one warning, from the first rank
+    if (!halo_ || halo_->rank() == 0)
+      log_warn("a contact reached the stiff core at t = {:.4e} s ({:.0f} % of the smaller "
+               "radius, the core from {:.0f} %): beyond the soft law's range, it is held by the "
+               "core's spring (contact.core; docs/clumps.md)",
+               t_, 100 * worst, 100 * settings_.core.onset * settings_.max_overlap_fraction);
+  }
   if (worst > settings_.max_overlap_fraction && halo_) {
     halo_->check(max_overlap_ > settings_.max_overlap_fraction ? unstable_message() : "");
   } else if (worst > settings_.max_overlap_fraction)

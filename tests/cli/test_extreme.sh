@@ -74,8 +74,15 @@ runs very_soft "$blade" --set materials.pa12.youngs_modulus=1.68e3
 runs vibration_2000Hz "$blade" \
   --set "walls.0.motion=[{type: vibration, direction: [0, 0, 1], amplitude: 20e-6, frequency: 2000, start: 0, stop: 1}]"
 # A blade at 1 m/s into soft powder: the prescribed motion drives particles into each other
-# harder than their stiffness can carry; no step can help, and the cause says so.
-stops blade_1m_per_s "kinematic squeeze: wall 'blade'" "$blade" \
+# harder than the soft law can carry. The stiff core (contact.core) holds them within the depth
+# limit, and the run says when a contact first reached it; without the core no step can help,
+# and the cause says so.
+runs blade_1m_per_s "$blade" \
+  --set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]"
+if grep -q "a contact reached the stiff core" "$tmp/blade_1m_per_s.err"; then
+  echo "ok: blade_1m_per_s says when a contact reached the stiff core"
+else echo "FAIL: blade_1m_per_s: no word of the stiff core: $(head -c 400 "$tmp/blade_1m_per_s.err")"; fail=1; fi
+stops blade_1m_per_s_no_core "kinematic squeeze: wall 'blade'" "$blade" --set contact.core=off \
   --set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]"
 # A 2000 K plate under 300 K powder: contacts reach the softening floor.
 stops plate_2000K "stiffness is at the softening floor" "$blade" --set walls.0.temperature=2000

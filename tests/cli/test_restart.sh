@@ -143,10 +143,11 @@ else
 fi
 
 # A run that fails names its last checkpoint; continued from it with the cause removed (a blade
-# at 1 m/s squeezes the powder: slowed to 0.05 m/s) it runs to its end.
+# at 1 m/s squeezes the powder, without the contacts' stiff core: slowed to 0.05 m/s) it runs to
+# its end.
 ex=$src/tests/scenes/extreme_blade.yaml
-fast=(--set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]")
-slow=(--set "walls.1.motion=[{type: linear, velocity: [0.05, 0, 0], start: 0, stop: 0.02}]")
+fast=(--set contact.core=off --set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]")
+slow=(--set contact.core=off --set "walls.1.motion=[{type: linear, velocity: [0.05, 0, 0], start: 0, stop: 0.02}]")
 "$pulvis" run "$ex" --out "$tmp/failed" -q --no-vtk "${fast[@]}" --set output.checkpoint_interval=2e-4 \
   --set time.end=0.012 2>"$tmp/failed.err"
 code=$?
