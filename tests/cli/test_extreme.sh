@@ -84,11 +84,23 @@ if grep -q "a contact reached the stiff core" "$tmp/blade_1m_per_s.err"; then
 else echo "FAIL: blade_1m_per_s: no word of the stiff core: $(head -c 400 "$tmp/blade_1m_per_s.err")"; fail=1; fi
 stops blade_1m_per_s_no_core "kinematic squeeze: wall 'blade'" "$blade" --set contact.core=off \
   --set "walls.1.motion=[{type: linear, velocity: [1.0, 0, 0], start: 0, stop: 0.0015}]"
-# A 2000 K plate under 300 K powder: contacts reach the softening floor.
-stops plate_2000K "stiffness is at the softening floor" "$blade" --set walls.0.temperature=2000
-# alpha = 50 with the powder at T_m: E*(T) = E0*/50, too soft for the powder's own weight.
-stops alpha50_at_melting "is too soft for the load on it" "$blade" --set heat.softening.alpha=50 \
-  --set particles.0.temperature=451
+# A 2000 K plate under 300 K powder: contacts reach the softening floor, and the run says so; the
+# damping limit and the stiff core keep it stable. Without the core it stops, naming the floor.
+warns() { # warns NAME TEXT: the run NAME (of `runs`) printed TEXT
+  if grep -q -- "$2" "$tmp/$1.err"; then echo "ok: $1 warns: $2"
+  else echo "FAIL: $1: no warning '$2': $(head -c 400 "$tmp/$1.err")"; fail=1; fi
+}
+runs plate_2000K "$blade" --set walls.0.temperature=2000
+warns plate_2000K "E\*(T) reached its floor"
+stops plate_2000K_no_core "stiffness is at the softening floor" "$blade" --set contact.core=off \
+  --set walls.0.temperature=2000
+# alpha = 50 with the powder at T_m: E*(T) = E0*/50, too soft for the powder's own weight: the
+# stiff core (softened by the same factor) carries it beyond the soft law's range, and the run
+# says when; without the core it stops, naming the load.
+runs alpha50_at_melting "$blade" --set heat.softening.alpha=50 --set particles.0.temperature=451
+warns alpha50_at_melting "a contact reached the stiff core"
+stops alpha50_at_melting_no_core "is too soft for the load on it" "$blade" --set contact.core=off \
+  --set heat.softening.alpha=50 --set particles.0.temperature=451
 
 # A forced step just under and just over the stability bound.
 bound=$("$pulvis" check --json "$box" | $py -c "import json,sys; print(json.load(sys.stdin)['time_step']['critical_step_s'])")
