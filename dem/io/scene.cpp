@@ -468,40 +468,38 @@ HeatSettings read_heat(const SceneNode& n) {
 } // namespace
 
 namespace {
-/// contact.core (overlap_core.hpp): absent, the defaults; `off`; or a map of onset and
-/// steps_per_period.
+/// A guard of the contacts (contact.core, contact.damping_limit): on unless the key says `off`;
+/// calls read(map) with the key's map, if it has one, before that map's finish().
+template <class Read> bool read_guard(const SceneNode& contact, const std::string& key, Read read) {
+  if (!contact.has(key))
+    return true;
+  if (contact.entry(key).is_scalar()) {
+    (void)contact.choice(key, {"off"});
+    return false;
+  }
+  const SceneNode n = contact.child(key);
+  read(n);
+  n.finish();
+  return true;
+}
+
+/// contact.core (overlap_core.hpp): `off`, or a map of onset and steps_per_period.
 OverlapCoreSettings read_core(const SceneNode& contact) {
   OverlapCoreSettings core;
-  core.enabled = true;
-  if (!contact.has("core"))
-    return core;
-  if (contact.entry("core").is_scalar()) {
-    (void)contact.choice("core", {"off"});
-    core.enabled = false;
-    return core;
-  }
-  const SceneNode n     = contact.child("core");
-  core.onset            = n.number("onset", core.onset, Range::unit_open());
-  core.steps_per_period = n.number("steps_per_period", core.steps_per_period, Range::at_least(10));
-  n.finish();
+  core.enabled = read_guard(contact, "core", [&](const SceneNode& n) {
+    core.onset = n.number("onset", core.onset, Range::unit_open());
+    core.steps_per_period =
+        n.number("steps_per_period", core.steps_per_period, Range::at_least(10));
+  });
   return core;
 }
 
-/// contact.damping_limit (damping_limit.hpp): absent, on with kappa 0.5; `off`; or a map with
-/// `fraction`.
+/// contact.damping_limit (damping_limit.hpp): `off`, or a map with `fraction` (kappa).
 DampingLimitSettings read_damping_limit(const SceneNode& contact) {
   DampingLimitSettings limit;
-  limit.enabled = true;
-  if (!contact.has("damping_limit"))
-    return limit;
-  if (contact.entry("damping_limit").is_scalar()) {
-    (void)contact.choice("damping_limit", {"off"});
-    limit.enabled = false;
-    return limit;
-  }
-  const SceneNode n = contact.child("damping_limit");
-  limit.fraction    = n.number("fraction", limit.fraction, Range{0.0, 1.0, true, false});
-  n.finish();
+  limit.enabled = read_guard(contact, "damping_limit", [&](const SceneNode& n) {
+    limit.fraction = n.number("fraction", limit.fraction, Range{0.0, 1.0, true, false});
+  });
   return limit;
 }
 } // namespace
