@@ -28,8 +28,8 @@
 /// eta_c is the linear spring-dashpot's damping for the pair's restitution target
 /// (damping_ratio_for, restitution.hpp): a squeezed particle does not ring on its core.
 /// With E*(T) softening the core softens by the same factor f (its spring m* w_c^2 f, its
-/// dashpot by sqrt(f): the real material softens too). Elastic energy stored: m* w_c^2 s^2 / 2. A contact shallower than xi_on is bit for bit the
-/// law without the core (s = 0 adds exactly 0).
+/// dashpot by sqrt(f): the real material softens too). Elastic energy stored: m* w_c^2 s^2 / 2. A
+/// contact shallower than xi_on is bit for bit the law without the core (s = 0 adds exactly 0).
 
 #include "dem/contact/contact_state.hpp"
 

@@ -298,8 +298,8 @@ private:
   ContactSoftening      softening_;
   bool                  floor_warned_ = false;
   bool                  core_warned_  = false; ///< a contact reached the stiff core's onset
-  std::shared_ptr<Halo> halo_;      // with a decomposition over several ranks
-  double                r_max_ = 0; // largest radius of all ranks' particles
+  std::shared_ptr<Halo> halo_;                 // with a decomposition over several ranks
+  double                r_max_ = 0;            // largest radius of all ranks' particles
   double body_reach_           = 0; // farthest sub-sphere centre from its body's centre of mass
 };
 
