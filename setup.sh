@@ -90,7 +90,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   cmake --build build-asan -j "$JOBS"
   cd build-asan
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    exec ctest --output-on-failure -j "$JOBS" -L "unit|verification|regression"
+    exec ctest --output-on-failure -j "$JOBS" -L "unit|verification|regression" -LE long
 fi
 
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPULVIS_WERROR="${PULVIS_WERROR:-OFF}" >/dev/null

@@ -30,12 +30,13 @@ if(TARGET pulvis_fem)
                      $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
     set_tests_properties(regression_decomposed_run PROPERTIES LABELS regression TIMEOUT 600
                          PROCESSORS 2)
-    # The clump case's blade passage at its shipped step, on two ranks, to its end.
+    # The clump case's blade passage at its shipped step, on two ranks, to its end (label long:
+    # 1.5-4 min in Release, left out of the sanitizer build's run).
     add_test(NAME regression_clump_blade_pass
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_clump_blade_pass.sh
                      $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
-    set_tests_properties(regression_clump_blade_pass PROPERTIES LABELS regression TIMEOUT 900
-                         PROCESSORS 2)
+    set_tests_properties(regression_clump_blade_pass PROPERTIES LABELS "regression;long"
+                         TIMEOUT 900 PROCESSORS 2)
   endif()
 endif()
 add_test(NAME regression_layer_analysis
