@@ -13,8 +13,8 @@
 # Measured on a 2-core machine, two ranks (mpirun -np 2, the bodies spread over them), at the
 # step below: about 220 steps/s while the powder falls, 110-120 in the dense bed (37 000
 # contacts), 490 once most of the powder has left over the far end; static at t = 0.193 s after
-# 14 min 40 s (116 280 steps; docs/verification.md, "Squeezes, deep contacts and the step's
-# damping").
+# 14 min 40 s (116 280 steps; a PULVIS_NATIVE=ON build: t = 0.191 s after 14 min 23 s;
+# docs/verification.md, "Squeezes, deep contacts and the step's damping").
 # For a first look, end it early (--set time.end=0.1) or thin the powder
 # (--set particles.0.bulk_volume=0.2e-9).
 #
