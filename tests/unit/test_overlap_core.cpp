@@ -267,3 +267,52 @@ TEST(DampingLimit, AnOverdampedContactComesToRestAtTheStaticHertzOverlap) {
   }
   EXPECT_TRUE(unstable) << "without the limit the dashpot should reverse the motion every step";
 }
+
+TEST(OverlapCore, AParticleCaughtUnderTheBladeAtTheChaptersGapPassesWithABoundedOverlap) {
+  // The chapter's soft PA12 (E* = 1e4 Pa) and its 100 um gap: a 150 um sphere that cannot slide
+  // on the plate (friction 5) is caught by a box blade at 50 mm/s and must pass under its lower
+  // face, squeezed by d - gap = 50 um between the blade and the plate, half at each contact:
+  // 0.33 R, beyond the core's onset (0.25 R) and within the depth limit (0.5 R). Under the face
+  // it rolls, at half the blade's speed, until the face has passed (as the clump case's trace
+  // showed a body doing, docs/clumps.md). It passes: behind the blade at the end and back at
+  // rest on the plate, its deepest contact the geometric one, with both guards on as in a scene.
+  const double r = 75e-6, gap = 100e-6, v = 0.05, travel = 2.0e-3;
+  Material     pa12               = verification::make_material(1.68e4, 1010, 0.4, 5.0, 1.0, 0.5);
+  pa12.damping.reference_speed    = 0.1;
+  pa12.damping.reference_diameter = 56e-6;
+  Material blade_m                = pa12;
+  blade_m.friction                = 0;
+  blade_m.rolling_friction        = 0;
+  SolverSettings s;
+  s.domain.lower          = {-1e-3, -1e-3, -1e-3};
+  s.domain.upper          = {3e-3, 1e-3, 1e-3};
+  s.contact               = choose<Hertz, ViscoelasticDamping, ConstantTorqueRolling>();
+  s.materials             = {pa12, blade_m};
+  s.skin                  = 0.05 * r;
+  s.dt                    = 0.05 * rayleigh_time(r, 1010, 1.68e4, 0.4);
+  s.max_overlap_fraction  = 0.5;
+  s.core.enabled          = true;
+  s.damping_limit.enabled = true;
+  ParticleStore p;
+  p.add({0.2e-3, 0, r}, {}, r, 1010, 0, 0);
+  BoxGeometry box;
+  box.lower = {-0.3e-3, -0.5e-3, gap};
+  box.upper = {0.0, 0.5e-3, 0.8e-3};
+  Wall   blade("blade", box, 1, WallMotion({LinearMotion{{v, 0, 0}, 0, travel / v}}));
+  Solver solver(s, std::move(p), {floor_wall("plate"), blade});
+  solver.start_motion();
+  double    deepest = 0;
+  const int n       = int(std::ceil((travel / v + 0.05) / s.dt)); // then 50 ms to come to rest
+  for (int k = 0; k < n; ++k) {
+    ASSERT_NO_THROW(solver.step()) << "step " << k;
+    deepest = std::max(deepest, solver.max_overlap_fraction());
+  }
+  const Vec3 x = solver.particles().x[0];
+  std::printf("passed: x = %.4g mm (blade's back face at %.4g mm), deepest contact %.3f R "
+              "(geometric %.3f, onset 0.25, limit 0.5)\n",
+              x.x * 1e3, (travel - 0.3e-3) * 1e3, deepest, 0.5 * (2 * r - gap) / r);
+  EXPECT_LT(x.x + r, travel - 0.3e-3) << "the particle is behind the blade";
+  EXPECT_GT(deepest, 0.25) << "the squeeze reached the core";
+  EXPECT_LT(deepest, 0.5);
+  EXPECT_NEAR(x.z, r, 0.05 * r) << "back on the plate, at rest";
+}
