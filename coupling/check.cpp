@@ -2,6 +2,7 @@
 
 #include "coupling/cohesion_json.hpp"
 #include "coupling/contact_json.hpp"
+#include "dem/contact/effective_moduli.hpp"
 #include "dem/contact/pair_params.hpp"
 
 #include <nlohmann/json.hpp>
@@ -167,7 +168,7 @@ Json build(const Scene& scene) {
       const double         mass   = m.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
       const double         w      = 2 * std::numbers::pi / (core.steps_per_period * ts.chosen);
       const double         onset  = core.onset * st.max_overlap_fraction * r;
-      const double         e_star = dem::PairTable(st.materials, st.contact)(0, 0).e_star;
+      const double         e_star = dem::effective_youngs(m, m);
       jc["onset_fraction_of_depth_limit"]          = core.onset;
       jc["steps_per_period"]                       = core.steps_per_period;
       jc["median_onset_overlap_m"]                 = onset;
