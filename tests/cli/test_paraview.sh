@@ -6,26 +6,36 @@
 #      python3-vtk9 and is therefore unpacked, not installed (setup.sh: PARAVIEW_PYTHON);
 # and tests/cli/paraview_picture.py checks both pictures of a short coupled blade run at its last
 # frame: particles, substrate faces, build plate and blade in their expected colours.
-# Exit 77 (ctest: skipped) where ParaView, Xvfb or ParaView's unpacked Python are missing.
+# Exit 77 (ctest: skipped) where ParaView, Xvfb or ParaView's unpacked Python are missing. Both
+# pictures are drawn on one Xvfb the test starts and stops itself.
 set -u
 pulvis=$1
 src=$2
 pv_python=$3 # the unpacked python3-paraview: its usr/lib/python3/dist-packages
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for tool in paraview pvbatch xvfb-run; do
+for tool in paraview pvbatch Xvfb; do
   command -v $tool >/dev/null || { echo "skipped: $tool not found (./setup.sh --test installs it)"; exit 77; }
 done
 /usr/bin/python3 -c "import numpy, vtkmodules.vtkIOImage" 2>/dev/null \
   || { echo "skipped: no numpy or VTK for /usr/bin/python3"; exit 77; }
 fail=0
 "$pulvis" run "$src/tests/scenes/paraview_blade.yaml" --out "$tmp/run" -q || { echo "FAIL: run"; exit 1; }
-screen="-screen 0 1600x1200x24"
+
+# One X server for both pictures, on a display number it picks itself (-displayfd): two xvfb-run
+# calls in a row race (the first server, killed without a wait, can remove the socket of the second
+# one on the same number: "bad X server connection" in CI on 25 Dec).
+Xvfb -displayfd 3 -screen 0 1600x1200x24 -nolisten tcp 3>"$tmp/display" >"$tmp/xvfb.log" 2>&1 &
+xvfb=$!
+trap 'kill $xvfb 2>/dev/null; wait $xvfb 2>/dev/null; rm -rf "$tmp"' EXIT
+for _ in $(seq 100); do [ -s "$tmp/display" ] && break; sleep 0.1; done
+[ -s "$tmp/display" ] || { echo "FAIL: Xvfb did not start"; cat "$tmp/xvfb.log"; exit 1; }
+export DISPLAY=":$(head -1 "$tmp/display")"
 
 # 1. The GUI, from another folder (the state names its files by absolute paths).
 printf '<?xml version="1.0" ?>\n<pqevents>\n</pqevents>\n' >"$tmp/no_events.xml"
 mkdir -p "$tmp/gui" "$tmp/elsewhere"
-(cd "$tmp/elsewhere" && timeout 300 xvfb-run -a -s "$screen" paraview --dr \
+(cd "$tmp/elsewhere" && timeout 300 paraview --dr \
   --state="$tmp/run/open_in_paraview.pvsm" --test-script="$tmp/no_events.xml" \
   --test-baseline="$tmp/gui/state.png" --test-directory="$tmp/gui" --exit >"$tmp/gui.log" 2>&1)
 # The test mode compares with a baseline that does not exist (exit 1) and writes the view's image.
@@ -34,18 +44,18 @@ if [ -s "$tmp/gui/state.png" ]; then
   echo "--- paraview --state=open_in_paraview.pvsm (GUI, no Python)"
   /usr/bin/python3 "$src/tests/cli/paraview_picture.py" "$tmp/run" "$tmp/gui/state.png" || fail=1
 else
-  echo "FAIL: the GUI drew no picture"; tail -20 "$tmp/gui.log"; fail=1
+  echo "FAIL: the GUI drew no picture"; grep -v "^ *[0-9]* *0x" "$tmp/gui.log" | tail -20; fail=1
 fi
 
 # 2. The script through ParaView's Python, from the output folder's parent.
 if [ -d "$pv_python/paraview" ]; then
-  (cd "$tmp" && PYTHONPATH="$pv_python" timeout 300 xvfb-run -a -s "$screen" pvbatch \
+  (cd "$tmp" && PYTHONPATH="$pv_python" timeout 300 pvbatch \
     run/open_in_paraview.py --screenshot "$tmp/script.png" >"$tmp/script.log" 2>&1)
   if [ -s "$tmp/script.png" ]; then
     echo "--- pvbatch open_in_paraview.py --screenshot (ParaView's Python, unpacked)"
     /usr/bin/python3 "$src/tests/cli/paraview_picture.py" "$tmp/run" "$tmp/script.png" || fail=1
   else
-    echo "FAIL: the script drew no picture"; tail -20 "$tmp/script.log"; fail=1
+    echo "FAIL: the script drew no picture"; grep -v "^ *[0-9]* *0x" "$tmp/script.log" | tail -20; fail=1
   fi
 else
   echo "skipped: the script (ParaView's Python not unpacked at $pv_python)"
