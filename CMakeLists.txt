@@ -48,6 +48,7 @@ else()
   message(STATUS "Pulvis: deal.II >= 9.4 with PETSc, p4est and MPI not found; fem/ is not built")
 endif()
 add_subdirectory(coupling)
+add_subdirectory(app)
 
 if(PULVIS_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,7 @@
 #include "coupling/plate_exchange.hpp"
 
+#include "coupling/macro_step.hpp"
+
 #include "base/error.hpp"
 #include "base/log.hpp"
 
@@ -11,7 +13,7 @@ namespace pulvis::coupling {
 PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substrate& substrate,
                              const fem::SubstrateSettings& settings, CouplingOptions options)
     : solver_(solver), wall_(wall), substrate_(substrate), options_(options),
-      lower_(settings.mesh.lower), upper_(settings.mesh.upper) {
+      acceleration_(options), lower_(settings.mesh.lower), upper_(settings.mesh.upper) {
   const double h     = 0.5 * substrate.info().top_mesh_size;
   nx_                = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
   ny_                = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
@@ -125,11 +127,9 @@ void PlateExchange::deposit_window() {
 }
 
 WindowReport PlateExchange::end_window() {
-  // The planned length unless the window was cut short: t_start_ + n dt - t_start_ differs from
-  // n dt by rounding, and a new step length would make the substrate rebuild its matrix.
   const double actual = solver_.time() - t_start_;
   PULVIS_CHECK(actual > 0, "coupling: end_window() without DEM steps since begin_window()");
-  const double length = std::abs(actual - t_length_) <= 1e-9 * t_length_ ? t_length_ : actual;
+  const double length = MacroStep::window_length(t_length_, actual);
   ++windows_;
   if (options_.scheme == CouplingScheme::explicit_staggered) {
     deposit_window();
@@ -151,11 +151,9 @@ WindowReport PlateExchange::end_window() {
   // Fixed point x = H(x) on the lattice of the window's end: H runs the particles' heat balance
   // with the plate temperature interpolated between start_ and x, deposits it and solves the
   // substrate, and samples the result.
-  std::vector<double> x = end_, r, r_old;
+  std::vector<double> x = end_, r;
   WindowReport        rep;
-  double              omega = options_.omega;
-  if (options_.relaxation == Relaxation::aitken && omega_prev_ != 0)
-    omega = std::copysign(std::min(options_.omega, std::abs(omega_prev_)), omega_prev_);
+  acceleration_.initialize();
   for (int k = 1;; ++k) {
     deposit_window();
     substrate_.advance(length);
@@ -178,20 +176,7 @@ WindowReport PlateExchange::end_window() {
       start_        = hx;
       break;
     }
-    if (k > 1 && options_.relaxation == Relaxation::aitken) {
-      // Aitken: omega <- -omega r_old.(r - r_old) / |r - r_old|^2 (Irons & Tuck 1969).
-      double num = 0, den = 0;
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        const double d = r[i] - r_old[i];
-        num += r_old[i] * d;
-        den += d * d;
-      }
-      if (den > 0)
-        omega = -omega * num / den;
-    }
-    for (std::size_t i = 0; i < x.size(); ++i)
-      x[i] += omega * r[i];
-    r_old = r;
+    acceleration_.perform(x, r);
     // Back to the window's start on both sides; replay the particles' heat with the new end.
     substrate_.restore_state();
     deposited_ = deposited_start_;
@@ -199,8 +184,8 @@ WindowReport PlateExchange::end_window() {
     solver_.replay_thermal(record_, std::uint32_t(wall_),
                            [this](const Vec3& p, double t) { return plate_temperature(p, t); });
   }
-  omega_prev_ = omega;
-  max_used_   = std::max(max_used_, rep.iterations);
+  acceleration_.finish();
+  max_used_ = std::max(max_used_, rep.iterations);
   if (!rep.converged) {
     if (unconverged_ == 0)
       log_warn("implicit coupling did not converge within {} iterations at t = {:.4e} s "

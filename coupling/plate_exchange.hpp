@@ -31,6 +31,7 @@
 ///   lattice's cells.
 /// Only the coupling layer sees both models.
 
+#include "coupling/acceleration.hpp"
 #include "coupling/coupling_options.hpp"
 #include "dem/engine/solver.hpp"
 #include "dem/heat/thermal_replay.hpp"
@@ -90,6 +91,7 @@ private:
   std::size_t         wall_;
   fem::Substrate&     substrate_;
   CouplingOptions     options_;
+  Acceleration        acceleration_;  // the implicit iteration's relaxation
   Vec3                lower_, upper_; // substrate box
   int                 nx_ = 2, ny_ = 2;
   unsigned            probe_ = 0;    // the lattice, registered with the substrate
@@ -99,7 +101,6 @@ private:
   bool                interpolate_in_time_ = false;
   double              deposited_ = 0, deposited_start_ = 0;
   dem::ThermalRecord  record_;
-  double              omega_prev_ = 0;
   long                windows_ = 0, solves_ = 0, unconverged_ = 0;
   int                 max_used_ = 0;
 };

@@ -96,7 +96,7 @@ struct PointArray {
 };
 
 /// Writes points (vertices) with scalar point data as the next frame of `series`, such as the
-/// layer analysis' per-grain values (coupling/layer_analysis.hpp).
+/// layer analysis' per-grain values (app/analysis/layer_analysis.hpp).
 void write_points(VtkSeries& series, double time, const std::vector<Vec3>& x,
                   const std::vector<PointArray>& arrays);
 

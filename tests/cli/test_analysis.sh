@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The layer analysis end to end (coupling/layer_analysis.hpp): a run of a small periodic box of
+# The layer analysis end to end (app/analysis/layer_analysis.hpp): a run of a small periodic box of
 # spheres settled on a plate with every analysis, then `pulvis analyze` of its saved state.
 # Asserted:
 # - a box over the whole domain holds exactly the particles' volume above the plate (periodic

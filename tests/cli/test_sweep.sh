@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `pulvis sweep` (coupling/sweep_command.hpp) on the small study tests/scenes/sweep_settle.yaml
+# `pulvis sweep` (app/cli/sweep_command.hpp) on the small study tests/scenes/sweep_settle.yaml
 # (2 frictions x 2 sizes x 2 repeats of a box of 300 spheres settling). Asserted:
 # - every run ends ok in its own folder; results.csv has a row per run with the parameters and the
 #   chosen summary values; every run keeps its 300 particles (nothing is lost or created);

@@ -1,7 +1,7 @@
 pulvis_add_test(NAME unit_scene SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_scene.cpp
-                LIBS pulvis::coupling LABELS unit)
+                LIBS pulvis::app LABELS unit)
 pulvis_add_test(NAME regression_settle SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/test_settle.cpp
-                LIBS pulvis::coupling LABELS regression TIMEOUT 600)
+                LIBS pulvis::app LABELS regression TIMEOUT 600)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli_contract PROPERTIES LABELS unit TIMEOUT 120)
 add_test(NAME regression_extreme_cohesion
@@ -11,7 +11,7 @@ if(TARGET pulvis_fem)
   # Own main(): MPI and PETSc are initialised for the substrate before the tests run.
   add_executable(regression_coupled ${CMAKE_CURRENT_SOURCE_DIR}/regression/test_coupled.cpp)
   set_target_properties(regression_coupled PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  target_link_libraries(regression_coupled PRIVATE pulvis::coupling GTest::gtest)
+  target_link_libraries(regression_coupled PRIVATE pulvis::app GTest::gtest)
   add_test(NAME regression_coupled COMMAND regression_coupled)
   set_tests_properties(regression_coupled PROPERTIES LABELS regression TIMEOUT 300
                        WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
@@ -52,7 +52,7 @@ if(TARGET pulvis_fem) # MPI (the sweep's ranks) comes with the substrate's build
   set_tests_properties(regression_sweep PROPERTIES ENVIRONMENT PULVIS_MPI=1)
 endif()
 pulvis_add_test(NAME unit_study SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_study.cpp
-                LIBS pulvis::coupling LABELS unit)
+                LIBS pulvis::app LABELS unit)
 if(TARGET pulvis_fem) # the studies' scenes have substrates
   # Label `studies` only: the default test run has it, the sanitizer build (no deal.II) not.
   add_test(NAME regression_studies

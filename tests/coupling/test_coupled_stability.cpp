@@ -47,7 +47,7 @@
 //     to a tenth within 20 windows; the explicit scheme on the same case stops with RunError.
 #include "coupling_common.hpp"
 
-#include "coupling/scene.hpp"
+#include "app/scene/scene.hpp"
 #include "coupling/stability.hpp"
 
 #include <gtest/gtest.h>
@@ -60,6 +60,7 @@
 
 using namespace pulvis;
 using namespace pulvis::coupling;
+using namespace pulvis::app;
 using namespace pulvis::coupling::verification;
 
 namespace {
@@ -189,17 +190,17 @@ void check_definitions(const Scene& scene) {
   const double cap = pm.density * 4.0 / 3.0 * std::numbers::pi * r * r * r * pm.heat_capacity;
   EXPECT_NEAR(s.particle_capacity, cap, 1e-12 * cap);
   EXPECT_NEAR(s.powder_admittance,
-              s.contacts_per_area / (1 / s.contact_conductance + scene.macro_step / cap),
+              s.contacts_per_area / (1 / s.contact_conductance + scene.macro_step.seconds() / cap),
               1e-12 * s.powder_admittance);
   const double top_h = fem::substrate_info(*scene.substrate).top_mesh_size;
   EXPECT_NEAR(top_h, 0.1e-3, 1e-12);
   const double yn = slab_admittance(base.conductivity, base.volumetric_heat_capacity(), top_h,
-                                    0.5e-3, scene.macro_step, 1.0, false, true);
+                                    0.5e-3, scene.macro_step.seconds(), 1.0, false, true);
   EXPECT_NEAR(s.substrate_admittance, yn, 1e-12 * yn);
   EXPECT_NEAR(s.factor() * s.reversed_factor(), 1.0, 1e-14);
   EXPECT_NEAR(s.optimal_relaxation(), 1 / (1 + s.factor()), 1e-15);
-  const auto again =
-      exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, top_h, scene.macro_step);
+  const auto again = exchange_stability(scene.dem, scene.coupled_wall, *scene.substrate, top_h,
+                                        scene.macro_step.seconds());
   EXPECT_EQ(again.factor(), s.factor());
 }
 
@@ -208,7 +209,8 @@ TEST(CoupledStability, EstimateFlagsTheFluffySubstrateAndTheSceneIsRefused) {
   // Steel: stable, the reversed assignment unstable.
   const Scene steel = load_scene(file, {}, false);
   ASSERT_TRUE(steel.coupling_resolved);
-  EXPECT_EQ(steel.macro_steps_dem * steel.dem.settings.dt, steel.macro_step);
+  EXPECT_EQ(double(steel.macro_step.dem_steps()) * steel.dem.settings.dt,
+            steel.macro_step.seconds());
   check_definitions(steel);
   std::printf("  steel:  Y_D = %.4g, Y_N = %.4g W/(m^2 K): factor %.4g, reversed %.4g\n",
               steel.stability.powder_admittance, steel.stability.substrate_admittance,

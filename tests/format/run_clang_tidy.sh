@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs clang-tidy (configuration: the repository's .clang-tidy) over every source file of base/,
-# dem/, fem/ and coupling/, in parallel. Exits non-zero if clang-tidy prints any warning or error.
+# dem/, fem/, coupling/ and app/, in parallel. Exits non-zero if clang-tidy prints any warning or error.
 #
 #   tests/format/run_clang_tidy.sh [file...]   (paths from the repository root; default: every
 #                                               .cpp/.cc of those four directories)
@@ -27,7 +27,7 @@ if (($# > 0)); then
   files=("$@")
 else
   # Only files in the compile database (fem/ is left out of it where deal.II is missing).
-  mapfile -t files < <(find base dem fem coupling -type f \( -name '*.cpp' -o -name '*.cc' \) |
+  mapfile -t files < <(find base dem fem coupling app -type f \( -name '*.cpp' -o -name '*.cc' \) |
     sort | while read -r f; do
       grep -qF "\"${root}/${f}\"" "${build}/compile_commands.json" && echo "${f}"
     done)

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Checks the include direction of the code base (docs/developing.md, "Layout and dependencies").
 
-- dem/ and fem/ never include each other, nor coupling/; dem/ includes no deal.II header.
-- Inside dem/, each sub-folder includes only the sub-folders below it in LAYERS (so there is no
-  cycle).
+- Upwards only: base/ <- dem/, fem/ <- coupling/ <- app/. dem/ and fem/ never include each other,
+  nor coupling/ or app/; dem/ includes no deal.II header; coupling/ (the DEM-FEM exchange)
+  includes nothing of app/ (the program).
+- Inside dem/ and app/, each sub-folder includes only the sub-folders below it in LAYERS and
+  APP_LAYERS (so there is no cycle).
 - Every project include names a file that exists (a stale path after a move fails here, not in a
   later build of somebody else).
 Exits 1 with one line per violation.
@@ -29,12 +31,24 @@ LAYERS = {
            "parallel"},
     "analysis": {"particles", "clumps"},
 }
-GENERATED = {  # written by dem/CMakeLists.txt and coupling/CMakeLists.txt
-    "dem/contact/model_headers.hpp",
-    "coupling/plot_layer_script.hpp",
-    "coupling/sweep_plot_script.hpp",
-    "coupling/plot_run_script.hpp",
+# sub-folder of app/ -> the sub-folders it may include (besides itself)
+APP_LAYERS = {
+    "scene": set(),
+    "plots": set(),
+    "analysis": {"scene", "plots"},
+    "substrate": {"scene"},
+    "output": {"scene", "substrate"},
+    "run": {"scene", "analysis", "substrate", "output"},
+    "sweep": {"scene"},
+    "cli": {"scene", "plots", "analysis", "substrate", "output", "run", "sweep"},
 }
+GENERATED = {  # written by dem/CMakeLists.txt and app/CMakeLists.txt
+    "dem/contact/model_headers.hpp",
+    "app/plots/plot_layer_script.hpp",
+    "app/plots/sweep_plot_script.hpp",
+    "app/plots/plot_run_script.hpp",
+}
+TOPS = ("base", "dem", "fem", "coupling", "app")
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]', re.M)
 
@@ -48,21 +62,32 @@ def sources(top):
 
 def main():
     bad = []
-    for top in ("base", "dem", "fem", "coupling"):
+    for top in TOPS:
         for path in sources(top):
             text = open(os.path.join(ROOT, path), encoding="utf-8").read()
             parts = path.split(os.sep)
             for inc in INCLUDE.findall(text):
                 head = inc.split("/")[0]
-                if head in ("base", "dem", "fem", "coupling"):
+                if head in TOPS:
                     if inc not in GENERATED and not os.path.exists(os.path.join(ROOT, inc)):
                         bad.append(f"{path}: includes {inc}, which does not exist")
-                if top == "base" and head in ("dem", "fem", "coupling"):
+                if top == "base" and head in ("dem", "fem", "coupling", "app"):
                     bad.append(f"{path}: base/ includes {inc}")
-                if top == "dem" and (head in ("fem", "coupling") or inc.startswith("deal.II/")):
+                if top == "dem" and (head in ("fem", "coupling", "app") or inc.startswith("deal.II/")):
                     bad.append(f"{path}: dem/ includes {inc}")
-                if top == "fem" and head in ("dem", "coupling"):
+                if top == "fem" and head in ("dem", "coupling", "app"):
                     bad.append(f"{path}: fem/ includes {inc}")
+                if top == "coupling" and head == "app":
+                    bad.append(f"{path}: coupling/ includes {inc}")
+                if top == "app" and head == "app":
+                    mine = parts[1] if len(parts) > 2 else None
+                    theirs = inc.split("/")[1]
+                    if mine is None or mine not in APP_LAYERS:
+                        bad.append(f"{path}: an app/ source outside the known sub-folders")
+                    elif theirs not in APP_LAYERS:
+                        bad.append(f"{path}: includes {inc} of no known app/ sub-folder")
+                    elif theirs != mine and theirs not in APP_LAYERS[mine]:
+                        bad.append(f"{path}: app/{mine} may not include app/{theirs} ({inc})")
                 if top == "dem" and head == "dem":
                     mine = parts[1] if len(parts) > 2 else None
                     if mine is None:

@@ -2,8 +2,8 @@
 // Conservative exchange: the substrate receives exactly the joules the particles gain from it, and
 // one energy ledger over both models (particles, substrate, heater) closes to round-off; the same
 // with clumps (tests/scenes/coupled_clumps.yaml).
-#include "coupling/run.hpp"
-#include "coupling/scene.hpp"
+#include "app/run/run.hpp"
+#include "app/scene/scene.hpp"
 #include "fem/substrate.hpp"
 
 #include <gtest/gtest.h>
@@ -22,12 +22,12 @@ void check_coupled_ledger(const std::string& scene_file, const std::string& fold
   if (fem::ParallelSession::this_rank() == 0)
     std::filesystem::remove_all(out);
   MPI_Barrier(MPI_COMM_WORLD);
-  auto scene = coupling::load_scene(scene_file, {}, true);
+  auto scene = app::load_scene(scene_file, {}, true);
   ASSERT_TRUE(scene.has_particles && scene.has_substrate);
-  coupling::RunOptions opt;
+  app::RunOptions opt;
   opt.out_dir = out;
   opt.vtk     = false;
-  coupling::run_scene(scene, opt);
+  app::run_scene(scene, opt);
 
   std::ifstream in(out / "series.csv");
   std::string   line;

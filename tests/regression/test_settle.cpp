@@ -1,8 +1,8 @@
 // A whole run through the driver: a periodic box of spheres settles on a plate. Once at rest the
 // plate carries the powder's weight (static equilibrium), no particle is lost, and the output
 // files a user opens are there.
-#include "coupling/run.hpp"
-#include "coupling/scene.hpp"
+#include "app/run/run.hpp"
+#include "app/scene/scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -38,15 +38,15 @@ std::vector<std::vector<double>> read_csv(const std::filesystem::path& p,
 TEST(Regression, SettledBedCarriesItsWeight) {
   const auto out = std::filesystem::temp_directory_path() / "pulvis_settle";
   std::filesystem::remove_all(out);
-  auto scene = coupling::load_scene("tests/scenes/settle_box.yaml", {}, true);
+  auto scene = app::load_scene("tests/scenes/settle_box.yaml", {}, true);
   // Weight of what was inserted.
   double      weight = 0;
   const auto& p      = scene.dem.particles;
   for (std::size_t i = 0; i < p.n_local; ++i)
     weight += p.mass(i) * 9.81;
-  coupling::RunOptions opt;
+  app::RunOptions opt;
   opt.out_dir = out;
-  coupling::run_scene(scene, opt);
+  app::run_scene(scene, opt);
 
   std::vector<std::string> h;
   const auto               rows = read_csv(out / "series.csv", h);

@@ -1,6 +1,6 @@
 // Scene validation: every bad input stops before the run with file:line, key, value and what is
 // allowed (InputError, exit code 2 in the program).
-#include "coupling/scene.hpp"
+#include "app/scene/scene.hpp"
 
 #include "base/error.hpp"
 #include "base/resources.hpp"
@@ -43,7 +43,7 @@ std::string write_scene(const std::string& text, const std::string& name = "scen
 /// The message of the InputError thrown when loading `text` with `overrides`.
 std::string error_of(const std::string& text, std::vector<std::string> overrides = {}) {
   try {
-    (void)coupling::load_scene(write_scene(text), overrides, false);
+    (void)app::load_scene(write_scene(text), overrides, false);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -58,7 +58,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 } // namespace
 
 TEST(Scene, GoodSceneLoadsAndInserts) {
-  const auto scene = coupling::load_scene(write_scene(kGood), {}, true);
+  const auto scene = app::load_scene(write_scene(kGood), {}, true);
   EXPECT_EQ(scene.dem.particles.n_local, 50u);
   EXPECT_GT(scene.dem.settings.dt, 0);
   EXPECT_LE(scene.dem.settings.dt, scene.dem.time_step.bound);
@@ -97,14 +97,14 @@ walls:)");
 }
 
 TEST(Scene, TimeStepAboveBoundIsRefusedWithTheBound) {
-  const auto   scene = coupling::load_scene(write_scene(kGood), {}, false);
+  const auto   scene = app::load_scene(write_scene(kGood), {}, false);
   const double bound = scene.dem.time_step.bound;
   const auto   msg   = error_of(kGood, {fmt::format("time.step={:g}", 1.5 * bound)});
   EXPECT_NE(msg.find("above the stable bound"), std::string::npos) << msg;
   EXPECT_NE(msg.find("(set on the command line: --set time.step="), std::string::npos) << msg;
   EXPECT_NE(msg.find(fmt::format("{:.4g}", bound)), std::string::npos) << msg;
-  EXPECT_NO_THROW((void)coupling::load_scene(write_scene(kGood),
-                                             {fmt::format("time.step={:g}", 0.5 * bound)}, false));
+  EXPECT_NO_THROW((void)app::load_scene(write_scene(kGood),
+                                        {fmt::format("time.step={:g}", 0.5 * bound)}, false));
 }
 
 // The automatic step is min(rayleigh_fraction t_R, t_c / steps_per_contact): where the contact
@@ -117,8 +117,8 @@ TEST(Scene, StepsPerContactSetsTheAutomaticStep) {
     o.push_back("time.steps_per_contact=" + n);
     return o;
   };
-  const auto  a  = coupling::load_scene(write_scene(kGood), with("30"), false);
-  const auto  b  = coupling::load_scene(write_scene(kGood), with("12"), false);
+  const auto  a  = app::load_scene(write_scene(kGood), with("30"), false);
+  const auto  b  = app::load_scene(write_scene(kGood), with("12"), false);
   const auto& ta = a.dem.time_step;
   ASSERT_LT(ta.contact_time / 12, 0.3 * ta.rayleigh) << "the test needs the contact time to bind";
   EXPECT_DOUBLE_EQ(a.dem.settings.dt, ta.contact_time / 30);

@@ -1,10 +1,10 @@
-// Study files (coupling/sweep_study.hpp): expansion into runs and validation.
+// Study files (app/sweep/sweep_study.hpp): expansion into runs and validation.
 // - product: every combination once per repeat, the last parameter fastest; zip: the i-th values
 //   together; `also` keys travel with their value; repeats get seed_base + repeat; `set` nested
 //   maps become dotted keys and come first (a parameter overrides them).
 // - bad studies are refused naming the key: zip of unequal lists, repeats without seeds, an
 //   `also` list of the wrong length, a duplicate parameter name, a result named as a parameter.
-#include "coupling/sweep_study.hpp"
+#include "app/sweep/sweep_study.hpp"
 
 #include "base/error.hpp"
 
@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
-using namespace pulvis::coupling;
+using namespace pulvis::app;
 
 namespace {
 std::string write_study(const std::string& name, const std::string& text) {

@@ -1,0 +1,184 @@
+// Run::write_checkpoint and Run::resume: a checkpoint is the state of every part of a run (the
+// solver's, the substrate's and the exchange's, each under its own prefix) and of the run loop
+// itself (phase, output schedule, rows and frames written, the record), in one HDF5 file.
+#include "app/run/run.hpp"
+
+#include "base/archive.hpp"
+#include "base/error.hpp"
+#include "base/stopwatch.hpp"
+#include "base/version.hpp"
+
+#include <cmath>
+
+namespace pulvis::app {
+
+namespace {
+
+/// The checkpoint's format: another number is refused, never guessed at.
+constexpr std::int64_t kFormatVersion = 1;
+constexpr const char*  kFormatName    = "pulvis checkpoint";
+
+void put_range(ArchiveWriter& out, const std::string& at, const dem::ColourRange& r) {
+  out.put(at, std::vector<double>{r.lo, r.hi, r.seen ? 1.0 : 0.0});
+}
+dem::ColourRange get_range(const ArchiveReader& in, const std::string& at) {
+  const auto v = in.doubles(at, 3);
+  return {v[0], v[1], v[2] != 0};
+}
+
+void put_frames(ArchiveWriter& out, const std::string& at, const dem::VtkSeries& s) {
+  std::vector<double>      times;
+  std::vector<std::string> files;
+  for (const auto& f : s.frames())
+    times.push_back(f.time), files.push_back(f.file);
+  out.put(at + "/times", std::span<const double>(times));
+  out.put(at + "/files", files);
+}
+std::vector<dem::VtkSeries::Frame> get_frames(const ArchiveReader& in, const std::string& at) {
+  const auto times = in.doubles(at + "/times");
+  const auto files = in.texts(at + "/files");
+  in.require(times.size() == files.size(), fmt::format("'{}' times and files disagree", at));
+  std::vector<dem::VtkSeries::Frame> frames;
+  for (std::size_t k = 0; k < times.size(); ++k)
+    frames.push_back({times[k], files[k]});
+  return frames;
+}
+
+} // namespace
+
+void Run::write_checkpoint() {
+  const Stopwatch watch(times_.output);
+  const auto      path = options_.out_dir / kCheckpointFile;
+  ArchiveWriter   out(path, writer_);
+  out.put("format", std::string(kFormatName));
+  out.put_int("format_version", kFormatVersion);
+  out.put("program_version", std::string(kVersion));
+  out.put("scene", scene_.file);
+  solver_.write_checkpoint(out, "dem");
+  substrate_->write_checkpoint(out); // collective: gathers the field to the writing rank
+
+  const double particle_steps =
+      solver_.decomposed() ? solver_.halo()->sum(record_.particle_steps) : record_.particle_steps;
+  out.put("run/schedule", std::vector<double>{next_row_, next_vtk_, next_checkpoint_,
+                                              record_.settle_end, particle_steps});
+  const double wall =
+      wall_time_before_ +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  out.put("run/wall_time_s", wall);
+  out.put("run/state",
+          std::vector<std::int64_t>{phase_ == Phase::settle ? 0 : 1, moved_ ? 1 : 0, steps_run_,
+                                    std::int64_t(record_.particles_initial),
+                                    std::int64_t(series_ ? series_->rows() : 0)});
+  if (vtk_particles_) {
+    put_frames(out, "run/vtk/particles", *vtk_particles_);
+    for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
+      put_frames(out, fmt::format("run/vtk/wall_{}", k), vtk_walls_[k]);
+  }
+  put_range(out, "run/view/speed", paraview_.speed);
+  put_range(out, "run/view/temperature", paraview_.temperature);
+  out.put("run/view/times",
+          std::vector<double>{paraview_.start_time, paraview_.time,
+                              paraview_.has_frames ? 1.0 : 0.0, paraview_.framed ? 1.0 : 0.0});
+  out.put("run/view/box", std::vector<Vec3>{paraview_.frame_lower, paraview_.frame_upper});
+  out.commit();
+  last_checkpoint_ = solver_.time();
+}
+
+void Run::adopt_output(const std::filesystem::path& from) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path  source = from.empty() ? fs::path(".") : from;
+  if (fs::equivalent(source, options_.out_dir, ec) || !fs::is_directory(source))
+    return;
+  // Continued into another folder: the new one gets the run so far (the rows and frames before
+  // the checkpoint are cut to it below), so that it holds the whole run on its own.
+  std::vector<fs::path> parts = {"series.csv", "particles", "particles.pvd", "substrate"};
+  for (const auto& w : solver_.walls())
+    parts.push_back("wall_" + w.name()), parts.push_back("wall_" + w.name() + ".pvd");
+  for (const auto& part : parts)
+    if (fs::exists(source / part)) {
+      fs::copy(source / part, options_.out_dir / part,
+               fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+      if (ec)
+        throw RunError(fmt::format("--restart: cannot copy {} into {}: {}",
+                                   (source / part).string(), options_.out_dir.string(),
+                                   ec.message()));
+    }
+  log_info("continuing into {}: the output of the run so far copied from {}",
+           options_.out_dir.string(), source.string());
+}
+
+void Run::resume(const std::filesystem::path& file) {
+  const ArchiveReader in(file);
+  in.require(in.has("format") && in.text("format") == kFormatName,
+             "not a Pulvis checkpoint (no 'format' of that name)");
+  const auto version = in.integer("format_version");
+  if (version != kFormatVersion)
+    throw InputError(fmt::format("{}: checkpoint format version {}, this pulvis {} reads version "
+                                 "{} only",
+                                 file.string(), version, kVersion, kFormatVersion));
+  const double dt_before = in.doubles("dem/clock", 3)[2];
+  try {
+    solver_.read_checkpoint(in, "dem");
+    substrate_->read_checkpoint(in);
+  } catch (const InputError& e) { // say whose checkpoint it is
+    const auto written_by = in.text("scene");
+    if (written_by == scene_.file)
+      throw;
+    throw InputError(fmt::format("{}; it was written by a run of {}, this scene is {}", e.what(),
+                                 written_by, scene_.file));
+  }
+
+  const auto schedule = in.doubles("run/schedule", 5);
+  next_row_           = schedule[0];
+  next_vtk_           = schedule[1];
+  next_checkpoint_    = schedule[2];
+  record_.settle_end  = schedule[3];
+  // Each rank counts its own particle-steps; the checkpoint holds all ranks' on rank 0.
+  record_.particle_steps = solver_.decomposed() && solver_.halo()->rank() != 0 ? 0.0 : schedule[4];
+  wall_time_before_      = in.scalar("run/wall_time_s");
+  const auto state       = in.int64s("run/state");
+  in.require(state.size() == 5, "'run/state' is not the five entries of this version");
+  phase_                    = state[0] == 0 ? Phase::settle : Phase::spread;
+  moved_                    = state[1] != 0;
+  steps_run_                = long(state[2]);
+  record_.particles_initial = std::size_t(state[3]);
+  if (writer_) {
+    adopt_output(file.parent_path());
+    series_.emplace((options_.out_dir / "series.csv").string(), columns_, std::size_t(state[4]));
+  }
+  if (vtk_particles_ && in.has("run/vtk/particles")) {
+    vtk_particles_->resume(get_frames(in, "run/vtk/particles"));
+    for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
+      vtk_walls_[k].resume(get_frames(in, fmt::format("run/vtk/wall_{}", k)));
+  }
+  paraview_.speed       = get_range(in, "run/view/speed");
+  paraview_.temperature = get_range(in, "run/view/temperature");
+  const auto times      = in.doubles("run/view/times", 4);
+  paraview_.start_time  = times[0];
+  paraview_.time        = times[1];
+  paraview_.has_frames  = times[2] != 0;
+  paraview_.framed      = times[3] != 0;
+  const auto box        = in.vec3s("run/view/box");
+  in.require(box.size() == 2, "'run/view/box' is not two corners");
+  paraview_.frame_lower = box[0];
+  paraview_.frame_upper = box[1];
+
+  // The phase the run was in: wall motion started or not, as the solver has it.
+  if (phase_ == Phase::settle)
+    expect_end(ds_.phases.settle_max_time);
+  else
+    expect_end(record_.settle_end);
+  last_checkpoint_       = solver_.time();
+  record_.restarted_from = file.string();
+  record_.restart_time   = solver_.time();
+  log_info("continuing from {} at t = {:.6g} s (step {}){}", file.string(), solver_.time(),
+           solver_.steps(),
+           dt_before == solver_.dt()
+               ? ""
+               : fmt::format("; the time step changed from {:.4g} s to {:.4g} s: the "
+                             "continuation is not the one the first run would have taken",
+                             dt_before, solver_.dt()));
+}
+
+} // namespace pulvis::app
