@@ -7,10 +7,12 @@
 #   substrate/  what the run loop needs of a substrate: the coupled plate, or none
 #   output/     series.csv rows and summary.json
 #   run/        the run driver: time loop, phases, checkpoints
+#   build/      a build of many layers as it runs: doses and layers.csv
 #   sweep/      studies: the runs of a parameter sweep
 #   cli/        the commands (run, check, clump, analyze, plot, sweep) and main()
 find_package(nlohmann_json REQUIRED)
-add_library(pulvis_app scene/scene.cpp scene/analysis_settings.cpp plots/plot_script.cpp
+add_library(pulvis_app scene/scene.cpp scene/analysis_settings.cpp scene/build_settings.cpp
+                       build/layer_build.cpp plots/plot_script.cpp
                        analysis/layer_analysis.cpp output/series.cpp output/series_rows.cpp
                        output/summary.cpp output/cohesion_json.cpp run/run.cpp run/run_checkpoint.cpp
                        sweep/sweep_study.cpp cli/check.cpp cli/clump_command.cpp

@@ -37,7 +37,9 @@ Run::Run(Scene& scene, RunOptions options)
 
   // With MPI every rank runs the same particles and its part of the substrate: all compute the
   // rows (their substrate terms are collective), one writes the files.
-  writer_      = is_writing_rank();
+  writer_ = is_writing_rank();
+  if (scene_.build)
+    build_.emplace(scene_, options_.out_dir, writer_);
   columns_     = series_columns(solver_);
   auto coupled = substrate_->columns();
   columns_.insert(columns_.end(), coupled.begin(), coupled.end());
@@ -70,6 +72,9 @@ void Run::execute() {
   const double half_dt = 0.5 * solver_.dt();
   try {
     for (;;) {
+      // A layer boundary: a checkpoint there, for a restart from any layer.
+      if (build_ && !window_open_ && phase_ == Phase::spread && build_->due(solver_))
+        write_checkpoint();
       output_due();
       checkpoint_due();
       if (solver_.time() >= ds_.t_end - half_dt)
@@ -99,6 +104,8 @@ void Run::execute() {
                                            restart_hint(false)));
   }
   progress_.finish(solver_.time(), solver_.steps());
+  if (build_)
+    build_->finish(solver_);
   report((options_.out_dir / "final_particles.csv").string());
   log_info("done: {} (t = {:.4g} s, {} steps); output in {}", record_.stop_reason, solver_.time(),
            solver_.steps(), options_.out_dir.string());

@@ -14,6 +14,7 @@
 /// throws Interrupted. Whatever an earlier run left in the output folder (a checkpoint, a
 /// summary) is removed first.
 
+#include "app/build/layer_build.hpp"
 #include "app/output/series.hpp"
 #include "app/output/series_rows.hpp"
 #include "app/output/summary.hpp"
@@ -118,6 +119,7 @@ private:
   RunRecord                             record_;
   RunRecord::WallTimes                  times_;    // this rank's, filled as the run goes
   dem::Solver::Gathered                 gathered_; // output_state() under a decomposition
+  std::optional<LayerBuild>             build_;    // a build of many layers
 
   Phase  phase_       = Phase::spread;
   bool   moved_       = false; // the powder started moving while settling

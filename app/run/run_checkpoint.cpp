@@ -69,6 +69,8 @@ void Run::write_checkpoint() {
           std::vector<std::int64_t>{phase_ == Phase::settle ? 0 : 1, moved_ ? 1 : 0, steps_run_,
                                     std::int64_t(record_.particles_initial),
                                     std::int64_t(series_ ? series_->rows() : 0)});
+  if (build_)
+    out.put("run/build", std::span<const std::int64_t>(build_->state()));
   if (vtk_particles_) {
     put_frames(out, "run/vtk/particles", *vtk_particles_);
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
@@ -146,6 +148,10 @@ void Run::resume(const std::filesystem::path& file) {
   if (writer_) {
     adopt_output(file.parent_path());
     series_.emplace((options_.out_dir / "series.csv").string(), columns_, std::size_t(state[4]));
+  }
+  if (build_) {
+    in.require(in.has("run/build"), "the checkpoint is not of a build (no 'run/build')");
+    build_->resume(in.int64s("run/build"));
   }
   if (vtk_particles_ && in.has("run/vtk/particles")) {
     vtk_particles_->resume(get_frames(in, "run/vtk/particles"));

@@ -107,7 +107,11 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
 #endif
   }
   if (scene.has_particles) {
-    scene.dem   = dem::read_dem_scene(root, insert);
+    auto description = dem::parse_dem_scene(root);
+    if (root.has("build"))
+      scene.build = read_build(root.child("build"), description.scene, description.sources);
+    scene.dem =
+        insert ? dem::build_dem_scene(std::move(description)) : std::move(description.scene);
     scene.t_end = scene.dem.t_end;
     if (scene.has_substrate)
       read_coupling(root, scene);

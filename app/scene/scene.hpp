@@ -3,6 +3,7 @@
 /// @brief A whole scene file: the DEM sections now, the substrate and coupling sections later.
 
 #include "app/scene/analysis_settings.hpp"
+#include "app/scene/build_settings.hpp"
 #include "coupling/coupling_options.hpp"
 #include "coupling/macro_step.hpp"
 #include "dem/io/scene.hpp"
@@ -46,7 +47,8 @@ struct Scene {
   MacroStep         macro_step;        ///< resolved by resolve_coupling
   ExchangeStability stability;         ///< set by resolve_coupling
   AnalysisSettings  analysis;
-  bool              coupling_resolved = false;
+  std::optional<BuildSettings> build; ///< the `build` section: layer on layer
+  bool                         coupling_resolved = false;
 };
 
 /// Reads and validates a scene file with `--set` overrides applied; rejects unknown keys anywhere.

@@ -110,6 +110,18 @@ public:
   void run_steps(long n);
   /// Starts the prescribed wall motion now (the spreading phase); before, walls are at rest.
   void start_motion();
+  /// Adds particles between steps (a dose of powder, solver_insert.cpp): the owned particles of
+  /// `batch` (free spheres, or sub-spheres of the bodies of `batch_bodies`, indexed there) join
+  /// this solver with their state; under a decomposition every rank passes the same batch and
+  /// keeps what its slab owns (bodies by their centres). Each starts under gravity alone (the
+  /// force of its first half kick), so it must touch nothing: the caller places the batch clear
+  /// of every particle and wall. Its ids must be new. With heat, each particle's enthalpy
+  /// C (T - T_ref) enters the ledger's stored_initial (the particles' stored energy when they
+  /// entered the run), so the ledger's balance holds across a dose. The lists are rebuilt at
+  /// once. Collective; not while a thermal record is open.
+  void insert(const ParticleStore& batch, const BodyStore& batch_bodies = {});
+  /// The largest particle id and body id over all ranks (0 without any), for new ids. Collective.
+  [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> largest_ids() const;
 
   [[nodiscard]] double time() const { return t_; }
   [[nodiscard]] long   steps() const { return steps_; }

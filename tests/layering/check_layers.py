@@ -38,9 +38,10 @@ APP_LAYERS = {
     "analysis": {"scene", "plots"},
     "substrate": {"scene"},
     "output": {"scene", "substrate"},
-    "run": {"scene", "analysis", "substrate", "output"},
+    "build": {"scene", "output"},
+    "run": {"scene", "analysis", "substrate", "output", "build"},
     "sweep": {"scene"},
-    "cli": {"scene", "plots", "analysis", "substrate", "output", "run", "sweep"},
+    "cli": {"scene", "plots", "analysis", "substrate", "output", "run", "sweep", "build"},
 }
 GENERATED = {  # written by dem/CMakeLists.txt and app/CMakeLists.txt
     "dem/contact/model_headers.hpp",

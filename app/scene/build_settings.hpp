@@ -1,0 +1,52 @@
+#pragma once
+/// @file build_settings.hpp
+/// @brief The `build` section of a scene: N layer cycles in one run (docs/scene-format.md,
+/// "Build"; docs/build.md).
+///
+/// Each layer is a cycle of the machine: a dose of powder is inserted in front of the spreader,
+/// falls, and the spreader passes over the plate as the scene's own motion of it says (its
+/// `linear` motion with a stop: speed and travel); then it lifts by `lift`, returns at the same
+/// speed, and lowers by lift - t, so that its gap over the plate grows by the layer thickness t
+/// each layer (the spreader rises by t where a machine lowers its platform by t: the same
+/// relative kinematics, with the plate and the substrate's mesh fixed); then a dwell. The first
+/// layer's powder is the scene's first `particles` entry, settled by the settle phase; each
+/// later layer's dose is the same entry (its region, size distribution or templates,
+/// temperature), its amount times `dose.factor`, with a seed of its own, inserted above the
+/// highest particle under the region's footprint and given `dose.fall_time` to fall.
+///
+/// The whole schedule is known when the scene is read, so it becomes the spreader's prescribed
+/// motion: the time step, the progress line's end and the static rule (which waits for the last
+/// wall motion) see every layer.
+
+#include "dem/io/scene.hpp"
+
+#include "base/scene_node.hpp"
+
+#include <vector>
+
+namespace pulvis::app {
+
+struct BuildSettings {
+  int         layers          = 1;
+  double      layer_thickness = 0; ///< t [m]
+  std::size_t spreader        = 0; ///< index of the wall that spreads
+  double      lift            = 0; ///< [m] above the spreading height, for the return
+  double      dwell           = 0; ///< [s] after the spreader is back, before the next dose
+  double      dose_factor     = 1; ///< of the first layer's amount
+  double      fall_time       = 0; ///< [s] from a dose to its spreading
+  double      speed           = 0; ///< [m/s] of the spreading pass (and the return)
+  double      travel          = 0; ///< [m] of the spreading pass
+  double      gap             = 0; ///< [m] the spreader's lowest point over the plate, layer 1
+  dem::ParticleSource dose;        ///< the first `particles` entry
+  /// Motion time [s] of each layer's dose (layer 1: 0, its powder is the scene's) and of the
+  /// start of each layer's spreading pass.
+  std::vector<double> dose_time, spread_time;
+  double              end = 0; ///< motion time at which the last layer's cycle ends [s]
+};
+
+/// Reads `build` (validated; file, line and key in the errors) and replaces the spreader's
+/// motion in `scene.walls` by the build's schedule. `sources` are the scene's particle entries.
+[[nodiscard]] BuildSettings read_build(const SceneNode& build, dem::DemScene& scene,
+                                       const std::vector<dem::ParticleSource>& sources);
+
+} // namespace pulvis::app

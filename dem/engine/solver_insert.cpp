@@ -1,0 +1,71 @@
+// Particles added between steps (Solver::insert): a dose of powder in a layer-by-layer build.
+#include "dem/engine/solver.hpp"
+
+#include "base/error.hpp"
+
+#include <algorithm>
+
+namespace pulvis::dem {
+
+void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
+  PULVIS_CHECK(record_ == nullptr, "particles inserted while a thermal record is open");
+  PULVIS_CHECK(batch.has_clumps() == !batch_bodies.empty() || batch.n_local == 0,
+               "an inserted batch's sub-spheres and bodies do not match");
+  auto& p = particles_;
+  // The pair histories are kept by pair id while the ghosts go (the list build takes them back).
+  neighbors_.stash_histories(p);
+  p.clear_ghosts();
+  const auto mine = [&](const Vec3& x) { return !halo_ || halo_->owner(x.x) == halo_->rank(); };
+  // Bodies first, so that their sub-spheres can name them by this rank's indices.
+  std::vector<std::uint32_t> body_index(batch_bodies.size(), ParticleStore::kFree);
+  for (std::size_t b = 0; b < batch_bodies.size(); ++b)
+    if (mine(settings_.domain.wrap(batch_bodies.x[b]))) {
+      Parcel parcel;
+      batch_bodies.to_parcel(b, parcel);
+      ParcelReader in(parcel.bytes);
+      bodies_.from_parcel(in);
+      body_index[b] = std::uint32_t(bodies_.size() - 1);
+    }
+  for (std::size_t i = 0; i < batch.n_local; ++i) {
+    const bool member = batch.is_member(i);
+    if (member ? body_index[batch.body[i]] == ParticleStore::kFree : !mine(batch.x[i]))
+      continue;
+    Parcel parcel;
+    batch.owned_to_parcel(i, parcel);
+    ParcelReader in(parcel.bytes);
+    p.owned_from_parcel(in);
+    const std::size_t k = p.n_local - 1;
+    if (member)
+      p.body[k] = body_index[batch.body[i]];
+    p.force[k]  = member ? Vec3{} : settings_.gravity * p.mass(k);
+    p.torque[k] = {};
+    if (settings_.heat.enabled)
+      ledger_.stored_initial += p.heat_capacity[k] * (p.temperature[k] - ledger_.reference_temperature);
+  }
+  // A body's first half kick: gravity on its whole mass.
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (std::find(body_index.begin(), body_index.end(), std::uint32_t(b)) != body_index.end()) {
+      bodies_.force[b]  = settings_.gravity * bodies_.mass(b);
+      bodies_.torque[b] = {};
+    }
+  for (auto& w : walls_)
+    w.resize(p.n_local);
+  rebuild();
+  decided_ahead_ = false; // the list is new: the next step decides again
+}
+
+std::pair<std::uint32_t, std::uint32_t> Solver::largest_ids() const {
+  double id = 0, body = 0;
+  for (std::size_t i = 0; i < particles_.n_local; ++i)
+    id = std::max(id, double(particles_.id[i]));
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    body = std::max(body, double(bodies_.id[b]));
+  if (halo_) {
+    const auto all = halo_->all_gather_equal(std::vector<double>{id, body});
+    for (std::size_t r = 0; r + 1 < all.size(); r += 2)
+      id = std::max(id, all[r]), body = std::max(body, all[r + 1]);
+  }
+  return {std::uint32_t(id), std::uint32_t(body)};
+}
+
+} // namespace pulvis::dem
