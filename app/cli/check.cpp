@@ -194,6 +194,21 @@ Json build(const Scene& scene) {
                        {"softening_floor_temperature_K", fin(ds.settings.heat.floor_temperature())}};
   }
   j["end_time_s"]                = ds.t_end;
+  if (const auto& b = scene.build) {
+    j["build"] = {{"layers", b->layers},
+                  {"layer_thickness_m", b->layer_thickness},
+                  {"spreader", ds.walls[b->spreader].name()},
+                  {"first_gap_m", b->gap},
+                  {"last_gap_m", b->gap + b->layer_thickness * (b->layers - 1)},
+                  {"speed_m_per_s", b->speed},
+                  {"travel_m", b->travel},
+                  {"lift_m", b->lift},
+                  {"dwell_s", b->dwell},
+                  {"dose_factor", b->dose_factor},
+                  {"fall_time_s", b->fall_time},
+                  {"dose_times_s", b->dose_time},
+                  {"cycles_end_s", b->end}};
+  }
   j["steps_to_run"]              = std::ceil(ds.t_end / ts.chosen);
   j["neighbor_skin_m"]           = st.skin;
   const double mem               = dem::estimate_memory(ds, ds.estimated_particles);
@@ -426,6 +441,19 @@ std::string check_report(const Scene& scene) {
       s += fmt::format("gap              {} {:.3g} m above {}: {}\n", g["wall"].get<std::string>(),
                        gap, g["above"].get<std::string>(), fit);
     }
+  }
+  if (j.contains("build")) {
+    const auto& b = j["build"];
+    s += fmt::format("build            {} layers of {:.3g} m: {} from a gap of {:.3g} m to {:.3g} m "
+                     "at {:.3g} m/s over {:.3g} m, lifted {:.3g} m for the return; a dose of {:g} "
+                     "x the first entry per layer, {:.3g} s to fall; the cycles end {:.4g} s "
+                     "after the settle phase\n",
+                     b["layers"].get<int>(), b["layer_thickness_m"].get<double>(),
+                     b["spreader"].get<std::string>(), b["first_gap_m"].get<double>(),
+                     b["last_gap_m"].get<double>(), b["speed_m_per_s"].get<double>(),
+                     b["travel_m"].get<double>(), b["lift_m"].get<double>(),
+                     b["dose_factor"].get<double>(), b["fall_time_s"].get<double>(),
+                     b["cycles_end_s"].get<double>());
   }
   if (scene.has_substrate)
     s += substrate_lines(scene);

@@ -39,6 +39,11 @@ if(TARGET pulvis_fem)
                          TIMEOUT 900 PROCESSORS 2)
   endif()
 endif()
+# A build of three layers: spheres, clumps, a restart at a layer boundary, two ranks, coupled.
+add_test(NAME regression_build
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_build.sh $<TARGET_FILE:pulvis>
+                 ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
+set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 600 PROCESSORS 2)
 add_test(NAME regression_layer_analysis
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analysis.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression_layer_analysis PROPERTIES LABELS "regression;verification" TIMEOUT 300)

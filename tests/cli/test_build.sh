@@ -1,0 +1,109 @@
+#!/usr/bin/env bash
+# A build of many layers (app/scene/build_settings.hpp, app/build/layer_build.hpp), short: three
+# 100 um layers of 50 um spheres over 1 mm of plate (tests/scenes/build_layers.yaml), and the same
+# with the PA12 multisphere shapes and, in a build with the substrate model, with heat and the
+# coupled substrate. Asserts, from the method:
+#   - the cycle: one layers.csv row per layer, each later layer dosed with the first entry's count,
+#     the bands one layer thickness each under a gap that grows by it; the static rule waited for
+#     the last layer (the run ends after the last return);
+#   - particle conservation at every layer: particles_n = particles_(n-1) + dosed_n
+#     - (removed_n - removed_(n-1)) exactly, and a packing in (0, 0.74];
+#   - restart from the layer-2 boundary's checkpoint is bit for bit the uninterrupted build
+#     (final particles and layers.csv);
+#   - two ranks dose the same particles (the same counts and ids) and conserve them alike;
+#   - bad build keys stop `pulvis check` with exit 2, naming the key;
+#   - with heat and the substrate: the powder's ledger and the ledger over both models close to
+#     round-off across the doses (|imbalance| < 1e-9 of the turnover), temperatures within the
+#     dose's 393 K and the plate's 430 K.
+set -u
+pulvis=$1
+src=$2
+mpirun=${3:-}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+run() { # run OUT SCENE [options...]
+  local out=$1 scene=$2
+  shift 2
+  "$pulvis" run "$src/tests/scenes/$scene" --out "$tmp/$out" -q --no-vtk "$@" >"$tmp/$out.log" 2>&1 ||
+    { echo "FAIL: $scene ($out) exited $?:"; tail -5 "$tmp/$out.log"; fail=1; }
+}
+check() { # check OUT DOSE
+  /usr/bin/python3 - "$tmp/$1" "$2" <<'PY' || fail=1
+import csv, json, sys
+out, dose = sys.argv[1], int(sys.argv[2])
+rows = list(csv.DictReader(open(out + "/layers.csv")))
+s = json.load(open(out + "/summary.json"))
+bad = []
+if len(rows) != 3: bad.append(f"{len(rows)} layers.csv rows, not 3")
+if s["status"] != "ok": bad.append(f"status {s['status']}")
+for n, r in enumerate(rows):
+    f = {k: float(v) for k, v in r.items()}
+    if int(f["layer"]) != n + 1: bad.append(f"row {n}: layer {f['layer']}")
+    d = f["dosed_bodies"] if f["dosed_bodies"] > 0 else f["dosed_particles"]
+    if n > 0 and d != dose: bad.append(f"layer {n+1}: dosed {d}, not {dose}")
+    if abs(f["band_top"] - (1e-4 + 1e-4 * n)) > 1e-12 or abs(f["band_top"] - f["band_bottom"] - 1e-4) > 1e-12:
+        bad.append(f"layer {n+1}: band [{f['band_bottom']}, {f['band_top']}]")
+    if not (0 < f["packing"] <= 0.74): bad.append(f"layer {n+1}: packing {f['packing']}")
+    if n > 0:
+        p = {k: float(v) for k, v in rows[n - 1].items()}
+        expect = p["particles"] + f["dosed_particles"] - (f["removed"] - p["removed"])
+        if f["particles"] != expect: bad.append(f"layer {n+1}: {f['particles']} particles, {expect} by the counts")
+if s["simulated_time"] < float(rows[-1]["time"]) * (1 - 1e-9): bad.append("ended before the last layer")
+for b in bad: print("FAIL:", out.split("/")[-1], b)
+print(out.split("/")[-1] + ":", " ".join(f"phi_{r['layer']}={float(r['packing']):.3f}" for r in rows))
+sys.exit(1 if bad else 0)
+PY
+}
+# Bad input stops before the run with exit 2, naming the key.
+for bad in build.spreader=plate build.spreader=nope build.lift=5e-5 build.layers=0 \
+  build.dose.factor=-1 build.nonsense=1; do
+  "$pulvis" check "$src/tests/scenes/build_layers.yaml" --set "$bad" >/dev/null 2>"$tmp/err"
+  rc=$?
+  key=${bad%%=*}
+  if [ $rc -ne 2 ] || ! grep -q "${key}" "$tmp/err"; then
+    echo "FAIL: --set $bad: exit $rc, message: $(head -c 200 "$tmp/err")"; fail=1
+  fi
+done
+run spheres build_layers.yaml && check spheres 250
+# Restart at the layer-2 boundary (its checkpoint is the one left when the run stops before layer 3).
+run part build_layers.yaml --set time.end=0.12
+run part build_layers.yaml --restart "$tmp/part/checkpoint.h5"
+if cmp -s "$tmp/spheres/final_particles.csv" "$tmp/part/final_particles.csv" &&
+  cmp -s "$tmp/spheres/layers.csv" "$tmp/part/layers.csv"; then
+  echo "restart at layer 2: bit for bit"
+else
+  echo "FAIL: the build restarted at layer 2 differs from the uninterrupted one"; fail=1
+fi
+run clumps build_layers_clumps.yaml && check clumps 120
+if [ -n "$mpirun" ]; then
+  "$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$src/tests/scenes/build_layers.yaml" \
+    --out "$tmp/np2" -q --no-vtk >"$tmp/np2.log" 2>&1 || { echo "FAIL: two ranks"; tail -5 "$tmp/np2.log"; fail=1; }
+  check np2 250
+  # The same doses: ids of the particles dosed (layers 2 and 3 add ids above the first layer's).
+  /usr/bin/python3 - "$tmp/spheres" "$tmp/np2" <<'PY' || fail=1
+import csv, sys
+ids = [sorted(int(r["id"]) for r in csv.DictReader(open(d + "/final_particles.csv"))) for d in sys.argv[1:]]
+top = [max(i) for i in ids]
+if top[0] != top[1]:
+    print(f"FAIL: largest id {top[0]} on one rank, {top[1]} on two"); sys.exit(1)
+PY
+fi
+if "$pulvis" check "$src/tests/scenes/build_layers_coupled.yaml" >/dev/null 2>&1; then
+  run coupled build_layers_coupled.yaml && check coupled 250
+  /usr/bin/python3 - "$tmp/coupled" <<'PY' || fail=1
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+bad = []
+if abs(s["heat"]["energy_imbalance"]) > 1e-9: bad.append(f"powder ledger {s['heat']['energy_imbalance']}")
+if abs(s["coupling"]["energy_imbalance"]) > 1e-9: bad.append(f"coupled ledger {s['coupling']['energy_imbalance']}")
+lo, hi = s["heat"]["temperature_min_K"], s["heat"]["temperature_max_K"]
+if not (393 - 1e-9 <= lo and hi <= 430 + 1e-9): bad.append(f"temperatures {lo} .. {hi} K")
+for b in bad: print("FAIL: coupled", b)
+print(f"coupled: ledgers {s['heat']['energy_imbalance']:.2g} (powder), {s['coupling']['energy_imbalance']:.2g} (both models)")
+sys.exit(1 if bad else 0)
+PY
+else
+  echo "skipped: the coupled build (this pulvis has no substrate model)"
+fi
+exit $fail
