@@ -127,15 +127,16 @@ void LayerBuild::record(dem::Solver& solver, int layer) {
     return void(++rows_);
   const auto grains =
       dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom));
-  const double phi = dem::box_packing_density(grains, lower, upper);
+  const double phi    = dem::box_packing_density(grains, lower, upper);
   double       t_mean = 0;
   if (totals.particles > 0 && solver.has_heat())
     t_mean = totals.stored / std::max(totals.heat_capacity, 1e-300) +
              solver.heat_ledger().reference_temperature;
   if (!csv_) {
     const std::vector<std::string> columns{
-        "layer", "time", "dosed_particles", "dosed_bodies", "particles", "removed",
-        "band_bottom", "band_top", "packing", "kinetic_energy", "mean_temperature"};
+        "layer",     "time",           "dosed_particles", "dosed_bodies",
+        "particles", "removed",        "band_bottom",     "band_top",
+        "packing",   "kinetic_energy", "mean_temperature"};
     if (rows_ == 0)
       csv_.emplace((out_dir_ / "layers.csv").string(), columns);
     else // a continued run: its rows before the checkpoint are kept

@@ -45,8 +45,8 @@ private:
   std::filesystem::path       out_dir_;
   bool                        writer_;
   std::optional<SeriesWriter> csv_;
-  int                         next_ = 1;
-  std::size_t                 rows_ = 0;
+  int                         next_            = 1;
+  std::size_t                 rows_            = 0;
   long                        dosed_particles_ = 0, dosed_bodies_ = 0; // the last dose
 };
 

@@ -80,6 +80,49 @@ std::vector<std::pair<std::string, dem::PairReport>> pair_reports(const Scene& s
   return out;
 }
 
+/// The explicit dashpots at the deepest contact a run allows (the depth limit) on the lightest
+/// contact of the smallest body, against the step (damping_limit.hpp): c dt / m_eff with
+/// m_eff = f m* along the normal and (2/7) f m* along the surface, f the lightest fraction of a
+/// body a contact moves. Velocity Verlet multiplies the contact's relative velocity by
+/// 1 - c dt / m_eff per step: beyond 1 the dashpot reverses the motion every step, beyond 2 it
+/// diverges (docs/clumps.md, "The squeeze that was a damping instability"). Pairs: the powder's
+/// materials with themselves (two such bodies) and with each wall's (a body on the wall).
+Json dashpot_json(const Scene& scene) {
+  const auto&          ds = scene.dem;
+  const auto&          st = ds.settings;
+  const auto&          ts = ds.time_step;
+  const dem::PairTable table(st.materials, st.contact,
+                             dem::ConductionOptions{st.heat.radius_exponent}, st.core,
+                             st.max_overlap_fraction, st.damping_limit);
+  const double         r_body = 0.5 * ts.smallest_particle_diameter;
+  const double         r_sub  = 0.5 * ts.smallest_diameter;
+  const double         f      = st.damping_limit.mass_fraction;
+  const double         xi     = st.max_overlap_fraction * r_body;
+  double               normal = 0, tangential = 0;
+  std::string          worst;
+  for (const auto& ins : ds.insertions)
+    for (std::size_t a = 0; a < st.materials.size(); ++a) {
+      if (st.materials[a].name != ins.material)
+        continue;
+      const double mass =
+          st.materials[a].density * std::numbers::pi / 6 * 8 * r_body * r_body * r_body;
+      auto weigh = [&](std::size_t b, double r_star, double m_star, const std::string& what) {
+        const auto   d = dem::dashpots_of(st.contact, table(a, b), xi, r_star, m_star, st.dt);
+        const double n = d.normal * st.dt / (f * m_star);
+        const double t = d.tangential * st.dt / (2.0 / 7.0 * f * m_star);
+        if (std::max(n, t) > std::max(normal, tangential))
+          worst = what;
+        normal     = std::max(normal, n);
+        tangential = std::max(tangential, t);
+      };
+      weigh(a, 0.5 * r_sub, 0.5 * mass, st.materials[a].name + "-" + st.materials[a].name);
+      for (const auto& w : ds.walls)
+        weigh(w.material(), r_sub, mass, st.materials[a].name + " on wall '" + w.name() + "'");
+    }
+  return {{"overlap_m", xi},  {"body_diameter_m", 2 * r_body}, {"contact_mass_fraction", f},
+          {"normal", normal}, {"tangential", tangential},      {"worst_contact", worst}};
+}
+
 Json build(const Scene& scene) {
   const auto& ds = scene.dem;
   const auto& st = ds.settings;
@@ -176,6 +219,7 @@ Json build(const Scene& scene) {
       jc["median_soft_stiffness_at_onset_N_per_m"] = 2 * e_star * std::sqrt(r * onset);
     }
     j["contact_core"]  = jc;
+    j["dashpots"]      = dashpot_json(scene);
     const auto& lim    = st.damping_limit;
     j["damping_limit"] = {{"enabled", lim.enabled},
                           {"fraction", lim.fraction},
@@ -193,7 +237,7 @@ Json build(const Scene& scene) {
                        {"softening", ds.settings.heat.softening},
                        {"softening_floor_temperature_K", fin(ds.settings.heat.floor_temperature())}};
   }
-  j["end_time_s"]                = ds.t_end;
+  j["end_time_s"] = ds.t_end;
   if (const auto& b = scene.build) {
     j["build"] = {{"layers", b->layers},
                   {"layer_thickness_m", b->layer_thickness},
@@ -393,6 +437,21 @@ std::string check_report(const Scene& scene) {
                      d["fraction"].get<double>(), d["contact_mass_fraction"].get<double>());
   else
     s += "damping limit    off (contact.damping_limit: off)\n";
+  if (j.contains("dashpots")) {
+    const auto&  d = j["dashpots"];
+    const double n = d["normal"].get<double>(), t = d["tangential"].get<double>();
+    s +=
+        fmt::format("dashpots         c dt / m_eff = {:.3g} normal, {:.3g} tangential at the depth "
+                    "limit ({:.3g} m) of the smallest body (d = {:.3g} m, {:.3g} of its mass at a "
+                    "contact), worst {}: {}\n",
+                    n, t, d["overlap_m"].get<double>(), d["body_diameter_m"].get<double>(),
+                    d["contact_mass_fraction"].get<double>(), d["worst_contact"].get<std::string>(),
+                    std::max(n, t) <= 1 ? "no reversal (<= 1)"
+                    : std::max(n, t) < 2
+                        ? "the dashpot reverses the relative motion every step (1 to 2)"
+                        : "the explicit dashpot diverges (>= 2): keep contact.damping_limit on, "
+                          "or lower time.step");
+  }
   if (j.contains("heat")) {
     const auto& h   = j["heat"];
     auto        val = [&](const char* k) {
@@ -444,16 +503,16 @@ std::string check_report(const Scene& scene) {
   }
   if (j.contains("build")) {
     const auto& b = j["build"];
-    s += fmt::format("build            {} layers of {:.3g} m: {} from a gap of {:.3g} m to {:.3g} m "
-                     "at {:.3g} m/s over {:.3g} m, lifted {:.3g} m for the return; a dose of {:g} "
-                     "x the first entry per layer, {:.3g} s to fall; the cycles end {:.4g} s "
-                     "after the settle phase\n",
-                     b["layers"].get<int>(), b["layer_thickness_m"].get<double>(),
-                     b["spreader"].get<std::string>(), b["first_gap_m"].get<double>(),
-                     b["last_gap_m"].get<double>(), b["speed_m_per_s"].get<double>(),
-                     b["travel_m"].get<double>(), b["lift_m"].get<double>(),
-                     b["dose_factor"].get<double>(), b["fall_time_s"].get<double>(),
-                     b["cycles_end_s"].get<double>());
+    s += fmt::format(
+        "build            {} layers of {:.3g} m: {} from a gap of {:.3g} m to {:.3g} m "
+        "at {:.3g} m/s over {:.3g} m, lifted {:.3g} m for the return; a dose of {:g} "
+        "x the first entry per layer, {:.3g} s to fall; the cycles end {:.4g} s "
+        "after the settle phase\n",
+        b["layers"].get<int>(), b["layer_thickness_m"].get<double>(),
+        b["spreader"].get<std::string>(), b["first_gap_m"].get<double>(),
+        b["last_gap_m"].get<double>(), b["speed_m_per_s"].get<double>(),
+        b["travel_m"].get<double>(), b["lift_m"].get<double>(), b["dose_factor"].get<double>(),
+        b["fall_time_s"].get<double>(), b["cycles_end_s"].get<double>());
   }
   if (scene.has_substrate)
     s += substrate_lines(scene);

@@ -24,19 +24,19 @@ double lowest_point(const dem::WallGeometry& g) {
 BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
                          const std::vector<dem::ParticleSource>& sources) {
   BuildSettings b;
-  b.layers          = int(node.integer("layers", 1, 1000));
-  b.layer_thickness = node.number("layer_thickness", Range::positive());
+  b.layers               = int(node.integer("layers", 1, 1000));
+  b.layer_thickness      = node.number("layer_thickness", Range::positive());
   const std::string name = node.text("spreader");
   const auto        it   = std::find_if(scene.walls.begin(), scene.walls.end(),
                                         [&](const dem::Wall& w) { return w.name() == name; });
   if (it == scene.walls.end())
     node.fail("spreader", fmt::format("no wall named '{}' in walls", name));
-  b.spreader  = std::size_t(it - scene.walls.begin());
-  b.gap       = lowest_point(it->geometry());
+  b.spreader = std::size_t(it - scene.walls.begin());
+  b.gap      = lowest_point(it->geometry());
   if (!std::isfinite(b.gap))
     node.fail("spreader", "the spreader is a box (a blade) or a cylinder (a roller)");
   // The scene's spreading pass: the spreader's one linear motion with a stop.
-  const dem::LinearMotion*            pass = nullptr;
+  const dem::LinearMotion*          pass = nullptr;
   std::vector<dem::MotionComponent> kept;
   for (const auto& part : it->motion().parts()) {
     if (const auto* lin = std::get_if<dem::LinearMotion>(&part)) {
@@ -58,10 +58,10 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
     node.fail("spreader", fmt::format("wall '{}' has no linear motion with a stop: give its "
                                       "spreading pass (e.g. velocity [0.05, 0, 0], stop 0.11)",
                                       name));
-  b.speed  = std::abs(pass->velocity.x);
-  b.travel = b.speed * (pass->stop - pass->start);
+  b.speed          = std::abs(pass->velocity.x);
+  b.travel         = b.speed * (pass->stop - pass->start);
   const double dir = pass->velocity.x > 0 ? 1.0 : -1.0;
-  b.lift  = node.number("lift", 5 * b.layer_thickness, Range::positive());
+  b.lift           = node.number("lift", 5 * b.layer_thickness, Range::positive());
   if (b.lift <= b.layer_thickness)
     node.fail("lift", fmt::format("the lift ({:g} m) must exceed the layer thickness ({:g} m): "
                                   "the spreader returns above the layer it spread",
@@ -72,7 +72,7 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   if (sources.empty() || sources[0].file_particles || !sources[0].body_file.empty())
     node.fail("layers", "a build doses the scene's first particles entry again each layer: it "
                         "must be a region fill (region with count or bulk_volume), not a file");
-  b.dose = sources[0];
+  b.dose              = sources[0];
   const double height = b.dose.fill.upper.z - b.dose.fill.lower.z;
   const double g      = std::abs(scene.settings.gravity.z);
   if (g <= 0)
@@ -89,7 +89,7 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   node.finish();
 
   // The schedule, in motion time: layer n's pass is the scene's, shifted by shift_n.
-  std::vector<dem::MotionComponent> parts = kept;
+  std::vector<dem::MotionComponent> parts     = kept;
   const double                      pass_time = pass->stop - pass->start;
   const double                      v_vert    = b.speed;
   double                            shift     = 0;

@@ -27,17 +27,17 @@
 namespace pulvis::app {
 
 struct BuildSettings {
-  int         layers          = 1;
-  double      layer_thickness = 0; ///< t [m]
-  std::size_t spreader        = 0; ///< index of the wall that spreads
-  double      lift            = 0; ///< [m] above the spreading height, for the return
-  double      dwell           = 0; ///< [s] after the spreader is back, before the next dose
-  double      dose_factor     = 1; ///< of the first layer's amount
-  double      fall_time       = 0; ///< [s] from a dose to its spreading
-  double      speed           = 0; ///< [m/s] of the spreading pass (and the return)
-  double      travel          = 0; ///< [m] of the spreading pass
-  double      gap             = 0; ///< [m] the spreader's lowest point over the plate, layer 1
-  dem::ParticleSource dose;        ///< the first `particles` entry
+  int                 layers          = 1;
+  double              layer_thickness = 0; ///< t [m]
+  std::size_t         spreader        = 0; ///< index of the wall that spreads
+  double              lift            = 0; ///< [m] above the spreading height, for the return
+  double              dwell           = 0; ///< [s] after the spreader is back, before the next dose
+  double              dose_factor     = 1; ///< of the first layer's amount
+  double              fall_time       = 0; ///< [s] from a dose to its spreading
+  double              speed           = 0; ///< [m/s] of the spreading pass (and the return)
+  double              travel          = 0; ///< [m] of the spreading pass
+  double              gap = 0; ///< [m] the spreader's lowest point over the plate, layer 1
+  dem::ParticleSource dose;    ///< the first `particles` entry
   /// Motion time [s] of each layer's dose (layer 1: 0, its powder is the scene's) and of the
   /// start of each layer's spreading pass.
   std::vector<double> dose_time, spread_time;

@@ -83,6 +83,30 @@ struct ContactLaw {
     return Normal::contact_radius(p, xi, c.r_star);
   }
 
+  /// The dashpots at elastic state e (reduced mass m_star, step dt), the damping limit included.
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static Dashpots dashpots(const P& p, const ElasticForce& e,
+                                                             double m_star, double dt) {
+    Dashpots d{Damping::coefficient(p, e.stiffness, m_star),
+               Damping::coefficient(p, e.k_t, m_star)};
+    if constexpr (requires { p.damping_limit; }) { // what the step integrates (damping_limit.hpp)
+      d.normal     = limited_damping(d.normal, p.damping_limit.normal, m_star, dt);
+      d.tangential = limited_damping(d.tangential, p.damping_limit.tangential, m_star, dt);
+    }
+    return d;
+  }
+  /// The same at overlap xi of a contact of effective radius r_star (for `pulvis check`).
+  template <class P>
+  [[nodiscard]] static Dashpots dashpots_at(const P& p, double xi, double r_star, double m_star,
+                                            double dt) {
+    ElasticForce e;
+    if constexpr (radius_first)
+      e = Normal::elastic_at(p, xi, r_star, Normal::contact_radius(p, xi, r_star));
+    else
+      e = Normal::elastic(p, xi, r_star);
+    return dashpots(p, e, m_star, dt);
+  }
+
   /// Force and torques of one contact; updates its history.
   template <class P>
   [[nodiscard, gnu::always_inline]] static ContactResult evaluate(const P& p, const ContactState& c,
@@ -116,13 +140,8 @@ private:
       e = Normal::elastic_at(p, xi, c.r_star, a);
     else
       e = Normal::elastic(p, xi, c.r_star);
-    double c_n = Damping::coefficient(p, e.stiffness, c.m_star);
-    double g_t = Damping::coefficient(p, e.k_t, c.m_star);
-    if constexpr (requires { p.damping_limit; }) { // what the step integrates (damping_limit.hpp)
-      c_n = limited_damping(c_n, p.damping_limit.normal, c.m_star, dt);
-      g_t = limited_damping(g_t, p.damping_limit.tangential, c.m_star, dt);
-    }
-    double f_n = e.force + c_n * xi_dot;
+    const auto [c_n, g_t] = dashpots(p, e, c.m_star, dt);
+    double f_n            = e.force + c_n * xi_dot;
     if constexpr (requires { p.core; }) // beyond its onset depth (overlap_core.hpp)
       f_n += overlap_core_force(p.core, xi, xi_dot, c.depth_scale, c.m_star, dt);
     NormalForce nf;

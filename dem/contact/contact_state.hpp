@@ -60,6 +60,13 @@ struct ElasticForce {
   double adhesion = 0;
 };
 
+/// The dashpots of a contact as a law applies them at one step [N s/m]: normal c_n and tangential
+/// gamma_t, the damping limit included (damping_limit.hpp).
+struct Dashpots {
+  double normal     = 0;
+  double tangential = 0;
+};
+
 /// Normal force and the stiffness and damping the other roles derive from it.
 struct NormalForce {
   double force     = 0; ///< F_n [N] (>= 0 without adhesion)

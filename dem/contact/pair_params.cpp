@@ -72,4 +72,11 @@ PairTable::PairTable(const std::vector<Material>& materials, const ContactModels
       make_contact_law(models));
 }
 
+Dashpots dashpots_of(const ContactModels& models, const PairParams& p, double xi, double r_star,
+                     double m_star, double dt) {
+  return std::visit(
+      [&]<class Law>(const Law&) { return Law::dashpots_at(p, xi, r_star, m_star, dt); },
+      make_contact_law(models));
+}
+
 } // namespace pulvis::dem

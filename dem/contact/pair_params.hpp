@@ -69,6 +69,11 @@ struct PairParams
 [[nodiscard]] PairReport report_pair(const ContactModels& models, const PairParams& p, double r,
                                      double m);
 
+/// The dashpots of the scene's law for pair p at overlap xi (effective radius r_star, reduced mass
+/// m_star) at step dt, the damping limit included: what `pulvis check` weighs against the step.
+[[nodiscard]] Dashpots dashpots_of(const ContactModels& models, const PairParams& p, double xi,
+                                   double r_star, double m_star, double dt);
+
 /// E*(T) softening of a pair: every modulus and stiffness times f (each model scales its own).
 void soften(PairParams& p, double f);
 

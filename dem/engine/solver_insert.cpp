@@ -40,7 +40,8 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
     p.force[k]  = member ? Vec3{} : settings_.gravity * p.mass(k);
     p.torque[k] = {};
     if (settings_.heat.enabled)
-      ledger_.stored_initial += p.heat_capacity[k] * (p.temperature[k] - ledger_.reference_temperature);
+      ledger_.stored_initial +=
+          p.heat_capacity[k] * (p.temperature[k] - ledger_.reference_temperature);
   }
   // A body's first half kick: gravity on its whole mass.
   for (std::size_t b = 0; b < bodies_.size(); ++b)

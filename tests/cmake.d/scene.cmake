@@ -39,6 +39,12 @@ if(TARGET pulvis_fem)
                          TIMEOUT 900 PROCESSORS 2)
   endif()
 endif()
+# Every shipped scene's dashpots stop a contact without reversing it (the clump case's stop at
+# 6557b5e); the clump case without the damping limit is reported as diverging.
+add_test(NAME regression_dashpots
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dashpots.sh $<TARGET_FILE:pulvis>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(regression_dashpots PROPERTIES LABELS regression TIMEOUT 300)
 # A build of three layers: spheres, clumps, a restart at a layer boundary, two ranks, coupled.
 add_test(NAME regression_build
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_build.sh $<TARGET_FILE:pulvis>
