@@ -15,7 +15,8 @@
 #                         BUILD_DIR/pvbatch (python3-paraview conflicts with python3-vtk9, which
 #                         libvtk9-dev needs: it is unpacked beside the build, never installed)
 #   ./setup.sh --sanitize install + an AddressSanitizer/UndefinedBehaviorSanitizer build of the
-#                         particle engine and its tests (build-asan, without the deal.II model)
+#                         particle engine and its tests (build-asan, without the deal.II model),
+#                         with PULVIS_ASSERT on (the internal invariants checked as it runs)
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores), PULVIS_WERROR=ON
 # (warnings are errors; CI sets it).
@@ -86,7 +87,7 @@ install_packages "${PACKAGES[@]}"
 
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPULVIS_SANITIZE=ON \
-    -DPULVIS_BUILD_BENCH=OFF -DCMAKE_DISABLE_FIND_PACKAGE_deal.II=ON >/dev/null
+    -DPULVIS_BUILD_BENCH=OFF -DPULVIS_ASSERTS=ON -DCMAKE_DISABLE_FIND_PACKAGE_deal.II=ON >/dev/null
   cmake --build build-asan -j "$JOBS"
   cd build-asan
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \

@@ -8,7 +8,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 if ! /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   echo "skipped: no matplotlib for /usr/bin/python3"
-  exit 0
+  exit 77
 fi
 fail=0
 "$pulvis" run "$src/tests/scenes/extreme_blade.yaml" --out "$tmp/run" --no-vtk -q --set time.end=0.015 || { echo "FAIL: run"; exit 1; }

@@ -108,7 +108,7 @@ add_test(NAME extreme_cases
 set_tests_properties(extreme_cases PROPERTIES LABELS "extreme;regression" TIMEOUT 600)
 add_test(NAME regression_plot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_plot.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
-set_tests_properties(regression_plot PROPERTIES LABELS regression TIMEOUT 300)
+set_tests_properties(regression_plot PROPERTIES LABELS regression TIMEOUT 300 SKIP_RETURN_CODE 77)
 # A real ParaView draws a short coupled run (GUI from the state file, pvbatch from the script);
 # skipped (77) where setup.sh --test has not installed ParaView and Xvfb. The run has a substrate.
 if(TARGET pulvis_fem)
