@@ -3,7 +3,9 @@
 Reads OUTDIR/series.csv and OUTDIR/summary.json and writes PNGs into OUTDIR/plots/:
 temperatures.png (powder and substrate against time), heat.png (the heat routes, cumulative),
 energy.png (kinetic, elastic and the change of gravitational energy), wall_forces.png (each wall's
-force components) and packing.png (the packing-density profile along x). Rerun by hand with
+force components), packing.png (the packing-density profile along x) and, for a build of many
+layers, layers.png (each layer's band packing, particles in the domain and left, mean
+temperature, against the layer, from layers.csv). Rerun by hand with
 `python3 OUTDIR/plots/plot_run.py OUTDIR`. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
@@ -122,6 +124,31 @@ def main(out):
         ax.set_title(f"{title}: packing density of the final layer along x", fontsize=10)
         ax.legend()
         save(fig, "packing.png")
+
+    if os.path.exists(os.path.join(out, "layers.csv")):
+        with open(os.path.join(out, "layers.csv")) as f:
+            layers = list(csv.DictReader(f))
+        if layers:
+            lc = {k: [float(r[k]) for r in layers] for k in layers[0]}
+            n = [int(v) for v in lc["layer"]]
+            heat = any(v > 0 for v in lc["mean_temperature"])
+            fig, axes = plt.subplots(2 + heat, 1, figsize=(7, 2.8 * (2 + heat)), sharex=True,
+                                     squeeze=False)
+            ax = axes[0, 0]
+            ax.plot(n, lc["packing"], "o-")
+            ax.set_ylabel("packing of the layer's band [-]")
+            ax.set_title(f"{title}: layer by layer", fontsize=10)
+            ax = axes[1, 0]
+            ax.plot(n, lc["particles"], "o-", label="in the domain")
+            ax.plot(n, lc["removed"], "s--", label="left it (cumulative)")
+            ax.set_ylabel("particles")
+            ax.legend(fontsize=8)
+            if heat:
+                axes[2, 0].plot(n, lc["mean_temperature"], "o-")
+                axes[2, 0].set_ylabel("powder, mean [K]")
+            axes[-1, 0].set_xlabel("layer")
+            axes[-1, 0].set_xticks(n)
+            save(fig, "layers.png")
 
     print("plots: " + ", ".join(written))
 

@@ -66,6 +66,12 @@ for bad in build.spreader=plate build.spreader=nope build.lift=5e-5 build.layers
   fi
 done
 run spheres build_layers.yaml && check spheres 250
+# pulvis plot draws the layers (where matplotlib is there).
+if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
+  "$pulvis" plot "$tmp/spheres" >"$tmp/plot.log" 2>&1 &&
+    [ "$(head -c 4 "$tmp/spheres/plots/layers.png" 2>/dev/null | tail -c 3)" = PNG ] ||
+    { echo "FAIL: pulvis plot drew no layers.png: $(tail -3 "$tmp/plot.log")"; fail=1; }
+fi
 # Restart at the layer-2 boundary (its checkpoint is the one left when the run stops before layer 3).
 run part build_layers.yaml --set time.end=0.12
 run part build_layers.yaml --restart "$tmp/part/checkpoint.h5"
