@@ -465,6 +465,32 @@ bool SceneNode::overridden(const std::string& key) const {
   return ctx_->overridden.count(key_path(key)) > 0;
 }
 
+namespace {
+void flatten_into(const YAML::Node& n, const std::string& path,
+                  std::vector<std::pair<std::string, std::string>>& out) {
+  const auto join = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  if (n.IsMap()) {
+    if (n.size() == 0)
+      out.emplace_back(path, "{}");
+    for (const auto& kv : n)
+      flatten_into(kv.second, join(kv.first.Scalar()), out);
+  } else if (n.IsSequence()) {
+    if (n.size() == 0)
+      out.emplace_back(path, "[]");
+    for (std::size_t i = 0; i < n.size(); ++i)
+      flatten_into(n[i], join(std::to_string(i)), out);
+  } else {
+    out.emplace_back(path, n.IsScalar() ? n.Scalar() : std::string("~"));
+  }
+}
+} // namespace
+
+std::vector<std::pair<std::string, std::string>> SceneNode::flatten() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  flatten_into(node_, path_, out);
+  return out;
+}
+
 std::string SceneNode::as_yaml() const {
   YAML::Emitter out;
   out.SetMapFormat(YAML::Flow);

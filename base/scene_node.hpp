@@ -18,6 +18,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pulvis {
@@ -82,6 +83,10 @@ public:
   [[nodiscard]] std::string as_text() const;
   /// This node as one line of YAML in flow style (for passing it on as a `--set` value).
   [[nodiscard]] std::string as_yaml() const;
+
+  /// Every scalar under this node as (dotted path, text), in file order; lists by index, an
+  /// empty map or list as "{}" or "[]", null as "~" (what a restart compares, run_checkpoint.cpp).
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> flatten() const;
 
   /// True if `key` of this node was set by apply_override (on the command line).
   [[nodiscard]] bool overridden(const std::string& key) const;

@@ -63,6 +63,10 @@ int pulvis_main(int argc, char** argv) {
   run->add_option("--restart", restart,
                   "Continue from a checkpoint (OUT/checkpoint.h5) of a run of this scene")
       ->check(CLI::ExistingFile);
+  bool allow_changes = false;
+  run->add_flag("--allow-changes", allow_changes,
+                "With --restart: continue although the scene differs from the checkpoint's in "
+                "more than time.end, output.*, phases.static.*, analysis.* and title (listed)");
   run->add_flag("--quiet,-q", quiet, "No progress or log lines");
 
   auto* check = app.add_subcommand("check", "Validate a scene and report what it implies");
@@ -158,11 +162,12 @@ int pulvis_main(int argc, char** argv) {
     }
     auto            scene = app::load_scene(scene_file, overrides, true);
     app::RunOptions opt;
-    opt.out_dir = out_dir.empty() ? std::filesystem::path("out") /
+    opt.out_dir       = out_dir.empty() ? std::filesystem::path("out") /
                                         std::filesystem::path(scene_file).parent_path().filename()
-                                  : std::filesystem::path(out_dir);
-    opt.vtk     = !no_vtk;
-    opt.restart = restart;
+                                        : std::filesystem::path(out_dir);
+    opt.vtk           = !no_vtk;
+    opt.restart       = restart;
+    opt.allow_changes = allow_changes;
     catch_interrupts();
     app::run_scene(scene, opt);
     return 0;

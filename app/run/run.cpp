@@ -20,6 +20,22 @@
 
 namespace pulvis::app {
 
+namespace {
+/// `text` as one shell word: itself when it needs no quoting, else in single quotes.
+std::string shell_quoted(const std::string& text) {
+  const bool plain =
+      !text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                              "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789_-./=+,:@%") == std::string::npos;
+  if (plain)
+    return text;
+  std::string out = "'";
+  for (char c : text)
+    out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+} // namespace
+
 Run::Run(Scene& scene, RunOptions options)
     : scene_(scene), ds_(scene.dem), options_(std::move(options)),
       started_(std::chrono::steady_clock::now()),
@@ -137,10 +153,18 @@ bool Run::interrupted() {
 std::string Run::restart_hint(bool failed) const {
   if (last_checkpoint_ < 0)
     return "";
-  return fmt::format("\n{} t = {:.6g} s: pulvis run {} --restart {}{}",
+  // The command as the run was started (its folder and overrides), so that pasted it continues
+  // this run.
+  std::string sets;
+  for (const auto& o : scene_.overrides)
+    sets += " --set " + shell_quoted(o);
+  return fmt::format("\n{} t = {:.6g} s: pulvis run {} --out {}{}{} --restart {}{}",
                      failed ? "the last checkpoint is from" : "to continue from", last_checkpoint_,
-                     scene_.file, (options_.out_dir / kCheckpointFile).string(),
-                     failed ? " (with the scene changed as the diagnosis says, e.g. --set ...)"
+                     shell_quoted(scene_.file), shell_quoted(options_.out_dir.string()), sets,
+                     options_.vtk ? "" : " --no-vtk",
+                     shell_quoted((options_.out_dir / kCheckpointFile).string()),
+                     failed ? " (with the scene changed as the diagnosis says, e.g. --set ..., "
+                              "and --allow-changes)"
                             : "");
 }
 

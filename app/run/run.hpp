@@ -39,6 +39,9 @@ struct RunOptions {
   bool                  vtk     = true;
   /// A checkpoint to continue from (empty: start at t = 0); see Run::resume.
   std::filesystem::path restart;
+  /// Continue from `restart` although the scene differs from the checkpoint's in more than a
+  /// continuation may change (kContinuationKeys): the differences are listed as warnings.
+  bool allow_changes = false;
 };
 
 /// Name of a run's checkpoint in its output folder.

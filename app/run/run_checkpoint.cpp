@@ -8,7 +8,10 @@
 #include "base/stopwatch.hpp"
 #include "base/version.hpp"
 
+#include <array>
 #include <cmath>
+#include <map>
+#include <string_view>
 
 namespace pulvis::app {
 
@@ -46,6 +49,68 @@ std::vector<dem::VtkSeries::Frame> get_frames(const ArchiveReader& in, const std
 
 } // namespace
 
+namespace {
+
+/// What a continuation may change: when it ends and what it writes (the end time, the output
+/// intervals, the static stop, the analysis at the end, the title). Every other key of the scene
+/// (with its --set overrides) must be the checkpoint's.
+constexpr std::array<std::string_view, 5> kContinuationKeys{"time.end", "output.", "phases.static.",
+                                                            "analysis.", "title"};
+
+bool may_change(const std::string& key) {
+  for (std::string_view k : kContinuationKeys)
+    if (k.ends_with('.') ? key.starts_with(k) || key + "." == k : key == k)
+      return true;
+  return false;
+}
+
+/// The scene's keys as one text, a line "key = value" each (newlines in values escaped).
+std::string keys_text(const std::vector<std::pair<std::string, std::string>>& keys) {
+  std::string out;
+  for (const auto& [k, v] : keys) {
+    std::string value;
+    for (char c : v)
+      value += c == '\n' ? std::string("\\n") : std::string(1, c);
+    out += k + " = " + value + "\n";
+  }
+  return out;
+}
+
+std::map<std::string, std::string> keys_of(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::size_t                        at = 0;
+  while (at < text.size()) {
+    const auto end  = text.find('\n', at);
+    const auto line = text.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    if (const auto eq = line.find(" = "); eq != std::string::npos)
+      out[line.substr(0, eq)] = line.substr(eq + 3);
+    if (end == std::string::npos)
+      break;
+    at = end + 1;
+  }
+  return out;
+}
+
+/// "key: a there, b here" for every key that differs and may not (sorted by key).
+std::vector<std::string> differences(const std::map<std::string, std::string>& then,
+                                     const std::map<std::string, std::string>& now) {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : then)
+    if (!may_change(k)) {
+      const auto it = now.find(k);
+      if (it == now.end())
+        out.push_back(fmt::format("{}: {} in the checkpoint's scene, not set here", k, v));
+      else if (it->second != v)
+        out.push_back(fmt::format("{}: {} in the checkpoint's scene, {} here", k, v, it->second));
+    }
+  for (const auto& [k, v] : now)
+    if (!may_change(k) && !then.contains(k))
+      out.push_back(fmt::format("{}: not set in the checkpoint's scene, {} here", k, v));
+  return out;
+}
+
+} // namespace
+
 void Run::write_checkpoint() {
   const Stopwatch watch(times_.output);
   const auto      path = options_.out_dir / kCheckpointFile;
@@ -54,6 +119,7 @@ void Run::write_checkpoint() {
   out.put_int("format_version", kFormatVersion);
   out.put("program_version", std::string(kVersion));
   out.put("scene", scene_.file);
+  out.put("scene_keys", keys_text(scene_.keys));
   solver_.write_checkpoint(out, "dem");
   substrate_->write_checkpoint(out); // collective: gathers the field to the writing rank
 
@@ -110,6 +176,7 @@ void Run::adopt_output(const std::filesystem::path& from) {
            options_.out_dir.string(), source.string());
 }
 
+
 void Run::resume(const std::filesystem::path& file) {
   const ArchiveReader in(file);
   in.require(in.has("format") && in.text("format") == kFormatName,
@@ -119,6 +186,25 @@ void Run::resume(const std::filesystem::path& file) {
     throw InputError(fmt::format("{}: checkpoint format version {}, this pulvis {} reads version "
                                  "{} only",
                                  file.string(), version, kVersion, kFormatVersion));
+  // The physics and geometry must be the checkpoint's: every key but what a continuation may
+  // change, overrides included (before the state is read, whose own checks are narrower).
+  in.require(in.has("scene_keys"), "the checkpoint holds no scene keys (an older version)");
+  const auto changed = differences(keys_of(in.text("scene_keys")), keys_of(keys_text(scene_.keys)));
+  if (!changed.empty()) {
+    std::string list;
+    for (const auto& c : changed)
+      list += "\n  " + c;
+    if (!options_.allow_changes)
+      throw InputError(fmt::format(
+          "{}: this scene (with its --set options) is not the one the checkpoint was written by; "
+          "a continuation may change only time.end, output.*, phases.static.*, analysis.* and "
+          "title. Differences:{}\nRun with the checkpoint's scene and options, or add "
+          "--allow-changes to continue with the changed scene anyway (after a failure, say)",
+          file.string(), list));
+    log_warn("continuing {} with a changed scene (--allow-changes): the continuation is not the "
+             "run the checkpoint was part of. Changed:{}",
+             file.string(), list);
+  }
   const double dt_before = in.doubles("dem/clock", 3)[2];
   try {
     solver_.read_checkpoint(in, "dem");

@@ -93,6 +93,7 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   Scene scene;
   scene.file      = file;
   scene.overrides = overrides;
+  scene.keys      = root.flatten();
   (void)root.integer("pulvis", 1, 1, 1); // format version
   scene.has_particles = root.has("particles");
   scene.has_substrate = root.has("substrate");

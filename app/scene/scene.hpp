@@ -33,10 +33,13 @@ using coupling::Relaxation;
 struct Scene {
   std::string              file;
   std::vector<std::string> overrides; ///< the `--set` assignments it was read with
-  bool                     has_particles = false;
-  bool                     has_substrate = false;
-  dem::DemScene            dem;
-  double                   t_end = 0; ///< time.end, for a substrate-only scene
+  /// Every key of the file with the overrides applied (SceneNode::flatten): what a restart
+  /// compares with its checkpoint's.
+  std::vector<std::pair<std::string, std::string>> keys;
+  bool                                             has_particles = false;
+  bool                                             has_substrate = false;
+  dem::DemScene                                    dem;
+  double t_end = 0; ///< time.end, for a substrate-only scene
 #ifdef PULVIS_HAVE_DEALII
   std::optional<fem::SubstrateSettings> substrate;
 #endif

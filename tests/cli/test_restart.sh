@@ -133,8 +133,10 @@ code=$?
 [ "$code" = 143 ] && say ok "SIGTERM exit 143" || say FAIL "SIGTERM exit $code"
 grep -q -- "--restart" "$tmp/term.err" && say ok "SIGTERM names the restart command" ||
   say FAIL "SIGTERM message: $(tail -2 "$tmp/term.err")"
-if "$pulvis" run "$blade" --out "$term" -q --no-vtk "${sets[@]}" --set output.checkpoint_interval=0 \
-  --restart "$term/checkpoint.h5" 2>"$tmp/term2.err"; then
+# The command it prints, pasted as it is (this pulvis for `pulvis`), continues the run: the same
+# folder and the same --set options.
+printed=$(grep -o "pulvis run .* --restart [^ ]*" "$tmp/term.err" | tail -1)
+if [ -n "$printed" ] && eval "\"$pulvis\" ${printed#pulvis } -q" 2>"$tmp/term2.err"; then
   for f in final_particles.csv series.csv; do
     cmp -s "$ref/$f" "$term/$f" && say ok "SIGTERM: $f as uninterrupted" || say FAIL "SIGTERM: $f differs"
   done
@@ -154,7 +156,7 @@ code=$?
 [ "$code" = 1 ] && grep -q "the last checkpoint is from t = .* --restart $tmp/failed/checkpoint.h5" "$tmp/failed.err" &&
   say ok "a failed run names its last checkpoint" || say FAIL "failed run: exit $code: $(tail -2 "$tmp/failed.err")"
 "$pulvis" run "$ex" --out "$tmp/failed" -q --no-vtk "${slow[@]}" --set output.checkpoint_interval=2e-4 \
-  --set time.end=0.012 --restart "$tmp/failed/checkpoint.h5" 2>"$tmp/failed2.err" &&
+  --set time.end=0.012 --restart "$tmp/failed/checkpoint.h5" --allow-changes 2>"$tmp/failed2.err" &&
   grep -q '"status": "ok"' "$tmp/failed/summary.json" && say ok "continued after the failure with a slower blade" ||
   say FAIL "continued after the failure: $(tail -2 "$tmp/failed2.err")"
 
@@ -172,6 +174,18 @@ refuse "truncated checkpoint" "$tmp/truncated.h5" "$blade" "checkpoint"
 echo "time,x" >"$tmp/foreign.h5"
 refuse "foreign file" "$tmp/foreign.h5" "$blade" "not an HDF5 file"
 refuse "another scene's checkpoint" "$ck" "$clumps" "checkpoint"
+# The same scene with other physics: refused, naming the key and both values; what a
+# continuation may change (the end time, the outputs) is accepted.
+"$pulvis" run "$blade" --out "$tmp/refused" -q "${sets[@]}" --set materials.pa12.friction=0.2 \
+  --restart "$ck" 2>"$tmp/refuse.err"
+code=$?
+[ "$code" = 2 ] && grep -q "materials.pa12.friction: .* in the checkpoint's scene, 0.2 here" "$tmp/refuse.err" &&
+  say ok "a changed friction refused, named" || say FAIL "changed friction: exit $code: $(tail -3 "$tmp/refuse.err")"
+# The run's --set options dropped (the command printed by an older pulvis): refused, named.
+"$pulvis" run "$blade" --out "$tmp/refused" -q --restart "$ck" 2>"$tmp/refuse.err"
+code=$?
+[ "$code" = 2 ] && grep -q "particles.0.count: .* in the checkpoint's scene, .* here" "$tmp/refuse.err" &&
+  say ok "a dropped --set refused, named" || say FAIL "dropped --set: exit $code: $(tail -3 "$tmp/refuse.err")"
 
 # final_particles.csv, the plain export: spin and temperature beside position and velocity, and
 # read back as a scene's particles with each particle's own temperature (no entry temperature).
