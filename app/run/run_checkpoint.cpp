@@ -176,7 +176,6 @@ void Run::adopt_output(const std::filesystem::path& from) {
            options_.out_dir.string(), source.string());
 }
 
-
 void Run::resume(const std::filesystem::path& file) {
   const ArchiveReader in(file);
   in.require(in.has("format") && in.text("format") == kFormatName,
