@@ -9,7 +9,8 @@ namespace pulvis::dem {
 
 HeightMap height_map(const Grains& g, double x0, double x1, double y0, double y1, double h,
                      double z_base) {
-  PULVIS_ASSERT(x1 > x0 && y1 > y0 && h > 0);
+  PULVIS_ASSERT(x1 > x0 && y1 > y0 && h > 0, "height map window [{}, {}] x [{}, {}], cell {}", x0,
+                x1, y0, y1, h);
   HeightMap m;
   m.x0            = x0;
   m.y0            = y0;
