@@ -44,12 +44,12 @@ endif()
 add_test(NAME regression_dashpots
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_dashpots.sh $<TARGET_FILE:pulvis>
                  ${CMAKE_SOURCE_DIR})
-set_tests_properties(regression_dashpots PROPERTIES LABELS regression TIMEOUT 300)
+set_tests_properties(regression_dashpots PROPERTIES LABELS regression TIMEOUT 1800) # sanitizers: ~10x
 # A build of three layers: spheres, clumps, a restart at a layer boundary, two ranks, coupled.
 add_test(NAME regression_build
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_build.sh $<TARGET_FILE:pulvis>
                  ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
-set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 600 PROCESSORS 2)
+set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 1800 PROCESSORS 2) # sanitizers: ~10x
 add_test(NAME regression_layer_analysis
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analysis.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression_layer_analysis PROPERTIES LABELS "regression;verification" TIMEOUT 300)
