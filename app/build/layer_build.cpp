@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace pulvis::app {
 
@@ -17,10 +18,9 @@ namespace {
 
 /// The largest of a value over all ranks.
 double largest(const dem::Solver& s, double mine) {
-  if (!s.decomposed())
-    return mine;
-  const auto all = s.halo()->all_gather_equal(std::vector<double>{mine});
-  return *std::max_element(all.begin(), all.end());
+  if (s.decomposed()) // the element-wise form: max(double) would take a step's carried values
+    s.halo()->max(std::span<double>(&mine, 1));
+  return mine;
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include "base/error.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace pulvis::dem {
 
@@ -25,6 +26,9 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
       ParcelReader in(parcel.bytes);
       bodies_.from_parcel(in);
       body_index[b] = std::uint32_t(bodies_.size() - 1);
+      // Its first half kick: gravity on its whole mass.
+      bodies_.force.back()  = settings_.gravity * bodies_.mass(bodies_.size() - 1);
+      bodies_.torque.back() = {};
     }
   for (std::size_t i = 0; i < batch.n_local; ++i) {
     const bool member = batch.is_member(i);
@@ -43,12 +47,6 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
       ledger_.stored_initial +=
           p.heat_capacity[k] * (p.temperature[k] - ledger_.reference_temperature);
   }
-  // A body's first half kick: gravity on its whole mass.
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
-    if (std::find(body_index.begin(), body_index.end(), std::uint32_t(b)) != body_index.end()) {
-      bodies_.force[b]  = settings_.gravity * bodies_.mass(b);
-      bodies_.torque[b] = {};
-    }
   for (auto& w : walls_)
     w.resize(p.n_local);
   rebuild();
@@ -56,17 +54,14 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
 }
 
 std::pair<std::uint32_t, std::uint32_t> Solver::largest_ids() const {
-  double id = 0, body = 0;
+  std::array<double, 2> largest{0, 0}; // ids fit a double exactly
   for (std::size_t i = 0; i < particles_.n_local; ++i)
-    id = std::max(id, double(particles_.id[i]));
+    largest[0] = std::max(largest[0], double(particles_.id[i]));
   for (std::size_t b = 0; b < bodies_.size(); ++b)
-    body = std::max(body, double(bodies_.id[b]));
-  if (halo_) {
-    const auto all = halo_->all_gather_equal(std::vector<double>{id, body});
-    for (std::size_t r = 0; r + 1 < all.size(); r += 2)
-      id = std::max(id, all[r]), body = std::max(body, all[r + 1]);
-  }
-  return {std::uint32_t(id), std::uint32_t(body)};
+    largest[1] = std::max(largest[1], double(bodies_.id[b]));
+  if (halo_)
+    halo_->max(largest);
+  return {std::uint32_t(largest[0]), std::uint32_t(largest[1])};
 }
 
 } // namespace pulvis::dem
