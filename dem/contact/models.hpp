@@ -7,7 +7,7 @@
 /// and add it to its role's list here. The first model of a list is the role's default.
 
 #include "dem/contact/model_list.hpp"
-// Every header of dem/contact/models/, listed by dem/contact/CMakeLists.txt at configure time.
+// Every header of dem/contact/models/, listed by dem/CMakeLists.txt at configure time.
 #include "dem/contact/model_headers.hpp"
 
 #include <string_view>
