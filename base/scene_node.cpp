@@ -28,10 +28,21 @@ std::string shown(const YAML::Node& n) {
 /// Throws InputError for a key that appears twice in one map: yaml-cpp keeps both and answers
 /// lookups with the first, so a second `density: -5` (or a second material of the same name)
 /// would be ignored without a word.
-void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+/// It also counts the nodes it visits, aliases expanded (`*name` repeats the anchored node): a
+/// few kilobytes of nested aliases expand to billions of nodes that every later walk of the
+/// scene would visit, so a scene beyond kMaxSceneNodes is refused here, where the walk is cheap.
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path,
+                           std::size_t& visited) {
+  if (++visited > kMaxSceneNodes) {
+    const auto& mark = n.Mark();
+    throw InputError(fmt::format(
+        "{}:{}:{}: {}: the scene expands to more than {} YAML nodes (aliases `*name` repeat what "
+        "they name): a scene file is at most that large once its aliases are written out",
+        file, mark.line + 1, mark.column + 1, path.empty() ? "<scene>" : path, kMaxSceneNodes));
+  }
   if (n.IsSequence()) {
     for (std::size_t i = 0; i < n.size(); ++i)
-      refuse_duplicate_keys(n[i], file, fmt::format("{}[{}]", path, i));
+      refuse_duplicate_keys(n[i], file, fmt::format("{}[{}]", path, i), visited);
     return;
   }
   if (!n.IsMap())
@@ -51,8 +62,13 @@ void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const s
                                    "{}); each key may be given once",
                                    file, mark.line + 1, mark.column + 1, full,
                                    it->second.line + 1));
-    refuse_duplicate_keys(kv.second, file, full);
+    refuse_duplicate_keys(kv.second, file, full, visited);
   }
+}
+
+void refuse_duplicate_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  std::size_t visited = 0;
+  refuse_duplicate_keys(n, file, path, visited);
 }
 
 /// The one YAML document of a scene; a second document (after `---`) is refused, not ignored.

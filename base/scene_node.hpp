@@ -42,6 +42,10 @@ struct Range {
   static constexpr Range at_least(double v) { return {v}; }
 };
 
+/// The most YAML nodes a scene may hold once its aliases are expanded (refused when read, with
+/// exit 2): a real scene has hundreds; a few kilobytes of nested aliases can expand to billions.
+inline constexpr std::size_t kMaxSceneNodes = 1000000;
+
 /// A node of a scene file, with its dotted path and the file it came from.
 class SceneNode {
 public:

@@ -158,6 +158,17 @@ Study read_study(const std::string& file, const std::vector<std::string>& overri
     root.fail("seeds", "the seed keys that differ between repeats (e.g. [particles.0.seed]); "
                        "repeats of the same seed would be the same run");
   s.seed_base = root.integer("seed_base", 1, 0, 1L << 40);
+  // The count before anything is expanded: a study of 1e9 runs is a typo, not a plan.
+  double runs = s.zip ? double(s.parameters.front().values.size()) : 1.0;
+  if (!s.zip)
+    for (const auto& p : s.parameters)
+      runs *= double(p.values.size());
+  runs *= s.repeats;
+  if (runs > kMaxStudyRuns)
+    root.fail("parameters", fmt::format("{:.4g} runs ({} x {} repeats): more than the {} runs a "
+                                        "study may have; split it or use combine: zip",
+                                        runs, s.zip ? "zipped values" : "the values' product",
+                                        s.repeats, kMaxStudyRuns));
   if (const auto r = root.optional_child("results")) {
     if (!r->is_map())
       root.fail("results", "a map of column names to summary.json paths, e.g. {packing: "

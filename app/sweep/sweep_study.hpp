@@ -31,6 +31,9 @@
 
 namespace pulvis::app {
 
+/// The most runs a study may expand to (`pulvis sweep` refuses more, with the count, exit 2).
+inline constexpr double kMaxStudyRuns = 100000;
+
 struct StudyParameter {
   std::string                                                   name;
   std::vector<std::string>                                      keys;   ///< each gets the value

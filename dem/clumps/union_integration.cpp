@@ -314,10 +314,41 @@ double exposed_fraction(std::vector<Cap>& caps) {
   return total;
 }
 
+/// Refuses (InputError) a template whose exposed areas would take more than seconds: a sphere cut
+/// by k caps costs O(k^2) pieces (the crossings of the cap circles) of rings that each cost O(k),
+/// about 0.45 us per unit of sum k_i^3 on the 2-core machine of docs/performance.md (measured:
+/// random-walk blobs of 100, 200 and 300 sub-spheres with sum k^3 = 2.6e7, 5.2e7, 6.1e7 took 12.9,
+/// 23 and 26 s). Real templates (ten sub-spheres, k <= 9) cost microseconds.
+void refuse_costly_union(const ClumpTemplate& t) {
+  constexpr std::size_t kMaxSpheres   = 10000; // the counting below is O(N^2)
+  constexpr double      kSecondsPerK3 = 0.45e-6, kMaxSeconds = 10;
+  PULVIS_INPUT_CHECK(t.size() <= kMaxSpheres,
+                     "clump template '{}': {} sub-spheres, more than the {} a template may have",
+                     t.name, t.size(), kMaxSpheres);
+  double      work = 0;
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < t.size(); ++j)
+      if (j != i && norm(t.center[j] - t.center[i]) < t.radius[i] + t.radius[j])
+        ++k;
+    work += double(k) * double(k) * double(k);
+    most = std::max(most, k);
+  }
+  const double seconds = kSecondsPerK3 * work;
+  PULVIS_INPUT_CHECK(seconds <= kMaxSeconds,
+                     "clump template '{}': its {} sub-spheres overlap so much (up to {} others cut "
+                     "one) that their exposed areas would take about {:.0f} s to integrate, more "
+                     "than the {:g} s allowed: use fewer or less overlapping sub-spheres (pulvis "
+                     "clump --spheres, --overlap)",
+                     t.name, t.size(), most, seconds, kMaxSeconds);
+}
+
 } // namespace
 
 std::vector<double> exposed_areas(const ClumpTemplate& t) {
   validate_template(t);
+  refuse_costly_union(t);
   std::vector<double> area(t.size(), 0);
   std::vector<Cap>    caps;
   for (std::size_t i = 0; i < t.size(); ++i) {

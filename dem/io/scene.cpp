@@ -86,7 +86,15 @@ std::vector<MotionComponent> read_motion(const SceneNode& wall) {
   for (const auto& m : wall.list("motion")) {
     const std::string type  = m.choice("type", {"linear", "rotation", "vibration", "lowering"});
     const double      start = m.number("start", 0.0, Range::non_negative());
-    const double      stop  = m.number("stop", kForever, Range::non_negative());
+    if (type == "lowering") { // it ends after its duration: a stop would say something else
+      if (m.has("stop"))
+        m.fail("stop", "a lowering motion ends after its `duration`; it takes no stop");
+      parts.push_back(LoweringMotion{m.number("depth", Range::positive()), start,
+                                     m.number("duration", Range::positive())});
+      m.finish();
+      continue;
+    }
+    const double stop = m.number("stop", kForever, Range::non_negative());
     if (m.has("stop") && !(stop > start))
       m.fail("stop", "must be later than start");
     if (type == "linear") {
@@ -99,8 +107,8 @@ std::vector<MotionComponent> read_motion(const SceneNode& wall) {
                                       m.number("amplitude", Range::positive()),
                                       m.number("frequency", Range::positive()), start, stop});
     } else {
-      parts.push_back(LoweringMotion{m.number("depth", Range::positive()), start,
-                                     m.number("duration", Range::positive())});
+      throw Error(fmt::format("{}: motion type '{}' has no reader (dem/io/scene.cpp, read_motion)",
+                              m.where(), type));
     }
     m.finish();
   }

@@ -8,7 +8,8 @@
 # - resuming: after a run was interrupted (summary status "interrupted") only that run is run again, and
 #   after a parameter's value changes only the runs of the new value;
 # - a value the scene refuses is reported (status refused, the key in the diagnosis, exit 1), the
-#   other runs still run; --dry-run lists the runs with their cost and runs nothing;
+#   other runs still run; --dry-run lists the runs with their cost and runs nothing; a study of
+#   1e9 runs (nine parameters of ten values) is refused with exit 2 and its count, at once;
 # - under mpirun -np 2 the runs are shared between the ranks and results.csv is complete (in a
 #   build with MPI: PULVIS_MPI=1);
 # - plots/<value>.png for every result (when matplotlib is there).
@@ -65,6 +66,18 @@ grep -q "refused,.*materials.powder.friction" "$tmp/bad/results.csv" && [ "$(gre
 
 "$pulvis" sweep "$study" --out "$tmp/dry" --dry-run >"$tmp/log5" 2>&1 && grep -q "r0007 .*particle-steps" "$tmp/log5" && [ ! -d "$tmp/dry/runs" ] \
   && say ok "--dry-run lists the runs and runs nothing" || { say FAIL "dry run"; cat "$tmp/log5"; }
+
+# Nine parameters of ten values: 1e9 runs, refused before anything is expanded (exit 2, the count).
+{
+  sed -n '/^pulvis_study/,/^parameters:/p' "$study" | sed "s|^scene: .*|scene: $src/tests/scenes/settle_box.yaml|"
+  for k in 1 2 3 4 5 6 7 8 9; do
+    echo "  - {name: p$k, keys: [materials.powder.friction], values: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]}"
+  done
+} >"$tmp/huge.yaml"
+timeout 20 "$pulvis" sweep "$tmp/huge.yaml" --out "$tmp/huge" --dry-run >"$tmp/log7" 2>&1
+code=$?
+[ $code = 2 ] && grep -q "1e+09 runs" "$tmp/log7" && grep -q "huge.yaml:" "$tmp/log7" \
+  && say ok "a study of 1e9 runs is refused with its count" || { say FAIL "huge study: exit $code"; head -c 400 "$tmp/log7"; }
 
 if [ "${PULVIS_MPI:-0}" = 1 ] && command -v mpirun >/dev/null; then
   mpirun -np 2 --oversubscribe --allow-run-as-root "$pulvis" sweep "$study" --out "$tmp/mpi" --set repeats=1 --set 'seeds=[particles.0.seed]' >"$tmp/log6" 2>&1

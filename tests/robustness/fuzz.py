@@ -1163,6 +1163,22 @@ class Generator:
             if b not in self.texts:
                 continue
             self.add(C, f'{b}: {dotted(mp + (k,))}: {v} ({why})', b, self.ins(b, mp, k, v))
+        # A billion laughs: nine levels of ten aliases each expand to 10^9 nodes (kMaxSceneNodes).
+        bomb = ''.join(f'x{k}: &x{k} [' + ', '.join([f'*x{k - 1}'] * 10) + ']\n' for k in range(1, 10))
+        if 'settle' in self.texts:
+            self.add(C, 'settle: nested YAML aliases that expand to 10^9 nodes', 'settle',
+                     'x0: &x0 lol\n' + bomb + self.texts['settle'])
+        # A template whose union integration would take minutes: 300 sub-spheres on a random walk
+        # of half a radius per step (each cut by about 60 others), refused with its cost estimate.
+        rng = random.Random(7)
+        walk, x = [], [0.0, 0.0, 0.0]
+        for _ in range(300):
+            walk.append(f'{x[0]:.6g} {x[1]:.6g} {x[2]:.6g} 1e-5\n')
+            x = [v + rng.uniform(-5e-6, 5e-6) for v in x]
+        tf = ID + '_blob.txt'
+        self.add(C, 'settle: a clump template of 300 deeply overlapping sub-spheres', 'settle',
+                 self.settle_with_templates(f'  - {{name: t, file: {tf}}}\n'),
+                 files={tf: '# x y z r\n' + ''.join(walk)})
         self.add(C, 'settle: a 1 m domain filled with 10^8 particles', 'settle',
                  self.setv('settle', ('particles', 0, 'region', 'upper'), '[1, 1, 1]',
                            self.setv('settle', ('domain', 'upper'), '[1, 1, 1.2]',

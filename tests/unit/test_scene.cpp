@@ -197,3 +197,25 @@ TEST(Scene, DidYouMean) {
   EXPECT_EQ(did_you_mean("frction", {"friction", "density"}), "friction");
   EXPECT_EQ(did_you_mean("zzzzzz", {"friction", "density"}), "");
 }
+
+// A lowering motion ends after its duration; a `stop` on it would be ignored, so it is refused.
+// And nested aliases that expand past kMaxSceneNodes are refused when read, not walked for ever.
+TEST(Scene, LoweringStopAndAliasBombsAreRefused) {
+  const std::string lowering =
+      replace(kGood, "material: powder}\ntime:",
+              "material: powder,\n     motion: [{type: lowering, depth: 1e-4, duration: 0.01, "
+              "stop: 0.5}]}\ntime:");
+  auto msg = error_of(lowering);
+  EXPECT_NE(msg.find("walls[0].motion[0].stop"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("takes no stop"), std::string::npos) << msg;
+  std::string bomb = "x0: &x0 lol\n";
+  for (int k = 1; k <= 9; ++k) {
+    bomb += fmt::format("x{}: &x{} [", k, k);
+    for (int i = 0; i < 10; ++i)
+      bomb += fmt::format("{}*x{}", i ? ", " : "", k - 1);
+    bomb += "]\n";
+  }
+  msg = error_of(bomb + kGood);
+  EXPECT_NE(msg.find("more than 1000000 YAML nodes"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("scene.yaml:"), std::string::npos) << msg;
+}
