@@ -14,33 +14,64 @@ PlateExchange::PlateExchange(dem::Solver& solver, std::size_t wall, fem::Substra
                              const fem::SubstrateSettings& settings, CouplingOptions options)
     : solver_(solver), wall_(wall), substrate_(substrate), options_(options),
       acceleration_(options), lower_(settings.mesh.lower), upper_(settings.mesh.upper) {
-  const double h     = 0.5 * substrate.info().top_mesh_size;
-  nx_                = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
-  ny_                = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
-  auto& w            = solver_.walls_mutable()[wall_];
-  w.thermal.mode     = dem::WallThermal::Mode::callback;
-  w.thermal.at_point = [this](const Vec3& p, double t) { return plate_temperature(p, t); };
-  w.resize(solver_.particles().n_local); // allocates the per-particle deposits
-  std::vector<Vec3> centres;
-  for (int j = 0; j + 1 < ny_; ++j)
-    for (int i = 0; i + 1 < nx_; ++i)
-      centres.push_back({lower_.x + (upper_.x - lower_.x) * (i + 0.5) / (nx_ - 1),
-                         lower_.y + (upper_.y - lower_.y) * (j + 0.5) / (ny_ - 1), upper_.z});
-  conductivity_             = substrate_.conductivity_at(centres);
+  const double h = 0.5 * substrate.info().top_mesh_size;
+  nx_            = std::max(2, int(std::ceil((upper_.x - lower_.x) / h)) + 1);
+  ny_            = std::max(2, int(std::ceil((upper_.y - lower_.y) / h)) + 1);
+  couple(wall_);
+  locate_lattice();
+  start_ = sample();
+  end_   = start_;
+}
+
+void PlateExchange::couple(std::size_t wall) {
+  auto& w                   = solver_.walls_mutable()[wall];
+  w.thermal.mode            = dem::WallThermal::Mode::callback;
+  w.thermal.at_point        = [this](const Vec3& p, double t) { return plate_temperature(p, t); };
   w.thermal.conductivity_at = [this](const Vec3& p) {
     const LatticeCell c = cell_of(p);
     return conductivity_[std::size_t(c.j) * std::size_t(nx_ - 1) + std::size_t(c.i)];
   };
+  w.resize(solver_.particles().n_local); // allocates the per-particle deposits
+  walls_.push_back(std::uint32_t(wall));
+}
+
+double PlateExchange::top_at(double x, double y) const {
+  if (part_ && x >= part_->x0 && x <= part_->x1 && y >= part_->y0 && y <= part_->y1)
+    return part_->top;
+  return upper_.z;
+}
+
+void PlateExchange::locate_lattice() {
+  std::vector<Vec3> centres;
+  for (int j = 0; j + 1 < ny_; ++j)
+    for (int i = 0; i + 1 < nx_; ++i) {
+      const double x = lower_.x + (upper_.x - lower_.x) * (i + 0.5) / (nx_ - 1);
+      const double y = lower_.y + (upper_.y - lower_.y) * (j + 0.5) / (ny_ - 1);
+      centres.push_back({x, y, top_at(x, y)});
+    }
+  conductivity_ = substrate_.conductivity_at(centres);
   // The lattice lies on mesh vertices, edges and faces: located once (slow there), read often.
   std::vector<Vec3> points;
   points.reserve(std::size_t(nx_) * std::size_t(ny_));
   for (int j = 0; j < ny_; ++j)
-    for (int i = 0; i < nx_; ++i)
-      points.push_back({lower_.x + (upper_.x - lower_.x) * i / (nx_ - 1),
-                        lower_.y + (upper_.y - lower_.y) * j / (ny_ - 1), upper_.z});
+    for (int i = 0; i < nx_; ++i) {
+      const double x = lower_.x + (upper_.x - lower_.x) * i / (nx_ - 1);
+      const double y = lower_.y + (upper_.y - lower_.y) * j / (ny_ - 1);
+      points.push_back({x, y, top_at(x, y)});
+    }
   probe_ = substrate_.add_probe_set(points);
-  start_ = sample();
-  end_   = start_;
+}
+
+void PlateExchange::add_part(std::size_t wall, double x0, double x1, double y0, double y1) {
+  PULVIS_CHECK(!part_, "coupling: a second part");
+  part_ = Part{wall, x0, x1, y0, y1, upper_.z};
+  couple(wall);
+}
+
+void PlateExchange::set_part_top(double z) {
+  PULVIS_CHECK(part_.has_value(), "coupling: a part's top without a part");
+  part_->top = z;
+  locate_lattice();
 }
 
 std::vector<double> PlateExchange::sample() const {
@@ -90,7 +121,6 @@ void PlateExchange::begin_window(double length) {
 }
 
 void PlateExchange::deposit_window() {
-  auto&               heat = solver_.walls_mutable()[wall_].heat;
   std::vector<Vec3>   points;
   std::vector<double> joules;
   auto                take = [&](dem::HeatDeposit& d) {
@@ -99,16 +129,19 @@ void PlateExchange::deposit_window() {
     Vec3 p = d.point / d.weight;
     p.x    = std::clamp(p.x, lower_.x, upper_.x);
     p.y    = std::clamp(p.y, lower_.y, upper_.y);
-    p.z    = upper_.z;
+    p.z    = top_at(p.x, p.y);
     points.push_back(p);
     joules.push_back(-d.energy); // what the powder gained, the substrate lost
     d = {};
   };
-  for (auto& d : heat.deposits)
-    take(d);
-  for (auto& d : heat.orphans)
-    take(d);
-  heat.orphans.clear();
+  for (const std::uint32_t k : walls_) {
+    auto& heat = solver_.walls_mutable()[k].heat;
+    for (auto& d : heat.deposits)
+      take(d);
+    for (auto& d : heat.orphans)
+      take(d);
+    heat.orphans.clear();
+  }
   if (solver_.decomposed()) { // every rank's deposits, in rank order: each deposits its FE part
     std::vector<double> mine;
     for (std::size_t k = 0; k < points.size(); ++k)
@@ -181,7 +214,7 @@ WindowReport PlateExchange::end_window() {
     substrate_.restore_state();
     deposited_ = deposited_start_;
     end_       = x;
-    solver_.replay_thermal(record_, std::uint32_t(wall_),
+    solver_.replay_thermal(record_, walls_,
                            [this](const Vec3& p, double t) { return plate_temperature(p, t); });
   }
   acceleration_.finish();

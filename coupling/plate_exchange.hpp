@@ -29,6 +29,10 @@
 /// - The contact conductance uses the substrate's conductivity at the contact point (a fused PA12
 ///   part conducts far less than the steel plate around it), sampled once at the centres of the
 ///   lattice's cells.
+/// - A build's part (the fused layers over a footprint, fem::Substrate::grow_part) is a second
+///   wall of the powder, a box whose top is the part's top: its contacts exchange with the
+///   substrate as the plate's do, through the same lattice, whose points over the footprint lie on
+///   the part's top (set_part_top) and elsewhere on the plate's.
 /// Only the coupling layer sees both models.
 
 #include "coupling/acceleration.hpp"
@@ -37,6 +41,7 @@
 #include "dem/heat/thermal_replay.hpp"
 #include "fem/substrate.hpp"
 
+#include <optional>
 #include <vector>
 
 namespace pulvis::coupling {
@@ -62,6 +67,13 @@ public:
   /// (the DEM time since begin_window) and, for the implicit scheme, iterates.
   WindowReport end_window();
 
+  /// Makes wall `wall` (a box over the footprint [x0, x1] x [y0, y1]) the part's: its contacts
+  /// exchange heat with the substrate like the plate's. Between windows.
+  void add_part(std::size_t wall, double x0, double x1, double y0, double y1);
+  /// The part's top is now at z (after the substrate grew): the lattice and the conductivities
+  /// over the footprint are taken there from now on. Between windows; collective.
+  void set_part_top(double z);
+
   /// Joules the substrate received from the powder so far (> 0 into the substrate).
   [[nodiscard]] double                 deposited() const { return deposited_; }
   [[nodiscard]] const CouplingOptions& options() const { return options_; }
@@ -84,11 +96,22 @@ private:
   [[nodiscard]] LatticeCell cell_of(const Vec3& p) const;
   [[nodiscard]] double      interpolate(const std::vector<double>& lattice, const Vec3& p) const;
   [[nodiscard]] double      plate_temperature(const Vec3& p, double t) const;
-  /// Drains the coupled wall's deposits into the substrate (not yet advanced).
+  /// Drains the coupled walls' deposits into the substrate (not yet advanced).
   void deposit_window();
+  /// The top of the substrate's active body at (x, y): the part's over its footprint.
+  [[nodiscard]] double top_at(double x, double y) const;
+  /// Registers the lattice (at top_at) and samples the conductivities at its cells' centres.
+  void locate_lattice();
+  void couple(std::size_t wall);
 
-  dem::Solver&        solver_;
-  std::size_t         wall_;
+  dem::Solver&               solver_;
+  std::size_t                wall_;
+  std::vector<std::uint32_t> walls_; // the plate's and the part's, for the thermal replay
+  struct Part {
+    std::size_t wall = 0;
+    double      x0 = 0, x1 = 0, y0 = 0, y1 = 0, top = 0;
+  };
+  std::optional<Part> part_;
   fem::Substrate&     substrate_;
   CouplingOptions     options_;
   Acceleration        acceleration_;  // the implicit iteration's relaxation

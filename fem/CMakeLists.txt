@@ -1,9 +1,9 @@
 # The deal.II substrate model (pulvis::fem): heat conduction in the build plate and the fused
 # part. Never depends on dem/ or coupling/. Few translation units: deal.II headers compile slowly,
 # and all templates are instantiated once, in heat_solver.cc (the checkpoint members in
-# heat_solver_checkpoint.cc).
+# heat_solver_checkpoint.cc, the part's growth in heat_solver_growth.cc).
 add_library(pulvis_fem settings.cpp scene_reader.cpp gmsh_check.cpp heat_solver.cc
-            heat_solver_checkpoint.cc substrate.cc)
+            heat_solver_checkpoint.cc heat_solver_growth.cc substrate.cc)
 add_library(pulvis::fem ALIAS pulvis_fem)
 target_link_libraries(pulvis_fem PUBLIC pulvis::base)
 

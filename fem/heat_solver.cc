@@ -172,19 +172,20 @@ template <int dim> struct CellFields {
   }
 };
 
-/// Calls visit(bc) for every face of `cell` on a boundary with a natural condition `bc`, after
-/// reinitialising `face_values` on it and evaluating the cell's dof values `u_new` and `u_old` at
-/// its quadrature points into t_new and t_old: the one loop over the face terms that the assembly
-/// and the energy account share.
-template <int dim, class Cell, class Visit>
+/// Calls visit(bc) for every face of `cell` with a natural condition `bc` (face_id(cell, f): the
+/// boundary id whose condition holds there, if any), after reinitialising `face_values` on it
+/// and evaluating the cell's dof values `u_new` and `u_old` at its quadrature points into t_new
+/// and t_old: the one loop over the face terms that the assembly and the energy account share.
+template <int dim, class Cell, class FaceId, class Visit>
 void for_each_natural_face(const Cell& cell, const std::map<unsigned, BoundaryCondition>& natural,
-                           FEFaceValues<dim>& face_values, const std::vector<double>& u_new,
-                           const std::vector<double>& u_old, std::vector<double>& t_new,
-                           std::vector<double>& t_old, Visit&& visit) {
+                           const FaceId& face_id, FEFaceValues<dim>& face_values,
+                           const std::vector<double>& u_new, const std::vector<double>& u_old,
+                           std::vector<double>& t_new, std::vector<double>& t_old, Visit&& visit) {
   for (const auto f : cell->face_indices()) {
-    if (!cell->face(f)->at_boundary())
+    const std::optional<unsigned> id = face_id(cell, f);
+    if (!id)
       continue;
-    const auto it = natural.find(cell->face(f)->boundary_id());
+    const auto it = natural.find(*id);
     if (it == natural.end())
       continue;
     face_values.reinit(cell, f);
@@ -204,7 +205,7 @@ namespace impl = internal::HeatSolverImplementation;
 template <int dim>
 HeatSolver<dim>::HeatSolver(const SubstrateSettings& settings, MPI_Comm comm)
     : settings_(settings), mpi_communicator_(comm), triangulation_(comm), fe_(settings.degree),
-      dof_handler_(triangulation_), theta_(settings.theta) {
+      fe_collection_(fe_), dof_handler_(triangulation_), theta_(settings.theta) {
   PULVIS_INPUT_CHECK(!settings_.materials.empty(), "substrate: no material given");
   PULVIS_INPUT_CHECK(settings_.degree == 1 || settings_.degree == 2,
                      "substrate: degree = {}: 1 (Q1) or 2 (Q2)", settings_.degree);
@@ -227,6 +228,10 @@ HeatSolver<dim>::HeatSolver(const SubstrateSettings& settings, MPI_Comm comm)
       has_radiation_ = has_radiation_ || (!bc.dirichlet && bc.emissivity > 0);
     }
   }
+  if (settings_.part) {
+    check_part_settings();
+    fe_collection_.push_back(FE_Nothing<dim>()); // not dominating: see the header
+  }
   make_grid();
   setup_system();
   interpolate_material_initial_temperature();
@@ -240,7 +245,9 @@ template <int dim> HeatSolver<dim>::~HeatSolver() {
 
 template <int dim> void HeatSolver<dim>::make_grid() {
   const MeshSettings& m = settings_.mesh;
-  if (m.source == MeshSource::boxes) {
+  if (settings_.part) {
+    make_part_grid();
+  } else if (m.source == MeshSource::boxes) {
     std::vector<unsigned> reps(dim);
     for (unsigned d = 0; d < dim; ++d)
       reps[d] = m.cells[d];
@@ -302,12 +309,16 @@ template <int dim> void HeatSolver<dim>::make_grid() {
         cell->set_refine_flag();
     triangulation_.execute_coarsening_and_refinement();
   }
+  if (settings_.part)
+    find_layer_levels();
   cache_         = std::make_unique<GridTools::Cache<dim>>(triangulation_, mapping_);
   locate_margin_ = -1;
 }
 
 template <int dim> void HeatSolver<dim>::setup_system() {
-  dof_handler_.distribute_dofs(fe_);
+  if (settings_.part)
+    set_active_fe_indices();
+  dof_handler_.distribute_dofs(fe_collection_); // {fe_} alone: as distribute_dofs(fe_)
   locally_owned_dofs_ = dof_handler_.locally_owned_dofs();
   DoFTools::extract_locally_relevant_dofs(dof_handler_, locally_relevant_dofs_);
 
@@ -351,7 +362,7 @@ template <int dim> void HeatSolver<dim>::interpolate_material_initial_temperatur
   std::vector<double>                  values(fe_.n_dofs_per_cell());
   const std::vector<double>            ones(fe_.n_dofs_per_cell(), 1.0);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     const Material& mat = settings_.materials[cell->material_id()];
     const double    t0  = std::isnan(mat.initial_temperature) ? settings_.initial_temperature
@@ -451,8 +462,9 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
   const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
   impl::CellFields<dim>      f(n_dofs, n_q);
   const auto& [u_new, u_old, t_new, t_old, source_new, source_old, grad_new, grad_old] = f;
+  const auto face_id = [this](const ActiveCell& c, unsigned n) { return natural_face_id(c, n); };
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     fe_values.reinit(cell);
     cell_matrix        = 0;
@@ -495,7 +507,7 @@ template <int dim> void HeatSolver<dim>::assemble_system(bool assemble_matrix) {
         }
     }
     impl::for_each_natural_face<dim>(
-        cell, natural_, fe_face_values, u_new, u_old, tf_new, tf_old,
+        cell, natural_, face_id, fe_face_values, u_new, u_old, tf_new, tf_old,
         [&](const BoundaryCondition& bc) {
           for (unsigned q = 0; q < n_qf; ++q) {
             const double jxw     = fe_face_values.JxW(q);
@@ -619,8 +631,8 @@ template <int dim> void HeatSolver<dim>::rebuild_jacobian() {
 
 template <int dim> double HeatSolver<dim>::max_fourier_number() const {
   double fo = 0;
-  for (const auto& cell : triangulation_.active_cell_iterators())
-    if (cell->is_locally_owned()) {
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned() && has_dofs(cell)) {
       const double h = cell->minimum_vertex_distance();
       fo             = std::max(fo, theta_ * time_step_ * conductivity_[cell->material_id()] /
                                         (heat_capacity_[cell->material_id()] * h * h));
@@ -733,8 +745,9 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
   const impl::RelevantValues all_old(old_solution_, locally_relevant_dofs_);
   impl::CellFields<dim>      f(n_dofs, n_q);
   const auto& [u_new, u_old, t_new, t_old, source_new, source_old, grad_new, grad_old] = f;
+  const auto face_id = [this](const ActiveCell& c, unsigned n) { return natural_face_id(c, n); };
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     fe_values.reinit(cell);
     std::fill(cell_r.begin(), cell_r.end(), 0.0);
@@ -765,7 +778,7 @@ template <int dim> void HeatSolver<dim>::compute_step_account() {
                        fe_mass_values.JxW(q);
     }
     impl::for_each_natural_face<dim>(
-        cell, natural_, fe_face_values, u_new, u_old, tf_new, tf_old,
+        cell, natural_, face_id, fe_face_values, u_new, u_old, tf_new, tf_old,
         [&](const BoundaryCondition& bc) {
           for (unsigned q = 0; q < n_qf; ++q) {
             const double jxw     = fe_face_values.JxW(q);
@@ -854,6 +867,11 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
     if (first.first == tria.end() || first.first.state() != IteratorState::valid)
       continue;
     hint = first.first;
+    // With a part, only cells that carry dofs count (a point on the active body's top lies on
+    // faces it shares with inactive cells: found among the cells around it, below).
+    const auto usable = [&](const typename Triangulation<dim>::active_cell_iterator& c) {
+      return !settings_.part || (!c->is_artificial() && has_dofs(dof_cell(c)));
+    };
     // Among all cells containing the point, the one with the smallest CellId owns it; every
     // rank that owns one of them sees all of them (as owned or ghost cells). Only a point on a
     // face shared with another cell (within the tolerance of one in reference coordinates) can
@@ -868,18 +886,20 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
       if (r > 1 - kTolerance && !first.first->at_boundary(2 * d + 1))
         on_shared_face = true;
     }
-    auto best = first;
+    auto best  = first;
+    bool found = usable(first.first);
     if (on_shared_face) {
       const auto all = GridTools::find_all_active_cells_around_point(mapping_, tria, points[k],
                                                                      kTolerance, first);
       for (const auto& c : all)
-        if (c.first->id() < best.first->id())
-          best = c;
+        if (usable(c.first) && (!found || c.first->id() < best.first->id())) {
+          best  = c;
+          found = true;
+        }
     }
-    if (!best.first->is_locally_owned())
+    if (!found || !best.first->is_locally_owned())
       continue;
-    out[k].cell = typename DoFHandler<dim>::active_cell_iterator(
-        &triangulation_, best.first->level(), best.first->index(), &dof_handler_);
+    out[k].cell      = dof_cell(best.first);
     out[k].reference = GeometryInfo<dim>::project_to_unit_cell(best.second);
     out[k].owned     = true;
     owners[k]        = 1;
@@ -893,7 +913,10 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
     for (unsigned d = 0; d < dim; ++d)
       where += fmt::format("{}{:.9g}", d ? ", " : "", points[k][d]);
     throw RunError(fmt::format("substrate: point {} ({}) {}", k, where,
-                               total[k] == 0 ? "lies outside the substrate mesh"
+                               total[k] == 0 ? settings_.part
+                                                   ? "lies outside the active body (the plate "
+                                                     "and the part grown so far)"
+                                                   : "lies outside the substrate mesh"
                                              : "was claimed by several cells (internal error)"));
   }
   return out;
@@ -930,6 +953,7 @@ HeatSolver<dim>::point_temperatures(const std::vector<Point<dim>>& points) const
 
 template <int dim> unsigned HeatSolver<dim>::add_probe_set(const std::vector<Point<dim>>& points) {
   probe_sets_.push_back(locate(points));
+  probe_points_.push_back(points);
   return unsigned(probe_sets_.size() - 1);
 }
 
@@ -989,6 +1013,10 @@ void HeatSolver<dim>::output_results(const std::filesystem::path& out_dir, doubl
   }
   data_out.add_data_vector(material, "material_id");
   data_out.add_data_vector(rank, "mpi_rank");
+  if (settings_.part) // inactive cells (FE_Nothing) are not written
+    data_out.set_cell_selection([this](const typename Triangulation<dim>::cell_iterator& c) {
+      return c->is_active() && c->is_locally_owned() && has_dofs(dof_cell(c));
+    });
   DataOutBase::VtkFlags flags(stamp, timestep_number_);
   data_out.set_flags(flags);
   data_out.build_patches(mapping_, fe_.degree);
@@ -1010,6 +1038,10 @@ template <int dim> unsigned long HeatSolver<dim>::n_cells() const {
 }
 
 template <int dim> double HeatSolver<dim>::stored_energy() const {
+  return stored_energy_above(-std::numeric_limits<double>::infinity());
+}
+
+template <int dim> double HeatSolver<dim>::stored_energy_above(const double z_min) const {
   const QGauss<dim>   quadrature(fe_.degree + 1);
   FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
   std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell());
@@ -1017,7 +1049,8 @@ template <int dim> double HeatSolver<dim>::stored_energy() const {
   const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
   double                               energy = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+    if (!cell->is_locally_owned() || !has_dofs(cell) ||
+        (z_min > -std::numeric_limits<double>::infinity() && !(cell->center()[dim - 1] > z_min)))
       continue;
     fe_values.reinit(cell);
     cell->get_dof_indices(dofs);
@@ -1042,7 +1075,7 @@ template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
   const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
   double                               sums[2] = {0, 0};
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     fe_values.reinit(cell);
     cell->get_dof_indices(dofs);
@@ -1062,6 +1095,27 @@ template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
 
 template <int dim> double HeatSolver<dim>::l2_error(Function<dim>& exact) const {
   exact.set_time(time_);
+  if (settings_.part) { // over the active cells only
+    const QGauss<dim>   quadrature(fe_.degree + 2);
+    FEValues<dim>       fe_values(mapping_, fe_, quadrature,
+                                  update_values | update_JxW_values | update_quadrature_points);
+    std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell()), g(quadrature.size());
+    std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+    const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
+    double                               sum = 0;
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned() || !has_dofs(cell))
+        continue;
+      fe_values.reinit(cell);
+      cell->get_dof_indices(dofs);
+      all.gather(dofs, u);
+      impl::values_at(fe_values, u, t);
+      exact.value_list(fe_values.get_quadrature_points(), g);
+      for (unsigned q = 0; q < quadrature.size(); ++q)
+        sum += (t[q] - g[q]) * (t[q] - g[q]) * fe_values.JxW(q);
+    }
+    return std::sqrt(Utilities::MPI::sum(sum, mpi_communicator_));
+  }
   Vector<float> cellwise(triangulation_.n_active_cells());
   VectorTools::integrate_difference(mapping_, dof_handler_, solution_, exact, cellwise,
                                     QGauss<dim>(fe_.degree + 2), VectorTools::L2_norm);
@@ -1082,6 +1136,24 @@ template <int dim> std::vector<unsigned> HeatSolver<dim>::top_boundary_ids() con
   return ids;
 }
 
+template <int dim>
+std::optional<unsigned> HeatSolver<dim>::natural_face_id(const ActiveCell& cell,
+                                                         const unsigned    f) const {
+  const auto face = cell->face(f);
+  if (!settings_.part)
+    return face->at_boundary() ? std::optional<unsigned>(face->boundary_id()) : std::nullopt;
+  // The axis-aligned box keeps deal.II's face numbering: face 2·dim−1 is the upper one.
+  const bool upward = f == 2 * dim - 1;
+  if (face->at_boundary()) {
+    if (face->boundary_id() != kGrowthBoundaryId)
+      return face->boundary_id();
+    return upward ? std::optional<unsigned>(2 * dim - 1) : std::nullopt;
+  }
+  if (upward && !has_dofs(cell->neighbor(f)))
+    return 2 * dim - 1;
+  return std::nullopt; // inner faces, and the part's sides next to inactive cells
+}
+
 template <int dim> SubstrateInfo HeatSolver<dim>::info() const {
   SubstrateInfo out;
   out.n_dofs         = n_dofs();
@@ -1089,15 +1161,15 @@ template <int dim> SubstrateInfo HeatSolver<dim>::info() const {
   out.n_ranks        = Utilities::MPI::n_mpi_processes(mpi_communicator_);
   const auto top_ids = top_boundary_ids();
   double     h       = 0;
-  for (const auto& cell : triangulation_.active_cell_iterators()) {
-    if (!cell->is_locally_owned())
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     for (const auto f : cell->face_indices()) {
-      const auto face = cell->face(f);
-      if (!face->at_boundary() ||
-          std::find(top_ids.begin(), top_ids.end(), face->boundary_id()) == top_ids.end())
+      const auto id = natural_face_id(cell, f);
+      if (!id || std::find(top_ids.begin(), top_ids.end(), *id) == top_ids.end())
         continue;
-      h = std::max(h, dim == 2 ? face->measure() : std::sqrt(face->measure()));
+      const auto face = cell->face(f);
+      h               = std::max(h, dim == 2 ? face->measure() : std::sqrt(face->measure()));
     }
   }
   out.top_mesh_size = Utilities::MPI::max(h, mpi_communicator_);
@@ -1110,6 +1182,11 @@ template <int dim> SubstrateInfo HeatSolver<dim>::info() const {
       out.lower[a] = std::min(out.lower[a], v[a]);
       out.upper[a] = std::max(out.upper[a], v[a]);
     }
+  out.plate_top = out.upper[dim - 1];
+  if (settings_.part) {
+    out.plate_top      = layer_levels_.front();
+    out.upper[dim - 1] = part_top();
+  }
   out.thickness         = out.upper[dim - 1] - out.lower[dim - 1];
   const MeshSettings& m = settings_.mesh;
   const std::string   plate =

@@ -43,6 +43,29 @@
 /// nodes with free masters). The imbalance ΔE − (all heat in) is then the residual left on the
 /// free dofs, i.e. the solver tolerance.
 ///
+/// **A growing part** (SubstrateSettings::part, heat_solver_growth.cc), after adamantine, the
+/// deal.II additive-manufacturing code of ORNL (github.com/adamantine-sim/adamantine), which
+/// deposits material by activating cells that carry FE_Nothing: the box mesh is extended above
+/// the plate by the part's cell layers, and the DoFHandler has the hp::FECollection {Q_p,
+/// FE_Nothing}. Inactive cells (FE_Nothing) have no dofs and take no part in any integral, point
+/// search or output. FE_Nothing is not dominating: a dominating one would force the Q_p field
+/// to zero on the faces it shares with active cells (deal.II's compare_for_domination), while the
+/// solid's top must keep its temperature; with no hanging nodes (top refinement is refused with a
+/// part) a conforming face between Q_p and FE_Nothing then needs no constraint at all.
+/// grow_part(z_top, T) activates the next layer over the footprint: its top vertices (and the
+/// inactive ones above, shifted) move to z_top, the dofs are distributed again on the unchanged
+/// partition, every dof that existed keeps its value (the top of the solid below) and every new
+/// one gets T. The new layer's heat ∫ρcT over its cells enters the energy account as
+/// EnergyTerms::activated. The coupled top condition (z_max's) holds on every upward face of an
+/// active cell whose upper neighbour is inactive (the plate's top beside the part and the part's
+/// top); the part's sides, next to inactive cells, are insulated: the powder beside the part is
+/// a poor conductor that exchanges heat with the solid through the particle model's contacts,
+/// not modelled through the sides. Note on the activation rule: the nodal field ramps from the old
+/// top's temperature to T over the first cell above the old top, which with Q1 holds
+/// ρc A (T_top − T) h/2 more heat than the layer at T would: a difference of first order in the
+/// cell height h from a layer laid down at T (tests/fem/test_fem_growth.cpp measures it); the
+/// account books the heat the field holds, exactly.
+///
 /// **Restart** (write_checkpoint, read_checkpoint; heat_solver_checkpoint.cc lists what is
 /// stored and why): the field is stored by support point, so that any partition reads it, and
 /// with it everything a step depends on, among it the linearisation point, Δt and θ of the
@@ -56,9 +79,11 @@
 #include <deal.II/base/point.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_nothing.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/hp/fe_collection.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/petsc_precondition.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
@@ -129,9 +154,25 @@ public:
   void write_checkpoint(ArchiveWriter& out, const std::string& prefix) const;
   /// Reads it back and rebuilds the Jacobian and its preconditioner the last step used, so that
   /// the following steps are bit for bit those of the run that wrote it (same rank count).
-  /// Collective. Throws InputError, leaving the solver as it was, when the checkpoint does not
-  /// fit (another mesh, degree, θ, mass lumping).
+  /// With a part, it first grows the checkpoint's layers that this solver has not grown (a
+  /// fresh solver: all of them). Collective. Throws InputError, leaving the solver as it was,
+  /// when the checkpoint does not fit (another mesh, degree, θ, mass lumping, part); a field
+  /// that does not fit is found after the growth, which then stays.
   void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
+  /// Activates the next cell layer k = part_layers_grown() of the part (SubstrateSettings::part)
+  /// over its footprint, its top at z_top [m] (the fused layer's top, below the nominal one when
+  /// it shrinks): part_top() + 0.05 h ≤ z_top ≤ part_top() + 3 h, h the nominal layer height
+  /// (InputError otherwise; RunError once every layer is grown). The new dofs get `temperature`
+  /// [K], the others keep their values; constraints, matrix and vectors are rebuilt (the next
+  /// step assembles a new Jacobian), the probe sets located again, the save_state() slot dropped.
+  /// Returns the joules by which ∫ρcT rose (the new cells' ∫ρcT), booked as heat_in.activated.
+  /// Collective (same arguments on every rank); refuses (Error) pending deposits.
+  double grow_part(double z_top, double temperature);
+  /// The active body's top [m]: the last grown layer's top, the plate's top before any growth.
+  [[nodiscard]] double part_top() const;
+  /// Layers grown so far.
+  [[nodiscard]] unsigned part_layers_grown() const { return unsigned(grown_tops_.size()); }
+
   /// Steps with the settings' time step up to t_end (the last step is shortened to hit it),
   /// writing output_results() every `output_interval` of simulated time into `out_dir`.
   void run(double t_end, const std::filesystem::path& out_dir, double output_interval);
@@ -162,7 +203,7 @@ public:
   [[nodiscard]] double               time() const { return time_; }
   [[nodiscard]] unsigned             step_number() const { return timestep_number_; }
   [[nodiscard]] unsigned long        n_dofs() const;
-  [[nodiscard]] unsigned long        n_cells() const;
+  [[nodiscard]] unsigned long        n_cells() const; ///< the mesh's (with a part: inactive too)
   [[nodiscard]] const EnergyAccount& account() const { return account_; }
   [[nodiscard]] TemperatureStats     temperature_stats() const;
   [[nodiscard]] double               stored_energy() const; ///< ∫ρc T dx [J]
@@ -201,8 +242,44 @@ private:
   [[nodiscard]] std::vector<Location> locate(const std::vector<dealii::Point<dim>>& points) const;
   [[nodiscard]] std::vector<double>   temperatures_at(const std::vector<Location>& where) const;
   std::vector<std::vector<Location>>  probe_sets_;
-  [[nodiscard]] std::vector<unsigned> top_boundary_ids() const;
-  void                                interpolate_material_initial_temperature();
+  std::vector<std::vector<dealii::Point<dim>>> probe_points_; ///< to locate them again
+  [[nodiscard]] std::vector<unsigned>          top_boundary_ids() const;
+  void                                         interpolate_material_initial_temperature();
+
+  using ActiveCell = typename dealii::DoFHandler<dim>::active_cell_iterator;
+  /// Whether the active `cell` (of the DoFHandler) carries the Q_p element, not FE_Nothing.
+  /// Not for artificial cells.
+  template <class Iterator> [[nodiscard]] static bool has_dofs(const Iterator& cell) {
+    return cell->active_fe_index() == 0;
+  }
+  /// The DoFHandler's iterator of an active cell of the triangulation.
+  [[nodiscard]] ActiveCell
+  dof_cell(const typename dealii::Triangulation<dim>::cell_iterator& c) const {
+    return ActiveCell(&triangulation_, c->level(), c->index(), &dof_handler_);
+  }
+  /// The boundary id whose natural condition holds on face f of the active cell, if any: the
+  /// face's boundary id on the mesh's boundary; with a part, z_max's id on the upward faces of
+  /// the active body's top (next to an inactive cell or on the extension's top), none on the
+  /// part's sides.
+  [[nodiscard]] std::optional<unsigned> natural_face_id(const ActiveCell& cell, unsigned f) const;
+  /// ∫ρcT over the locally owned active cells whose centre lies above `z_min`, over all ranks.
+  [[nodiscard]] double stored_energy_above(double z_min) const;
+
+  // The growing part (heat_solver_growth.cc).
+  /// Boundary id of the extension's outer faces (the part's sides: insulated).
+  static constexpr unsigned kGrowthBoundaryId = 2 * dim;
+  void check_part_settings() const; ///< InputError for a part the solver cannot grow
+  /// Grows the layers of a checkpoint (under prefix `p`) that this substrate has not grown yet;
+  /// InputError if the checkpoint's part is not this one's (heat_solver_checkpoint.cc).
+  void grow_as_in(const ArchiveReader& in, const std::string& p);
+  void make_part_grid();        ///< the box mesh extended by the part's layers
+  void find_layer_levels();     ///< layer_levels_ from the (refined) mesh's vertices
+  void set_active_fe_indices(); ///< Q_p on the plate and the grown layers, else FE_Nothing
+  /// Moves layer k's top vertices to z_top, those above by the same shift (all levels).
+  void move_layer_top(unsigned k, double z_top);
+  /// For each locally owned dof an exact key of its mesh object: the object's vertices summed in
+  /// sorted order over their number (the same doubles on any cell and rank) and its dimension.
+  [[nodiscard]] std::vector<std::array<double, 4>> owned_dof_object_keys() const;
 
   /// For each locally owned dof (in index order) its support point (zeros past dim) and the
   /// dimension of the mesh object it lives on (0 vertex .. 3 hex), the key of the checkpoint.
@@ -213,10 +290,11 @@ private:
   MPI_Comm          mpi_communicator_;
 
   // Mesh and discretisation, in dependency order.
-  dealii::parallel::distributed::Triangulation<dim>      triangulation_;
-  dealii::MappingQ1<dim>                                 mapping_;
-  dealii::FE_Q<dim>                                      fe_;
-  dealii::DoFHandler<dim>                                dof_handler_;
+  dealii::parallel::distributed::Triangulation<dim> triangulation_;
+  dealii::MappingQ1<dim>                            mapping_;
+  dealii::FE_Q<dim>                                 fe_;
+  dealii::hp::FECollection<dim> fe_collection_; ///< {fe_}, with a part {fe_, FE_Nothing}
+  dealii::DoFHandler<dim>       dof_handler_;
   mutable std::unique_ptr<dealii::GridTools::Cache<dim>> cache_;
   /// How far beyond a locally owned cell's bounding box locate() looks for a point [m]: a
   /// billionth of the mesh's diameter (made on first use; -1 until then).
@@ -239,6 +317,11 @@ private:
   dealii::PETScWrappers::MPI::Vector       linearisation_;      ///< owned, T* of the last J
   std::unique_ptr<dealii::PETScWrappers::PreconditionBase> preconditioner_;
   SolverStats                                              stats_;
+
+  // The part's growth: z of the top of the plate (level 0) and of each layer (1..layers) in the
+  // mesh as it is now, and the tops of the grown layers, as grow_part was given them.
+  std::vector<double> layer_levels_;
+  std::vector<double> grown_tops_;
 
   // Data.
   std::vector<double>                                        conductivity_;  ///< k by material id

@@ -19,7 +19,12 @@
 //   iterate has moved by 2 % from T*; J itself is a function of T*, Δt and θ. The reader
 //   assembles J again from exactly these (rebuild_jacobian): the same matrix, the same
 //   preconditioner, the same reuse decisions, hence the same CG iterates.
-// - account/: every field of the energy account, cumulative and of the last step.
+// - account/: every field of the energy account, cumulative and of the last step (a checkpoint
+//   written before EnergyTerms::activated existed reads as 0 there).
+// - growth/ (with a part only): the part's settings, the fingerprint a reader compares, and the
+//   top of every layer grown so far. The reader grows the same layers (at any temperature: the
+//   field is read afterwards) before it reads the field, which therefore has the writer's dofs;
+//   the vertices are moved by the same operations, so the geometry is the same doubles.
 // - solver/: the preconditioner's name, the last Fourier number and the counters (setups, CG
 //   solves and iterations), carried on so that summaries continue.
 // - output/: the (time, file) records of substrate.pvd so far; frames a killed run wrote after
@@ -64,7 +69,8 @@ std::vector<std::pair<std::string, double*>> account_fields(EnergyAccount& a) {
                                 {"convection", &terms->convection},
                                 {"radiation", &terms->radiation},
                                 {"source", &terms->source},
-                                {"deposited", &terms->deposited}})
+                                {"deposited", &terms->deposited},
+                                {"activated", &terms->activated}})
       out.emplace_back(fmt::format("{}/{}", name, route), value);
   return out;
 }
@@ -112,7 +118,7 @@ template <int dim> std::vector<std::array<double, 4>> HeatSolver<dim>::owned_dof
   std::vector<bool>                    seen(keys.size(), false);
   // Every cell that holds a locally owned dof is locally owned or a ghost.
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (cell->is_artificial())
+    if (cell->is_artificial() || !has_dofs(cell))
       continue;
     cell->get_dof_indices(dofs);
     const CellId id       = cell->id();
@@ -217,6 +223,14 @@ void HeatSolver<dim>::write_checkpoint(ArchiveWriter& out, const std::string& pr
   }
   out.put(p + "output/times", std::span<const double>(times));
   out.put(p + "output/files", files);
+  if (settings_.part) {
+    const PartGrowth& g = *settings_.part;
+    out.put(p + "growth/footprint", std::span<const double>(std::vector{g.x0, g.x1, g.y0, g.y1}));
+    out.put_int(p + "growth/layers", g.layers);
+    out.put(p + "growth/layer_height", g.layer_height);
+    out.put(p + "growth/material", g.material);
+    out.put(p + "growth/tops", std::span<const double>(grown_tops_));
+  }
 }
 
 template <int dim>
@@ -233,13 +247,15 @@ void HeatSolver<dim>::read_checkpoint(const ArchiveReader& in, const std::string
                      std::int64_t(fe_.degree), "element degree");
   ckpt::require_same(in, p + "discretisation/n_cells", in.integer(p + "discretisation/n_cells"),
                      std::int64_t(n_cells()), "number of cells: another mesh");
-  ckpt::require_same(in, p + "discretisation/n_dofs", in.integer(p + "discretisation/n_dofs"),
-                     std::int64_t(n_dofs()), "number of dofs: another mesh");
   ckpt::require_same(in, p + "discretisation/theta", in.scalar(p + "discretisation/theta"),
                      settings_.theta, "theta of the time scheme");
   ckpt::require_same(in, p + "discretisation/lumped_mass",
                      in.integer(p + "discretisation/lumped_mass"),
                      std::int64_t(settings_.lumped_mass ? 1 : 0), "lumped heat capacity");
+  // The part's layers (the only change before the field is read: the dofs must be the writer's).
+  grow_as_in(in, p);
+  ckpt::require_same(in, p + "discretisation/n_dofs", in.integer(p + "discretisation/n_dofs"),
+                     std::int64_t(n_dofs()), "number of dofs: another mesh");
 
   const std::size_t n           = n_dofs();
   const auto        points      = in.vec3s(p + "field/points");
@@ -294,7 +310,9 @@ void HeatSolver<dim>::read_checkpoint(const ArchiveReader& in, const std::string
   const double  matrix_theta = in.scalar(p + "jacobian/theta");
   EnergyAccount account;
   for (const auto& [name, value] : ckpt::account_fields(account))
-    *value = in.scalar(p + "account/" + name);
+    *value = name.ends_with("/activated") && !in.has(p + "account/" + name)
+                 ? 0.0
+                 : in.scalar(p + "account/" + name);
   SolverStats stats;
   stats.preconditioner           = in.text(p + "solver/preconditioner");
   stats.max_fourier              = in.scalar(p + "solver/max_fourier");
@@ -347,6 +365,48 @@ void HeatSolver<dim>::read_checkpoint(const ArchiveReader& in, const std::string
     rebuild_jacobian();
 }
 
+template <int dim> void HeatSolver<dim>::grow_as_in(const ArchiveReader& in, const std::string& p) {
+  const bool stored = in.has(p + "growth/tops");
+  if (!stored && !settings_.part)
+    return;
+  if (stored != bool(settings_.part))
+    throw InputError(fmt::format("{}: the checkpoint was written for a substrate {} a grown part, "
+                                 "this one has {}",
+                                 in.path().string(), stored ? "with" : "without",
+                                 settings_.part ? "one" : "none"));
+  const PartGrowth& g          = *settings_.part;
+  const auto        footprint  = in.doubles(p + "growth/footprint", 4);
+  const auto        tops       = in.doubles(p + "growth/tops");
+  const char*       what       = "the grown part: another part";
+  const auto        ours_print = fmt::format("[{}, {}, {}, {}]", g.x0, g.x1, g.y0, g.y1);
+  ckpt::require_same(
+      in, p + "growth/footprint",
+      fmt::format("[{}, {}, {}, {}]", footprint[0], footprint[1], footprint[2], footprint[3]),
+      ours_print, what);
+  ckpt::require_same(in, p + "growth/layers", in.integer(p + "growth/layers"),
+                     std::int64_t(g.layers), what);
+  ckpt::require_same(in, p + "growth/layer_height", in.scalar(p + "growth/layer_height"),
+                     g.layer_height, what);
+  ckpt::require_same(in, p + "growth/material", in.text(p + "growth/material"), g.material, what);
+  in.require(
+      tops.size() <= g.layers,
+      fmt::format("'{}growth/tops' holds {} layers, the part has {}", p, tops.size(), g.layers));
+  // This substrate's layers must be the first of the checkpoint's (a fresh one has none).
+  const bool prefix = grown_tops_.size() <= tops.size() &&
+                      std::equal(grown_tops_.begin(), grown_tops_.end(), tops.begin());
+  if (!prefix)
+    throw InputError(fmt::format("{}: '{}growth/tops': this substrate has grown {} layers that are "
+                                 "not the checkpoint's first (it holds {})",
+                                 in.path().string(), p, grown_tops_.size(), tops.size()));
+  deposits_raw_       = 0; // dropped anyway; grow_part refuses pending ones
+  deposits_condensed_ = 0;
+  deposited_joules_   = 0;
+  for (std::size_t j = grown_tops_.size(); j < tops.size(); ++j)
+    (void)grow_part(tops[j], settings_.initial_temperature);
+}
+
+template void HeatSolver<2>::grow_as_in(const ArchiveReader&, const std::string&);
+template void HeatSolver<3>::grow_as_in(const ArchiveReader&, const std::string&);
 template std::vector<std::array<double, 4>> HeatSolver<2>::owned_dof_keys() const;
 template std::vector<std::array<double, 4>> HeatSolver<3>::owned_dof_keys() const;
 template void HeatSolver<2>::write_checkpoint(ArchiveWriter&, const std::string&) const;

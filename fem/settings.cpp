@@ -41,6 +41,7 @@ EnergyTerms& EnergyTerms::operator+=(const EnergyTerms& o) {
   radiation += o.radiation;
   source += o.source;
   deposited += o.deposited;
+  activated += o.activated;
   return *this;
 }
 

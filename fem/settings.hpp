@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,28 @@ struct BoundaryCondition {
   bool                     coupled = false; ///< receives deposits from the particles (top surface)
 };
 
+/// A part grown above the plate's top, layer by layer (a build): the box mesh is extended upward
+/// over the whole plate by `layers` cell layers of height `layer_height`; these cells start
+/// inactive (FE_Nothing: no dofs) and the cells over the footprint [x0,x1]x[y0,y1] become active,
+/// one cell layer per grow_part() call, with material `material`.
+///
+/// Boxes in 3D only. The lateral mesh lines include the footprint's edges: the plate's cells per
+/// axis are shared out over [lower, x0], [x0, x1], [x1, upper] in proportion to their lengths,
+/// at least one to each non-empty interval (so a short interval may add one to the count).
+/// global_refinements refine the plate and the extension alike (a grown layer is then 2^r cell
+/// layers); top_refinement_levels is refused with a part: it would refine the mesh's top (the
+/// inactive extension), and refining the plate's top instead makes hanging nodes on the faces
+/// between active and inactive cells, which deal.II's FE_Nothing supports only partly. The
+/// plate's faces keep their boundary ids (x_min .. z_min, and z_max's condition for the active
+/// top, see HeatSolver); the extension's outer faces get id 2·dim (kGrowthBoundaryId), which no
+/// condition may name: the part's sides are insulated.
+struct PartGrowth {
+  double      x0 = 0, x1 = 0, y0 = 0, y1 = 0; ///< footprint [m]
+  unsigned    layers       = 0;               ///< cell layers above the plate
+  double      layer_height = 0;               ///< nominal height of each [m]
+  std::string material;                       ///< a name in SubstrateSettings::materials
+};
+
 /// Everything the substrate model needs.
 struct SubstrateSettings {
   MeshSettings                   mesh;
@@ -139,6 +162,8 @@ struct SubstrateSettings {
   static constexpr double kJacobiFourierLimit = 1.0;
   double                  newton_tolerance    = 1e-10; ///< max |δT| / max |T| ends the Newton loop
   unsigned                max_newton_iterations = 25;
+  /// A part grown above the plate by HeatSolver::grow_part (none: the plate alone).
+  std::optional<PartGrowth> part;
 
   /// Index of a material by name, or throws InputError.
   [[nodiscard]] unsigned material_index(const std::string& name) const;
@@ -152,8 +177,9 @@ struct EnergyTerms {
   double radiation  = 0;
   double source     = 0; ///< volumetric source q
   double deposited  = 0; ///< point deposits
+  double activated  = 0; ///< ∫ρcT of the cells activated by grow_part (the new layers' heat)
   [[nodiscard]] double total() const {
-    return dirichlet + flux + convection + radiation + source + deposited;
+    return dirichlet + flux + convection + radiation + source + deposited + activated;
   }
   EnergyTerms& operator+=(const EnergyTerms& o);
 };
@@ -183,11 +209,12 @@ struct SubstrateInfo {
   unsigned long n_dofs         = 0;
   unsigned long n_cells        = 0;
   double        top_mesh_size  = 0; ///< largest edge length of a top-surface face [m]
-  double        thickness      = 0; ///< extent along the last axis [m]
+  double        thickness      = 0; ///< extent of the active body along the last axis [m]
   double        diffusion_time = 0; ///< L²/α of the plate material (L the thickness) [s]
   unsigned      n_ranks        = 1;
-  Vec3          lower; ///< the mesh's bounding box [m] (z = 0 in 2D)
-  Vec3          upper;
+  Vec3          lower; ///< the active body's bounding box [m] (z = 0 in 2D): the mesh's, but
+  Vec3          upper; ///< upper.z the grown part's top (PartGrowth)
+  double        plate_top = 0; ///< the plate's top (largest last coordinate), unchanged by growth
 };
 
 } // namespace pulvis::fem

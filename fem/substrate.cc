@@ -70,6 +70,15 @@ void Substrate::advance(double dt) {
 void Substrate::deposit(const std::vector<Vec3>& points, const std::vector<double>& joules) {
   impl_->solver.add_point_deposits(to_points(points), joules);
 }
+double Substrate::grow_part(double z_top, double temperature) {
+  return impl_->solver.grow_part(z_top, temperature);
+}
+double Substrate::part_top() const {
+  return impl_->solver.part_top();
+}
+unsigned Substrate::part_layers_grown() const {
+  return impl_->solver.part_layers_grown();
+}
 std::vector<double> Substrate::temperature_at(const std::vector<Vec3>& points) const {
   return impl_->solver.point_temperatures(to_points(points));
 }
@@ -220,6 +229,12 @@ std::string substrate_check_report(const SubstrateSettings& settings) {
     out += fmt::format(", step {:.4g} s ({:.3g} diffusion times)", settings.time_step,
                        settings.time_step / in.diffusion_time);
   out += "\n";
+  if (settings.part) {
+    const PartGrowth& g = *settings.part;
+    out += fmt::format("substrate: part grown above the plate's top (z = {:.4g} m): {} layers of "
+                       "{:.4g} m of {} over [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] m\n",
+                       in.plate_top, g.layers, g.layer_height, g.material, g.x0, g.x1, g.y0, g.y1);
+  }
   for (const auto& m : settings.materials)
     out += fmt::format("substrate: material {}: k {:.4g} W/(m K), rho c {:.4g} J/(m^3 K), "
                        "alpha {:.4g} m^2/s, effusivity {:.4g}\n",

@@ -63,7 +63,8 @@ public:
   /// Throws RunError if the solver fails.
   void advance(double dt);
   /// Adds joules[k] [J] at points[k] [m] for the next step. A point must lie in the body (on
-  /// the top surface is fine, up to 1e-9 of a cell size outside); throws RunError otherwise.
+  /// the top surface is fine, up to 1e-9 of a cell size outside; with a part, in the plate or
+  /// the layers grown so far); throws RunError otherwise.
   void deposit(const std::vector<Vec3>& points, const std::vector<double>& joules);
   /// Keeps the current state (field, time, energy account), one slot: the checkpoint of an
   /// implicit coupling window.
@@ -83,6 +84,17 @@ public:
   /// Pending deposits and the save_state() slot are dropped. After it, write_output continues
   /// the file numbering and substrate.pvd lists the frames written up to the checkpoint.
   void read_checkpoint(const ArchiveReader& in, const std::string& prefix);
+  /// Grows the next layer of the part (SubstrateSettings::part) over its footprint, its top at
+  /// z_top [m] (previous top + 0.05 .. 3 nominal layer heights), its new nodes at `temperature`
+  /// [K]; the nodes it shares with the solid below keep their temperature. Returns the joules
+  /// by which the stored energy rose (booked as heat_in.activated). Between steps, no deposits
+  /// pending; registered probe sets are located again, the save_state() slot is dropped.
+  /// Throws InputError for a z_top out of range, RunError once every layer is grown.
+  double grow_part(double z_top, double temperature);
+  /// The active body's top z [m]: the last grown layer's top (the plate's top before any).
+  [[nodiscard]] double part_top() const;
+  /// Layers of the part grown so far.
+  [[nodiscard]] unsigned part_layers_grown() const;
   /// Temperature [K] at the points now.
   [[nodiscard]] std::vector<double> temperature_at(const std::vector<Vec3>& points) const;
   /// Registers points for repeated temperature queries (located in the mesh once, which matters

@@ -2,6 +2,7 @@
 
 #include "dem/analysis/box_packing.hpp"
 #include "dem/analysis/grains.hpp"
+#include "dem/analysis/surface.hpp"
 #include "dem/io/clump_insertion.hpp"
 #include "dem/io/insertion.hpp"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <span>
 
 namespace pulvis::app {
@@ -23,38 +25,67 @@ double largest(const dem::Solver& s, double mine) {
   return mine;
 }
 
+double summed(const dem::Solver& s, double mine) {
+  return s.decomposed() ? s.halo()->sum(mine) : mine;
+}
+
+/// Whether a sphere (centre c, radius r) reaches into the box.
+bool reaches_into(const dem::BoxGeometry& box, const Vec3& c, double r) {
+  const Vec3 q{std::clamp(c.x, box.lower.x, box.upper.x), std::clamp(c.y, box.lower.y, box.upper.y),
+               std::clamp(c.z, box.lower.z, box.upper.z)};
+  return norm2(c - q) < r * r;
+}
+
 } // namespace
 
 LayerBuild::LayerBuild(const Scene& scene, const std::filesystem::path& out_dir, bool writer)
-    : scene_(scene), build_(*scene.build), out_dir_(out_dir), writer_(writer) {}
+    : scene_(scene), build_(*scene.build), out_dir_(out_dir), writer_(writer) {
+  if (build_.part)
+    top_ = build_.part->plate_z;
+}
 
 std::vector<std::int64_t> LayerBuild::state() const {
   return {next_, std::int64_t(rows_), dosed_particles_, dosed_bodies_};
 }
 
-void LayerBuild::resume(const std::vector<std::int64_t>& state) {
+std::vector<double> LayerBuild::part_state() const {
+  return {top_, fused_volume_, fused_enthalpy_, activated_};
+}
+
+void LayerBuild::resume(const std::vector<std::int64_t>& state, const std::vector<double>& part,
+                        dem::Solver& solver, SubstrateLink& substrate) {
   PULVIS_CHECK(state.size() == 4, "a build's checkpoint state of {} entries", state.size());
+  PULVIS_CHECK(part.size() == 4, "a build's part state of {} entries", part.size());
   next_            = int(state[0]);
   rows_            = std::size_t(state[1]);
   dosed_particles_ = long(state[2]);
   dosed_bodies_    = long(state[3]);
+  top_             = part[0];
+  fused_volume_    = part[1];
+  fused_enthalpy_  = part[2];
+  activated_       = part[3];
+  if (build_.part && top_ > build_.part->plate_z) {
+    const auto& p = *build_.part;
+    solver.walls_mutable()[p.wall].reshape(part_box(p, scene_.dem.settings.domain, top_));
+    substrate.set_part_top(top_);
+  }
 }
 
-bool LayerBuild::due(dem::Solver& solver) {
+bool LayerBuild::due(dem::Solver& solver, SubstrateLink& substrate) {
   if (next_ >= build_.layers || !solver.motion_started())
     return false;
   const double at = build_.dose_time[std::size_t(next_)];
   if (solver.motion_time() < at - 0.5 * solver.dt())
     return false;
-  record(solver, next_ - 1); // the layer before ends where the next dose begins
+  end_layer(solver, substrate, next_ - 1); // the layer before ends where the next dose begins
   dose(solver, next_);
   ++next_;
   return true;
 }
 
-void LayerBuild::finish(dem::Solver& solver) {
+void LayerBuild::finish(dem::Solver& solver, SubstrateLink& substrate) {
   if (rows_ < std::size_t(next_))
-    record(solver, next_ - 1);
+    end_layer(solver, substrate, next_ - 1);
 }
 
 void LayerBuild::dose(dem::Solver& solver, int layer) {
@@ -110,7 +141,97 @@ void LayerBuild::dose(dem::Solver& solver, int layer) {
            src.clumps() ? "bodies" : "particles", solver.time(), top);
 }
 
-void LayerBuild::record(dem::Solver& solver, int layer) {
+LayerBuild::Fusion LayerBuild::fuse(dem::Solver& solver, SubstrateLink& substrate) {
+  const auto& part = *build_.part;
+  const auto& dom  = scene_.dem.settings.domain;
+  const auto& p    = solver.particles();
+  const auto& bs   = solver.bodies();
+  Fusion      f;
+  f.top_before = f.top = top_;
+  // The grains of this rank: free spheres and bodies, each with its centre, volume and spheres.
+  std::vector<std::vector<std::size_t>> members(bs.size());
+  std::vector<std::size_t>              free;
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (p.has_clumps() && p.body[i] != dem::ParticleStore::kFree)
+      members[p.body[i]].push_back(i);
+    else
+      free.push_back(i);
+  const auto over = [&](const Vec3& c) {
+    const Vec3 w = dom.wrap(c);
+    return part.covers(w.x, w.y) && w.z > top_;
+  };
+  std::vector<char> fused_free(free.size(), 0), fused_body(bs.size(), 0);
+  double            volume = 0; // this rank's
+  for (int pass = 0; pass < 16; ++pass) {
+    const double     top = top_ + summed(solver, volume) / part.area();
+    dem::BoxGeometry box = part_box(part, dom, top);
+    box.lower.z          = top_;
+    double added         = 0;
+    for (std::size_t k = 0; k < free.size(); ++k) {
+      const std::size_t i = free[k];
+      if (!fused_free[k] &&
+          (over(p.x[i]) || (top > top_ && reaches_into(box, dom.wrap(p.x[i]), p.radius[i])))) {
+        fused_free[k] = 1;
+        added += 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
+      }
+    }
+    for (std::size_t b = 0; b < bs.size(); ++b) {
+      if (fused_body[b] || members[b].empty())
+        continue;
+      bool in = over(bs.x[b]);
+      for (std::size_t k = 0; !in && top > top_ && k < members[b].size(); ++k)
+        in = reaches_into(box, dom.wrap(p.x[members[b][k]]), p.radius[members[b][k]]);
+      if (in) {
+        fused_body[b]  = 1;
+        const double s = bs.scale[b];
+        added += scene_.dem.shapes[bs.shape[b]].properties.volume * s * s * s;
+      }
+    }
+    volume += added;
+    f.top = top;
+    if (summed(solver, added) == 0)
+      break;
+  }
+  f.volume = summed(solver, volume);
+  if (f.volume / part.area() < 0.05 * build_.layer_thickness) { // hardly anything: stays powder
+    f.top = top_;
+    return f;
+  }
+  f.top = top_ + f.volume / part.area();
+  std::vector<char> flags(p.n_local, 0);
+  double            enthalpy = 0;
+  for (std::size_t k = 0; k < free.size(); ++k)
+    if (fused_free[k]) {
+      flags[free[k]] = 1;
+      ++f.particles;
+    }
+  for (std::size_t b = 0; b < bs.size(); ++b)
+    if (fused_body[b]) {
+      ++f.bodies;
+      for (auto i : members[b])
+        flags[i] = 1, ++f.particles;
+    }
+  if (solver.has_heat()) // absolute (from 0 K), as the substrate's stored energy is
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (flags[i])
+        enthalpy += p.heat_capacity[i] * p.temperature[i];
+  f.enthalpy  = summed(solver, enthalpy);
+  f.particles = long(summed(solver, double(f.particles)));
+  f.bodies    = long(summed(solver, double(f.bodies)));
+  (void)solver.take_out(std::move(flags));
+  solver.walls_mutable()[part.wall].reshape(part_box(part, dom, f.top));
+  f.activated = substrate.grow_part(f.top, part.fusion_temperature);
+  top_        = f.top;
+  fused_volume_ += f.volume;
+  fused_enthalpy_ += f.enthalpy;
+  activated_ += f.activated;
+  log_info("layer fused: {} {} ({:.4g} mm^3) over the part, its top from {:.4g} to {:.4g} mm",
+           p.has_clumps() ? f.bodies : f.particles, p.has_clumps() ? "bodies" : "particles",
+           f.volume * 1e9, f.top_before * 1e3, f.top * 1e3);
+  return f;
+}
+
+void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer) {
   const auto& ds  = scene_.dem;
   const auto& dom = ds.settings.domain;
   // The band of this layer: one thickness under the spreader's gap of the layer.
@@ -123,31 +244,84 @@ void LayerBuild::record(dem::Solver& solver, int layer) {
   const auto totals   = solver.totals();
   const auto gathered = solver.gather(0);
   const auto energies = solver.energies();
-  if (!writer_)
-    return void(++rows_);
-  const auto grains =
-      dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom));
-  const double phi    = dem::box_packing_density(grains, lower, upper);
-  double       t_mean = 0;
+  // Measured before the fusion (every rank's grains, on the writer).
+  double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0;
+  if (writer_) {
+    const auto grains =
+        dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom));
+    phi              = dem::box_packing_density(grains, lower, upper);
+    const double h   = std::max(grains.smallest_diameter(), 1e-9) / 4;
+    const double z_b = build_.part ? build_.part->plate_z : 0.0;
+    const auto   r =
+        dem::roughness(dem::height_map(grains, x0, x1, dom.lower.y, dom.upper.y, h, z_b));
+    sa = r.s_a, sq = r.s_q, covered = r.covered;
+    if (build_.part) {
+      const auto& part = *build_.part;
+      depth_over       = z1 - top_;
+      if (depth_over > 0)
+        phi_over =
+            dem::box_packing_density(grains, {part.x0, part.y0, top_}, {part.x1, part.y1, z1});
+      // The band beside the part: the band less its part over the footprint.
+      const Vec3   fl{std::max(x0, part.x0), std::max(dom.lower.y, part.y0), z0};
+      const Vec3   fu{std::min(x1, part.x1), std::min(dom.upper.y, part.y1), z1};
+      const double v_band = (x1 - x0) * (dom.upper.y - dom.lower.y) * (z1 - z0);
+      const double v_foot =
+          fu.x > fl.x && fu.y > fl.y ? (fu.x - fl.x) * (fu.y - fl.y) * (z1 - z0) : 0;
+      const double solid_foot = v_foot > 0 ? dem::box_packing_density(grains, fl, fu) * v_foot : 0;
+      phi_beside = v_band > v_foot ? (phi * v_band - solid_foot) / (v_band - v_foot) : 0;
+    }
+  }
+  double t_mean = 0;
   if (totals.particles > 0 && solver.has_heat())
     t_mean = totals.stored / std::max(totals.heat_capacity, 1e-300) +
              solver.heat_ledger().reference_temperature;
+  Fusion f;
+  f.top_before = f.top = top_;
+  double t_part        = std::numeric_limits<double>::quiet_NaN();
+  if (build_.part) {
+    f      = fuse(solver, substrate);
+    t_part = substrate.part_top_temperature();
+  }
+  if (!writer_)
+    return void(++rows_);
   if (!csv_) {
-    const std::vector<std::string> columns{
-        "layer",     "time",           "dosed_particles", "dosed_bodies",
-        "particles", "removed",        "band_bottom",     "band_top",
-        "packing",   "kinetic_energy", "mean_temperature"};
+    std::vector<std::string> columns{
+        "layer",      "time",        "dosed_particles", "dosed_bodies",    "particles",
+        "removed",    "band_bottom", "band_top",        "packing",         "surface_sa",
+        "surface_sq", "covered",     "kinetic_energy",  "mean_temperature"};
+    if (build_.part)
+      columns.insert(columns.end(), {"layer_over_part", "packing_over_part", "packing_beside",
+                                     "fused_particles", "fused_bodies", "fused_volume", "part_top",
+                                     "fused_enthalpy", "activated_energy", "part_top_temperature"});
     if (rows_ == 0)
       csv_.emplace((out_dir_ / "layers.csv").string(), columns);
     else // a continued run: its rows before the checkpoint are kept
       csv_.emplace((out_dir_ / "layers.csv").string(), columns, rows_);
   }
-  csv_->row({double(layer + 1), solver.time(), double(layer == 0 ? 0 : dosed_particles_),
-             double(layer == 0 ? 0 : dosed_bodies_), double(totals.particles),
-             double(totals.removed), z0, z1, phi, energies.kinetic(), t_mean});
+  std::vector<double> row{double(layer + 1),
+                          solver.time(),
+                          double(layer == 0 ? 0 : dosed_particles_),
+                          double(layer == 0 ? 0 : dosed_bodies_),
+                          double(totals.particles),
+                          double(totals.removed),
+                          z0,
+                          z1,
+                          phi,
+                          sa,
+                          sq,
+                          covered,
+                          energies.kinetic(),
+                          t_mean};
+  if (build_.part)
+    row.insert(row.end(), {depth_over, phi_over, phi_beside, double(f.particles), double(f.bodies),
+                           f.volume, f.top, f.enthalpy, f.activated, t_part});
+  csv_->row(row);
   ++rows_;
-  log_info("layer {} of {} ends at t = {:.4g} s: packing {:.3f} in z = [{:.3g}, {:.3g}] m",
-           layer + 1, build_.layers, solver.time(), phi, z0, z1);
+  log_info("layer {} of {} ends at t = {:.4g} s: packing {:.3f} in z = [{:.3g}, {:.3g}] m{}",
+           layer + 1, build_.layers, solver.time(), phi, z0, z1,
+           build_.part
+               ? fmt::format("; over the part {:.3g} m deep at {:.3f}", depth_over, phi_over)
+               : "");
 }
 
 } // namespace pulvis::app

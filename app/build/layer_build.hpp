@@ -1,19 +1,39 @@
 #pragma once
 /// @file layer_build.hpp
 /// @brief A build of many layers as it runs (app/scene/build_settings.hpp has the cycle): the
-/// doses at their times, and the record of each layer in layers.csv.
+/// doses at their times, the fusion of each layer over the part, and the record of each layer in
+/// layers.csv.
 ///
-/// A dose is the scene's first particle entry filled again (random sequential addition, its own
+/// **Dose.** The scene's first particle entry filled again (random sequential addition, its own
 /// seed) into its region raised to the top of the powder under the region's footprint, every
-/// rank filling the same dose and keeping what its slab owns (dem::Solver::insert). At the end
-/// of each layer (just before the next dose, and at the end of the run) a row of layers.csv:
-/// what was dosed, what the domain holds and lost, and the packing of the layer just spread,
-/// phi = V(grains in the band) / V(band) in the band of one layer thickness under the
-/// spreader's gap of that layer (box_packing.hpp: exact clipped volumes), over the packing
-/// window's x range (analysis.packing.x, else the spreading pass) and the domain's width.
+/// rank filling the same dose and keeping what its slab owns (dem::Solver::insert).
+///
+/// **Fusion** (with `build.part`), at the end of each layer, after its dwell: the powder over the
+/// part's footprint A, above the part's top z_(n-1), fuses. What fuses is every grain (a sphere,
+/// or a clump whole) whose centre lies over the footprint above z_(n-1), and every grain that the
+/// new solid would overlap: the solid's top is z_n = z_(n-1) + V/A (V the fused grains' volume:
+/// the powder shrinks to a solid of the same volume on the same footprint), and a grain beside
+/// the footprint reaching into the box A x [z_(n-1), z_n] joins it (it would otherwise be pushed
+/// out by the rising top at once), so V and z_n are found together (a few passes). The grains
+/// leave the particle model (dem::Solver::take_out: their enthalpy through the ledger's
+/// removed_out), the part's wall rises to z_n, and the substrate grows its part by one layer up
+/// to z_n at the fusion temperature (fem::Substrate::grow_part: the new solid's energy enters
+/// its account exactly). The difference of the two is the heat the fusion put in. Less than
+/// 5 % of a layer thickness of solid does not fuse (a layer with hardly any powder over the
+/// part): it stays powder for the next layer.
+///
+/// **Record.** At the end of each layer (just before the next dose, and at the end of the run),
+/// before the fusion: what was dosed, what the domain holds and lost; the packing of the band of
+/// one layer thickness under the spreader's gap, phi = V(grains in the band) / V(band)
+/// (box_packing.hpp: exact clipped volumes), over the packing window's x range
+/// (analysis.packing.x, else the spreading pass) and the domain's width; the band's surface
+/// roughness S_a, S_q (surface.hpp); with a part, the layer over the part (the powder between
+/// the part's top and the spreader's gap: its depth t_n and packing), the band beside the part,
+/// and after the fusion what fused, the new top, the energies and the part's top temperature.
 
 #include "app/output/series.hpp"
 #include "app/scene/scene.hpp"
+#include "app/substrate/substrate_link.hpp"
 #include "dem/engine/solver.hpp"
 
 #include <filesystem>
@@ -25,20 +45,33 @@ class LayerBuild {
 public:
   LayerBuild(const Scene& scene, const std::filesystem::path& out_dir, bool writer);
 
-  /// Between exchange windows, in the spreading phase: records the layer that ends and doses
-  /// the next when its time has come; true if it did (a layer boundary). Collective.
-  [[nodiscard]] bool due(dem::Solver& solver);
-  /// At the end of the run: the last layer's row. Collective.
-  void finish(dem::Solver& solver);
+  /// Between exchange windows, in the spreading phase: records and fuses the layer that ends and
+  /// doses the next when its time has come; true if it did (a layer boundary). Collective.
+  [[nodiscard]] bool due(dem::Solver& solver, SubstrateLink& substrate);
+  /// At the end of the run: the last layer's fusion and row. Collective.
+  void finish(dem::Solver& solver, SubstrateLink& substrate);
 
   /// The build's state for a checkpoint: the next layer to dose, the layers.csv rows written, the
-  /// last dose's particles and bodies; resume() continues layers.csv after those rows.
+  /// last dose's particles and bodies; and the part's top and totals.
   [[nodiscard]] std::vector<std::int64_t> state() const;
-  void                                    resume(const std::vector<std::int64_t>& state);
+  [[nodiscard]] std::vector<double>       part_state() const;
+  /// Continues from a checkpoint's state: layers.csv after its rows, the part's wall and the
+  /// exchange at its top (the solver's and the substrate's own state read before). Collective.
+  void resume(const std::vector<std::int64_t>& state, const std::vector<double>& part_state,
+              dem::Solver& solver, SubstrateLink& substrate);
+
+  /// The part's top now [m] (the plate's before any fusion).
+  [[nodiscard]] double part_top() const { return top_; }
 
 private:
-  void dose(dem::Solver& solver, int layer);
-  void record(dem::Solver& solver, int layer);
+  /// What fused at the end of a layer.
+  struct Fusion {
+    long   particles = 0, bodies = 0;
+    double volume = 0, enthalpy = 0, activated = 0, top_before = 0, top = 0;
+  };
+  void   dose(dem::Solver& solver, int layer);
+  void   end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer);
+  Fusion fuse(dem::Solver& solver, SubstrateLink& substrate);
 
   const Scene&                scene_;
   const BuildSettings&        build_;
@@ -48,6 +81,8 @@ private:
   int                         next_            = 1;
   std::size_t                 rows_            = 0;
   long                        dosed_particles_ = 0, dosed_bodies_ = 0; // the last dose
+  double                      top_          = 0;                       // the part's
+  double                      fused_volume_ = 0, fused_enthalpy_ = 0, activated_ = 0; // totals
 };
 
 } // namespace pulvis::app

@@ -245,6 +245,7 @@ Json build(const Scene& scene) {
                   {"first_gap_m", b->gap},
                   {"last_gap_m", b->gap + b->layer_thickness * (b->layers - 1)},
                   {"speed_m_per_s", b->speed},
+                  {"return_speed_m_per_s", b->return_speed},
                   {"travel_m", b->travel},
                   {"lift_m", b->lift},
                   {"dwell_s", b->dwell},
@@ -252,6 +253,13 @@ Json build(const Scene& scene) {
                   {"fall_time_s", b->fall_time},
                   {"dose_times_s", b->dose_time},
                   {"cycles_end_s", b->end}};
+    if (const auto& part = b->part) {
+      j["build"]["part"] = {{"footprint_m", {part->x0, part->x1, part->y0, part->y1}},
+                            {"area_m2", part->area()},
+                            {"wall", ds.walls[part->wall].name()}};
+      if (scene.has_substrate)
+        j["build"]["part"]["fusion_temperature_K"] = part->fusion_temperature;
+    }
   }
   j["steps_to_run"]              = std::ceil(ds.t_end / ts.chosen);
   j["neighbor_skin_m"]           = st.skin;
@@ -513,6 +521,18 @@ std::string check_report(const Scene& scene) {
         b["last_gap_m"].get<double>(), b["speed_m_per_s"].get<double>(),
         b["travel_m"].get<double>(), b["lift_m"].get<double>(), b["dose_factor"].get<double>(),
         b["fall_time_s"].get<double>(), b["cycles_end_s"].get<double>());
+    if (b.contains("part")) {
+      const auto& f = b["part"]["footprint_m"];
+      s += fmt::format(
+          "part             over x [{:.4g}, {:.4g}] m, y [{:.4g}, {:.4g}] m ({:.3g} m^2): "
+          "the powder over it fuses at the end of each layer{}\n",
+          f[0].get<double>(), f[1].get<double>(), f[2].get<double>(), f[3].get<double>(),
+          b["part"]["area_m2"].get<double>(),
+          b["part"].contains("fusion_temperature_K")
+              ? fmt::format(", into the substrate's part at {:g} K",
+                            b["part"]["fusion_temperature_K"].get<double>())
+              : "");
+    }
   }
   if (scene.has_substrate)
     s += substrate_lines(scene);

@@ -5,7 +5,9 @@ temperatures.png (powder and substrate against time), heat.png (the heat routes,
 energy.png (kinetic, elastic and the change of gravitational energy), wall_forces.png (each wall's
 force components), packing.png (the packing-density profile along x) and, for a build of many
 layers, layers.png (each layer's band packing, particles in the domain and left, mean
-temperature, against the layer, from layers.csv). Rerun by hand with
+temperature, against the layer, from layers.csv; over a part also the packing over and beside it,
+the fused particles, the layer's depth over the part against t/phi and the part's top
+temperature). Rerun by hand with
 `python3 OUTDIR/plots/plot_run.py OUTDIR`. Needs matplotlib (Debian: python3-matplotlib).
 """
 import csv
@@ -132,20 +134,44 @@ def main(out):
             lc = {k: [float(r[k]) for r in layers] for k in layers[0]}
             n = [int(v) for v in lc["layer"]]
             heat = any(v > 0 for v in lc["mean_temperature"])
-            fig, axes = plt.subplots(2 + heat, 1, figsize=(7, 2.8 * (2 + heat)), sharex=True,
-                                     squeeze=False)
+            part = "part_top" in lc
+            rows = 2 + heat + part
+            fig, axes = plt.subplots(rows, 1, figsize=(7, 2.8 * rows), sharex=True, squeeze=False)
             ax = axes[0, 0]
-            ax.plot(n, lc["packing"], "o-")
-            ax.set_ylabel("packing of the layer's band [-]")
+            ax.plot(n, lc["packing"], "o-", label="the layer's band" + (" (all)" if part else ""))
+            if part:
+                ax.plot(n, lc["packing_over_part"], "s-", label="over the part")
+                ax.plot(n, lc["packing_beside"], "^--", label="beside the part")
+                ax.legend(fontsize=8)
+            ax.set_ylabel("packing [-]")
             ax.set_title(f"{title}: layer by layer", fontsize=10)
             ax = axes[1, 0]
             ax.plot(n, lc["particles"], "o-", label="in the domain")
             ax.plot(n, lc["removed"], "s--", label="left it (cumulative)")
+            if part:
+                ax.plot(n, lc["fused_particles"], "^-", label="fused")
             ax.set_ylabel("particles")
             ax.legend(fontsize=8)
+            k = 2
+            if part:
+                # The layer over the part against t/phi, t the platform step (band height).
+                t = lc["band_top"][0] - lc["band_bottom"][0]
+                ax = axes[k, 0]
+                ax.plot(n, [v * 1e6 for v in lc["layer_over_part"]], "o-", label="t_n over the part")
+                phi = lc["packing_over_part"][-1]
+                if phi > 0:
+                    ax.axhline(t / phi * 1e6, color="k", ls="--",
+                               label=f"t / phi = {t * 1e6:.0f} / {phi:.3f} um (last layer's phi)")
+                ax.axhline(t * 1e6, color="grey", ls=":", label=f"t = {t * 1e6:.0f} um")
+                ax.set_ylabel("layer over the part [um]")
+                ax.legend(fontsize=8)
+                k += 1
             if heat:
-                axes[2, 0].plot(n, lc["mean_temperature"], "o-")
-                axes[2, 0].set_ylabel("powder, mean [K]")
+                axes[k, 0].plot(n, lc["mean_temperature"], "o-", label="powder, mean")
+                if part and any(v == v for v in lc["part_top_temperature"]):
+                    axes[k, 0].plot(n, lc["part_top_temperature"], "s-", label="part's top")
+                    axes[k, 0].legend(fontsize=8)
+                axes[k, 0].set_ylabel("temperature [K]")
             axes[-1, 0].set_xlabel("layer")
             axes[-1, 0].set_xticks(n)
             save(fig, "layers.png")

@@ -89,7 +89,7 @@ void Run::execute() {
   try {
     for (;;) {
       // A layer boundary: a checkpoint there, for a restart from any layer.
-      if (build_ && !window_open_ && phase_ == Phase::spread && build_->due(solver_))
+      if (build_ && !window_open_ && phase_ == Phase::spread && build_->due(solver_, *substrate_))
         write_checkpoint();
       output_due();
       checkpoint_due();
@@ -120,8 +120,14 @@ void Run::execute() {
                                            restart_hint(false)));
   }
   progress_.finish(solver_.time(), solver_.steps());
+  if (ds_.phases.stop_when_static && !moved_spreading_ &&
+      record_.stop_reason == RunRecord{}.stop_reason)
+    record_.stop_reason += fmt::format(
+        "; the powder never moved above the static threshold ({:.3g} J per particle) while "
+        "spreading, so it was never judged at rest",
+        ds_.phases.static_ke);
   if (build_)
-    build_->finish(solver_);
+    build_->finish(solver_, *substrate_);
   report((options_.out_dir / "final_particles.csv").string());
   log_info("done: {} (t = {:.4g} s, {} steps); output in {}", record_.stop_reason, solver_.time(),
            solver_.steps(), options_.out_dir.string());
@@ -232,14 +238,20 @@ bool Run::watch_phases() {
       log_info("settled at t = {:.4g} s (kinetic energy per particle {:.3g} J); spreading starts",
                solver_.time(), ke);
     }
-  } else if (ds_.phases.stop_when_static && solver_.motion_time() >= motion_end_ &&
-             ke < ds_.phases.static_ke && totals.particles > 0) {
-    record_.stop_reason = fmt::format("static: kinetic energy per particle {:.3g} J below {:.3g} J",
-                                      ke, ds_.phases.static_ke);
-    close_window();
-    write_row();
-    snapshot();
-    return true;
+  } else {
+    // Static means come to rest: the powder moved above the threshold while spreading and is below
+    // it again (two spheres drifting towards each other below it are not at rest; such a run goes
+    // on to time.end, and its summary says it never moved).
+    moved_spreading_ = moved_spreading_ || ke >= ds_.phases.static_ke;
+    if (ds_.phases.stop_when_static && moved_spreading_ && solver_.motion_time() >= motion_end_ &&
+        ke < ds_.phases.static_ke && totals.particles > 0) {
+      record_.stop_reason = fmt::format(
+          "static: kinetic energy per particle {:.3g} J below {:.3g} J", ke, ds_.phases.static_ke);
+      close_window();
+      write_row();
+      snapshot();
+      return true;
+    }
   }
   progress_.update(solver_.time(), solver_.steps(),
                    fmt::format("{} particles, {} contacts", totals.particles, totals.contacts));

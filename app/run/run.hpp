@@ -124,11 +124,12 @@ private:
   dem::Solver::Gathered                 gathered_; // output_state() under a decomposition
   std::optional<LayerBuild>             build_;    // a build of many layers
 
-  Phase  phase_       = Phase::spread;
-  bool   moved_       = false; // the powder started moving while settling
-  double motion_end_  = 0;     // when the last wall motion ends [s of motion time]
-  long   check_every_ = 1;     // steps between phase checks and progress updates
-  long   steps_run_   = 0;
+  Phase  phase_           = Phase::spread;
+  bool   moved_           = false; // the powder started moving while settling
+  bool   moved_spreading_ = false; // ... above the static threshold while spreading
+  double motion_end_      = 0;     // when the last wall motion ends [s of motion time]
+  long   check_every_     = 1;     // steps between phase checks and progress updates
+  long   steps_run_       = 0;
   double next_row_ = 0, next_vtk_ = 0, next_checkpoint_ = 0;
   double wall_time_before_ = 0;  // of the runs before a restart [s]
   double last_checkpoint_  = -1; // time of the last checkpoint written [s]; -1: none

@@ -132,11 +132,13 @@ void Run::write_checkpoint() {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   out.put("run/wall_time_s", wall);
   out.put("run/state",
-          std::vector<std::int64_t>{phase_ == Phase::settle ? 0 : 1, moved_ ? 1 : 0, steps_run_,
+          std::vector<std::int64_t>{phase_ == Phase::settle ? 0 : 1,
+                                    (moved_ ? 1 : 0) | (moved_spreading_ ? 2 : 0), steps_run_,
                                     std::int64_t(record_.particles_initial),
                                     std::int64_t(series_ ? series_->rows() : 0)});
   if (build_)
     out.put("run/build", std::span<const std::int64_t>(build_->state()));
+  out.put("run/build_part", std::span<const double>(build_->part_state()));
   if (vtk_particles_) {
     put_frames(out, "run/vtk/particles", *vtk_particles_);
     for (std::size_t k = 0; k < vtk_walls_.size(); ++k)
@@ -227,7 +229,8 @@ void Run::resume(const std::filesystem::path& file) {
   const auto state       = in.int64s("run/state");
   in.require(state.size() == 5, "'run/state' is not the five entries of this version");
   phase_                    = state[0] == 0 ? Phase::settle : Phase::spread;
-  moved_                    = state[1] != 0;
+  moved_                    = (state[1] & 1) != 0;
+  moved_spreading_          = (state[1] & 2) != 0;
   steps_run_                = long(state[2]);
   record_.particles_initial = std::size_t(state[3]);
   if (writer_) {
@@ -236,7 +239,8 @@ void Run::resume(const std::filesystem::path& file) {
   }
   if (build_) {
     in.require(in.has("run/build"), "the checkpoint is not of a build (no 'run/build')");
-    build_->resume(in.int64s("run/build"));
+    in.require(in.has("run/build_part"), "the checkpoint holds no part state ('run/build_part')");
+    build_->resume(in.int64s("run/build"), in.doubles("run/build_part", 4), solver_, *substrate_);
   }
   if (vtk_particles_ && in.has("run/vtk/particles")) {
     vtk_particles_->resume(get_frames(in, "run/vtk/particles"));

@@ -21,8 +21,87 @@ double lowest_point(const dem::WallGeometry& g) {
 
 } // namespace
 
+dem::BoxGeometry part_box(const BuildPart& part, const dem::Domain& domain, double z) {
+  // Across a periodic axis that the footprint spans whole, the box reaches beyond the period, so
+  // that its sides there are never the nearest face of a particle.
+  dem::BoxGeometry box{{part.x0, part.y0, std::min(z, part.plate_z) - 1e-3}, {part.x1, part.y1, z}};
+  for (int a = 0; a < 2; ++a) {
+    const double lo = a == 0 ? part.x0 : part.y0, hi = a == 0 ? part.x1 : part.y1;
+    if (domain.periodic[a] && lo <= domain.lower[a] && hi >= domain.upper[a]) {
+      box.lower[a] = domain.lower[a] - domain.length()[a];
+      box.upper[a] = domain.upper[a] + domain.length()[a];
+    }
+  }
+  return box;
+}
+
+namespace {
+
+/// `build.part`: the footprint, the fusion temperature, the materials; adds the part's wall.
+BuildPart read_part(const SceneNode& node, dem::DemScene& scene, const BuildSettings& b,
+                    fem::SubstrateSettings* substrate) {
+  BuildPart   part;
+  const auto& dom   = scene.settings.domain;
+  const auto  lower = node.numbers("lower"), upper = node.numbers("upper");
+  if (lower.size() != 2)
+    node.fail("lower", "the footprint's lower corner [x, y] in m");
+  if (upper.size() != 2)
+    node.fail("upper", "the footprint's upper corner [x, y] in m");
+  part.x0 = lower[0], part.y0 = lower[1], part.x1 = upper[0], part.y1 = upper[1];
+  if (!(part.x1 > part.x0) || !(part.y1 > part.y0))
+    node.fail("upper", "must exceed lower along x and y");
+  if (part.x0 < dom.lower.x || part.x1 > dom.upper.x || part.y0 < dom.lower.y ||
+      part.y1 > dom.upper.y)
+    node.fail("lower", fmt::format("the footprint [{:g}, {:g}] x [{:g}, {:g}] m must lie in the "
+                                   "domain's x-y extent [{:g}, {:g}] x [{:g}, {:g}] m",
+                                   part.x0, part.x1, part.y0, part.y1, dom.lower.x, dom.upper.x,
+                                   dom.lower.y, dom.upper.y));
+  // The plate: the plane wall facing up.
+  const dem::Wall* plate = nullptr;
+  for (const auto& w : scene.walls)
+    if (const auto* pl = std::get_if<dem::PlaneGeometry>(&w.geometry());
+        pl && pl->normal == Vec3{0, 0, 1} && !w.motion().moves())
+      plate = plate ? plate : &w;
+  if (plate == nullptr)
+    node.fail("lower", "a part needs the plate: a plane wall with normal [0, 0, 1] that does not "
+                       "move");
+  part.plate_z = std::get<dem::PlaneGeometry>(plate->geometry()).point.z;
+  if (!(b.gap > part.plate_z))
+    node.fail("lower", "the spreader's first gap must lie above the plate");
+  std::uint16_t material = plate->material();
+  if (node.has("wall_material")) {
+    const auto  name = node.text("wall_material");
+    const auto& ms   = scene.settings.materials;
+    const auto  it =
+        std::find_if(ms.begin(), ms.end(), [&](const auto& m) { return m.name == name; });
+    if (it == ms.end())
+      node.fail("wall_material", fmt::format("no material named '{}' in materials", name));
+    material = std::uint16_t(it - ms.begin());
+  }
+  if (substrate != nullptr) {
+    part.fusion_temperature = node.number("fusion_temperature", Range::positive());
+    const auto name         = node.text("material");
+    (void)substrate->material_index(name); // refuses an unknown name
+    substrate->part = fem::PartGrowth{
+        part.x0, part.x1, part.y0, part.y1, unsigned(b.layers), b.layer_thickness, name};
+  } else if (node.has("fusion_temperature") || node.has("material")) {
+    node.fail(node.has("material") ? "material" : "fusion_temperature",
+              "the part's solid (its material and fusion temperature) lives in the substrate "
+              "model: this scene has no `substrate`");
+  }
+  node.finish();
+  part.wall = scene.walls.size();
+  dem::Wall wall("part", part_box(part, dom, part.plate_z - 1e-3), material);
+  wall.thermal = plate->thermal; // without a substrate the part conducts as the plate does
+  scene.walls.push_back(std::move(wall));
+  return part;
+}
+
+} // namespace
+
 BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
-                         const std::vector<dem::ParticleSource>& sources) {
+                         const std::vector<dem::ParticleSource>& sources,
+                         fem::SubstrateSettings*                 substrate) {
   BuildSettings b;
   b.layers               = int(node.integer("layers", 1, 1000));
   b.layer_thickness      = node.number("layer_thickness", Range::positive());
@@ -67,6 +146,8 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
                                   "the spreader returns above the layer it spread",
                                   b.lift, b.layer_thickness));
   b.dwell = node.number("dwell", 0.0, Range::non_negative());
+  // The lift, the return and the way down happen above the powder: a machine makes them faster.
+  b.return_speed = node.number("return_speed", b.speed, Range::positive());
 
   // The dose: the first particles entry, a region fill.
   if (sources.empty() || sources[0].file_particles || !sources[0].body_file.empty())
@@ -86,12 +167,15 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   b.fall_time       = dose ? dose->number("fall_time", fall, Range::non_negative()) : fall;
   if (dose)
     dose->finish();
+  std::optional<SceneNode> part_node;
+  if (node.has("part"))
+    part_node = node.child("part");
   node.finish();
 
   // The schedule, in motion time: layer n's pass is the scene's, shifted by shift_n.
   std::vector<dem::MotionComponent> parts     = kept;
   const double                      pass_time = pass->stop - pass->start;
-  const double                      v_vert    = b.speed;
+  const double                      v_back    = b.return_speed;
   double                            shift     = 0;
   for (int n = 0; n < b.layers; ++n) {
     const double dose_t = n == 0 ? 0.0 : shift + pass->start - b.fall_time;
@@ -100,13 +184,14 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
     double t = shift + pass->start;
     parts.push_back(dem::LinearMotion{pass->velocity, t, t + pass_time});
     t += pass_time;
-    parts.push_back(dem::LinearMotion{{0, 0, v_vert}, t, t + b.lift / v_vert});
-    t += b.lift / v_vert;
-    parts.push_back(dem::LinearMotion{{-dir * b.speed, 0, 0}, t, t + pass_time});
-    t += pass_time;
+    parts.push_back(dem::LinearMotion{{0, 0, v_back}, t, t + b.lift / v_back});
+    t += b.lift / v_back;
+    const double back = b.travel / v_back;
+    parts.push_back(dem::LinearMotion{{-dir * v_back, 0, 0}, t, t + back});
+    t += back;
     const double down = b.lift - b.layer_thickness;
-    parts.push_back(dem::LinearMotion{{0, 0, -v_vert}, t, t + down / v_vert});
-    t += down / v_vert + b.dwell;
+    parts.push_back(dem::LinearMotion{{0, 0, -v_back}, t, t + down / v_back});
+    t += down / v_back + b.dwell;
     b.end = t;
     // The next dose falls while nothing moves; its pass starts fall_time after it.
     shift = t + b.fall_time - pass->start;
@@ -114,6 +199,8 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   dem::Wall moved(it->name(), it->geometry(), it->material(), dem::WallMotion(std::move(parts)));
   moved.thermal = it->thermal; // its temperature, as the scene gave it
   *it           = std::move(moved);
+  if (part_node)
+    b.part = read_part(*part_node, scene, b, substrate);
   return b;
 }
 

@@ -23,6 +23,10 @@ public:
   PlateLink(const Scene& scene, dem::Solver& solver)
       : scene_(scene), solver_(solver), substrate_(*scene.substrate, MPI_COMM_WORLD),
         exchange_(solver, scene.coupled_wall, substrate_, *scene.substrate, scene.coupling) {
+    if (scene.build && scene.build->part) {
+      const auto& part = *scene.build->part;
+      exchange_.add_part(part.wall, part.x0, part.x1, part.y0, part.y1);
+    }
     log_info("coupled: substrate {} dofs, {} scheme, macro step {:.4g} s = {} DEM steps{}, "
              "amplification factor {:.3g}",
              substrate_.info().n_dofs, to_string(scene.coupling.scheme), scene.macro_step.seconds(),
@@ -58,6 +62,27 @@ public:
     return out != 0;
   }
 
+  double grow_part(double z_top, double temperature) override {
+    const double joules = substrate_.grow_part(z_top, temperature);
+    exchange_.set_part_top(z_top);
+    return joules;
+  }
+  void                 set_part_top(double z) override { exchange_.set_part_top(z); }
+  [[nodiscard]] double part_top_temperature() const override {
+    const auto&       part = *scene_.build->part;
+    const double      z    = substrate_.info().upper.z;
+    std::vector<Vec3> points;
+    for (int j = 0; j < 5; ++j)
+      for (int i = 0; i < 5; ++i)
+        points.push_back({part.x0 + (part.x1 - part.x0) * (i + 0.5) / 5,
+                          part.y0 + (part.y1 - part.y0) * (j + 0.5) / 5, z});
+    const auto t   = substrate_.temperature_at(points);
+    double     sum = 0;
+    for (double v : t)
+      sum += v;
+    return sum / double(t.size());
+  }
+
   void write_checkpoint(ArchiveWriter& out) const override {
     substrate_.write_checkpoint(out, "fem");
     exchange_.write_checkpoint(out, "coupling");
@@ -78,28 +103,33 @@ private:
 /// outside (heater, substrate surface, gas and radiation of the particles, particles removed).
 /// The plate exchange is internal: the substrate receives exactly what the particles lose.
 std::vector<double> PlateLink::row() const {
-  const auto   totals      = solver_.totals(); // every rank's particles (collective)
-  const auto&  ledger      = totals.ledger;
-  const auto   acc         = substrate_.account();
-  const double d_p         = totals.stored - ledger.stored_initial;
-  const double d_s         = acc.stored_change;
-  double       other_walls = 0;
+  const auto        totals      = solver_.totals(); // every rank's particles (collective)
+  const auto&       ledger      = totals.ledger;
+  const auto        acc         = substrate_.account();
+  const double      d_p         = totals.stored - ledger.stored_initial;
+  const double      d_s         = acc.stored_change;
+  double            other_walls = 0;
+  const std::size_t part =
+      scene_.build && scene_.build->part ? scene_.build->part->wall : ledger.wall_in.size();
   for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
-    if (k != scene_.coupled_wall)
+    if (k != scene_.coupled_wall && k != part) // the plate and the part exchange with the substrate
       other_walls += ledger.wall_in[k];
-  const double surface  = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
+  const double surface = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
+  // Fused powder leaves the particles' ledger (removed_out) and its solid enters the substrate's
+  // (activated): the difference is the heat the fusion put in.
   const double external = acc.heat_in.dirichlet + surface + acc.heat_in.source +
-                          ledger.convection_in + ledger.radiation_in - ledger.removed_out +
-                          other_walls;
+                          acc.heat_in.activated + ledger.convection_in + ledger.radiation_in -
+                          ledger.removed_out + other_walls;
   // Relative to the energy turned over, but at least a millionth of the energy both models store
   // (relative to 0 K): before any real exchange the substrate's solver round-off (~1e-18 J) is
   // not an imbalance of the coupling.
   const double stored_total =
       std::abs(acc.stored_energy) +
       std::abs(totals.stored + ledger.reference_temperature * totals.heat_capacity);
-  const double turnover  = std::max(ledger.turnover + std::abs(acc.heat_in.dirichlet) +
-                                        std::abs(surface) + std::abs(exchange_.deposited()),
-                                    1e-6 * stored_total);
+  const double turnover =
+      std::max(ledger.turnover + std::abs(acc.heat_in.dirichlet) + std::abs(surface) +
+                   std::abs(exchange_.deposited()) + std::abs(acc.heat_in.activated),
+               1e-6 * stored_total);
   const double imbalance = turnover > 0 ? std::abs(d_p + d_s - external) / turnover : 0.0;
   return {substrate_.mean_temperature(), d_s,     exchange_.deposited(),
           acc.heat_in.dirichlet,         surface, imbalance};

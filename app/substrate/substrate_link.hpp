@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -45,6 +46,18 @@ public:
   /// True if `local` is true on any rank taking part in the substrate's collective work (so that
   /// all ranks stop at the same step); without a substrate, `local`.
   [[nodiscard]] virtual bool any_rank(bool local) const { return local; }
+  /// A build's part (layer_build.hpp): grows the substrate's part up to z_top with new solid at
+  /// `temperature` and moves the exchange there; returns the joules by which the substrate's
+  /// stored energy rose (exact), 0 without a substrate. Between windows; collective.
+  virtual double grow_part(double /*z_top*/, double /*temperature*/) { return 0; }
+  /// The part's top is at z (a continued run: the substrate's checkpoint holds its growth).
+  virtual void set_part_top(double /*z*/) {}
+  /// Mean temperature of the substrate on the part's top [K]; NaN without a substrate.
+  /// Collective.
+  [[nodiscard]] virtual double part_top_temperature() const {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
   /// The substrate's and the exchange's state for a checkpoint, between windows (collective).
   virtual void write_checkpoint(ArchiveWriter& /*out*/) const {}
   virtual void read_checkpoint(const ArchiveReader& /*in*/) {}

@@ -183,10 +183,12 @@ void Solver::remove_outside(std::vector<char>& remove, std::size_t& n_out) {
 }
 
 void Solver::rebuild() {
-  auto&             p = particles_;
-  std::vector<char> remove;
-  std::size_t       n_out = 0;
-  remove_outside(remove, n_out);
+  auto&             p       = particles_;
+  std::vector<char> remove  = std::move(taken_); // whole bodies (take_out)
+  const std::size_t n_taken = std::size_t(std::count(remove.begin(), remove.end(), char(1)));
+  taken_.clear();
+  std::size_t n_out = 0;
+  remove_outside(remove, n_out); // counts the taken too
   if (settings_.heat.enabled && n_out > 0)
     for (std::size_t i = 0; i < p.n_local; ++i)
       if (remove[i])
@@ -236,7 +238,7 @@ void Solver::rebuild() {
   update_sizes();
   if (record_)
     record_->on_rebuild(p, std::move(removed));
-  n_removed_ += n_out;
+  n_removed_ += n_out - n_taken;
 }
 
 void Solver::step() {
@@ -402,9 +404,9 @@ void Solver::record_thermal(ThermalRecord* record) {
                    settings_.heat.convection && settings_.heat.ranz_marshall, halo_.get());
 }
 
-void Solver::replay_thermal(ThermalRecord& record, std::uint32_t wall,
+void Solver::replay_thermal(ThermalRecord& record, const std::vector<std::uint32_t>& replayed,
                             const ThermalRecord::WallTemperature& t_wall) {
-  record.replay(particles_, walls_, ledger_, heat_, settings_.heat, settings_.dt, wall, t_wall);
+  record.replay(particles_, walls_, ledger_, heat_, settings_.heat, settings_.dt, replayed, t_wall);
 }
 
 void Solver::run_steps(long n) {

@@ -120,6 +120,12 @@ public:
   /// entered the run), so the ledger's balance holds across a dose. The lists are rebuilt at
   /// once. Collective; not while a thermal record is open.
   void insert(const ParticleStore& batch, const BodyStore& batch_bodies = {});
+  /// Takes the flagged owned particles out of the run between steps (a build's fused layer,
+  /// solver_insert.cpp): a flagged sub-sphere takes its whole body. With heat, their enthalpy
+  /// C (T - T_ref) leaves through the ledger's removed_out, as for particles leaving the domain
+  /// (they are not counted in n_removed()). The lists are rebuilt at once. Returns the particles
+  /// taken out on this rank. Collective; not while a thermal record is open.
+  std::size_t take_out(std::vector<char> flags);
   /// The largest particle id and body id over all ranks (0 without any), for new ids. Collective.
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> largest_ids() const;
 
@@ -193,9 +199,9 @@ public:
   /// Steps whose links were made after their forces (sub-steps that the last step did not
   /// announce).
   [[nodiscard]] std::size_t n_links_made_after() const { return links_made_after_; }
-  /// Integrates the recorded window's heat balance again from its start, wall `wall` taking its
-  /// temperatures from `t_wall`; the mechanics are not touched.
-  void replay_thermal(ThermalRecord& record, std::uint32_t wall,
+  /// Integrates the recorded window's heat balance again from its start, the walls `replayed`
+  /// taking their temperatures from `t_wall`; the mechanics are not touched.
+  void replay_thermal(ThermalRecord& record, const std::vector<std::uint32_t>& replayed,
                       const ThermalRecord::WallTemperature& t_wall);
 
 private:
@@ -296,9 +302,10 @@ private:
   double              motion_origin_  = 0;
   std::size_t         n_contacts_     = 0;
   std::size_t         n_removed_      = 0;
-  double              max_overlap_    = 0;
-  double              pair_reach_     = 0;
-  double              wall_reach_     = 0;
+  std::vector<char>   taken_; // owned particles the next build takes out (take_out)
+  double              max_overlap_ = 0;
+  double              pair_reach_  = 0;
+  double              wall_reach_  = 0;
   HeatIntegrator      heat_;
   HeatLedger          ledger_;
   ThermalRecord*      record_         = nullptr;

@@ -1,4 +1,5 @@
-// Particles added between steps (Solver::insert): a dose of powder in a layer-by-layer build.
+// Particles added and taken out between steps (Solver::insert, Solver::take_out): a dose of
+// powder and a fused layer in a layer-by-layer build.
 #include "dem/engine/solver.hpp"
 
 #include "base/error.hpp"
@@ -51,6 +52,29 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
     w.resize(p.n_local);
   rebuild();
   decided_ahead_ = false; // the list is new: the next step decides again
+}
+
+std::size_t Solver::take_out(std::vector<char> flags) {
+  PULVIS_CHECK(record_ == nullptr, "particles taken out while a thermal record is open");
+  auto& p = particles_;
+  PULVIS_CHECK(flags.size() == p.n_local, "take_out: {} flags for {} owned particles", flags.size(),
+               p.n_local);
+  if (!bodies_.empty()) { // a body goes whole
+    std::vector<char> gone(bodies_.size(), 0);
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (flags[i] && p.body[i] != ParticleStore::kFree)
+        gone[p.body[i]] = 1;
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (p.body[i] != ParticleStore::kFree && gone[p.body[i]])
+        flags[i] = 1;
+  }
+  for (char& f : flags)
+    f = f != 0 ? 1 : 0;
+  const auto n = std::size_t(std::count(flags.begin(), flags.end(), char(1)));
+  taken_       = std::move(flags);
+  rebuild();
+  decided_ahead_ = false; // the list is new: the next step decides again
+  return n;
 }
 
 std::pair<std::uint32_t, std::uint32_t> Solver::largest_ids() const {

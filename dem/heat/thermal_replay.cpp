@@ -2,6 +2,8 @@
 
 #include "base/error.hpp"
 
+#include <algorithm>
+
 #include <unordered_map>
 
 namespace pulvis::dem {
@@ -201,7 +203,8 @@ void ThermalRecord::load(const Build& b, std::vector<double> temperature) {
 
 void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger,
                            HeatIntegrator& heat, const HeatSettings& s, double dt,
-                           std::uint32_t wall, const WallTemperature& wall_temperature) {
+                           const std::vector<std::uint32_t>& replayed,
+                           const WallTemperature&            wall_temperature) {
   PULVIS_CHECK(wall_heat_.size() == walls.size(), "thermal replay: {} walls recorded, {} now",
                wall_heat_.size(), walls.size());
   // The thermal fields of the window's start, in the start's order.
@@ -233,7 +236,7 @@ void ThermalRecord::replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedge
       ranks_->refresh_temperatures(q);
     wl.assign(wall_links_.begin() + long(w0), wall_links_.begin() + long(st.wall_links_end));
     for (auto& l : wl)
-      if (l.wall == wall)
+      if (std::find(replayed.begin(), replayed.end(), l.wall) != replayed.end())
         l.t_wall = wall_temperature(l.point, st.time);
     if (velocities_) {
       q.v.assign(v_.begin() + long(v0), v_.begin() + long(v_end_[k]));

@@ -74,11 +74,12 @@ public:
   /// One step's links, taken when its heat is integrated (time t at the step's end).
   void on_step(const HeatIntegrator& heat, const ParticleStore& p, double t);
 
-  /// Restores the window's start and integrates its steps again; the wall links of wall `wall`
-  /// take their temperature from `wall_temperature`, all others the recorded one. Decomposed:
+  /// Restores the window's start and integrates its steps again; the wall links of the walls in
+  /// `replayed` (indices) take their temperature from `wall_temperature`, all others the
+  /// recorded one. Decomposed:
   /// every rank calls it (collective).
   void replay(ParticleStore& p, std::vector<Wall>& walls, HeatLedger& ledger, HeatIntegrator& heat,
-              const HeatSettings& s, double dt, std::uint32_t wall,
+              const HeatSettings& s, double dt, const std::vector<std::uint32_t>& replayed,
               const WallTemperature& wall_temperature);
 
   [[nodiscard]] std::size_t steps() const { return steps_.size(); }

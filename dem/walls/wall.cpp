@@ -2,6 +2,8 @@
 
 #include "dem/particles/reorder.hpp"
 
+#include "base/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <variant>
@@ -19,6 +21,13 @@ Wall::Wall(std::string name, WallGeometry geometry, std::uint16_t material, Wall
     rotation_reach_ = std::holds_alternative<PlaneGeometry>(geometry_)
                           ? INFINITY
                           : wall_reach(geometry_, pose_.center);
+}
+
+void Wall::reshape(WallGeometry geometry) {
+  PULVIS_CHECK(rotation_reach_ == 0, "wall '{}' turns and cannot change its shape", name_);
+  PULVIS_CHECK(multi_contact(geometry) == multi_, "wall '{}' changes its kind of contact", name_);
+  geometry_         = std::move(geometry);
+  candidates_valid_ = false;
 }
 
 bool Wall::candidates_stale(double allowed) const {

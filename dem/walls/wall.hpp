@@ -82,6 +82,11 @@ public:
   [[nodiscard]] const WallPose&     pose() const { return pose_; }
   [[nodiscard]] bool                multi() const { return multi_; }
 
+  /// Replaces the shape between steps (a build's part, whose top rises as layers fuse); the
+  /// contact histories are kept, the candidate list is made again at the next force evaluation.
+  /// Not for a rotating wall.
+  void reshape(WallGeometry geometry);
+
   /// Sets the pose for motion time t (time since the spreading started); frozen (at rest, at the
   /// pose of t = 0) while `started` is false.
   void set_time(double t, bool started);

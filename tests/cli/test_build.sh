@@ -14,7 +14,19 @@
 #   - bad build keys stop `pulvis check` with exit 2, naming the key;
 #   - with heat and the substrate: the powder's ledger and the ledger over both models close to
 #     round-off across the doses (|imbalance| < 1e-9 of the turnover), temperatures within the
-#     dose's 393 K and the plate's 430 K.
+#     dose's 393 K and the plate's 430 K;
+#   - over a part (build_part.yaml, and build_part_coupled.yaml with the substrate's growing part):
+#     particles conserved with the fused ones taken out, N_n = N_(n-1) - fused_(n-1) + dosed_n
+#     - (removed_n - removed_(n-1)); the part's top rises by exactly the fused volume over the
+#     footprint (to the 10 digits of layers.csv) and stays below the spreader's gap; the layer over the part is the gap
+#     less the part's top, and it follows t_(n+1) = t + (1 - phi_n) t_n with the measured packing
+#     phi_n over the part to within the grains that straddle the footprint's two x edges (the
+#     fused volume counts them whole or not at all, the packing counts their parts inside): their
+#     parts on the wrong side lie in strips of one radius r beside each edge, whose solid fraction
+#     is at most random close packing's 0.64, so
+#     |t_(n+1) - t - (1 - phi_n) t_n| <= 2 r / (x1 - x0) * 0.64 t_n + 1e-12 m = 0.08 t_n; a restart at the layer-2
+#     boundary bit for bit; coupled: both ledgers below 1e-9 of the turnover with the fusion in
+#     them, the activated solid's energy between rho c V T_min and rho c V T_fusion.
 set -u
 pulvis=$1
 src=$2
@@ -111,5 +123,63 @@ sys.exit(1 if bad else 0)
 PY
 else
   echo "skipped: the coupled build (this pulvis has no substrate model)"
+fi
+check_part() { # check_part OUT
+  /usr/bin/python3 - "$tmp/$1" <<'PY' || fail=1
+import csv, json, sys
+out = sys.argv[1]
+name = out.split("/")[-1]
+rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(out + "/layers.csv"))]
+s = json.load(open(out + "/summary.json"))
+t, area, r, width = 1e-4, 0.4e-3 * 0.3e-3, 25e-6, 0.4e-3
+bad = []
+if len(rows) != 3: bad.append(f"{len(rows)} rows")
+top = 0.0
+for n, f in enumerate(rows):
+    if abs(f["part_top"] - (top + f["fused_volume"] / area)) > 1e-12: bad.append(f"layer {n+1}: top {f['part_top']} after {top} + {f['fused_volume']}/A")
+    if abs(f["layer_over_part"] - (f["band_top"] - top)) > 1e-12: bad.append(f"layer {n+1}: layer over the part {f['layer_over_part']}")
+    if not (f["part_top"] < f["band_top"]): bad.append(f"layer {n+1}: part top {f['part_top']} not below the gap {f['band_top']}")
+    if not (f["fused_particles"] > 0): bad.append(f"layer {n+1}: nothing fused")
+    if n > 0:
+        p = rows[n - 1]
+        expect = p["particles"] - p["fused_particles"] + f["dosed_particles"] - (f["removed"] - p["removed"])
+        if f["particles"] != expect: bad.append(f"layer {n+1}: {f['particles']} particles, {expect} by the counts")
+        pred = t + (1 - p["packing_over_part"]) * p["layer_over_part"]
+        tol = 2 * r / width * 0.64 * p["layer_over_part"] + 1e-12
+        print(f"{name}: layer {n+1} over the part {f['layer_over_part']*1e6:.2f} um, recurrence {pred*1e6:.2f} um (tolerance {tol*1e6:.2f} um)")
+        if abs(f["layer_over_part"] - pred) > tol: bad.append(f"layer {n+1}: recurrence off by {abs(f['layer_over_part'] - pred)*1e6:.2f} um")
+    top = f["part_top"]
+if "coupling" in s:
+    if abs(s["heat"]["energy_imbalance"]) > 1e-9: bad.append(f"powder ledger {s['heat']['energy_imbalance']}")
+    if abs(s["coupling"]["energy_imbalance"]) > 1e-9: bad.append(f"coupled ledger {s['coupling']['energy_imbalance']}")
+    rho_c = 1010 * 1700
+    for n, f in enumerate(rows):
+        lo, hi = rho_c * f["fused_volume"] * 393, rho_c * f["fused_volume"] * 460
+        if not (lo * (1 - 1e-9) <= f["activated_energy"] <= hi * (1 + 1e-9)): bad.append(f"layer {n+1}: activated {f['activated_energy']} J, not in [{lo}, {hi}]")
+    print(f"{name}: ledgers {s['heat']['energy_imbalance']:.2g} (powder), {s['coupling']['energy_imbalance']:.2g} (both models)")
+for b in bad: print("FAIL:", name, b)
+print(name + ":", " ".join(f"top_{int(f['layer'])}={f['part_top']*1e6:.1f}um phi_over={f['packing_over_part']:.3f}" for f in rows))
+sys.exit(1 if bad else 0)
+PY
+}
+run part_dem build_part.yaml && check_part part_dem
+run part_dem2 build_part.yaml --set time.end=0.12
+run part_dem2 build_part.yaml --restart "$tmp/part_dem2/checkpoint.h5"
+if cmp -s "$tmp/part_dem/final_particles.csv" "$tmp/part_dem2/final_particles.csv" &&
+  cmp -s "$tmp/part_dem/layers.csv" "$tmp/part_dem2/layers.csv"; then
+  echo "part: restart at layer 2: bit for bit"
+else
+  echo "FAIL: the build over a part restarted at layer 2 differs from the uninterrupted one"; fail=1
+fi
+if "$pulvis" check "$src/tests/scenes/build_part_coupled.yaml" >/dev/null 2>&1; then
+  run part_coupled build_part_coupled.yaml && check_part part_coupled
+  run part_coupled2 build_part_coupled.yaml --set time.end=0.12
+  run part_coupled2 build_part_coupled.yaml --restart "$tmp/part_coupled2/checkpoint.h5"
+  if cmp -s "$tmp/part_coupled/final_particles.csv" "$tmp/part_coupled2/final_particles.csv" &&
+    cmp -s "$tmp/part_coupled/layers.csv" "$tmp/part_coupled2/layers.csv"; then
+    echo "coupled part: restart at layer 2: bit for bit"
+  else
+    echo "FAIL: the coupled build over a part restarted at layer 2 differs"; fail=1
+  fi
 fi
 exit $fail

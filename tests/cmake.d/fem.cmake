@@ -22,6 +22,9 @@ if(TARGET pulvis_fem)
                       ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_fem_substrate.cpp verification 300 ON)
   pulvis_add_fem_test(verification_fem_checkpoint
                       ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_fem_checkpoint.cpp verification 300 ON)
+  # The part grown above the plate (FE_Nothing cells activated layer by layer).
+  pulvis_add_fem_test(verification_fem_growth ${CMAKE_CURRENT_SOURCE_DIR}/fem/test_fem_growth.cpp
+                      verification 300 ON)
 
   find_program(PULVIS_MPIRUN NAMES mpirun mpiexec)
   if(PULVIS_MPIRUN)
@@ -35,6 +38,12 @@ if(TARGET pulvis_fem)
              COMMAND ${PULVIS_MPIRUN} -np 2 --oversubscribe --allow-run-as-root
                      $<TARGET_FILE:verification_fem_checkpoint>)
     set_tests_properties(verification_fem_checkpoint_np2 PROPERTIES LABELS verification
+                         TIMEOUT 300 PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+    # Growth on 2 ranks: the layers' vertices moved alike on every rank, the partition kept.
+    add_test(NAME verification_fem_growth_np2
+             COMMAND ${PULVIS_MPIRUN} -np 2 --oversubscribe --allow-run-as-root
+                     $<TARGET_FILE:verification_fem_growth>)
+    set_tests_properties(verification_fem_growth_np2 PROPERTIES LABELS verification
                          TIMEOUT 300 PROCESSORS 2 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   else()
     message(STATUS "Pulvis: mpirun not found; the 2-rank substrate tests are not registered")

@@ -50,6 +50,10 @@ add_test(NAME regression_build
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_build.sh $<TARGET_FILE:pulvis>
                  ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
 set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 1800 PROCESSORS 2) # sanitizers: ~10x
+# The static stop waits for rest: two spheres closing below its threshold go on to time.end.
+add_test(NAME robustness_static_rule
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_static.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
+set_tests_properties(robustness_static_rule PROPERTIES LABELS "robustness;regression" TIMEOUT 300)
 add_test(NAME regression_layer_analysis
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analysis.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})
 set_tests_properties(regression_layer_analysis PROPERTIES LABELS "regression;verification" TIMEOUT 300)

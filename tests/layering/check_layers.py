@@ -38,7 +38,7 @@ APP_LAYERS = {
     "analysis": {"scene", "plots"},
     "substrate": {"scene"},
     "output": {"scene", "substrate"},
-    "build": {"scene", "output"},
+    "build": {"scene", "output", "substrate"},
     "run": {"scene", "analysis", "substrate", "output", "build"},
     "sweep": {"scene"},
     "cli": {"scene", "plots", "analysis", "substrate", "output", "run", "sweep", "build"},

@@ -525,7 +525,8 @@ void expect_identical(const ThermalState& a, const ThermalState& b) {
 
 /// Replays `record` with the floor `offset` kelvin warmer; returns the state.
 ThermalState replayed(Solver& s, ThermalRecord& record, double offset) {
-  s.replay_thermal(record, 0, [offset](const Vec3& p, double t) { return floor_at(p, t, offset); });
+  s.replay_thermal(record, {0},
+                   [offset](const Vec3& p, double t) { return floor_at(p, t, offset); });
   return thermal_state(s);
 }
 

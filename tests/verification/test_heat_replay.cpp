@@ -82,7 +82,7 @@ TEST(HeatReplay, ReproducesTheWindowAndIsLinearInTheWallTemperature) {
   auto wall_t = [&](double off) {
     return [off](const Vec3& p, double t) { return floor_temperature(p, t, off); };
   };
-  solver.replay_thermal(record, 0, wall_t(0));
+  solver.replay_thermal(record, {0}, wall_t(0));
   const Window again = state(solver);
   for (std::size_t i = 0; i < first.temperature.size(); ++i)
     ASSERT_EQ(again.temperature[i], first.temperature[i]) << "particle " << i;
@@ -92,10 +92,10 @@ TEST(HeatReplay, ReproducesTheWindowAndIsLinearInTheWallTemperature) {
   EXPECT_EQ(again.into_floor, first.into_floor);
   EXPECT_EQ(again.deposited, first.deposited);
 
-  solver.replay_thermal(record, 0, wall_t(1));
+  solver.replay_thermal(record, {0}, wall_t(1));
   const Window one = state(solver);
   EXPECT_LE(one.ledger.imbalance(solver.particles()), 1e-12);
-  solver.replay_thermal(record, 0, wall_t(2));
+  solver.replay_thermal(record, {0}, wall_t(2));
   const Window two = state(solver);
   EXPECT_LE(two.ledger.imbalance(solver.particles()), 1e-12);
   // Each step rounds every temperature (~500 K) once, relative 1.1e-16: over the 2500 steps at
