@@ -49,13 +49,13 @@ std::vector<std::int64_t> LayerBuild::state() const {
 }
 
 std::vector<double> LayerBuild::part_state() const {
-  return {top_, fused_volume_, fused_enthalpy_, activated_};
+  return {top_, fused_volume_, fused_enthalpy_, activated_, column_solid_};
 }
 
 void LayerBuild::resume(const std::vector<std::int64_t>& state, const std::vector<double>& part,
                         dem::Solver& solver, SubstrateLink& substrate) {
   PULVIS_CHECK(state.size() == 4, "a build's checkpoint state of {} entries", state.size());
-  PULVIS_CHECK(part.size() == 4, "a build's part state of {} entries", part.size());
+  PULVIS_CHECK(part.size() == 5, "a build's part state of {} entries", part.size());
   next_            = int(state[0]);
   rows_            = std::size_t(state[1]);
   dosed_particles_ = long(state[2]);
@@ -64,6 +64,7 @@ void LayerBuild::resume(const std::vector<std::int64_t>& state, const std::vecto
   fused_volume_    = part[1];
   fused_enthalpy_  = part[2];
   activated_       = part[3];
+  column_solid_    = part[4];
   if (build_.part && top_ > build_.part->plate_z) {
     const auto& p = *build_.part;
     solver.walls_mutable()[p.wall].reshape(part_box(p, scene_.dem.settings.domain, top_));
@@ -93,9 +94,10 @@ void LayerBuild::dose(dem::Solver& solver, int layer) {
   const auto&     ds   = scene_.dem;
   const auto&     dom  = ds.settings.domain;
   dem::RegionFill fill = src.fill;
-  // On the powder under the region's footprint (it falls from there).
+  // On the powder under the region's footprint (it falls from there), and at least as high above
+  // the entry's region as the spreader has risen (a dose on a chamber's wall rises with its top).
   const auto& p   = solver.particles();
-  double      top = fill.lower.z;
+  double      top = fill.lower.z + build_.layer_thickness * layer;
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const Vec3& x = p.x[i];
     if (x.x >= fill.lower.x && x.x <= fill.upper.x && x.y >= fill.lower.y && x.y <= fill.upper.y)
@@ -245,7 +247,8 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
   const auto gathered = solver.gather(0);
   const auto energies = solver.energies();
   // Measured before the fusion (every rank's grains, on the writer).
-  double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0;
+  double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0,
+         deposited = 0;
   if (writer_) {
     const auto grains =
         dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom));
@@ -270,6 +273,25 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
       const double solid_foot = v_foot > 0 ? dem::box_packing_density(grains, fl, fu) * v_foot : 0;
       phi_beside = v_band > v_foot ? (phi * v_band - solid_foot) / (v_band - v_foot) : 0;
     }
+    // What the layer added beside the part, as a machine's powder per area: the solid in the
+    // window's whole column (less the footprint's) over the column's area times t. Unlike the
+    // band it does not see the surface's roughness: at a steady state it is the bed's packing.
+    const Vec3   cl{x0, dom.lower.y, dom.lower.z}, cu{x1, dom.upper.y, dom.upper.z};
+    const double v_col = (x1 - x0) * (dom.upper.y - dom.lower.y) * (cu.z - cl.z);
+    double       solid = dem::box_packing_density(grains, cl, cu) * v_col;
+    double       area  = (x1 - x0) * (dom.upper.y - dom.lower.y);
+    if (build_.part) {
+      const auto&  part = *build_.part;
+      const double fx0 = std::max(x0, part.x0), fx1 = std::min(x1, part.x1);
+      const double fy0 = std::max(dom.lower.y, part.y0), fy1 = std::min(dom.upper.y, part.y1);
+      if (fx1 > fx0 && fy1 > fy0) {
+        const double v_f = (fx1 - fx0) * (fy1 - fy0) * (cu.z - cl.z);
+        solid -= dem::box_packing_density(grains, {fx0, fy0, cl.z}, {fx1, fy1, cu.z}) * v_f;
+        area -= (fx1 - fx0) * (fy1 - fy0);
+      }
+    }
+    deposited     = area > 0 ? (solid - column_solid_) / (area * build_.layer_thickness) : 0;
+    column_solid_ = solid;
   }
   double t_mean = 0;
   if (totals.particles > 0 && solver.has_heat())
@@ -286,9 +308,9 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
     return void(++rows_);
   if (!csv_) {
     std::vector<std::string> columns{
-        "layer",      "time",        "dosed_particles", "dosed_bodies",    "particles",
-        "removed",    "band_bottom", "band_top",        "packing",         "surface_sa",
-        "surface_sq", "covered",     "kinetic_energy",  "mean_temperature"};
+        "layer",      "time",        "dosed_particles", "dosed_bodies",   "particles",
+        "removed",    "band_bottom", "band_top",        "packing",        "deposited_packing",
+        "surface_sa", "surface_sq",  "covered",         "kinetic_energy", "mean_temperature"};
     if (build_.part)
       columns.insert(columns.end(), {"layer_over_part", "packing_over_part", "packing_beside",
                                      "fused_particles", "fused_bodies", "fused_volume", "part_top",
@@ -307,6 +329,7 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
                           z0,
                           z1,
                           phi,
+                          deposited,
                           sa,
                           sq,
                           covered,

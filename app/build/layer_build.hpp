@@ -26,10 +26,13 @@
 /// before the fusion: what was dosed, what the domain holds and lost; the packing of the band of
 /// one layer thickness under the spreader's gap, phi = V(grains in the band) / V(band)
 /// (box_packing.hpp: exact clipped volumes), over the packing window's x range
-/// (analysis.packing.x, else the spreading pass) and the domain's width; the band's surface
-/// roughness S_a, S_q (surface.hpp); with a part, the layer over the part (the powder between
-/// the part's top and the spreader's gap: its depth t_n and packing), the band beside the part,
-/// and after the fusion what fused, the new top, the energies and the part's top temperature.
+/// (analysis.packing.x, else the spreading pass) and the domain's width; the deposited packing,
+/// the solid the layer added to the window's column (less the part's footprint) over the
+/// column's area times t (a powder per area, as an X-ray map of a layer measures it: Penny et
+/// al. 2021); the band's surface roughness S_a, S_q (surface.hpp); with a part, the layer over the
+/// part (the powder between the part's top and the spreader's gap: its depth t_n and packing), the
+/// band beside the part, and after the fusion what fused, the new top, the energies and the part's
+/// top temperature.
 
 #include "app/output/series.hpp"
 #include "app/scene/scene.hpp"
@@ -83,6 +86,7 @@ private:
   long                        dosed_particles_ = 0, dosed_bodies_ = 0; // the last dose
   double                      top_          = 0;                       // the part's
   double                      fused_volume_ = 0, fused_enthalpy_ = 0, activated_ = 0; // totals
+  double                      column_solid_ = 0; // beside the part, at the last layer's end
 };
 
 } // namespace pulvis::app

@@ -139,6 +139,10 @@ def main(out):
             fig, axes = plt.subplots(rows, 1, figsize=(7, 2.8 * rows), sharex=True, squeeze=False)
             ax = axes[0, 0]
             ax.plot(n, lc["packing"], "o-", label="the layer's band" + (" (all)" if part else ""))
+            if "deposited_packing" in lc:
+                ax.plot(n, lc["deposited_packing"], "d-",
+                        label="deposited (solid added per area / t)" + (", beside" if part else ""))
+                ax.legend(fontsize=8)
             if part:
                 ax.plot(n, lc["packing_over_part"], "s-", label="over the part")
                 ax.plot(n, lc["packing_beside"], "^--", label="beside the part")

@@ -240,7 +240,7 @@ void Run::resume(const std::filesystem::path& file) {
   if (build_) {
     in.require(in.has("run/build"), "the checkpoint is not of a build (no 'run/build')");
     in.require(in.has("run/build_part"), "the checkpoint holds no part state ('run/build_part')");
-    build_->resume(in.int64s("run/build"), in.doubles("run/build_part", 4), solver_, *substrate_);
+    build_->resume(in.int64s("run/build"), in.doubles("run/build_part", 5), solver_, *substrate_);
   }
   if (vtk_particles_ && in.has("run/vtk/particles")) {
     vtk_particles_->resume(get_frames(in, "run/vtk/particles"));

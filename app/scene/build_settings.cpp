@@ -37,6 +37,46 @@ dem::BoxGeometry part_box(const BuildPart& part, const dem::Domain& domain, doub
 
 namespace {
 
+/// The plate: the first plane wall facing up that does not move.
+const dem::Wall* plate_of(const SceneNode& node, const std::string& key,
+                          const dem::DemScene& scene) {
+  for (const auto& w : scene.walls)
+    if (const auto* pl = std::get_if<dem::PlaneGeometry>(&w.geometry());
+        pl && pl->normal == Vec3{0, 0, 1} && !w.motion().moves())
+      return &w;
+  node.fail(key, "this needs the plate: a plane wall with normal [0, 0, 1] that does not move");
+}
+
+/// `build.chamber`: the build area [x0, x1] between two walls whose tops follow the spreader's
+/// gap, rising by t while the spreader comes down (`down`: the motion-time windows, one per layer
+/// but the last): what holds the powder bed in a machine, whose platform lowers inside them.
+void add_chamber(const SceneNode& node, dem::DemScene& scene, const BuildSettings& b,
+                 const std::vector<std::pair<double, double>>& down) {
+  const auto  x   = node.numbers("x");
+  const auto& dom = scene.settings.domain;
+  if (x.size() != 2 || !(x[1] > x[0]))
+    node.fail("x", "the build area's ends [x0, x1] in m, x1 > x0");
+  if (!(x[0] > dom.lower.x && x[1] < dom.upper.x))
+    node.fail("x", fmt::format("inside the domain's x extent ({:g}, {:g}) m: the walls lie "
+                               "between the domain's ends and the build area's",
+                               dom.lower.x, dom.upper.x));
+  node.finish();
+  const dem::Wall* plate = plate_of(node, "x", scene);
+  const double     z0    = std::get<dem::PlaneGeometry>(plate->geometry()).point.z - 1e-3;
+  const auto       mat   = plate->material();
+  std::vector<dem::MotionComponent> rise;
+  for (const auto& [t0, t1] : down)
+    rise.push_back(dem::LinearMotion{{0, 0, b.layer_thickness / (t1 - t0)}, t0, t1});
+  const double ly = dom.upper.y - dom.lower.y, lx = dom.upper.x - dom.lower.x;
+  const Vec3   near_lo{dom.lower.x - lx, dom.lower.y - ly, z0},
+      near_hi{x[0], dom.upper.y + ly, b.gap};
+  const Vec3 far_lo{x[1], dom.lower.y - ly, z0}, far_hi{dom.upper.x + lx, dom.upper.y + ly, b.gap};
+  scene.walls.emplace_back("chamber_near", dem::BoxGeometry{near_lo, near_hi}, mat,
+                           dem::WallMotion(rise));
+  scene.walls.emplace_back("chamber_far", dem::BoxGeometry{far_lo, far_hi}, mat,
+                           dem::WallMotion(rise));
+}
+
 /// `build.part`: the footprint, the fusion temperature, the materials; adds the part's wall.
 BuildPart read_part(const SceneNode& node, dem::DemScene& scene, const BuildSettings& b,
                     fem::SubstrateSettings* substrate) {
@@ -56,16 +96,8 @@ BuildPart read_part(const SceneNode& node, dem::DemScene& scene, const BuildSett
                                    "domain's x-y extent [{:g}, {:g}] x [{:g}, {:g}] m",
                                    part.x0, part.x1, part.y0, part.y1, dom.lower.x, dom.upper.x,
                                    dom.lower.y, dom.upper.y));
-  // The plate: the plane wall facing up.
-  const dem::Wall* plate = nullptr;
-  for (const auto& w : scene.walls)
-    if (const auto* pl = std::get_if<dem::PlaneGeometry>(&w.geometry());
-        pl && pl->normal == Vec3{0, 0, 1} && !w.motion().moves())
-      plate = plate ? plate : &w;
-  if (plate == nullptr)
-    node.fail("lower", "a part needs the plate: a plane wall with normal [0, 0, 1] that does not "
-                       "move");
-  part.plate_z = std::get<dem::PlaneGeometry>(plate->geometry()).point.z;
+  const dem::Wall* plate = plate_of(node, "lower", scene);
+  part.plate_z           = std::get<dem::PlaneGeometry>(plate->geometry()).point.z;
   if (!(b.gap > part.plate_z))
     node.fail("lower", "the spreader's first gap must lie above the plate");
   std::uint16_t material = plate->material();
@@ -167,10 +199,13 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   b.fall_time       = dose ? dose->number("fall_time", fall, Range::non_negative()) : fall;
   if (dose)
     dose->finish();
-  std::optional<SceneNode> part_node;
+  std::optional<SceneNode> part_node, chamber_node;
   if (node.has("part"))
     part_node = node.child("part");
+  if (node.has("chamber"))
+    chamber_node = node.child("chamber");
   node.finish();
+  std::vector<std::pair<double, double>> down_windows; // the spreader's way down, all but the last
 
   // The schedule, in motion time: layer n's pass is the scene's, shifted by shift_n.
   std::vector<dem::MotionComponent> parts     = kept;
@@ -191,6 +226,8 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
     t += back;
     const double down = b.lift - b.layer_thickness;
     parts.push_back(dem::LinearMotion{{0, 0, -v_back}, t, t + down / v_back});
+    if (n + 1 < b.layers)
+      down_windows.emplace_back(t, t + down / v_back);
     t += down / v_back + b.dwell;
     b.end = t;
     // The next dose falls while nothing moves; its pass starts fall_time after it.
@@ -201,6 +238,8 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   *it           = std::move(moved);
   if (part_node)
     b.part = read_part(*part_node, scene, b, substrate);
+  if (chamber_node)
+    add_chamber(*chamber_node, scene, b, down_windows);
   return b;
 }
 

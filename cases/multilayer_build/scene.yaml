@@ -1,20 +1,22 @@
 # A build of ten layers over a growing part (docs/build.md; README.md here): the short heated-plate
-# case's PA12 spheres at 393 K and steel plate heated to 430 K, in the 0.75 mm periodic strip,
-# with the plate 3 mm long and a part in its middle (x in [0.75, 1.75] mm, the full width) that
-# grows layer by layer. Each layer: a dose of powder in front of the blade, the blade's pass at
-# 50 mm/s under a gap that grows by the 100 um layer thickness, its return at 200 mm/s above the
-# powder, a dwell, and the fusion of the powder over the part into PA12 solid at 460 K in the
-# substrate (cells that become active, the solid's top below the powder by the shrinkage).
-# Powder pushed past the plate's end (x = 2.5 mm) leaves the run, as into a machine's overflow.
-# All materials, temperatures and the powder are those of cases/heated_plate_spreading; the
-# substrate has no top refinement (a part cannot be combined with it) and 125 um cells instead.
+# case's PA12 spheres at 393 K and steel plate heated to 430 K, in the 0.75 mm periodic strip.
+# The build area is 1.5 mm long (x in [0, 1.5] mm) between the walls of a chamber (build.chamber)
+# whose tops are the recoating plane: the near one (x < 0) is the dosing table, powder pushed over
+# the far one (x > 1.5 mm) leaves the run as into a machine's overflow. A part in the middle of the
+# area (x in [0.5, 1.0] mm, the full width) grows layer by layer. Each layer: a dose on the table,
+# the blade's pass at 50 mm/s under a gap that grows by the 100 um layer thickness (the chamber's
+# walls rise with it), its return at 200 mm/s above the powder, a dwell, and the fusion of the
+# powder over the part into PA12 solid at 460 K in the substrate (cells that become active, the
+# solid's top below the powder by the shrinkage). All materials, temperatures and the powder are
+# those of cases/heated_plate_spreading; the substrate has no top refinement (a part cannot be
+# combined with it) and cells of about 125 um instead.
 #   build/pulvis run cases/multilayer_build/scene.yaml --out out/multilayer_build
 pulvis: 1
 title: "Multilayer build: ten 100 um layers of PA12 spheres over a growing part on a steel plate heated to 430 K, v = 50 mm/s"
 
 domain:
-  lower: [-0.5e-3, 0.0, -0.1e-3]   # the plate surface is z = 0; a particle below -0.1 mm is removed
-  upper: [2.5e-3, 0.75e-3, 2.4e-3] # particles pushed past x = 2.5 mm leave the plate and the run
+  lower: [-1.0e-3, 0.0, -0.1e-3]   # the plate surface is z = 0; a particle below -0.1 mm is removed
+  upper: [1.7e-3, 0.75e-3, 2.4e-3] # powder pushed over the chamber's far wall leaves the run here
   periodic: [false, true, false]
 
 gravity: [0, 0, -9.81]
@@ -80,12 +82,12 @@ materials:
 particles:
   - name: powder
     material: pa12
-    region:                        # in front of the blade; each later dose on the powder under it
-      lower: [0.02e-3, 0.0, 0.0]
-      upper: [1.05e-3, 0.75e-3, 0.9e-3]
-    # 0.16 mm^3 of grains a layer: twice what a 2.5 mm x 0.75 mm x 100 um layer holds at a
-    # packing of 0.4 (0.075 mm^3); the rest is pushed over the plate's end
-    bulk_volume: 0.16e-9
+    region:                        # on the chamber's near wall (the dosing table), before the blade
+      lower: [-0.9e-3, 0.0, 0.1e-3]
+      upper: [-0.1e-3, 0.75e-3, 1.0e-3]
+    # 0.12 mm^3 of grains a layer: twice what a 1.5 mm x 0.75 mm x 100 um layer holds at a
+    # packing of 0.55 (0.062 mm^3); the rest is pushed over the far wall into the overflow
+    bulk_volume: 0.12e-9
     diameter:                      # PA2200-like Q3 table (d50 = 56 um), cut at 25 um
       distribution: table
       file: ../heated_plate_spreading/pa12_psd.csv
@@ -103,14 +105,14 @@ walls:
     material: steel
   - name: blade
     type: box
-    lower: [-0.3e-3, -0.1e-3, 0.1e-3]   # bottom edge 100 um above the plate: the gap
-    upper: [0.0, 0.85e-3, 2.3e-3]
+    lower: [-1.25e-3, -0.1e-3, 0.1e-3]  # bottom edge 100 um above the plate: the gap
+    upper: [-0.95e-3, 0.85e-3, 2.3e-3]
     material: steel                     # adiabatic (no temperature)
     motion:
       - type: linear
         velocity: [0.05, 0, 0]           # 50 mm/s
         start: 0
-        stop: 0.05                       # 2.5 mm of travel: to the plate's end
+        stop: 0.053                      # 2.65 mm: over the table, the build area and the far wall
 
 substrate:
   materials:
@@ -118,12 +120,12 @@ substrate:
     # the part fused in earlier layers (dense PA12), cooled somewhat below the plate
     pa12_fused: {conductivity: 0.25, density: 1010, heat_capacity: 1700, initial_temperature: 420}
   mesh:
-    lower: [-0.5e-3, 0, -2.0e-3]   # the DEM domain's x and y extent, 2 mm thick
-    upper: [2.5e-3, 0.75e-3, 0]    # top surface z = 0 = the plate wall
-    cells: [24, 6, 16]             # 125 um cells; the block's and the part's faces on cell faces
+    lower: [-1.0e-3, 0, -2.0e-3]   # the DEM domain's x and y extent, 2 mm thick
+    upper: [1.7e-3, 0.75e-3, 0]    # top surface z = 0 = the plate wall
+    cells: [22, 6, 16]             # about 125 um cells; the part's faces on cell faces
     material: steel
-    blocks:                        # below 40-80 % of the 2 mm layer, 0.5 mm deep, the full width
-      - {material: pa12_fused, lower: [0.75e-3, 0, -0.5e-3], upper: [1.75e-3, 0.75e-3, 0]}
+    blocks:                        # the part fused before, 0.5 mm deep, under the part's footprint
+      - {material: pa12_fused, lower: [0.5e-3, 0, -0.5e-3], upper: [1.0e-3, 0.75e-3, 0]}
   initial_temperature: 430         # pre-heated plate (the block starts at its own 420 K)
   # Lumped heat capacity: no under/overshoot next to the particles' point deposits at the macro
   # step (~0.9 ms is far below rho c h^2 / k = 27 ms of the fused PA12 at h = 62.5 um).
@@ -151,17 +153,18 @@ build:
   lift: 0.3e-3
   return_speed: 0.2                # above the powder
   dwell: 0.005
+  chamber: {x: [0, 1.5e-3]}        # the build area; the table before it, the overflow after
   part:                            # over the fused block, the full width of the strip
-    lower: [0.75e-3, 0.0]
-    upper: [1.75e-3, 0.75e-3]
+    lower: [0.5e-3, 0.0]
+    upper: [1.0e-3, 0.75e-3]
     material: pa12_fused
     fusion_temperature: 460        # just above the melting range's end (451 K + 20 K width / 2)
 
 analysis:
-  # The window of layers.csv's measures (each layer's band, roughness): the 2 mm over which the
-  # blade spreads before the plate's end. The final packing profile of summary.json is the
-  # bottom 100 um over the plate (the first layer's place).
-  packing: {x: [0.0, 2.0e-3], bins: 8, height: 100e-6}
+  # The window of layers.csv's measures (each layer's band, deposit, roughness): the build area
+  # less 0.1 mm at each end. The final packing profile of summary.json is the bottom 100 um over
+  # the plate (the first layer's place).
+  packing: {x: [0.1e-3, 1.4e-3], bins: 8, height: 100e-6}
 
 time:
   end: 2.0                         # the ten cycles end near 1.1 s; the run stops once static after
