@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstring>
+#include <fstream>
 
 namespace pulvis {
 
@@ -82,10 +83,37 @@ ArchiveWriter::ArchiveWriter(std::filesystem::path path, bool active)
     : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
   if (!active)
     return;
+  // The file is made in memory (HDF5's core driver, no backing store) and written to disk in one
+  // piece by commit(): a full disk is then a failed stream write, after which HDF5 holds nothing
+  // open. A file HDF5 could not close (its last flush failing on a full disk) stayed open inside
+  // the library, which crashed closing it again at MPI's finalisation (exit 139).
   QuietErrors quiet;
-  file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  {
+    std::ofstream probe(tmp_, std::ios::binary | std::ios::trunc);
+    if (!probe)
+      throw RunError(fmt::format("{}: cannot create the checkpoint file", tmp_.string()));
+  }
+  Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose};
+  H5Pset_fapl_core(fapl.id, 1 << 20, 0);
+  file_ = H5Fcreate(memory_name().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id);
   if (file_ < 0)
     throw RunError(fmt::format("{}: cannot create the checkpoint file", tmp_.string()));
+}
+
+bool ArchiveWriter::store_image() {
+  const bool        flushed = H5Fflush(hid_t(file_), H5F_SCOPE_GLOBAL) >= 0;
+  const ssize_t     length  = flushed ? H5Fget_file_image(hid_t(file_), nullptr, 0) : -1;
+  std::vector<char> bytes(length > 0 ? std::size_t(length) : 0);
+  const bool        imaged =
+      length > 0 && H5Fget_file_image(hid_t(file_), bytes.data(), bytes.size()) == length;
+  H5Fclose(hid_t(file_)); // in memory: nothing to write, nothing left open
+  file_ = -1;
+  if (!imaged)
+    return false;
+  std::ofstream out(tmp_, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+  out.flush();
+  return bool(out);
 }
 
 ArchiveWriter::~ArchiveWriter() {
@@ -234,10 +262,8 @@ void ArchiveWriter::commit() {
   if (comm_ == MPI_COMM_NULL && file_ < 0)
     return;
   int closed = 1;
-  if (file_ >= 0) {
-    closed = H5Fclose(hid_t(file_)) >= 0 ? 1 : 0;
-    file_  = -1;
-  }
+  if (file_ >= 0)
+    closed = store_image() ? 1 : 0;
   if (comm_ != MPI_COMM_NULL) {
     // The writer's file is whole but for the parts: every rank writes its own, then the
     // writer renames it. Every rank learns each outcome (no rank waits for one that threw).

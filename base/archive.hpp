@@ -8,11 +8,12 @@
 /// none sees HDF5 (the file format is this file's business alone). Vec3 arrays are stored as
 /// n x 3 doubles, bit for bit.
 ///
-/// Writing goes to `path.tmp`, which commit() renames onto `path`: a crash while writing keeps the
-/// previous file whole. A writer that is not `active` (an MPI rank that does not write) accepts
-/// and drops everything, so that collective code calls it the same way on every rank. The bulk of
-/// a decomposed run, one part per rank (put_parts), is written by every rank at once into the
-/// same file through parallel HDF5 (MPI-IO), not sent to the writing rank.
+/// Writing goes to an HDF5 file in memory that commit() writes to `path.tmp` in one piece and
+/// renames onto `path`: a crash or a full disk while writing keeps the previous file whole, and
+/// leaves nothing open in HDF5. A writer that is not `active` (an MPI rank that does not write)
+/// accepts and drops everything, so that collective code calls it the same way on every rank. The
+/// bulk of a decomposed run, one part per rank (put_parts), is written by every rank at once into
+/// the same file through parallel HDF5 (MPI-IO), not sent to the writing rank.
 ///
 /// Reading checks what it reads: a file that is not HDF5, a missing name, or a dataset of another
 /// element type throws InputError naming the file and the dataset (a truncated or foreign file
@@ -81,6 +82,9 @@ public:
 private:
   ArchiveWriter() = default;
   void write(const std::string& name, int kind, const void* data, std::size_t n);
+  /// commit()'s first part: the file made in memory written to `path`.tmp in one piece (closing
+  /// the in-memory file whatever happens); false if that failed (a full disk).
+  bool store_image();
   /// commit()'s parallel part: every rank writes part_ into the closed file; 1 on success.
   int write_parts();
 

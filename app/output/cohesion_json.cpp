@@ -53,8 +53,9 @@ std::string cohesion_lines(const nlohmann::ordered_json& c) {
   for (const auto& m : c["materials"]) {
     auto bo = [&](const char* k) {
       const auto& e = m[k];
-      return fmt::format("{:.3g} (d = {:.3g} m)",
-                         e["bond_number"].is_null() ? NAN : e["bond_number"].get<double>(),
+      if (e["bond_number"].is_null()) // no gravity: no weight to compare with
+        return fmt::format("none (d = {:.3g} m, no gravity)", e["diameter_m"].get<double>());
+      return fmt::format("{:.3g} (d = {:.3g} m)", e["bond_number"].get<double>(),
                          e["diameter_m"].get<double>());
     };
     s += fmt::format("cohesion         {}: Bond number {} smallest, {} median, {} largest\n",

@@ -18,20 +18,30 @@ std::array<double, 2> interval(const SceneNode& n, const std::string& key,
     n.fail(key, fmt::format("inside the domain, [{:g}, {:g}] m along {}", lo, hi, "xyz"[d]));
   return {v[0], v[1]};
 }
+
+/// A layer's bottom and height [m] whose band [bottom, bottom + height] lies inside the domain.
+void inside_along_z(const SceneNode& n, double bottom, double height, const dem::Domain& domain) {
+  const double lo = domain.lower.z, hi = domain.upper.z, tol = 1e-9 * (hi - lo);
+  if (bottom < lo - tol)
+    n.fail("bottom", fmt::format("inside the domain, [{:g}, {:g}] m along z", lo, hi));
+  if (bottom + height > hi + tol)
+    n.fail("height", fmt::format("a band that ends inside the domain: bottom {:g} m + height {:g} "
+                                 "m is above its top {:g} m",
+                                 bottom, height, hi));
+}
 } // namespace
 
 AnalysisSettings read_analysis(const SceneNode& a, const dem::Domain& domain) {
   AnalysisSettings out;
   if (const auto pk = a.optional_child("packing")) {
     PackingSettings ps;
-    const auto      x = pk->numbers("x");
-    if (x.size() != 2 || !(x[1] > x[0]))
-      pk->fail("x", "two numbers [x_start, x_end] with x_end > x_start [m]");
-    ps.x0     = x[0];
-    ps.x1     = x[1];
-    ps.bins   = int(pk->integer("bins", 20, 1, 100000));
-    ps.z0     = pk->number("bottom", 0.0);
-    ps.height = pk->number("height", Range::positive());
+    const auto      x = interval(*pk, "x", domain, 0);
+    ps.x0             = x[0];
+    ps.x1             = x[1];
+    ps.bins           = int(pk->integer("bins", 20, 1, 100000));
+    ps.z0             = pk->number("bottom", 0.0);
+    ps.height         = pk->number("height", Range::positive());
+    inside_along_z(*pk, ps.z0, ps.height, domain);
     pk->finish();
     out.packing = ps;
   }
@@ -70,7 +80,8 @@ AnalysisSettings read_analysis(const SceneNode& a, const dem::Domain& domain) {
       ss.y0 = domain.lower.y;
       ss.y1 = domain.upper.y;
     }
-    ss.bottom             = s->number("bottom", 0.0);
+    ss.bottom = s->number("bottom", 0.0);
+    inside_along_z(*s, ss.bottom, 0.0, domain);
     ss.nodes_per_diameter = int(s->integer("nodes_per_diameter", 10, 4, 200));
     ss.bins               = int(s->integer("bins", 50, 1, 100000));
     s->finish();
@@ -83,6 +94,7 @@ AnalysisSettings read_analysis(const SceneNode& a, const dem::Domain& domain) {
     ss.x1               = x[1];
     ss.bottom           = s->number("bottom", 0.0);
     ss.height           = s->number("height", Range::positive());
+    inside_along_z(*s, ss.bottom, ss.height, domain);
     s->finish();
     out.structure = ss;
   }

@@ -3,6 +3,7 @@
 #include "base/log.hpp"
 #include "base/resources.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #ifdef PULVIS_HAVE_DEALII
@@ -49,6 +50,14 @@ void read_coupling(const SceneNode& root, Scene& scene) {
                                    "exchange heat with its edge; enlarge substrate.mesh",
                                    mesh.lower[d], mesh.upper[d], "xy"[d],
                                    dem.settings.domain.lower[d], dem.settings.domain.upper[d]));
+  // The powder's heat goes into the substrate through its coupled top: without one it would go
+  // nowhere the substrate's account sees.
+  const bool coupled_top =
+      std::any_of(scene.substrate->boundaries.begin(), scene.substrate->boundaries.end(),
+                  [](const fem::BoundaryCondition& b) { return b.coupled; });
+  if (!coupled_top)
+    c.fail("wall", "the substrate has no `coupled` boundary: give its top `type: coupled` (the "
+                   "surface the powder's heat enters by)");
 #endif
   if (dem.walls[k].thermal.mode != dem::WallThermal::Mode::adiabatic)
     c.fail("wall",

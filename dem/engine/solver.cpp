@@ -661,33 +661,69 @@ Energies Solver::energies() const {
   e.translational += be.translational;
   e.rotational += be.rotational;
   e.gravitational += be.gravitational;
+  // The stored (reversible) energy of every pair and wall contact the law acts on, on the branch
+  // the contact is on. A formed contact (touching, or held by the bonded flag its history keeps:
+  // an adhesive neck at a negative overlap, Law::in_contact) holds the normal model's U(xi)
+  // (hertz.hpp, dmt.hpp, jkr.hpp), the stiff core's, and with van der Waals the gap's U(0); a
+  // pair apart holds van der Waals' U(s) within the cut-off (hamaker.hpp), 0 beyond. dU/dxi is
+  // the elastic force on each branch, so KE + PE changes only by the dashpots' work and, where
+  // the branch changes (JKR's snap-in at touch and break at xi_c), by the jump of U between the
+  // branches: the energy the hysteresis dissipates (jkr.hpp; the ledger of
+  // tests/verification/test_energy_audit.cpp). The flags are those of the last force evaluation,
+  // at these positions (before any, every touching pair is formed, as the first will find).
   std::visit(
       [&]<class Law>(const Law&) {
         using N            = typename Law::normal_type;
+        using V            = typename Law::van_der_waals_type;
         const double* size = sizes();
         const double  dt   = settings_.dt;
+        // U of a contact (formed: xi may be < 0 for an adhesive law) or of a gap (-xi).
+        auto stored = [&](const PairParams& pp, double xi, double r_star, bool formed, double l,
+                          double m_star) {
+          double u = 0;
+          if (formed)
+            u = N::energy(pp, xi, r_star) + overlap_core_energy(pp.core, xi, l, m_star, dt);
+          if constexpr (V::active)
+            u += V::energy(pp, formed ? 0.0 : -xi, r_star);
+          return u;
+        };
+        const std::uint8_t* touching = neighbors_.touching_flags().data();
+        const double        pair_gap = Law::reaches ? pair_reach_ : 0.0;
+        const double        wall_gap = Law::reaches ? wall_reach_ : 0.0;
         for (std::size_t i = 0; i < p.n_local; ++i) {
           for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
             const std::uint32_t j    = neighbors_.partner(k);
             const double        rsum = p.radius[i] + p.radius[j];
             const double        dist = norm(p.x[i] - p.x[j]);
-            if (dist >= rsum)
+            if (!(dist < rsum + pair_gap))
               continue;
-            const PairParams& pp = pairs_(p.material[i], p.material[j]);
+            const double xi     = rsum - dist;
+            const bool   formed = Law::reaches ? xi >= 0 || touching[k] != 0 : xi > 0;
             e.elastic +=
-                N::energy(pp, rsum - dist, p.radius[i] * p.radius[j] / rsum) +
-                overlap_core_energy(pp.core, rsum - dist,
-                                    pair_depth_scale(size[i], size[j], p.radius[i], p.radius[j]),
-                                    1 / (p.inv_mass[i] + p.inv_mass[j]), dt);
+                stored(pairs_(p.material[i], p.material[j]), xi, p.radius[i] * p.radius[j] / rsum,
+                       formed, pair_depth_scale(size[i], size[j], p.radius[i], p.radius[j]),
+                       1 / (p.inv_mass[i] + p.inv_mass[j]));
           }
           for (const auto& w : walls_) {
             WallContact buf[kMaxWallContacts];
             const auto& pose = w.pose();
-            const int   nc   = wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i], buf);
+            const int   nc =
+                wall_contacts(w.geometry(), pose.to_body(p.x[i]), p.radius[i] + wall_gap, buf);
+            if (nc == 0)
+              continue;
             const PairParams& pp = pairs_(p.material[i], w.material());
-            for (int q = 0; q < nc; ++q)
-              e.elastic += N::energy(pp, buf[q].overlap, p.radius[i]) +
-                           overlap_core_energy(pp.core, buf[q].overlap, size[i], p.mass(i), dt);
+            // Which contacts were formed at the last evaluation, at these positions: the same
+            // search gives the same contacts in the same order (Solver::wall_forces).
+            unsigned bonded = 0;
+            if constexpr (Law::reaches) {
+              if (i < w.n_particles())
+                bonded = w.multi() ? w.particle_state(i).slots.bonded : unsigned(w.n_contacts(i));
+            }
+            for (int q = 0; q < nc; ++q) {
+              const double xi     = buf[q].overlap - wall_gap;
+              const bool   formed = Law::reaches ? xi >= 0 || ((bonded >> q) & 1u) != 0 : xi > 0;
+              e.elastic += stored(pp, xi, p.radius[i], formed, size[i], p.mass(i));
+            }
           }
         }
       },

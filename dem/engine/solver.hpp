@@ -72,7 +72,7 @@ struct Energies {
   double               translational = 0; ///< sum m v^2 / 2 [J]
   double               rotational    = 0; ///< sum I w^2 / 2 [J]
   double               gravitational = 0; ///< -sum m g.x [J]
-  double               elastic       = 0; ///< normal elastic energy stored in contacts [J]
+  double               elastic       = 0; ///< stored in contacts and van der Waals gaps [J]
   [[nodiscard]] double kinetic() const { return translational + rotational; }
   [[nodiscard]] double total() const { return kinetic() + gravitational + elastic; }
 };

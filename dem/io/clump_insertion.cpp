@@ -168,6 +168,11 @@ std::size_t read_body_file(ParticleStore& p, BodyStore& bodies,
                        line_no, row.cells[1]);
     double v[16];
     v[0] = table.number(row, 0);
+    // The bodies are numbered in file order; an id that could not be one is a file's mistake.
+    PULVIS_INPUT_CHECK(v[0] >= 0 && v[0] == std::floor(v[0]) && v[0] < 4294967295.0,
+                       "{}:{}: id {:g} must be a whole number from 0 (the bodies are numbered in "
+                       "the file's order)",
+                       path, line_no, v[0]);
     for (int k = 2; k < int(std::size(columns)); ++k)
       v[k] = table.number(row, k);
     const Eigen::Quaterniond q(v[5], v[6], v[7], v[8]);
@@ -203,12 +208,21 @@ void check_file_bodies(const ParticleStore& p, const std::vector<int>& lines,
   auto line_of = [&](std::size_t i) { return lines.at(p.body[i]); };
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const Vec3& x = p.x[i];
-    for (int d = 0; d < 3; ++d)
+    for (int d = 0; d < 3; ++d) {
+      // Along a periodic axis a body may sit across the boundary, not periods away (1e30 m would
+      // wrap to a place the round-off picks).
+      const double l = domain.upper[d] - domain.lower[d];
+      PULVIS_INPUT_CHECK(
+          !domain.periodic[d] || (x[d] >= domain.lower[d] - l && x[d] <= domain.upper[d] + l),
+          "{}:{}: a sub-sphere of this body, at ({:g}, {:g}, {:g}), lies more than "
+          "one period outside the periodic domain along {} ([{:g}, {:g}])",
+          path, line_of(i), x.x, x.y, x.z, "xyz"[d], domain.lower[d], domain.upper[d]);
       PULVIS_INPUT_CHECK(domain.periodic[d] || (x[d] >= domain.lower[d] && x[d] <= domain.upper[d]),
                          "{}:{}: a sub-sphere of this body, at ({:g}, {:g}, {:g}), lies outside "
                          "the domain along {} ([{:g}, {:g}])",
                          path, line_of(i), x.x, x.y, x.z, "xyz"[d], domain.lower[d],
                          domain.upper[d]);
+    }
     const auto clash = place.deepest(x, p.radius[i], p.body[i], size[i], size.data());
     if (clash.fraction > max_overlap_fraction)
       throw InputError(fmt::format(

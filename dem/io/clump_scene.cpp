@@ -4,6 +4,7 @@
 
 #include "base/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -90,9 +91,13 @@ void read_template_choice(const SceneNode& entry, const std::vector<ClumpShape>&
       !entry.has("diameter"))
     for (std::size_t k = 0; k < chosen.size(); ++k)
       fractions[k] /= shapes[chosen[k]].properties.volume;
+  // Relative weights: scaled by the largest first, so that 1e308 + 1e308 does not overflow.
+  const double largest = *std::max_element(fractions.begin(), fractions.end());
+  if (!std::isfinite(largest))
+    entry.fail("templates", "weights that are finite numbers");
   double sum = 0;
-  for (double f : fractions)
-    sum += f;
+  for (double& f : fractions)
+    sum += f /= largest;
   for (double& f : fractions)
     f /= sum;
 }

@@ -3,7 +3,9 @@
 # and its reason, and what it wrote before is intact.
 #   SIGINT / SIGTERM: exit 128 + signal, summary.json with status "interrupted", series.csv rows
 #   up to the stop, a particle checkpoint; the same on a coupled run (all ranks agree to stop).
-#   A full disk (a file linked to /dev/full): exit 1 naming the file.
+#   A full disk (a file linked to /dev/full: series.csv, summary.json, the checkpoint; and, where
+#   a tmpfs can be mounted, a 256 KiB disk under a coupled run on 1 and 2 ranks): exit 1 naming
+#   the file, never a signal.
 #   An output folder that cannot be made: exit 2 naming --out.
 #   A stale checkpoint from an earlier run is gone after a later run.
 set -u
@@ -85,6 +87,39 @@ for f in series.csv summary.json.tmp; do
   [ "$got" = 1 ] && grep -q "${f%.tmp}.*disk full" "$tmp/full.err" && say ok "full disk under $f" \
     || say FAIL "full disk under $f: exit $got: $(cat "$tmp/full.err")"
 done
+
+# The checkpoint itself on a full disk (its temporary file linked to /dev/full): exit 1 naming it,
+# never a crash in HDF5 at exit (the checkpoint is made in memory and written in one piece).
+out=$tmp/full_checkpoint
+mkdir -p "$out" && ln -s /dev/full "$out/checkpoint.h5.tmp"
+"$pulvis" run "$scene" --out "$out" --no-vtk -q --set time.end=2e-3 --set output.checkpoint_interval=1e-3 2>"$tmp/full.err"
+got=$?
+[ "$got" = 1 ] && grep -q "checkpoint.h5.*disk full" "$tmp/full.err" && say ok "full disk under checkpoint.h5" \
+  || say FAIL "full disk under checkpoint.h5: exit $got: $(tail -c 300 "$tmp/full.err")"
+
+# A really full disk (a 256 KiB file system, where this machine lets us mount one): the coupled
+# run ends with exit 1 on 1 and 2 ranks, not with a signal in HDF5's close at MPI's finalisation.
+full=$tmp/fs
+mkdir -p "$full"
+if mount -t tmpfs -o size=256k tmpfs "$full" 2>/dev/null; then
+  coupled=$src/tests/scenes/coupled_settle.yaml
+  if "$pulvis" check "$coupled" >/dev/null 2>&1; then
+    "$pulvis" run "$coupled" --out "$full/np1" -q 2>"$tmp/fs1.err"
+    got=$?
+    [ "$got" = 1 ] && grep -q "disk full" "$tmp/fs1.err" && say ok "a 256 KiB disk, one rank: exit 1" \
+      || say FAIL "a 256 KiB disk, one rank: exit $got: $(tail -c 300 "$tmp/fs1.err")"
+    rm -rf "${full:?}/np1"
+    if [ "${PULVIS_MPI:-0}" = 1 ] && command -v mpirun >/dev/null; then
+      mpirun -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$coupled" --out "$full/np2" -q 2>"$tmp/fs2.err"
+      got=$?
+      [ "$got" = 1 ] && grep -q "disk full" "$tmp/fs2.err" && say ok "a 256 KiB disk, two ranks: exit 1" \
+        || say FAIL "a 256 KiB disk, two ranks: exit $got: $(tail -c 300 "$tmp/fs2.err")"
+    fi
+  fi
+  umount "$full"
+else
+  echo "skipped: a 256 KiB file system (this machine does not let the test mount one)"
+fi
 
 # An output folder that cannot be created.
 "$pulvis" run "$scene" --out /dev/null/out -q --set time.end=1e-3 2>"$tmp/ro.err"

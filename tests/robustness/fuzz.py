@@ -985,7 +985,10 @@ class Generator:
              ('a row with 15 columns', body_csv(body_rows(6, drop=True))),
              ('a wrong header', body_csv(body_rows(), header='id,x,y,z')),
              ('two bodies at the same place', body_csv(body_rows() + body_rows()[:1])),
-             ('a body outside the domain', body_csv(body_rows(7, z='5e-3')))]
+             ('a body outside the domain', body_csv(body_rows(7, z='5e-3'))),
+             ('a body 1e30 m away along the periodic x', body_csv(body_rows(8, x='1e30'))),
+             ('a fractional id', body_csv([['2.5'] + r[1:] if k == 9 else r
+                                           for k, r in enumerate(body_rows())]))]
         for desc, content in B:
             self.add(C, f'settle: a clump body file with {desc}', 'settle',
                      self.settle_with_body_file(bf), files={bf: content}, expect=[(bf, True)])

@@ -219,3 +219,20 @@ TEST(Scene, LoweringStopAndAliasBombsAreRefused) {
   EXPECT_NE(msg.find("more than 1000000 YAML nodes"), std::string::npos) << msg;
   EXPECT_NE(msg.find("scene.yaml:"), std::string::npos) << msg;
 }
+
+// Analysis windows outside the domain measure nothing: refused with the key and the domain's
+// extent.
+TEST(Scene, AnalysisWindowsOutsideTheDomainAreRefused) {
+  auto msg = error_of(std::string(kGood) + "analysis: {packing: {x: [0, 2.0e-3], height: 1e-4}}\n");
+  EXPECT_NE(msg.find("analysis.packing.x"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("inside the domain, [0, 0.001] m along x"), std::string::npos) << msg;
+  msg = error_of(std::string(kGood) + "analysis: {packing: {x: [0, 1.0e-3], height: 1}}\n");
+  EXPECT_NE(msg.find("analysis.packing.height"), std::string::npos) << msg;
+  msg = error_of(std::string(kGood) +
+                 "analysis: {packing: {x: [0, 1.0e-3], height: 1e-4, bottom: -1}}\n");
+  EXPECT_NE(msg.find("analysis.packing.bottom"), std::string::npos) << msg;
+  msg = error_of(std::string(kGood) + "analysis: {structure: {x: [0, 1.0e-3], height: 5e-3}}\n");
+  EXPECT_NE(msg.find("analysis.structure.height"), std::string::npos) << msg;
+  EXPECT_EQ(error_of(std::string(kGood) + "analysis: {packing: {x: [0, 1.0e-3], height: 1e-4}}\n"),
+            "");
+}

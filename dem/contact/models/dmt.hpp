@@ -42,7 +42,11 @@ struct Dmt : Adhesion {
     e.adhesion = pull;
     return e;
   }
-  /// Hertz's stored energy minus the work of the constant pull.
+  /// Stored energy of a contact at xi >= 0: Hertz's minus the work of the constant pull,
+  ///   U = (8/15) E* sqrt(R*) xi^(5/2) - 2 pi w R* xi   (dU/dxi = F_el; U = 0 at touch).
+  /// No hysteresis: the force is a function of xi alone (no pull at xi < 0), so U is continuous
+  /// at xi = 0 and a cycle dissipates only what the dashpots take; the jump of the force by
+  /// 2 pi w R* at touch costs velocity Verlet an O(2 pi w R* v dt) error at each crossing.
   template <class P> [[nodiscard]] static double energy(const P& p, double xi, double r_star) {
     return Hertz::energy(p, xi, r_star) - 2 * std::numbers::pi * p.w_adhesion * r_star * xi;
   }

@@ -12,6 +12,18 @@
 /// jump by A R*/(6 s_max^2) at s_max; choose s_max where that is negligible (docs/cohesion.md).
 /// The neighbour list and the wall search reach s_max beyond contact (contact_law.hpp, reach).
 ///
+/// Stored energy (energy()): the potential of the force, minus its work from s out to s_max,
+///   U(s) = -(A R*/6) (1/s - 1/s_max)                          s_min <= s < s_max,
+///   U(s) = -(A R*/6) (1/s_min - 1/s_max + (s_min - s)/s_min^2)  0 <= s < s_min,
+///   U(s) = 0                                                  s >= s_max,
+/// so dU/ds = -F and U = 0 for pairs beyond the cut-off (the Derjaguin-limit sphere-sphere
+/// potential -A R*/(6 s) of Hamaker 1937 and Israelachvili, 3rd ed., ch. 13, regularised below
+/// s_min as the force is, and shifted to vanish at s_max). The
+/// force is a function of the gap alone, so U is continuous at s_max although F jumps there: the
+/// cut-off dissipates nothing, it only costs velocity Verlet an O(F(s_max) v dt) error at each
+/// crossing. A touching pair keeps U(0) (Solver::energies), so a Hertz or DMT contact that
+/// reached contact through the gap has U(0) + U_contact(xi), continuous at touch as well.
+///
 /// Mixing: A = sqrt(A_a A_b) (Israelachvili, Intermolecular and Surface Forces, 3rd ed., eq.
 /// 13.17); s_min and s_max: the larger of the two materials' values.
 
@@ -46,8 +58,12 @@ struct HamakerVanDerWaals {
   };
 
   static constexpr MaterialKey material_keys[] = {
-      {"hamaker_constant", Range::non_negative(),
-       "A [J]; pair sqrt(A_a A_b) (default 0: no van der Waals force)", nullptr},
+      // Real solids have A = 1e-21 .. 5e-19 J (Israelachvili, Intermolecular and Surface Forces,
+      // 3rd ed., table 13.2): a thousand times the largest is surely a unit slip, refused.
+      {"hamaker_constant", Range{0.0, 1e-16},
+       "A [J]; pair sqrt(A_a A_b) (default 0: no van der Waals force; real solids 1e-21 .. "
+       "5e-19 J)",
+       nullptr},
       {"vdw_min_gap", Range::positive(),
        "s_min [m], the force is constant below it (default 0.4e-9)", nullptr},
       {"vdw_cutoff", Range::positive(),
@@ -79,6 +95,16 @@ struct HamakerVanDerWaals {
     const double g = s > p.vdw_min_gap ? s : p.vdw_min_gap;
     const double f = -p.hamaker * r_star / (6 * g * g);
     return s < p.vdw_cutoff ? f : 0.0;
+  }
+  /// Stored energy [J] (<= 0) of the gap s >= 0 (file comment): minus the work of force() from s
+  /// out to the cut-off, zero beyond it.
+  template <class P> [[nodiscard]] static double energy(const P& p, double s, double r_star) {
+    if (!(s < p.vdw_cutoff) || p.hamaker == 0)
+      return 0.0;
+    const double g   = s > p.vdw_min_gap ? s : p.vdw_min_gap;
+    const double lin = s < p.vdw_min_gap ? (p.vdw_min_gap - s) / (p.vdw_min_gap * p.vdw_min_gap)
+                                         : 0.0; // the constant force below s_min
+    return -p.hamaker * r_star / 6 * (1 / g - 1 / p.vdw_cutoff + lin);
   }
   /// Largest attraction [N] (at gaps below s_min), returned positive.
   template <class P> [[nodiscard]] static double max_force(const P& p, double r_star) {

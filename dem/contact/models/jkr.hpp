@@ -107,9 +107,23 @@ struct Jkr : Adhesion {
     return {f, 2 * p.e_star * a, 8 * p.g_star * a, a, 1.5 * std::numbers::pi * w * r_star};
   }
 
-  /// Work done on the contact along the JKR curve from a = 0 (elastic plus surface energy):
-  ///   U(a) = 8 E* a^5/(15 R*^2) - (4/3) sqrt(2 pi w E*) a^(7/2)/R* + pi w a^2
-  /// (the integral of F dxi; Hertz's (8/15) E* sqrt(R*) xi^(5/2) for w = 0).
+  /// Stored energy of a formed contact at overlap xi (xi_c <= xi, negative overlaps included):
+  /// the work done on it along the JKR curve from a = 0, elastic plus surface energy,
+  ///   U(a) = 8 E* a^5/(15 R*^2) - (4/3) sqrt(2 pi w E*) a^(7/2)/R* + pi w a^2,
+  /// a = contact_radius(xi) on the stable branch; dU/dxi = F_el along it (U = int F dxi, with
+  /// dxi = (2a/R* - sqrt(pi w/(2 E* a))) da), Hertz's (8/15) E* sqrt(R*) xi^(5/2) for w = 0. The
+  /// reference a = 0 is the separated pair (U = 0), so that U is the energy of the contact
+  /// against the pair apart (the energy balance of Johnson et al. 1971; Johnson, Contact
+  /// Mechanics, 1985, sec. 5.5; Maugis, J. Colloid Interface Sci. 150, 243 (1992), the JKR
+  /// limit). With u = U R*/(F_c a0^2):
+  ///   at touch, xi = 0, a = (4/9)^(1/3) a0:          u = -4 (18)^(1/3)/45 = -0.232955,
+  ///   at the break, xi = xi_c, a = a0/36^(1/3):      u = 6^(2/3)/135     = +0.024459.
+  /// The state jumps at both (snap-in: from the pair apart, U = 0, to U(0) < 0; break: from
+  /// U(xi_c) > 0 to 0): the jumps are what the hysteresis dissipates, not stored energy, and a
+  /// touch-and-break cycle loses their sum, 0.257413 F_c a0^2/R* (the area of the loop,
+  /// tests/verification/test_cohesion.cpp). Solver::energies counts U on every formed contact
+  /// (the contact history's bonded flag), so that KE + U drops by these jumps and by nothing
+  /// else but the dashpots' work (tests/verification/test_energy_audit.cpp).
   template <class P> [[nodiscard]] static double energy(const P& p, double xi, double r_star) {
     const double w = p.w_adhesion;
     const double a = contact_radius(xi, r_star, w, p.e_star);

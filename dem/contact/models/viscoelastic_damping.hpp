@@ -50,9 +50,12 @@ struct ViscoelasticDamping {
       {"restitution", Range{0.0, 1.0, true, false},
        "target normal restitution at restitution_speed and restitution_diameter [-]",
        [](Material& m) -> double& { return m.damping.restitution; }},
-      {"restitution_speed", Range::positive(), "impact speed of the target [m/s] (default 0.1)",
+      // Bounded where the damping constant A of the target is still a finite number (a diameter
+      // of 1e-300 m or a speed of 1e300 m/s gave A = nan and reports of -nan and inf).
+      {"restitution_speed", Range{0.0, 1e3, true, false},
+       "impact speed of the target [m/s] (default 0.1)",
        [](Material& m) -> double& { return m.damping.reference_speed; }},
-      {"restitution_diameter", Range::non_negative(), "particle diameter of the target [m]",
+      {"restitution_diameter", Range{1e-9, 1.0}, "particle diameter of the target [m]",
        [](Material& m) -> double& { return m.damping.reference_diameter; }},
       {"damping_constant", Range::non_negative(), "A [s], instead of a restitution target",
        [](Material& m) -> double& { return m.damping.constant_a; }},
