@@ -299,11 +299,11 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
              solver.heat_ledger().reference_temperature;
   Fusion f;
   f.top_before = f.top = top_;
-  double t_part        = std::numeric_limits<double>::quiet_NaN();
-  if (build_.part) {
-    f      = fuse(solver, substrate);
-    t_part = substrate.part_top_temperature();
-  }
+  // The part's top as the layer lay on it (before this layer's solid forms over it).
+  const double t_part =
+      build_.part ? substrate.part_top_temperature() : std::numeric_limits<double>::quiet_NaN();
+  if (build_.part)
+    f = fuse(solver, substrate);
   if (!writer_)
     return void(++rows_);
   if (!csv_) {
