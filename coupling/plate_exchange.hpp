@@ -74,6 +74,9 @@ public:
   /// over the footprint are taken there from now on. Between windows; collective.
   void set_part_top(double z);
 
+  /// The walls whose contacts exchange with the substrate (the plate's, the part's).
+  [[nodiscard]] const std::vector<std::uint32_t>& coupled_walls() const { return walls_; }
+
   /// Joules the substrate received from the powder so far (> 0 into the substrate).
   [[nodiscard]] double                 deposited() const { return deposited_; }
   [[nodiscard]] const CouplingOptions& options() const { return options_; }

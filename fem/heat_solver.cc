@@ -2,6 +2,7 @@
 // with the explicit instantiations for dim = 2 and 3, since deal.II headers compile slowly.
 
 #include "fem/heat_solver.hpp"
+#include "fem/heat_solver_points.hpp"
 
 #include "base/error.hpp"
 #include "base/log.hpp"
@@ -79,19 +80,8 @@ template <int dim> unsigned face_id(const std::string& name) {
   throw InputError(fmt::format("substrate: face '{}' does not exist in {}D", name, dim));
 }
 
-template <int dim> Point<dim> to_point(const Vec3& v) {
-  Point<dim> p;
-  for (unsigned d = 0; d < dim; ++d)
-    p[d] = v[static_cast<int>(d)];
-  return p;
-}
-
-template <int dim> bool inside(const Point<dim>& p, const Vec3& lo, const Vec3& hi) {
-  for (unsigned d = 0; d < dim; ++d)
-    if (p[d] < lo[static_cast<int>(d)] || p[d] > hi[static_cast<int>(d)])
-      return false;
-  return true;
-}
+using internal::inside;
+using internal::to_point;
 
 double radiation_flux(const BoundaryCondition& bc, double t) {
   const double tb = bc.background_temperature;
@@ -1041,24 +1031,34 @@ template <int dim> double HeatSolver<dim>::stored_energy() const {
   return stored_energy_above(-std::numeric_limits<double>::infinity());
 }
 
-template <int dim> double HeatSolver<dim>::stored_energy_above(const double z_min) const {
-  const QGauss<dim>   quadrature(fe_.degree + 1);
-  FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
-  std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell());
+template <int dim>
+template <class F>
+void HeatSolver<dim>::for_owned_cells(const unsigned order, const UpdateFlags more, F&& f) const {
+  const QGauss<dim> quadrature(order);
+  FEValues<dim>     fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values | more);
+  std::vector<double>                  t(quadrature.size()), u(fe_.n_dofs_per_cell());
   std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
   const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
-  double                               energy = 0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned() || !has_dofs(cell) ||
-        (z_min > -std::numeric_limits<double>::infinity() && !(cell->center()[dim - 1] > z_min)))
+    if (!cell->is_locally_owned() || !has_dofs(cell))
       continue;
     fe_values.reinit(cell);
     cell->get_dof_indices(dofs);
     all.gather(dofs, u);
     impl::values_at(fe_values, u, t);
-    for (unsigned q = 0; q < quadrature.size(); ++q)
-      energy += heat_capacity_[cell->material_id()] * t[q] * fe_values.JxW(q);
+    f(cell, fe_values, t);
   }
+}
+
+template <int dim> double HeatSolver<dim>::stored_energy_above(const double z_min) const {
+  double energy = 0;
+  for_owned_cells(
+      fe_.degree + 1, update_default, [&](const auto& cell, const auto& fv, const auto& t) {
+        if (z_min > -std::numeric_limits<double>::infinity() && !(cell->center()[dim - 1] > z_min))
+          return;
+        for (unsigned q = 0; q < t.size(); ++q)
+          energy += heat_capacity_[cell->material_id()] * t[q] * fv.JxW(q);
+      });
   return Utilities::MPI::sum(energy, mpi_communicator_);
 }
 
@@ -1068,24 +1068,13 @@ template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
     lo = std::min(lo, solution_(i));
     hi = std::max(hi, solution_(i));
   }
-  const QGauss<dim>   quadrature(fe_.degree + 1);
-  FEValues<dim>       fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
-  std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell());
-  std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-  const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
-  double                               sums[2] = {0, 0};
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (!cell->is_locally_owned() || !has_dofs(cell))
-      continue;
-    fe_values.reinit(cell);
-    cell->get_dof_indices(dofs);
-    all.gather(dofs, u);
-    impl::values_at(fe_values, u, t);
-    for (unsigned q = 0; q < quadrature.size(); ++q) {
-      sums[0] += t[q] * fe_values.JxW(q);
-      sums[1] += fe_values.JxW(q);
+  double sums[2] = {0, 0};
+  for_owned_cells(fe_.degree + 1, update_default, [&](const auto&, const auto& fv, const auto& t) {
+    for (unsigned q = 0; q < t.size(); ++q) {
+      sums[0] += t[q] * fv.JxW(q);
+      sums[1] += fv.JxW(q);
     }
-  }
+  });
   double global[2];
   Utilities::MPI::sum(ArrayView<const double>(sums, 2), mpi_communicator_,
                       ArrayView<double>(global, 2));
@@ -1096,24 +1085,15 @@ template <int dim> TemperatureStats HeatSolver<dim>::temperature_stats() const {
 template <int dim> double HeatSolver<dim>::l2_error(Function<dim>& exact) const {
   exact.set_time(time_);
   if (settings_.part) { // over the active cells only
-    const QGauss<dim>   quadrature(fe_.degree + 2);
-    FEValues<dim>       fe_values(mapping_, fe_, quadrature,
-                                  update_values | update_JxW_values | update_quadrature_points);
-    std::vector<double> t(quadrature.size()), u(fe_.n_dofs_per_cell()), g(quadrature.size());
-    std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-    const impl::RelevantValues           all(solution_, locally_relevant_dofs_);
-    double                               sum = 0;
-    for (const auto& cell : dof_handler_.active_cell_iterators()) {
-      if (!cell->is_locally_owned() || !has_dofs(cell))
-        continue;
-      fe_values.reinit(cell);
-      cell->get_dof_indices(dofs);
-      all.gather(dofs, u);
-      impl::values_at(fe_values, u, t);
-      exact.value_list(fe_values.get_quadrature_points(), g);
-      for (unsigned q = 0; q < quadrature.size(); ++q)
-        sum += (t[q] - g[q]) * (t[q] - g[q]) * fe_values.JxW(q);
-    }
+    double              sum = 0;
+    std::vector<double> g;
+    for_owned_cells(fe_.degree + 2, update_quadrature_points,
+                    [&](const auto&, const auto& fv, const auto& t) {
+                      g.resize(t.size());
+                      exact.value_list(fv.get_quadrature_points(), g);
+                      for (unsigned q = 0; q < t.size(); ++q)
+                        sum += (t[q] - g[q]) * (t[q] - g[q]) * fv.JxW(q);
+                    });
     return std::sqrt(Utilities::MPI::sum(sum, mpi_communicator_));
   }
   Vector<float> cellwise(triangulation_.n_active_cells());

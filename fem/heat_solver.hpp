@@ -247,6 +247,10 @@ private:
   void                                         interpolate_material_initial_temperature();
 
   using ActiveCell = typename dealii::DoFHandler<dim>::active_cell_iterator;
+  /// Calls f(cell, fe_values, t) on every locally owned active cell with dofs, t the solution at
+  /// the points of Gauss `order` (FEValues with values, JxW and `more`): the integrals over the
+  /// active body (stored energy, mean temperature, L2 error).
+  template <class F> void for_owned_cells(unsigned order, dealii::UpdateFlags more, F&& f) const;
   /// Whether the active `cell` (of the DoFHandler) carries the Q_p element, not FE_Nothing.
   /// Not for artificial cells.
   template <class Iterator> [[nodiscard]] static bool has_dofs(const Iterator& cell) {

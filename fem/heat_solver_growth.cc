@@ -21,6 +21,7 @@
 // so the account stays balanced across growths.
 
 #include "fem/heat_solver.hpp"
+#include "fem/heat_solver_points.hpp"
 
 #include "base/error.hpp"
 #include "base/log.hpp"
@@ -70,19 +71,8 @@ std::vector<double> steps_through(double lo, double hi, double a, double b, unsi
   return steps;
 }
 
-template <int dim> Point<dim> to_point(const Vec3& v) {
-  Point<dim> p;
-  for (unsigned d = 0; d < dim; ++d)
-    p[d] = v[static_cast<int>(d)];
-  return p;
-}
-
-template <int dim> bool inside(const Point<dim>& p, const Vec3& lo, const Vec3& hi) {
-  for (unsigned d = 0; d < dim; ++d)
-    if (p[d] < lo[static_cast<int>(d)] || p[d] > hi[static_cast<int>(d)])
-      return false;
-  return true;
-}
+using internal::inside;
+using internal::to_point;
 
 /// The concatenation over all ranks of `local`, on every rank.
 std::vector<double> gather_to_all(const std::vector<double>& local, MPI_Comm comm) {

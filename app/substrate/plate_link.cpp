@@ -103,16 +103,15 @@ private:
 /// outside (heater, substrate surface, gas and radiation of the particles, particles removed).
 /// The plate exchange is internal: the substrate receives exactly what the particles lose.
 std::vector<double> PlateLink::row() const {
-  const auto        totals      = solver_.totals(); // every rank's particles (collective)
-  const auto&       ledger      = totals.ledger;
-  const auto        acc         = substrate_.account();
-  const double      d_p         = totals.stored - ledger.stored_initial;
-  const double      d_s         = acc.stored_change;
-  double            other_walls = 0;
-  const std::size_t part =
-      scene_.build && scene_.build->part ? scene_.build->part->wall : ledger.wall_in.size();
+  const auto   totals      = solver_.totals(); // every rank's particles (collective)
+  const auto&  ledger      = totals.ledger;
+  const auto   acc         = substrate_.account();
+  const double d_p         = totals.stored - ledger.stored_initial;
+  const double d_s         = acc.stored_change;
+  double       other_walls = 0;
+  const auto&  coupled     = exchange_.coupled_walls(); // their heat went into the substrate
   for (std::size_t k = 0; k < ledger.wall_in.size(); ++k)
-    if (k != scene_.coupled_wall && k != part) // the plate and the part exchange with the substrate
+    if (std::find(coupled.begin(), coupled.end(), std::uint32_t(k)) == coupled.end())
       other_walls += ledger.wall_in[k];
   const double surface = acc.heat_in.flux + acc.heat_in.convection + acc.heat_in.radiation;
   // Fused powder leaves the particles' ledger (removed_out) and its solid enters the substrate's

@@ -84,15 +84,20 @@ if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
     [ "$(head -c 4 "$tmp/spheres/plots/layers.png" 2>/dev/null | tail -c 3)" = PNG ] ||
     { echo "FAIL: pulvis plot drew no layers.png: $(tail -3 "$tmp/plot.log")"; fail=1; }
 fi
-# Restart at the layer-2 boundary (its checkpoint is the one left when the run stops before layer 3).
-run part build_layers.yaml --set time.end=0.12
-run part build_layers.yaml --restart "$tmp/part/checkpoint.h5"
-if cmp -s "$tmp/spheres/final_particles.csv" "$tmp/part/final_particles.csv" &&
-  cmp -s "$tmp/spheres/layers.csv" "$tmp/part/layers.csv"; then
-  echo "restart at layer 2: bit for bit"
-else
-  echo "FAIL: the build restarted at layer 2 differs from the uninterrupted one"; fail=1
-fi
+# restart_matches FULL OUT SCENE: a run of SCENE stopped before layer 3 (its checkpoint is the one
+# of the layer-2 boundary) and continued from it is bit for bit the uninterrupted run FULL.
+restart_matches() {
+  local full=$1 out=$2 scene=$3
+  run "$out" "$scene" --set time.end=0.12
+  run "$out" "$scene" --restart "$tmp/$out/checkpoint.h5"
+  if cmp -s "$tmp/$full/final_particles.csv" "$tmp/$out/final_particles.csv" &&
+    cmp -s "$tmp/$full/layers.csv" "$tmp/$out/layers.csv"; then
+    echo "$scene: restart at layer 2: bit for bit"
+  else
+    echo "FAIL: $scene restarted at layer 2 differs from the uninterrupted run"; fail=1
+  fi
+}
+restart_matches spheres part build_layers.yaml
 run clumps build_layers_clumps.yaml && check clumps 120
 if [ -n "$mpirun" ]; then
   "$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$src/tests/scenes/build_layers.yaml" \
@@ -163,23 +168,9 @@ sys.exit(1 if bad else 0)
 PY
 }
 run part_dem build_part.yaml && check_part part_dem
-run part_dem2 build_part.yaml --set time.end=0.12
-run part_dem2 build_part.yaml --restart "$tmp/part_dem2/checkpoint.h5"
-if cmp -s "$tmp/part_dem/final_particles.csv" "$tmp/part_dem2/final_particles.csv" &&
-  cmp -s "$tmp/part_dem/layers.csv" "$tmp/part_dem2/layers.csv"; then
-  echo "part: restart at layer 2: bit for bit"
-else
-  echo "FAIL: the build over a part restarted at layer 2 differs from the uninterrupted one"; fail=1
-fi
+restart_matches part_dem part_dem2 build_part.yaml
 if "$pulvis" check "$src/tests/scenes/build_part_coupled.yaml" >/dev/null 2>&1; then
   run part_coupled build_part_coupled.yaml && check_part part_coupled
-  run part_coupled2 build_part_coupled.yaml --set time.end=0.12
-  run part_coupled2 build_part_coupled.yaml --restart "$tmp/part_coupled2/checkpoint.h5"
-  if cmp -s "$tmp/part_coupled/final_particles.csv" "$tmp/part_coupled2/final_particles.csv" &&
-    cmp -s "$tmp/part_coupled/layers.csv" "$tmp/part_coupled2/layers.csv"; then
-    echo "coupled part: restart at layer 2: bit for bit"
-  else
-    echo "FAIL: the coupled build over a part restarted at layer 2 differs"; fail=1
-  fi
+  restart_matches part_coupled part_coupled2 build_part_coupled.yaml
 fi
 exit $fail

@@ -28,6 +28,16 @@ struct PlateHeater {
   double temperature = 0;
 };
 
+/// A Dirichlet condition holding `faces` at `value` [K] for all time.
+inline BoundaryCondition dirichlet(std::vector<std::string> faces, double value) {
+  BoundaryCondition bc;
+  bc.faces              = std::move(faces);
+  bc.dirichlet          = true;
+  bc.temperature.times  = {0.0};
+  bc.temperature.values = {value};
+  return bc;
+}
+
 /// A 4 x 4 x 2 mm steel plate (top at z = 0, `cells` cells along x and y, 2 along z) with a fused
 /// PA12 block at 400 K below the top, one level of refinement in the top millimetre (hanging
 /// nodes at z = -1 mm), FE degree `degree`. With a heater: the bottom held at its ramp, the top

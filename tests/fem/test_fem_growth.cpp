@@ -70,15 +70,6 @@ std::filesystem::path scratch(const std::string& name) {
   return dir;
 }
 
-BoundaryCondition held(std::vector<std::string> faces, double value) {
-  BoundaryCondition bc;
-  bc.faces              = std::move(faces);
-  bc.dirichlet          = true;
-  bc.temperature.times  = {0.0};
-  bc.temperature.values = {value};
-  return bc;
-}
-
 // ------------------------------------------------------------------------------------------------
 // The growing slab.
 
@@ -105,7 +96,7 @@ SubstrateSettings slab_settings(const Slab& s, unsigned refinements) {
   out.mesh.global_refinements = refinements;
   out.initial_temperature     = s.t_bottom;
   out.theta                   = 0.5;
-  out.boundaries              = {held({"bottom"}, s.t_bottom)};
+  out.boundaries              = {fixtures::dirichlet({"bottom"}, s.t_bottom)};
   out.part                    = PartGrowth{0, s.width, 0, s.width, s.layers, s.layer, "fused"};
   return out;
 }
@@ -312,7 +303,7 @@ SubstrateSettings part_on_plate() {
   top.faces    = {"top"};
   top.coupled  = true;
   top.flux     = kFlux;
-  s.boundaries = {held({"bottom"}, 300), top};
+  s.boundaries = {fixtures::dirichlet({"bottom"}, 300), top};
   s.part       = PartGrowth{1e-3, 2.5e-3, 1.5e-3, 3e-3, 3, kLayer, "fused"};
   return s;
 }
@@ -481,7 +472,7 @@ TEST(PartGrowth, RefusesWhatItCannotGrow) {
   s.part->x1 = 5e-3;
   refused(s, "not inside the plate");
   s = part_on_plate();
-  s.boundaries.push_back(held({"top"}, 300));
+  s.boundaries.push_back(fixtures::dirichlet({"top"}, 300));
   s.boundaries.erase(s.boundaries.begin() + 1);
   refused(s, "Dirichlet");
   s              = part_on_plate();

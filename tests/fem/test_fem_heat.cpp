@@ -39,14 +39,7 @@ double fitted_slope(const std::vector<double>& x, const std::vector<double>& y) 
 
 using fixtures::material;
 
-BoundaryCondition dirichlet(std::vector<std::string> faces, double value) {
-  BoundaryCondition bc;
-  bc.faces              = std::move(faces);
-  bc.dirichlet          = true;
-  bc.temperature.times  = {0.0};
-  bc.temperature.values = {value};
-  return bc;
-}
+using fixtures::dirichlet;
 
 SubstrateSettings unit_square(unsigned n, unsigned degree) {
   SubstrateSettings s;

@@ -319,26 +319,28 @@ TEST(EnergyAudit, JkrCurveEnergiesAreTheKnownFractionsOfTheLoop) {
               1e-6 * unit);
 }
 
-TEST(EnergyAudit, JkrRebounds) {
-  // Elastic JKR at twice the sticking velocity: one snap-in, one break; the hysteresis is the
-  // loop W, and the spheres leave with KE_0 - W.
-  const JkrRun r = jkr(2.0, 0, false);
-  report("JKR elastic, v = 2 v_s", r.audit);
+namespace {
+/// An elastic JKR pair at `ratio` times the sticking velocity: one snap-in, one break, the
+/// ledger closed, and the hysteresis the loop W (the spheres leave with KE_0 - W).
+JkrRun expect_rebound(double ratio, const char* label) {
+  const JkrRun r = jkr(ratio, 0, false);
+  report(label, r.audit);
   EXPECT_EQ(r.audit.touches, 1);
   EXPECT_EQ(r.audit.breaks, 1);
   EXPECT_LE(r.audit.max_excess, 0.0) << "ledger error " << r.audit.max_error;
   EXPECT_NEAR(r.audit.measured_hys, r.loop, r.audit.events_tol);
+  return r;
+}
+} // namespace
+
+TEST(EnergyAudit, JkrRebounds) {
+  const JkrRun r = expect_rebound(2.0, "JKR elastic, v = 2 v_s");
   EXPECT_LT(r.audit.events_tol, 0.05 * r.loop); // the check means something
   EXPECT_LT(r.audit.final_tol, 0.05 * r.loop);
 }
 
 TEST(EnergyAudit, JkrReboundsJustAboveTheStickingVelocity) {
-  const JkrRun r = jkr(1.1, 0, false);
-  report("JKR elastic, v = 1.1 v_s", r.audit);
-  EXPECT_EQ(r.audit.touches, 1);
-  EXPECT_EQ(r.audit.breaks, 1);
-  EXPECT_LE(r.audit.max_excess, 0.0) << "ledger error " << r.audit.max_error;
-  EXPECT_NEAR(r.audit.measured_hys, r.loop, r.audit.events_tol);
+  (void)expect_rebound(1.1, "JKR elastic, v = 1.1 v_s");
 }
 
 TEST(EnergyAudit, JkrSticksBelowTheStickingVelocity) {
