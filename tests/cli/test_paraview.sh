@@ -24,13 +24,21 @@ fail=0
 
 # One X server for both pictures, on a display number it picks itself (-displayfd): two xvfb-run
 # calls in a row race (the first server, killed without a wait, can remove the socket of the second
-# one on the same number: "bad X server connection" in CI on 25 Dec).
-Xvfb -displayfd 3 -screen 0 1600x1200x24 -nolisten tcp 3>"$tmp/display" >"$tmp/xvfb.log" 2>&1 &
-xvfb=$!
-trap 'kill $xvfb 2>/dev/null; wait $xvfb 2>/dev/null; rm -rf "$tmp"' EXIT
-for _ in $(seq 100); do [ -s "$tmp/display" ] && break; sleep 0.1; done
-[ -s "$tmp/display" ] || { echo "FAIL: Xvfb did not start"; cat "$tmp/xvfb.log"; exit 1; }
-export DISPLAY=":$(head -1 "$tmp/display")"
+# one on the same number). -noreset: by default Xvfb regenerates itself when its last client (the
+# GUI) disconnects, and a regeneration that fails ends the server; CI saw pvbatch's "bad X server
+# connection" right after the GUI had drawn (stops 38 and 39). A server found dead before the
+# script is reported with its log and started again, so the script's check still runs.
+xvfb=
+start_xvfb() {
+  rm -f "$tmp/display"
+  Xvfb -displayfd 3 -noreset -screen 0 1600x1200x24 -nolisten tcp 3>"$tmp/display" >>"$tmp/xvfb.log" 2>&1 &
+  xvfb=$!
+  for _ in $(seq 100); do [ -s "$tmp/display" ] && break; sleep 0.1; done
+  [ -s "$tmp/display" ] || { echo "FAIL: Xvfb did not start"; cat "$tmp/xvfb.log"; exit 1; }
+  export DISPLAY=":$(head -1 "$tmp/display")"
+}
+trap '[ -n "$xvfb" ] && kill $xvfb 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"' EXIT
+start_xvfb
 
 # 1. The GUI, from another folder (the state names its files by absolute paths).
 printf '<?xml version="1.0" ?>\n<pqevents>\n</pqevents>\n' >"$tmp/no_events.xml"
@@ -49,8 +57,24 @@ fi
 
 # 2. The script through ParaView's Python, from the output folder's parent.
 if [ -d "$pv_python/paraview" ]; then
-  (cd "$tmp" && PYTHONPATH="$pv_python" timeout 300 pvbatch \
-    run/open_in_paraview.py --screenshot "$tmp/script.png" >"$tmp/script.log" 2>&1)
+  if ! kill -0 $xvfb 2>/dev/null; then
+    echo "note: Xvfb ended after the GUI (not a ParaView or Pulvis failure); its log:"
+    cat "$tmp/xvfb.log"
+    start_xvfb
+  fi
+  draw_script() {
+    (cd "$tmp" && PYTHONPATH="$pv_python" timeout 300 pvbatch \
+      run/open_in_paraview.py --screenshot "$tmp/script.png" >"$tmp/script.log" 2>&1)
+  }
+  draw_script
+  if [ ! -s "$tmp/script.png" ] && grep -q "bad X server connection" "$tmp/script.log"; then
+    # The X server, not the script: say so, show the server's log, try once on a fresh server.
+    echo "note: pvbatch found no X server at $DISPLAY (Xvfb alive: $(kill -0 $xvfb 2>/dev/null && echo yes || echo no)); Xvfb's log:"
+    cat "$tmp/xvfb.log"
+    kill $xvfb 2>/dev/null; wait $xvfb 2>/dev/null
+    start_xvfb
+    draw_script
+  fi
   if [ -s "$tmp/script.png" ]; then
     echo "--- pvbatch open_in_paraview.py --screenshot (ParaView's Python, unpacked)"
     /usr/bin/python3 "$src/tests/cli/paraview_picture.py" "$tmp/run" "$tmp/script.png" || fail=1
