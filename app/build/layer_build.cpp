@@ -79,6 +79,7 @@ bool LayerBuild::due(dem::Solver& solver, SubstrateLink& substrate) {
   if (solver.motion_time() < at - 0.5 * solver.dt())
     return false;
   end_layer(solver, substrate, next_ - 1); // the layer before ends where the next dose begins
+  freeze(solver, next_ - 1);
   dose(solver, next_);
   ++next_;
   return true;
@@ -87,6 +88,17 @@ bool LayerBuild::due(dem::Solver& solver, SubstrateLink& substrate) {
 void LayerBuild::finish(dem::Solver& solver, SubstrateLink& substrate) {
   if (rows_ < std::size_t(next_))
     end_layer(solver, substrate, next_ - 1);
+}
+
+void LayerBuild::freeze(dem::Solver& solver, int ended) {
+  if (build_.freeze_depth == 0)
+    return;
+  const double z = build_.layer_top(ended) - build_.layer_thickness * build_.freeze_depth;
+  if (!(z > solver.frozen_below()))
+    return;
+  solver.freeze_below(z);
+  log_info("powder below z = {:.4g} mm frozen ({} layers under the top): {} particles at rest",
+           z * 1e3, build_.freeze_depth, solver.n_frozen());
 }
 
 void LayerBuild::dose(dem::Solver& solver, int layer) {
@@ -246,6 +258,7 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
   const auto totals   = solver.totals();
   const auto gathered = solver.gather(0);
   const auto energies = solver.energies();
+  const auto frozen   = solver.n_frozen();
   // Measured before the fusion (every rank's grains, on the writer).
   double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0,
          deposited = 0;
@@ -310,7 +323,8 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
     std::vector<std::string> columns{
         "layer",      "time",        "dosed_particles", "dosed_bodies",   "particles",
         "removed",    "band_bottom", "band_top",        "packing",        "deposited_packing",
-        "surface_sa", "surface_sq",  "covered",         "kinetic_energy", "mean_temperature"};
+        "surface_sa", "surface_sq",  "covered",         "kinetic_energy", "mean_temperature",
+        "frozen_particles"};
     if (build_.part)
       columns.insert(columns.end(), {"layer_over_part", "packing_over_part", "packing_beside",
                                      "fused_particles", "fused_bodies", "fused_volume", "part_top",
@@ -334,17 +348,23 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
                           sq,
                           covered,
                           energies.kinetic(),
-                          t_mean};
+                          t_mean,
+                          double(frozen)};
   if (build_.part)
     row.insert(row.end(), {depth_over, phi_over, phi_beside, double(f.particles), double(f.bodies),
                            f.volume, f.top, f.enthalpy, f.activated, t_part});
   csv_->row(row);
   ++rows_;
-  log_info("layer {} of {} ends at t = {:.4g} s: packing {:.3f} in z = [{:.3g}, {:.3g}] m{}",
+  const auto   now  = std::chrono::steady_clock::now();
+  const double wall = std::chrono::duration<double>(now - layer_started_).count();
+  layer_started_    = now;
+  log_info("layer {} of {} ends at t = {:.4g} s: packing {:.3f} in z = [{:.3g}, {:.3g}] m{}; "
+           "{:.1f} s of wall time, {} of {} particles frozen",
            layer + 1, build_.layers, solver.time(), phi, z0, z1,
            build_.part
                ? fmt::format("; over the part {:.3g} m deep at {:.3f}", depth_over, phi_over)
-               : "");
+               : "",
+           wall, frozen, totals.particles);
 }
 
 } // namespace pulvis::app

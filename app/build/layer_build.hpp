@@ -39,6 +39,7 @@
 #include "app/substrate/substrate_link.hpp"
 #include "dem/engine/solver.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 
@@ -73,6 +74,8 @@ private:
     double volume = 0, enthalpy = 0, activated = 0, top_before = 0, top = 0;
   };
   void   dose(dem::Solver& solver, int layer);
+  /// Freezes the powder more than build.freeze_depth layers under the top of layer `ended`.
+  void   freeze(dem::Solver& solver, int ended);
   void   end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer);
   Fusion fuse(dem::Solver& solver, SubstrateLink& substrate);
 
@@ -87,6 +90,7 @@ private:
   double                      top_          = 0;                       // the part's
   double                      fused_volume_ = 0, fused_enthalpy_ = 0, activated_ = 0; // totals
   double                      column_solid_ = 0; // beside the part, at the last layer's end
+  std::chrono::steady_clock::time_point layer_started_ = std::chrono::steady_clock::now();
 };
 
 } // namespace pulvis::app

@@ -3,6 +3,7 @@
 #include "base/error.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <variant>
 
@@ -180,6 +181,23 @@ BuildSettings read_build(const SceneNode& node, dem::DemScene& scene,
   b.dwell = node.number("dwell", 0.0, Range::non_negative());
   // The lift, the return and the way down happen above the powder: a machine makes them faster.
   b.return_speed = node.number("return_speed", b.speed, Range::positive());
+  // Powder buried deeper than K layers is frozen (docs/build.md, "Frozen powder": what K costs and
+  // changes, measured).
+  b.freeze_depth = kDefaultFreezeDepth;
+  if (node.has("freeze_depth")) {
+    const SceneNode   v    = node.entry("freeze_depth");
+    const std::string word = v.is_scalar() ? node.text("freeze_depth") : "";
+    long              k    = 0;
+    const auto [end, ec]   = std::from_chars(word.data(), word.data() + word.size(), k);
+    if (word == "none")
+      b.freeze_depth = 0;
+    else if (ec == std::errc{} && end == word.data() + word.size() && k >= 1 && k <= 1000)
+      b.freeze_depth = int(k);
+    else
+      node.fail("freeze_depth", fmt::format("'{}': a whole number of layers from 1 to 1000 (the "
+                                            "powder deeper under the top is frozen), or none",
+                                            v.is_scalar() ? word : v.as_yaml()));
+  }
 
   // The dose: the first particles entry, a region fill.
   if (sources.empty() || sources[0].file_particles || !sources[0].body_file.empty())

@@ -44,6 +44,9 @@ struct BuildPart {
   }
 };
 
+/// K of `build.freeze_depth` when the scene does not give it (docs/build.md, "Frozen powder").
+inline constexpr int kDefaultFreezeDepth = 2;
+
 struct BuildSettings {
   int                 layers          = 1;
   double              layer_thickness = 0; ///< t [m]
@@ -62,6 +65,12 @@ struct BuildSettings {
   std::vector<double>      dose_time, spread_time;
   double                   end = 0; ///< motion time at which the last layer's cycle ends [s]
   std::optional<BuildPart> part;
+  /// K of `build.freeze_depth`: at each layer boundary the powder whose centres lie more than K
+  /// layer thicknesses under the top of the layer that ended is frozen (dem::Solver::
+  /// freeze_below; docs/build.md, "Frozen powder"). 0: none frozen.
+  int freeze_depth = 0;
+  /// The top of layer n (0-based): the spreader's gap over the plate in its pass [m].
+  [[nodiscard]] double layer_top(int n) const { return gap + layer_thickness * n; }
 };
 
 /// The part's wall with its top at z (z below the plate: buried, no particle reaches it).

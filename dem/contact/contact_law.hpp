@@ -83,6 +83,23 @@ struct ContactLaw {
     return Normal::contact_radius(p, xi, c.r_star);
   }
 
+  /// A contact held at rest (powder frozen under a build's top layers, Solver::freeze_below):
+  /// whether it is in contact and its radius, for conduction; no force, no history. The radius
+  /// is the one evaluate would give at this overlap (for Hertz and the linear spring the
+  /// geometric sqrt(r* xi), for JKR the root of its quartic at the contact's E* and w).
+  template <class P>
+  [[nodiscard, gnu::always_inline]] static ContactResult at_rest(const P& p, const ContactState& c) {
+    ContactResult r;
+    r.contact = in_contact(p, c);
+    if (r.contact) {
+      if constexpr (radius_first)
+        r.radius = radius(p, c);
+      else
+        r.radius = Normal::elastic(p, c.overlap, c.r_star).radius;
+    }
+    return r;
+  }
+
   /// The dashpots at elastic state e (reduced mass m_star, step dt), the damping limit included.
   template <class P>
   [[nodiscard, gnu::always_inline]] static Dashpots dashpots(const P& p, const ElasticForce& e,

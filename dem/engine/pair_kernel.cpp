@@ -199,6 +199,46 @@ public:
       add_sums(cur_, fi_, ti_, qi_, hi_);
   }
 
+  /// A listed pair of two frozen particles (pair_forces' rest_below), at squared distance d2:
+  /// its touching flag and count, and with heat its link, as scatter makes them for a pair in
+  /// motion (the link in list order among the pass's others; the same in links_only).
+  void at_rest(std::uint32_t i, std::uint32_t j, double d2, std::uint8_t& touch) {
+    const PairParams* pp = &pairs_(p_.material[i], p_.material[j]);
+    ContactState      s;
+    const double      ri = p_.radius[i], rj = p_.radius[j];
+    s.overlap = ri + rj - std::sqrt(d2);
+    s.r_star  = ri * rj / (ri + rj);
+    if constexpr (Law::reaches)
+      s.bonded = touch != 0;
+    if (!(Law::reaches || s.overlap > 0)) {
+      touch = 0;
+      return;
+    }
+    PairParams soft;
+    if (soften_ && Law::radius_first) { // JKR's radius depends on E*(T_ij); Hertz's does not
+      soft = *pp;
+      heat_->softening->apply(*heat_->settings, soft,
+                              0.5 * (p_.temperature[i] + p_.temperature[j]));
+    }
+    const ContactResult r = Law::at_rest(soften_ && Law::radius_first ? soft : *pp, s);
+    touch                 = r.contact;
+    stats.n_contacts += r.contact;
+    if (!(heat_ && r.contact && pp->conduction > 0))
+      return;
+    const std::uint32_t jo = p_.owner(j);
+    const double        hc = contact_conductance(pp->conduction, r.radius);
+    if (links_)
+      links_->emplace_back(i, jo, hc);
+    if (sums_) {
+      const double q = hc * (p_.temperature[jo] - p_.temperature[i]);
+      sums_->rate[i] += q;
+      sums_->conductance[i] += hc;
+      sums_->rate[jo] -= q;
+      sums_->conductance[jo] += hc;
+      sums_->turnover += std::abs(q);
+    }
+  }
+
 private:
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
@@ -361,7 +401,7 @@ private:
 
 template <class Law>
 PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& pairs, double dt,
-                         PairHeat* heat, double reach, const double* size) {
+                         PairHeat* heat, double reach, const double* size, double rest_below) {
   BlockRunner<Law> run(p, list, pairs, dt, heat, size);
   ContactBlock&    b = run.block;
   // Pass 1: collect the touching pairs. Raw pointers and a local count: the flag stores are
@@ -377,9 +417,14 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
   for (std::size_t i = 0; i < p.n_local; ++i) {
     const Vec3   xi = x[i];
     const double ri = radius[i];
+    const bool   at_rest = xi.z < rest_below; // frozen: its pairs with frozen partners rest
     for (std::uint32_t k = offsets[i], end = offsets[i + 1]; k < end; ++k) {
       const std::uint32_t j     = partner[k];
       const Vec3          d     = xi - x[j];
+      if (at_rest && x[j].z < rest_below) {
+        run.at_rest(std::uint32_t(i), j, norm2(d), touching[k]);
+        continue;
+      }
       const double        rsum  = ri + radius[j] + (Law::reaches ? reach : 0.0);
       const double        d2    = norm2(d);
       const std::uint8_t  touch = !(d2 >= rsum * rsum);
@@ -416,10 +461,10 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
 
 PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
                       const PairTable& pairs, double dt, PairHeat* heat, double reach,
-                      const double* size) {
+                      const double* size, double rest_below) {
   return std::visit(
       [&]<class Law>(const Law&) {
-        return pair_forces_of<Law>(p, list, pairs, dt, heat, reach, size);
+        return pair_forces_of<Law>(p, list, pairs, dt, heat, reach, size, rest_below);
       },
       law);
 }

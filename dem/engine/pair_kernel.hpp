@@ -44,6 +44,7 @@
 #include "dem/neighbors/neighbor_list.hpp"
 #include "dem/particles/particles.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -82,8 +83,11 @@ struct PairHeat {
 /// pairs); a law that acts beyond contact is evaluated on every listed pair within it, and keeps
 /// its pairs' touching flags by its own rule (an adhesive contact holds to its break). `size`:
 /// per particle the size its depths are measured against (size_radii(); nullptr: the radius).
+/// `rest_below`: a pair of two particles whose centres both lie below this height is held at
+/// rest (frozen powder, Solver::freeze_below): no force and no history, only its touching flag,
+/// its count and, with heat, its conduction link (ContactLaw::at_rest); -inf: none.
 PairStats pair_forces(const AnyContactLaw& law, ParticleStore& p, NeighborList& list,
                       const PairTable& pairs, double dt, PairHeat* heat = nullptr, double reach = 0,
-                      const double* size = nullptr);
+                      const double* size = nullptr, double rest_below = -INFINITY);
 
 } // namespace pulvis::dem

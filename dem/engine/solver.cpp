@@ -72,20 +72,20 @@ Solver::Solver(SolverSettings settings, ParticleStore particles, std::vector<Wal
   std::visit([&]<class Law>(const Law&) { neighbors_.keep_twist(Law::twisting_type::active); },
              law_);
   set_reach(); // from every particle, before a decomposition keeps this rank's
+  for (std::size_t i = 0; i < particles_.n_local; ++i)
+    if (particles_.is_member(i))
+      body_reach_ = std::max(body_reach_, norm(particles_.body_offset[i]));
+  rest_margin_ = body_reach_;
   if (settings_.decomposition != MPI_COMM_NULL) {
     int ranks = 1;
     MPI_Comm_size(settings_.decomposition, &ranks);
     if (ranks > 1) {
       PULVIS_CHECK(particles_.n_ghost() == 0, "a decomposition needs particles without ghosts");
       halo_ = std::make_shared<Halo>(settings_.decomposition, settings_.domain);
-      if (bodies_.empty()) {
+      if (bodies_.empty())
         halo_->distribute(particles_);
-      } else {
-        for (std::size_t i = 0; i < particles_.n_local; ++i)
-          if (particles_.is_member(i))
-            body_reach_ = std::max(body_reach_, norm(particles_.body_offset[i]));
+      else
         particles_.remove_if(keep_own_bodies());
-      }
       neighbors_.set_radius_bound(r_max_);
       for (auto& w : walls_)
         w.resize(particles_.n_local);
@@ -361,18 +361,25 @@ std::vector<std::uint32_t> Solver::particle_loads() const {
   // Units of about 3.7 ns on the machine of the fit (docs/performance.md): 26 ns a particle,
   // 11 ns a listed pair, 28 ns more when it touches, 117 ns a wall contact.
   constexpr std::uint32_t    kParticle = 7, kListedPair = 3, kPairContact = 8, kWallContact = 32;
+  // A frozen particle (freeze_below) is not integrated and its contacts with frozen partners
+  // and walls cost no law: counted as a listed pair each (an estimate, not fitted).
   const std::size_t          n = particles_.n_local;
   std::vector<std::uint32_t> load(n, kParticle);
   const auto&                offsets  = neighbors_.offsets();
   const auto&                touching = neighbors_.touching_flags();
+  const bool                 any      = frozen_below_ > -INFINITY;
+  std::vector<char>          rest(n, 0);
+  if (any)
+    for (std::size_t i = 0; i < n; ++i)
+      rest[i] = frozen(i);
   if (offsets.size() == n + 1) // the list of the last build: the present order
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k)
-        load[i] += kListedPair + (touching[k] ? kPairContact : 0);
+        load[i] += kListedPair + (touching[k] && !rest[i] ? kPairContact : 0);
   for (const auto& w : walls_)
     if (w.n_particles() == n)
       for (std::size_t i = 0; i < n; ++i)
-        load[i] += kWallContact * std::uint32_t(w.n_contacts(i));
+        load[i] += (rest[i] ? kListedPair : kWallContact) * std::uint32_t(w.n_contacts(i));
   return load;
 }
 
@@ -467,6 +474,41 @@ void Solver::compute_forces() {
   }
   if (!bodies_.empty())
     gather_loads(bodies_, p, settings_.gravity, arms_);
+  if (frozen_below_ > -INFINITY)
+    hold_frozen();
+}
+
+void Solver::hold_frozen() {
+  auto& p = particles_;
+  for_free([&](std::size_t i) {
+    if (p.x[i].z < frozen_below_)
+      p.force[i] = p.torque[i] = p.v[i] = p.omega[i] = Vec3{};
+  });
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_.x[b].z < frozen_below_) {
+      bodies_.force[b] = bodies_.torque[b] = bodies_.v[b] = bodies_.l[b] = bodies_.omega[b] = {};
+    }
+  if (!bodies_.empty()) // the sub-spheres' velocities follow their bodies'
+    for (std::size_t i = 0; i < p.n_local; ++i)
+      if (p.is_member(i) && bodies_.x[p.body[i]].z < frozen_below_)
+        p.v[i] = p.omega[i] = Vec3{};
+}
+
+void Solver::freeze_below(double z) {
+  PULVIS_CHECK(!settings_.domain.periodic[2], "freezing below a height needs a z that is not "
+                                              "periodic");
+  if (!(z > frozen_below_))
+    return;
+  frozen_below_ = z;
+  hold_frozen(); // at rest from now: the next step's first kick moves nothing frozen
+}
+
+std::size_t Solver::n_frozen() const {
+  std::size_t n = 0;
+  if (frozen_below_ > -INFINITY)
+    for (std::size_t i = 0; i < particles_.n_local; ++i)
+      n += frozen(i);
+  return halo_ ? std::size_t(halo_->sum(double(n))) : n;
 }
 
 template <bool Heat> void Solver::pair_forces() {
@@ -474,7 +516,7 @@ template <bool Heat> void Solver::pair_forces() {
                 Heat ? &heat_.begin_pair_sums(particles_.n_local + particles_.n_remote) : nullptr};
   heat.record_links = links_recorded_;
   const PairStats s = dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt,
-                                       Heat ? &heat : nullptr, pair_reach_, sizes());
+                                       Heat ? &heat : nullptr, pair_reach_, sizes(), rest_below());
   max_overlap_      = std::max(max_overlap_, s.max_overlap);
   n_contacts_ += s.n_contacts;
 }
@@ -486,7 +528,7 @@ void Solver::make_links() {
   PairHeat heat{&settings_.heat, &heat_.links, &softening_, nullptr};
   heat.links_only = true;
   (void)dem::pair_forces(law_, particles_, neighbors_, pairs_, settings_.dt, &heat, pair_reach_,
-                         sizes());
+                         sizes(), rest_below());
 }
 
 template <class Law, bool Heat> void Solver::wall_forces() {
@@ -516,8 +558,10 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   const double* size  = sizes();
   if (w.candidates_stale(0.5 * settings_.skin))
     find_wall_candidates(w, g, reach);
+  const bool any_frozen = frozen_below_ > -INFINITY;
   for (const std::uint32_t i : w.candidates()) {
-    const double ri = p.radius[i];
+    const double ri   = p.radius[i];
+    const bool   rest = any_frozen && frozen(i); // conduction only (freeze_below)
     const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
     const int    nc = contacts(g, xb, ri + reach, buf);
     if (!w.multi()) {
@@ -585,7 +629,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
           softening_.apply(settings_.heat, soft, 0.5 * (p.temperature[i] + t_wall));
           used = &soft;
         }
-        r = Law::evaluate(*used, c, *h, dt);
+        r = rest ? Law::at_rest(*used, c) : Law::evaluate(*used, c, *h, dt);
         if (conducts && r.contact) {
           double conductance = contact_conductance(pp.conduction, r.radius);
           if (w.thermal.conductivity_at) // the wall's local k_w in place of its material's
@@ -595,7 +639,7 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
           heat_.wall_links.push_back({std::uint32_t(i), index, conductance, t_wall, point});
         }
       } else {
-        r = Law::evaluate(pp, c, *h, dt);
+        r = rest ? Law::at_rest(pp, c) : Law::evaluate(pp, c, *h, dt);
       }
       p.force[i] += r.force;
       p.torque[i] += r.torque_i;
@@ -751,14 +795,17 @@ SolverTotals Solver::totals() const {
     t.wall_torque.push_back(w.torque);
     t.wall_heat.push_back(w.heat.into_powder);
   }
+  // The frozen grains are at rest by decree: "settled" and "static" judge the others.
   for (std::size_t i = 0; i < p.n_local; ++i)
-    if (!p.is_member(i)) {
+    if (!p.is_member(i) && !(p.x[i].z < frozen_below_)) {
       t.kinetic_free += 0.5 * p.mass(i) * norm2(p.v[i]);
       ++t.n_free;
     }
   for (std::size_t j = 0; j < bodies_.size(); ++j)
-    t.kinetic_free += 0.5 * bodies_.mass(j) * norm2(bodies_.v[j]);
-  t.n_free += bodies_.size();
+    if (!(bodies_.x[j].z < frozen_below_)) {
+      t.kinetic_free += 0.5 * bodies_.mass(j) * norm2(bodies_.v[j]);
+      ++t.n_free;
+    }
   double t_sum = 0;
   if (settings_.heat.enabled) {
     t.ledger = ledger_;

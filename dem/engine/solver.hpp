@@ -126,6 +126,19 @@ public:
   /// (they are not counted in n_removed()). The lists are rebuilt at once. Returns the particles
   /// taken out on this rank. Collective; not while a thermal record is open.
   std::size_t take_out(std::vector<char> flags);
+  /// Freezes the powder whose centres lie below z (a build's powder buried under its top layers;
+  /// docs/build.md, "Frozen powder"): from the next force evaluation on, a free sphere whose
+  /// centre, or a clump whose centre of mass, lies below z is held at rest (no force, torque or
+  /// velocity: the step leaves it where it is) and stays a contact partner of the particles in
+  /// motion (their contacts with it are computed in full); a pair of two frozen particles
+  /// conducts through its contact as it was when it froze (ContactLaw::at_rest) and costs no
+  /// contact law, nor does a frozen particle's contact with a wall (conduction only). The height
+  /// only rises: a lower z than the present one is ignored. Collective under a decomposition.
+  void freeze_below(double z);
+  /// The height below which particles are frozen [m] (-inf: none).
+  [[nodiscard]] double frozen_below() const { return frozen_below_; }
+  /// The owned particles frozen now (sub-spheres counted), over all ranks. Collective.
+  [[nodiscard]] std::size_t n_frozen() const;
   /// The largest particle id and body id over all ranks (0 without any), for new ids. Collective.
   [[nodiscard]] std::pair<std::uint32_t, std::uint32_t> largest_ids() const;
 
@@ -226,6 +239,17 @@ private:
                                                const std::string&                       prefix);
   [[nodiscard]] std::string unstable_message() const;
   void                      set_reach();
+  /// Whether owned particle i is frozen (freeze_below): a free sphere by its centre, a
+  /// sub-sphere by its body's centre of mass.
+  [[nodiscard]] bool frozen(std::size_t i) const {
+    return particles_.is_member(i) ? bodies_.x[particles_.body[i]].z < frozen_below_
+                                   : particles_.x[i].z < frozen_below_;
+  }
+  /// Zeroes the frozen particles' and bodies' forces, torques and velocities (after the forces).
+  void hold_frozen();
+  /// The height below which a pair of particles is certainly frozen on both sides, by their own
+  /// centres: a sub-sphere lies within rest_margin_ of its body's centre.
+  [[nodiscard]] double rest_below() const { return frozen_below_ - rest_margin_; }
   /// Per particle the size contact depths are measured against (size_radii): the radius of a
   /// scene of spheres, the bodies' sizes with clumps (made again at each build).
   [[nodiscard]] const double* sizes() const {
@@ -320,6 +344,10 @@ private:
   std::shared_ptr<Halo> halo_;                 // with a decomposition over several ranks
   double                r_max_ = 0;            // largest radius of all ranks' particles
   double body_reach_           = 0; // farthest sub-sphere centre from its body's centre of mass
+  double frozen_below_         = -INFINITY; // freeze_below's height [m]
+  // The farthest sub-sphere centre from its body's of every body the run has held, on every rank
+  // (the scene's and every dose's clumps; body_reach_ is the scene's, for the halo) [m].
+  double rest_margin_ = 0;
 };
 
 } // namespace pulvis::dem

@@ -153,6 +153,8 @@ void Solver::read_redistributed(const std::vector<const ArchiveReader*>& parts,
       softening_      = part.softening_;
       pair_reach_     = part.pair_reach_;
       wall_reach_     = part.wall_reach_;
+      frozen_below_   = part.frozen_below_;
+      rest_margin_    = part.rest_margin_;
       heat_.set_last_step(part.heat_.shortest_time_constant(), part.heat_.substeps());
       sums.reference_temperature = l.reference_temperature;
       walls_                     = part.walls_;
@@ -214,6 +216,7 @@ void Solver::write_state(ArchiveWriter& out, const std::string& prefix) const {
   out.put(prefix + "/reports",
           std::vector<double>{max_overlap_, pair_reach_, wall_reach_, softening_.floored_at,
                               heat_.shortest_time_constant()});
+  out.put(prefix + "/frozen", std::vector<double>{frozen_below_, rest_margin_});
   particles_.write_checkpoint(out, prefix + "/particles");
   neighbors_.write_checkpoint(out, prefix + "/neighbors");
   bodies_.write_checkpoint(out, prefix + "/bodies");
@@ -269,6 +272,11 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   const auto clock    = in.doubles(prefix + "/clock", 3);
   t_                  = clock[0];
   motion_origin_      = clock[1];
+  if (in.has(prefix + "/frozen")) { // a checkpoint of before freezing has no powder frozen
+    const auto frozen = in.doubles(prefix + "/frozen", 2);
+    frozen_below_     = frozen[0];
+    rest_margin_      = frozen[1];
+  }
   const auto counters = in.int64s(prefix + "/counters");
   in.require(counters.size() == 7,
              fmt::format("'{}/counters' has {} entries, not 7", prefix, counters.size()));

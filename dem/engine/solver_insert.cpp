@@ -48,6 +48,10 @@ void Solver::insert(const ParticleStore& batch, const BodyStore& batch_bodies) {
       ledger_.stored_initial +=
           p.heat_capacity[k] * (p.temperature[k] - ledger_.reference_temperature);
   }
+  // The batch is every rank's: its clumps widen the frozen pairs' margin alike on every rank.
+  for (std::size_t i = 0; i < batch.n_local; ++i)
+    if (batch.is_member(i))
+      rest_margin_ = std::max(rest_margin_, norm(batch.body_offset[i]));
   for (auto& w : walls_)
     w.resize(p.n_local);
   rebuild();
