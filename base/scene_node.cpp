@@ -1,5 +1,7 @@
 #include "base/scene_node.hpp"
 
+#include <yaml-cpp/depthguard.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +78,10 @@ YAML::Node parse_document(std::istream& in, const std::string& file) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(in);
+  } catch (const YAML::DeepRecursion& e) { // yaml-cpp says only "bad file"
+    throw InputError(fmt::format("{}:{}:{}: not valid YAML: nested more than {} levels deep (the "
+                                 "parser's limit; a scene needs a handful)",
+                                 file, e.mark.line + 1, e.mark.column + 1, e.depth()));
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}:{}:{}: not valid YAML: {}", file, e.mark.line + 1,
                                  e.mark.column + 1, e.msg));

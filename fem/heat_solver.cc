@@ -868,17 +868,45 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
     // be in several: a point inside the cell or on the mesh's boundary faces alone is in this
     // one only, and the search of all cells around it (a set of the cells at each nearby
     // vertex, the larger part of a deposit) is skipped. Edges and vertices lie on faces.
-    bool on_shared_face = false;
-    for (unsigned d = 0; d < dim && !on_shared_face; ++d) {
+    std::vector<unsigned> shared; // the faces shared with another cell that it lies on
+    for (unsigned d = 0; d < dim; ++d) {
       const double r = first.second[d];
       if (r < kTolerance && !first.first->at_boundary(2 * d))
-        on_shared_face = true;
+        shared.push_back(2 * d);
       if (r > 1 - kTolerance && !first.first->at_boundary(2 * d + 1))
-        on_shared_face = true;
+        shared.push_back(2 * d + 1);
     }
     auto best  = first;
     bool found = usable(first.first);
-    if (on_shared_face) {
+    // On shared faces, edges or vertices of a mesh without hanging nodes there, the cells that
+    // contain the point are those reached from this one across each subset of those faces (2, 4
+    // or 8): every deposit on a part's plate lies on the faces the inactive cells above the
+    // active body's top share, those beside the part on its top's edges, and the search of all
+    // cells around each point was a fifth of a coupled build's run time (cases/multilayer_build,
+    // perf). Where a neighbour is refined further or coarser, the search of all cells decides.
+    bool searched = !shared.empty();
+    if (searched) {
+      std::vector<typename Triangulation<dim>::active_cell_iterator> around{first.first};
+      for (const unsigned f : shared) {
+        const std::size_t n = around.size();
+        for (std::size_t c = 0; c < n && searched; ++c) {
+          if (around[c]->at_boundary(f) || around[c]->neighbor(f)->has_children() ||
+              around[c]->neighbor(f)->level() != around[c]->level()) {
+            searched = false;
+            break;
+          }
+          around.push_back(around[c]->neighbor(f));
+        }
+      }
+      for (std::size_t c = 1; c < around.size() && searched; ++c)
+        if (usable(around[c]) && (!found || around[c]->id() < best.first->id())) {
+          best.first = around[c];
+          found      = true;
+        }
+      if (searched && best.first != first.first)
+        best.second = mapping_.transform_real_to_unit_cell(best.first, points[k]);
+    }
+    if (!shared.empty() && !searched) {
       const auto all = GridTools::find_all_active_cells_around_point(mapping_, tria, points[k],
                                                                      kTolerance, first);
       for (const auto& c : all)

@@ -245,80 +245,54 @@ LayerBuild::Fusion LayerBuild::fuse(dem::Solver& solver, SubstrateLink& substrat
   return f;
 }
 
-void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer) {
-  const auto& ds  = scene_.dem;
-  const auto& dom = ds.settings.domain;
-  // The band of this layer: one thickness under the spreader's gap of the layer.
-  const double z1 = build_.gap + build_.layer_thickness * layer;
-  const double z0 = std::max(dom.lower.z, z1 - build_.layer_thickness);
-  double       x0 = build_.dose.fill.upper.x, x1 = x0 + build_.travel;
-  if (scene_.analysis.packing)
-    x0 = scene_.analysis.packing->x0, x1 = scene_.analysis.packing->x1;
-  const Vec3 lower{x0, dom.lower.y, z0}, upper{x1, dom.upper.y, z1};
-  const auto totals   = solver.totals();
-  const auto gathered = solver.gather(0);
-  const auto energies = solver.energies();
-  const auto frozen   = solver.n_frozen();
-  // Measured before the fusion (every rank's grains, on the writer).
-  double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0,
-         deposited = 0;
-  if (writer_) {
-    const auto grains =
-        dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom));
-    phi              = dem::box_packing_density(grains, lower, upper);
-    const double h   = std::max(grains.smallest_diameter(), 1e-9) / 4;
-    const double z_b = build_.part ? build_.part->plate_z : 0.0;
-    const auto   r =
-        dem::roughness(dem::height_map(grains, x0, x1, dom.lower.y, dom.upper.y, h, z_b));
-    sa = r.s_a, sq = r.s_q, covered = r.covered;
-    if (build_.part) {
-      const auto& part = *build_.part;
-      depth_over       = z1 - top_;
-      if (depth_over > 0)
-        phi_over =
-            dem::box_packing_density(grains, {part.x0, part.y0, top_}, {part.x1, part.y1, z1});
-      // The band beside the part: the band less its part over the footprint.
-      const Vec3   fl{std::max(x0, part.x0), std::max(dom.lower.y, part.y0), z0};
-      const Vec3   fu{std::min(x1, part.x1), std::min(dom.upper.y, part.y1), z1};
-      const double v_band = (x1 - x0) * (dom.upper.y - dom.lower.y) * (z1 - z0);
-      const double v_foot =
-          fu.x > fl.x && fu.y > fl.y ? (fu.x - fl.x) * (fu.y - fl.y) * (z1 - z0) : 0;
-      const double solid_foot = v_foot > 0 ? dem::box_packing_density(grains, fl, fu) * v_foot : 0;
-      phi_beside = v_band > v_foot ? (phi * v_band - solid_foot) / (v_band - v_foot) : 0;
-    }
-    // What the layer added beside the part, as a machine's powder per area: the solid in the
-    // window's whole column (less the footprint's) over the column's area times t. Unlike the
-    // band it does not see the surface's roughness: at a steady state it is the bed's packing.
-    const Vec3   cl{x0, dom.lower.y, dom.lower.z}, cu{x1, dom.upper.y, dom.upper.z};
-    const double v_col = (x1 - x0) * (dom.upper.y - dom.lower.y) * (cu.z - cl.z);
-    double       solid = dem::box_packing_density(grains, cl, cu) * v_col;
-    double       area  = (x1 - x0) * (dom.upper.y - dom.lower.y);
-    if (build_.part) {
-      const auto&  part = *build_.part;
-      const double fx0 = std::max(x0, part.x0), fx1 = std::min(x1, part.x1);
-      const double fy0 = std::max(dom.lower.y, part.y0), fy1 = std::min(dom.upper.y, part.y1);
-      if (fx1 > fx0 && fy1 > fy0) {
-        const double v_f = (fx1 - fx0) * (fy1 - fy0) * (cu.z - cl.z);
-        solid -= dem::box_packing_density(grains, {fx0, fy0, cl.z}, {fx1, fy1, cu.z}) * v_f;
-        area -= (fx1 - fx0) * (fy1 - fy0);
-      }
-    }
-    deposited     = area > 0 ? (solid - column_solid_) / (area * build_.layer_thickness) : 0;
-    column_solid_ = solid;
+LayerBuild::Measures LayerBuild::measure(const dem::Grains& grains, const Vec3& lower,
+                                         const Vec3& upper) {
+  const auto& dom = scene_.dem.settings.domain;
+  const double x0 = lower.x, x1 = upper.x, z0 = lower.z, z1 = upper.z;
+  Measures     m;
+  m.phi            = dem::box_packing_density(grains, lower, upper);
+  const double h   = std::max(grains.smallest_diameter(), 1e-9) / 4;
+  const double z_b = build_.part ? build_.part->plate_z : 0.0;
+  const auto   r = dem::roughness(dem::height_map(grains, x0, x1, dom.lower.y, dom.upper.y, h, z_b));
+  m.sa = r.s_a, m.sq = r.s_q, m.covered = r.covered;
+  if (build_.part) {
+    const auto& part = *build_.part;
+    m.depth_over     = z1 - top_;
+    if (m.depth_over > 0)
+      m.phi_over =
+          dem::box_packing_density(grains, {part.x0, part.y0, top_}, {part.x1, part.y1, z1});
+    // The band beside the part: the band less its part over the footprint.
+    const Vec3   fl{std::max(x0, part.x0), std::max(dom.lower.y, part.y0), z0};
+    const Vec3   fu{std::min(x1, part.x1), std::min(dom.upper.y, part.y1), z1};
+    const double v_band = (x1 - x0) * (dom.upper.y - dom.lower.y) * (z1 - z0);
+    const double v_foot =
+        fu.x > fl.x && fu.y > fl.y ? (fu.x - fl.x) * (fu.y - fl.y) * (z1 - z0) : 0;
+    const double solid_foot = v_foot > 0 ? dem::box_packing_density(grains, fl, fu) * v_foot : 0;
+    m.phi_beside = v_band > v_foot ? (m.phi * v_band - solid_foot) / (v_band - v_foot) : 0;
   }
-  double t_mean = 0;
-  if (totals.particles > 0 && solver.has_heat())
-    t_mean = totals.stored / std::max(totals.heat_capacity, 1e-300) +
-             solver.heat_ledger().reference_temperature;
-  Fusion f;
-  f.top_before = f.top = top_;
-  // The part's top as the layer lay on it (before this layer's solid forms over it).
-  const double t_part =
-      build_.part ? substrate.part_top_temperature() : std::numeric_limits<double>::quiet_NaN();
-  if (build_.part)
-    f = fuse(solver, substrate);
-  if (!writer_)
-    return void(++rows_);
+  // What the layer added beside the part, as a machine's powder per area: the solid in the
+  // window's whole column (less the footprint's) over the column's area times t. Unlike the
+  // band it does not see the surface's roughness: at a steady state it is the bed's packing.
+  const Vec3   cl{x0, dom.lower.y, dom.lower.z}, cu{x1, dom.upper.y, dom.upper.z};
+  const double v_col = (x1 - x0) * (dom.upper.y - dom.lower.y) * (cu.z - cl.z);
+  double       solid = dem::box_packing_density(grains, cl, cu) * v_col;
+  double       area  = (x1 - x0) * (dom.upper.y - dom.lower.y);
+  if (build_.part) {
+    const auto&  part = *build_.part;
+    const double fx0 = std::max(x0, part.x0), fx1 = std::min(x1, part.x1);
+    const double fy0 = std::max(dom.lower.y, part.y0), fy1 = std::min(dom.upper.y, part.y1);
+    if (fx1 > fx0 && fy1 > fy0) {
+      const double v_f = (fx1 - fx0) * (fy1 - fy0) * (cu.z - cl.z);
+      solid -= dem::box_packing_density(grains, {fx0, fy0, cl.z}, {fx1, fy1, cu.z}) * v_f;
+      area -= (fx1 - fx0) * (fy1 - fy0);
+    }
+  }
+  m.deposited   = area > 0 ? (solid - column_solid_) / (area * build_.layer_thickness) : 0;
+  column_solid_ = solid;
+  return m;
+}
+
+void LayerBuild::write_row(const std::vector<double>& row) {
   if (!csv_) {
     std::vector<std::string> columns{
         "layer",      "time",        "dosed_particles", "dosed_bodies",   "particles",
@@ -334,6 +308,40 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
     else // a continued run: its rows before the checkpoint are kept
       csv_.emplace((out_dir_ / "layers.csv").string(), columns, rows_);
   }
+  csv_->row(row);
+}
+
+void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer) {
+  const auto& ds  = scene_.dem;
+  const auto& dom = ds.settings.domain;
+  // The band of this layer: one thickness under the spreader's gap of the layer.
+  const double z1 = build_.layer_top(layer);
+  const double z0 = std::max(dom.lower.z, z1 - build_.layer_thickness);
+  double       x0 = build_.dose.fill.upper.x, x1 = x0 + build_.travel;
+  if (scene_.analysis.packing)
+    x0 = scene_.analysis.packing->x0, x1 = scene_.analysis.packing->x1;
+  const auto totals   = solver.totals();
+  const auto gathered = solver.gather(0);
+  const auto energies = solver.energies();
+  const auto frozen   = solver.n_frozen();
+  // Measured before the fusion (every rank's grains, on the writer).
+  Measures m;
+  if (writer_)
+    m = measure(dem::grains_of(gathered.particles, gathered.bodies, ds.shapes, dem::periods(dom)),
+                {x0, dom.lower.y, z0}, {x1, dom.upper.y, z1});
+  double t_mean = 0;
+  if (totals.particles > 0 && solver.has_heat())
+    t_mean = totals.stored / std::max(totals.heat_capacity, 1e-300) +
+             solver.heat_ledger().reference_temperature;
+  Fusion f;
+  f.top_before = f.top = top_;
+  // The part's top as the layer lay on it (before this layer's solid forms over it).
+  const double t_part =
+      build_.part ? substrate.part_top_temperature() : std::numeric_limits<double>::quiet_NaN();
+  if (build_.part)
+    f = fuse(solver, substrate);
+  if (!writer_)
+    return void(++rows_);
   std::vector<double> row{double(layer + 1),
                           solver.time(),
                           double(layer == 0 ? 0 : dosed_particles_),
@@ -342,27 +350,27 @@ void LayerBuild::end_layer(dem::Solver& solver, SubstrateLink& substrate, int la
                           double(totals.removed),
                           z0,
                           z1,
-                          phi,
-                          deposited,
-                          sa,
-                          sq,
-                          covered,
+                          m.phi,
+                          m.deposited,
+                          m.sa,
+                          m.sq,
+                          m.covered,
                           energies.kinetic(),
                           t_mean,
                           double(frozen)};
   if (build_.part)
-    row.insert(row.end(), {depth_over, phi_over, phi_beside, double(f.particles), double(f.bodies),
-                           f.volume, f.top, f.enthalpy, f.activated, t_part});
-  csv_->row(row);
+    row.insert(row.end(), {m.depth_over, m.phi_over, m.phi_beside, double(f.particles),
+                           double(f.bodies), f.volume, f.top, f.enthalpy, f.activated, t_part});
+  write_row(row);
   ++rows_;
   const auto   now  = std::chrono::steady_clock::now();
   const double wall = std::chrono::duration<double>(now - layer_started_).count();
   layer_started_    = now;
   log_info("layer {} of {} ends at t = {:.4g} s: packing {:.3f} in z = [{:.3g}, {:.3g}] m{}; "
            "{:.1f} s of wall time, {} of {} particles frozen",
-           layer + 1, build_.layers, solver.time(), phi, z0, z1,
+           layer + 1, build_.layers, solver.time(), m.phi, z0, z1,
            build_.part
-               ? fmt::format("; over the part {:.3g} m deep at {:.3f}", depth_over, phi_over)
+               ? fmt::format("; over the part {:.3g} m deep at {:.3f}", m.depth_over, m.phi_over)
                : "",
            wall, frozen, totals.particles);
 }

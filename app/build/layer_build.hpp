@@ -37,6 +37,7 @@
 #include "app/output/series.hpp"
 #include "app/scene/scene.hpp"
 #include "app/substrate/substrate_link.hpp"
+#include "dem/analysis/grains.hpp"
 #include "dem/engine/solver.hpp"
 
 #include <chrono>
@@ -73,6 +74,16 @@ private:
     long   particles = 0, bodies = 0;
     double volume = 0, enthalpy = 0, activated = 0, top_before = 0, top = 0;
   };
+  /// What end_layer measures of a layer before its fusion (layers.csv's columns).
+  struct Measures {
+    double phi = 0, sa = 0, sq = 0, covered = 0, depth_over = 0, phi_over = 0, phi_beside = 0,
+           deposited = 0;
+  };
+  /// The band [lower, upper] of the layer that ends, its roughness, the layer over and beside the
+  /// part and the deposited packing, of every rank's grains (on the writer).
+  Measures measure(const dem::Grains& grains, const Vec3& lower, const Vec3& upper);
+  /// Appends a row to layers.csv (made with its columns at the first row).
+  void   write_row(const std::vector<double>& row);
   void   dose(dem::Solver& solver, int layer);
   /// Freezes the powder more than build.freeze_depth layers under the top of layer `ended`.
   void   freeze(dem::Solver& solver, int ended);

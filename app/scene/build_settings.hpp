@@ -45,7 +45,7 @@ struct BuildPart {
 };
 
 /// K of `build.freeze_depth` when the scene does not give it (docs/build.md, "Frozen powder").
-inline constexpr int kDefaultFreezeDepth = 2;
+inline constexpr int kDefaultFreezeDepth = 3;
 
 struct BuildSettings {
   int                 layers          = 1;

@@ -18,7 +18,39 @@ ContactModels read_contact_models(const SceneNode& contact) {
   try {
     (void)make_contact_law(models);
   } catch (const Error& e) {
-    contact.fail("", e.what());
+    // Say which models the scene left at their defaults (a refusal of one the user never wrote
+    // is otherwise a riddle), and which choices of each role would make the law valid with the
+    // others as they are.
+    std::string defaults, fixes;
+    for_each_type(ContactRoles{}, [&]<class Role>() {
+      using Choice = RoleChoice<Role>;
+      if (!contact.has(std::string(Role::key)))
+        defaults += fmt::format("{}`{}: {}`", defaults.empty() ? "" : ", ", Role::key,
+                                models.get<Role>().name());
+      std::string valid;
+      for (const auto& name : Choice::name_strings()) {
+        ContactModels other    = models;
+        other.get<Role>()      = *Choice::parse(name);
+        bool          accepted = true;
+        try {
+          (void)make_contact_law(other);
+        } catch (const Error&) {
+          accepted = false;
+        }
+        if (accepted)
+          valid += fmt::format("{}{}", valid.empty() ? "" : " or ", name);
+      }
+      if (!valid.empty())
+        fixes += fmt::format("{}`{}: {}`", fixes.empty() ? "" : "; ", Role::key, valid);
+    });
+    contact.fail("", fmt::format("{}{}{}", e.what(),
+                                 defaults.empty()
+                                     ? ""
+                                     : fmt::format(" (defaults, not given in the scene: {})", defaults),
+                                 fixes.empty() ? ""
+                                               : fmt::format(". Choices that make it valid, each "
+                                                             "with the rest as it is: {}",
+                                                             fixes)));
   }
   return models;
 }

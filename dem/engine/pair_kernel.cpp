@@ -159,6 +159,29 @@ PULVIS_SIMD_CLONES void depth_block(ContactBlock& b) {
     b.ovl[c] /= b.scale[c];
 }
 
+/// Frozen pairs in contact (pair_forces' rest_below) of a law whose contact radius is the
+/// geometric sqrt(r* xi) (no adhesion, no radius of its own: Hertz, the linear spring), for their
+/// conduction: pass 1 appends them, rest_block computes their radii a vector at a time (one
+/// pair's chain of a root, a division and a root overlaps the others'; scalar, one pair after
+/// the other, it was most of the time a frozen bed cost), and BlockRunner::scatter_rest makes
+/// their links and heat sums in the order they came.
+struct RestBlock {
+  static constexpr std::size_t kSize = 64;
+  std::size_t                  n     = 0;
+  std::uint32_t                i[kSize + 1], j[kSize + 1]; // one slot more: the branch-free append
+  double                       d2[kSize + 1], ri[kSize], rj[kSize], a[kSize];
+};
+
+template <class Law> PULVIS_SIMD_CLONES void rest_block(RestBlock& b, const PairParams uniform) {
+  const std::size_t n = b.n;
+  for (std::size_t c = 0; c < n; ++c) {
+    ContactState s;
+    s.overlap = b.ri[c] + b.rj[c] - std::sqrt(b.d2[c]);
+    s.r_star  = b.ri[c] * b.rj[c] / (b.ri[c] + b.rj[c]);
+    b.a[c]    = Law::at_rest(uniform, s).radius; // geometric: the parameters do not enter
+  }
+}
+
 /// Passes 2 and 3 for one block; owns the running sums of the current particle i.
 template <class Law> class BlockRunner {
 public:
@@ -171,7 +194,24 @@ public:
         size_(size ? size : p.radius.data()) {}
 
   ContactBlock block;
+  RestBlock    rest;
   PairStats    stats;
+  /// Frozen pairs go through `rest` (geometric radius, no softening needed).
+  static constexpr bool kRestBlock = !Law::reaches && !Law::radius_first;
+
+  /// The frozen pairs of `rest`: their radii, then links and sums.
+  void flush_rest() {
+    RestBlock& b = rest;
+    for (std::size_t c = 0; c < b.n; ++c)
+      b.ri[c] = p_.radius[b.i[c]], b.rj[c] = p_.radius[b.j[c]];
+    rest_block<Law>(b, pairs_(p_.material[b.i[0]], p_.material[b.j[0]]));
+    for (std::size_t c = 0; c < b.n; ++c) {
+      const PairParams& pp = pairs_(p_.material[b.i[c]], p_.material[b.j[c]]);
+      if (pp.conduction > 0)
+        conduct(b.i[c], b.j[c], contact_conductance(pp.conduction, b.a[c]));
+    }
+    b.n = 0;
+  }
 
   void flush() {
     gather();
@@ -225,8 +265,12 @@ public:
     stats.n_contacts += r.contact;
     if (!(heat_ && r.contact && pp->conduction > 0))
       return;
+    conduct(i, j, contact_conductance(pp->conduction, r.radius));
+  }
+
+  /// The link of a frozen pair (i, j) of conductance hc, and its heat sums.
+  void conduct(std::uint32_t i, std::uint32_t j, double hc) {
     const std::uint32_t jo = p_.owner(j);
-    const double        hc = contact_conductance(pp->conduction, r.radius);
     if (links_)
       links_->emplace_back(i, jo, hc);
     if (sums_) {
@@ -422,7 +466,20 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
       const std::uint32_t j     = partner[k];
       const Vec3          d     = xi - x[j];
       if (at_rest && x[j].z < rest_below) {
-        run.at_rest(std::uint32_t(i), j, norm2(d), touching[k]);
+        if constexpr (BlockRunner<Law>::kRestBlock) {
+          RestBlock&          r    = run.rest;
+          const double        d2   = norm2(d);
+          const double        rs   = ri + radius[j];
+          const std::uint8_t  in   = !(d2 >= rs * rs);
+          touching[k]              = in;
+          run.stats.n_contacts    += in;
+          r.i[r.n] = std::uint32_t(i), r.j[r.n] = j, r.d2[r.n] = d2;
+          r.n += in & (heat != nullptr);
+          if (r.n == RestBlock::kSize)
+            run.flush_rest();
+        } else {
+          run.at_rest(std::uint32_t(i), j, norm2(d), touching[k]);
+        }
         continue;
       }
       const double        rsum  = ri + radius[j] + (Law::reaches ? reach : 0.0);
@@ -453,6 +510,8 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
   b.n = n;
   if (n > 0)
     run.flush();
+  if (run.rest.n > 0)
+    run.flush_rest();
   run.finish();
   return run.stats;
 }

@@ -765,6 +765,31 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
                            "placed in it (enlarge the region or cut the distribution with max)",
                            extent, sampler->largest()));
     }
+    if (source.clumps()) { // as clump_insertion.cpp places them: a body whole inside the region
+      const Vec3   len    = fill.upper - fill.lower;
+      const double extent = std::min({len.x, len.y, len.z});
+      if (fill.bulk_volume > 0.6 * len.x * len.y * len.z)
+        n.fail("bulk_volume",
+               fmt::format("cannot fit into the region of {:.4g} m^3: the insertion of clumps "
+                           "takes at most 60 % of it",
+                           len.x * len.y * len.z));
+      for (std::size_t c = 0; c < source.shapes.size(); ++c) {
+        const auto& sh    = scene.shapes[source.shapes[c]];
+        double      reach = 0; // farthest sub-sphere surface from the centre of mass
+        for (std::size_t s = 0; s < sh.spheres.size(); ++s)
+          reach = std::max(reach, norm(sh.spheres.center[s]) + sh.spheres.radius[s]);
+        if (sampler)
+          reach *= sampler->largest() / sh.equivalent_diameter();
+        if (!(extent > 2 * reach))
+          n.fail("region",
+                 fmt::format("the region's smallest extent, {:.4g} m, does not exceed the size of a "
+                             "body of template '{}' ({:.4g} m across{}): it cannot be placed in it "
+                             "(enlarge the region{})",
+                             extent, sh.name(), 2 * reach,
+                             sampler ? " at the distribution's largest size" : "",
+                             sampler ? " or cut the distribution with max" : ""));
+      }
+    }
     if (!source.clumps())
       add_sphere_partner(mat, small);
     else

@@ -26,7 +26,10 @@
 #     is at most random close packing's 0.64, so
 #     |t_(n+1) - t - (1 - phi_n) t_n| <= 2 r / (x1 - x0) * 0.64 t_n + 1e-12 m = 0.08 t_n; a restart at the layer-2
 #     boundary bit for bit; coupled: both ledgers below 1e-9 of the turnover with the fusion in
-#     them, the activated solid's energy between rho c V T_min and rho c V T_fusion.
+#     them, the activated solid's energy between rho c V T_min and rho c V T_fusion;
+#   - with frozen powder (build.freeze_depth 1), over one and two ranks and coupled: the same
+#     conservation, shrinkage, recurrence and ledgers, nothing frozen before the first freeze and
+#     part of the bed after it, and a restart at that layer boundary bit for bit.
 set -u
 pulvis=$1
 src=$2
@@ -88,8 +91,9 @@ fi
 # of the layer-2 boundary) and continued from it is bit for bit the uninterrupted run FULL.
 restart_matches() {
   local full=$1 out=$2 scene=$3
-  run "$out" "$scene" --set time.end=0.12
-  run "$out" "$scene" --restart "$tmp/$out/checkpoint.h5"
+  shift 3 # the rest: options of both runs
+  run "$out" "$scene" --set time.end=0.12 "$@"
+  run "$out" "$scene" --restart "$tmp/$out/checkpoint.h5" "$@"
   if cmp -s "$tmp/$full/final_particles.csv" "$tmp/$out/final_particles.csv" &&
     cmp -s "$tmp/$full/layers.csv" "$tmp/$out/layers.csv"; then
     echo "$scene: restart at layer 2: bit for bit"
@@ -167,10 +171,40 @@ print(name + ":", " ".join(f"top_{int(f['layer'])}={f['part_top']*1e6:.1f}um phi
 sys.exit(1 if bad else 0)
 PY
 }
+# check_frozen OUT: with build.freeze_depth = 1, nothing is frozen during layers 1 and 2 (the
+# first freeze is at the end of layer 2, below the top of layer 1) and part of the bed during
+# layer 3 (that frozen particles stay bit for bit where they are: verification_freeze).
+check_frozen() {
+  /usr/bin/python3 - "$tmp/$1" <<'PY' || fail=1
+import csv, sys
+rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(sys.argv[1] + "/layers.csv"))]
+bad = []
+if [r["frozen_particles"] for r in rows[:2]] != [0, 0]: bad.append(f"frozen in layers 1-2: {[r['frozen_particles'] for r in rows[:2]]}")
+if not (0 < rows[2]["frozen_particles"] < rows[2]["particles"]): bad.append(f"layer 3: {rows[2]['frozen_particles']} of {rows[2]['particles']} frozen")
+for b in bad: print("FAIL:", sys.argv[1].split("/")[-1], b)
+print(sys.argv[1].split("/")[-1] + f": layer 3 with {rows[2]['frozen_particles']:.0f} of {rows[2]['particles']:.0f} particles frozen")
+sys.exit(1 if bad else 0)
+PY
+}
 run part_dem build_part.yaml && check_part part_dem
 restart_matches part_dem part_dem2 build_part.yaml
+# Frozen powder (build.freeze_depth 1): the same conservation, shrinkage and recurrence, and a
+# restart at the layer-2 boundary (the first freeze) bit for bit.
+run part_frozen build_part.yaml --set build.freeze_depth=1 && check_part part_frozen &&
+  check_frozen part_frozen
+restart_matches part_frozen part_frozen2 build_part.yaml --set build.freeze_depth=1
 if "$pulvis" check "$src/tests/scenes/build_part_coupled.yaml" >/dev/null 2>&1; then
   run part_coupled build_part_coupled.yaml && check_part part_coupled
   restart_matches part_coupled part_coupled2 build_part_coupled.yaml
+  # Frozen powder with heat and the substrate: both ledgers still close (the frozen contacts'
+  # conduction is booked like any other).
+  run part_coupled_frozen build_part_coupled.yaml --set build.freeze_depth=1 &&
+    check_part part_coupled_frozen && check_frozen part_coupled_frozen
+fi
+if [ -n "$mpirun" ]; then # frozen powder over two ranks: conserved, frozen alike
+  "$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$src/tests/scenes/build_part.yaml" \
+    --out "$tmp/part_frozen_np2" -q --no-vtk --set build.freeze_depth=1 >"$tmp/part_frozen_np2.log" 2>&1 ||
+    { echo "FAIL: frozen, two ranks"; tail -5 "$tmp/part_frozen_np2.log"; fail=1; }
+  check_part part_frozen_np2 && check_frozen part_frozen_np2
 fi
 exit $fail

@@ -641,6 +641,16 @@ class Generator:
                      files={tf: '0 0 0 2e-5\n3e-5 0 0 2e-5\n'})
         self.add(C, 'settle: a particles entry naming a template that does not exist', 'settle',
                  self.settle_with_templates('  - {name: q, spheres: [[0, 0, 0, 2e-5]]}\n'))
+        # Whatever run refuses, check refuses first (issue 36): a fill region lower than the
+        # clumps it must hold (a dumbbell 0.1 mm across in a region 0.05 mm high), and clumps
+        # whose bulk volume exceeds the 60 % of the region their insertion can take.
+        dumbbell = '  - {name: t, spheres: [[-3e-5, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5]]}\n'
+        self.add(C, 'settle: a clump region lower than its clumps', 'settle',
+                 self.settle_with_templates(dumbbell).replace(
+                     'upper: [0.6e-3, 0.6e-3, 1.1e-3]', 'upper: [0.6e-3, 0.6e-3, 0.1e-3]', 1))
+        self.add(C, 'settle: clumps of a bulk volume of 65 % of their region', 'settle',
+                 self.settle_with_templates(dumbbell).replace('count: 300',
+                                                              'bulk_volume: 2.457e-10', 1))
         self.add(C, 'settle: template fractions {t: -1}', 'settle',
                  self.settle_with_templates('  - {name: t, spheres: [[0, 0, 0, 2e-5]]}\n').replace(
                      'templates: [t]', 'templates: {t: -1}'))
@@ -827,6 +837,9 @@ class Generator:
         self.add(C, 'settle: only comments', 'settle', '# nothing here\n# at all\n',
                  expect=[(SCENE, False)])
         self.add(C, 'settle: only NUL bytes', 'settle', b'\x00' * 100)
+        self.add(C, 'settle: a value nested 3000 lists deep', 'settle',
+                 s.replace('title: settle test', 'title: settle test\nextra: ' + '[' * 3000 +
+                           ']' * 3000, 1))
 
     # ---- --set overrides ----------------------------------------------------------------------
     def gen_override(self):
