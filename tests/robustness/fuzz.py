@@ -642,9 +642,9 @@ class Generator:
         self.add(C, 'settle: a particles entry naming a template that does not exist', 'settle',
                  self.settle_with_templates('  - {name: q, spheres: [[0, 0, 0, 2e-5]]}\n'))
         # Whatever run refuses, check refuses first (issue 36): a fill region lower than the
-        # clumps it must hold (a dumbbell 0.1 mm across in a region 0.05 mm high), and clumps
+        # clumps it must hold (a dumbbell 70 um across in a region 50 um high), and clumps
         # whose bulk volume exceeds the 60 % of the region their insertion can take.
-        dumbbell = '  - {name: t, spheres: [[-3e-5, 0, 0, 2e-5], [3e-5, 0, 0, 2e-5]]}\n'
+        dumbbell = '  - {name: t, spheres: [[-1.5e-5, 0, 0, 2e-5], [1.5e-5, 0, 0, 2e-5]]}\n'
         self.add(C, 'settle: a clump region lower than its clumps', 'settle',
                  self.settle_with_templates(dumbbell).replace(
                      'upper: [0.6e-3, 0.6e-3, 1.1e-3]', 'upper: [0.6e-3, 0.6e-3, 0.1e-3]', 1))
