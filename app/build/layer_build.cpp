@@ -247,13 +247,13 @@ LayerBuild::Fusion LayerBuild::fuse(dem::Solver& solver, SubstrateLink& substrat
 
 LayerBuild::Measures LayerBuild::measure(const dem::Grains& grains, const Vec3& lower,
                                          const Vec3& upper) {
-  const auto& dom = scene_.dem.settings.domain;
+  const auto&  dom = scene_.dem.settings.domain;
   const double x0 = lower.x, x1 = upper.x, z0 = lower.z, z1 = upper.z;
   Measures     m;
   m.phi            = dem::box_packing_density(grains, lower, upper);
   const double h   = std::max(grains.smallest_diameter(), 1e-9) / 4;
   const double z_b = build_.part ? build_.part->plate_z : 0.0;
-  const auto   r = dem::roughness(dem::height_map(grains, x0, x1, dom.lower.y, dom.upper.y, h, z_b));
+  const auto r = dem::roughness(dem::height_map(grains, x0, x1, dom.lower.y, dom.upper.y, h, z_b));
   m.sa = r.s_a, m.sq = r.s_q, m.covered = r.covered;
   if (build_.part) {
     const auto& part = *build_.part;
@@ -295,9 +295,9 @@ LayerBuild::Measures LayerBuild::measure(const dem::Grains& grains, const Vec3& 
 void LayerBuild::write_row(const std::vector<double>& row) {
   if (!csv_) {
     std::vector<std::string> columns{
-        "layer",      "time",        "dosed_particles", "dosed_bodies",   "particles",
-        "removed",    "band_bottom", "band_top",        "packing",        "deposited_packing",
-        "surface_sa", "surface_sq",  "covered",         "kinetic_energy", "mean_temperature",
+        "layer",           "time",        "dosed_particles", "dosed_bodies",   "particles",
+        "removed",         "band_bottom", "band_top",        "packing",        "deposited_packing",
+        "surface_sa",      "surface_sq",  "covered",         "kinetic_energy", "mean_temperature",
         "frozen_particles"};
     if (build_.part)
       columns.insert(columns.end(), {"layer_over_part", "packing_over_part", "packing_beside",

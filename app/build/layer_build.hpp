@@ -83,8 +83,8 @@ private:
   /// part and the deposited packing, of every rank's grains (on the writer).
   Measures measure(const dem::Grains& grains, const Vec3& lower, const Vec3& upper);
   /// Appends a row to layers.csv (made with its columns at the first row).
-  void   write_row(const std::vector<double>& row);
-  void   dose(dem::Solver& solver, int layer);
+  void write_row(const std::vector<double>& row);
+  void dose(dem::Solver& solver, int layer);
   /// Freezes the powder more than build.freeze_depth layers under the top of layer `ended`.
   void   freeze(dem::Solver& solver, int ended);
   void   end_layer(dem::Solver& solver, SubstrateLink& substrate, int layer);

@@ -88,7 +88,8 @@ struct ContactLaw {
   /// is the one evaluate would give at this overlap (for Hertz and the linear spring the
   /// geometric sqrt(r* xi), for JKR the root of its quartic at the contact's E* and w).
   template <class P>
-  [[nodiscard, gnu::always_inline]] static ContactResult at_rest(const P& p, const ContactState& c) {
+  [[nodiscard, gnu::always_inline]] static ContactResult at_rest(const P&            p,
+                                                                 const ContactState& c) {
     ContactResult r;
     r.contact = in_contact(p, c);
     if (r.contact) {

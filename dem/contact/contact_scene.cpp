@@ -29,9 +29,9 @@ ContactModels read_contact_models(const SceneNode& contact) {
                                 models.get<Role>().name());
       std::string valid;
       for (const auto& name : Choice::name_strings()) {
-        ContactModels other    = models;
-        other.get<Role>()      = *Choice::parse(name);
-        bool          accepted = true;
+        ContactModels other = models;
+        other.get<Role>()   = *Choice::parse(name);
+        bool accepted       = true;
         try {
           (void)make_contact_law(other);
         } catch (const Error&) {
@@ -43,14 +43,15 @@ ContactModels read_contact_models(const SceneNode& contact) {
       if (!valid.empty())
         fixes += fmt::format("{}`{}: {}`", fixes.empty() ? "" : "; ", Role::key, valid);
     });
-    contact.fail("", fmt::format("{}{}{}", e.what(),
-                                 defaults.empty()
-                                     ? ""
-                                     : fmt::format(" (defaults, not given in the scene: {})", defaults),
-                                 fixes.empty() ? ""
-                                               : fmt::format(". Choices that make it valid, each "
-                                                             "with the rest as it is: {}",
-                                                             fixes)));
+    contact.fail("",
+                 fmt::format("{}{}{}", e.what(),
+                             defaults.empty()
+                                 ? ""
+                                 : fmt::format(" (defaults, not given in the scene: {})", defaults),
+                             fixes.empty() ? ""
+                                           : fmt::format(". Choices that make it valid, each "
+                                                         "with the rest as it is: {}",
+                                                         fixes)));
   }
   return models;
 }

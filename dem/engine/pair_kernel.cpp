@@ -459,20 +459,20 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
   double*              twist    = Law::twisting_type::active ? list.twists().data() : nullptr;
   std::size_t          n        = 0;
   for (std::size_t i = 0; i < p.n_local; ++i) {
-    const Vec3   xi = x[i];
-    const double ri = radius[i];
+    const Vec3   xi      = x[i];
+    const double ri      = radius[i];
     const bool   at_rest = xi.z < rest_below; // frozen: its pairs with frozen partners rest
     for (std::uint32_t k = offsets[i], end = offsets[i + 1]; k < end; ++k) {
-      const std::uint32_t j     = partner[k];
-      const Vec3          d     = xi - x[j];
+      const std::uint32_t j = partner[k];
+      const Vec3          d = xi - x[j];
       if (at_rest && x[j].z < rest_below) {
         if constexpr (BlockRunner<Law>::kRestBlock) {
-          RestBlock&          r    = run.rest;
-          const double        d2   = norm2(d);
-          const double        rs   = ri + radius[j];
-          const std::uint8_t  in   = !(d2 >= rs * rs);
-          touching[k]              = in;
-          run.stats.n_contacts    += in;
+          RestBlock&         r  = run.rest;
+          const double       d2 = norm2(d);
+          const double       rs = ri + radius[j];
+          const std::uint8_t in = !(d2 >= rs * rs);
+          touching[k]           = in;
+          run.stats.n_contacts += in;
           r.i[r.n] = std::uint32_t(i), r.j[r.n] = j, r.d2[r.n] = d2;
           r.n += in & (heat != nullptr);
           if (r.n == RestBlock::kSize)
@@ -482,9 +482,9 @@ PairStats pair_forces_of(ParticleStore& p, NeighborList& list, const PairTable& 
         }
         continue;
       }
-      const double        rsum  = ri + radius[j] + (Law::reaches ? reach : 0.0);
-      const double        d2    = norm2(d);
-      const std::uint8_t  touch = !(d2 >= rsum * rsum);
+      const double       rsum  = ri + radius[j] + (Law::reaches ? reach : 0.0);
+      const double       d2    = norm2(d);
+      const std::uint8_t touch = !(d2 >= rsum * rsum);
       // A law that reaches beyond contact collects every pair within reach and keeps the flags
       // itself (pass 3); a pair that left the reach while in contact forgets its history here.
       // Bitwise, not &&: a branch on `touch` itself would be taken at random (most listed pairs

@@ -360,7 +360,7 @@ void Solver::step() {
 std::vector<std::uint32_t> Solver::particle_loads() const {
   // Units of about 3.7 ns on the machine of the fit (docs/performance.md): 26 ns a particle,
   // 11 ns a listed pair, 28 ns more when it touches, 117 ns a wall contact.
-  constexpr std::uint32_t    kParticle = 7, kListedPair = 3, kPairContact = 8, kWallContact = 32;
+  constexpr std::uint32_t kParticle = 7, kListedPair = 3, kPairContact = 8, kWallContact = 32;
   // A frozen particle (freeze_below) is not integrated and its contacts with frozen partners
   // and walls cost no law: counted as a listed pair each (an estimate, not fitted).
   const std::size_t          n = particles_.n_local;
@@ -562,8 +562,8 @@ void Solver::wall_forces(Wall& w, std::uint32_t index, const Geometry& g) {
   for (const std::uint32_t i : w.candidates()) {
     const double ri   = p.radius[i];
     const bool   rest = any_frozen && frozen(i); // conduction only (freeze_below)
-    const Vec3   xb = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
-    const int    nc = contacts(g, xb, ri + reach, buf);
+    const Vec3   xb   = turned ? pose.to_body(p.x[i]) : p.x[i] - pose.translation;
+    const int    nc   = contacts(g, xb, ri + reach, buf);
     if (!w.multi()) {
       std::uint8_t& touch = w.touching(i);
       if (nc == 0) {

@@ -269,9 +269,9 @@ void Solver::read_state(const ArchiveReader& in, const std::string& prefix) {
   for (std::size_t k = 0; k < walls_.size(); ++k)
     walls_[k].read_checkpoint(in, fmt::format("{}/walls/{}", prefix, k), p.n_local);
 
-  const auto clock    = in.doubles(prefix + "/clock", 3);
-  t_                  = clock[0];
-  motion_origin_      = clock[1];
+  const auto clock = in.doubles(prefix + "/clock", 3);
+  t_               = clock[0];
+  motion_origin_   = clock[1];
   if (in.has(prefix + "/frozen")) { // a checkpoint of before freezing has no powder frozen
     const auto frozen = in.doubles(prefix + "/frozen", 2);
     frozen_below_     = frozen[0];

@@ -781,13 +781,14 @@ DemSceneDescription parse_dem_scene(const SceneNode& root) {
         if (sampler)
           reach *= sampler->largest() / sh.equivalent_diameter();
         if (!(extent > 2 * reach))
-          n.fail("region",
-                 fmt::format("the region's smallest extent, {:.4g} m, does not exceed the size of a "
-                             "body of template '{}' ({:.4g} m across{}): it cannot be placed in it "
-                             "(enlarge the region{})",
-                             extent, sh.name(), 2 * reach,
-                             sampler ? " at the distribution's largest size" : "",
-                             sampler ? " or cut the distribution with max" : ""));
+          n.fail(
+              "region",
+              fmt::format("the region's smallest extent, {:.4g} m, does not exceed the size of a "
+                          "body of template '{}' ({:.4g} m across{}): it cannot be placed in it "
+                          "(enlarge the region{})",
+                          extent, sh.name(), 2 * reach,
+                          sampler ? " at the distribution's largest size" : "",
+                          sampler ? " or cut the distribution with max" : ""));
       }
     }
     if (!source.clumps())

@@ -43,15 +43,15 @@ void two_frozen_spheres(bool softening) {
   const double r_star = r1 * r2 / (r1 + r2);
   const double h      = 4 * k1 * k2 / (k1 + k2) * std::sqrt(r_star * xi);
   // C_1 = 1.5 tau H, C_2 = 2 C_1: C1 C2 / (C1 + C2) = tau H.
-  const double tau = 1e-3, c1 = 1.5 * tau * h, c2 = 2 * c1;
-  Material     ma = thermal_material(kE, kRho, kNu, c1 / sphere_mass(r1, kRho), k1);
-  Material     mb = thermal_material(kE, kRho, kNu, c2 / sphere_mass(r2, kRho), k2);
-  SolverSettings s = heat_settings({ma, mb}, tau / 1000, 0.1 * r2);
+  const double   tau = 1e-3, c1 = 1.5 * tau * h, c2 = 2 * c1;
+  Material       ma = thermal_material(kE, kRho, kNu, c1 / sphere_mass(r1, kRho), k1);
+  Material       mb = thermal_material(kE, kRho, kNu, c2 / sphere_mass(r2, kRho), k2);
+  SolverSettings s  = heat_settings({ma, mb}, tau / 1000, 0.1 * r2);
   if (softening) { // E*(T) of Luding et al.: contacts soften on the way to 450 K
-    s.heat.softening           = true;
-    s.heat.alpha               = 2;
-    s.heat.melt_temperature    = 451;
-    s.heat.melt_width          = 20;
+    s.heat.softening        = true;
+    s.heat.alpha            = 2;
+    s.heat.melt_temperature = 451;
+    s.heat.melt_width       = 20;
   }
   ParticleStore p;
   p.add({0, 0, 0}, {}, r1, kRho, 0, 0);
@@ -100,7 +100,7 @@ TEST(Freeze, SphereRestsOnAFrozenSphereAtTheHertzOverlap) {
   s.skin         = 0.1 * kR;
   s.dt           = 0.1 * rayleigh_time(kR, kRho, kE, kNu);
   ParticleStore p;
-  p.add({0, 0, 0}, {}, kR, kRho, 0, 0);                 // frozen: nothing holds it up
+  p.add({0, 0, 0}, {}, kR, kRho, 0, 0);                   // frozen: nothing holds it up
   p.add({0, 0, 2 * kR + 1e-6}, {}, 0.8 * kR, kRho, 0, 1); // falls onto it and rests
   Solver solver(s, std::move(p), {});
   solver.freeze_below(0.5 * kR);
@@ -122,12 +122,12 @@ TEST(Freeze, SphereRestsOnAFrozenSphereAtTheHertzOverlap) {
 }
 
 TEST(Freeze, FrozenSphereOnIsothermalWall) {
-  const double xi = 1e-6, kp = 2, kw = 50;
-  const double a = std::sqrt(kR * xi), h = 4 * a * kp * kw / (kp + kw);
-  const double tau = 1e-3, c = tau * h / sphere_mass(kR, kRho); // C = tau H
-  SolverSettings s =
-      heat_settings({thermal_material(kE, kRho, kNu, c, kp), thermal_material(kE, kRho, kNu, 500, kw)},
-                    tau / 1000, 0.1 * kR);
+  const double   xi = 1e-6, kp = 2, kw = 50;
+  const double   a = std::sqrt(kR * xi), h = 4 * a * kp * kw / (kp + kw);
+  const double   tau = 1e-3, c = tau * h / sphere_mass(kR, kRho); // C = tau H
+  SolverSettings s = heat_settings(
+      {thermal_material(kE, kRho, kNu, c, kp), thermal_material(kE, kRho, kNu, 500, kw)},
+      tau / 1000, 0.1 * kR);
   s.gravity = {0, 0, -9.81}; // frozen: gravity moves nothing
   ParticleStore p;
   p.add({0, 0, kR - xi}, {}, kR, kRho, 0, 0);
@@ -146,7 +146,8 @@ TEST(Freeze, FrozenSphereOnIsothermalWall) {
     }
   }
   EXPECT_EQ(solver.particles().x[0], (Vec3{0, 0, kR - xi}));
-  const double gained = solver.particles().heat_capacity[0] * (solver.particles().temperature[0] - 300);
+  const double gained =
+      solver.particles().heat_capacity[0] * (solver.particles().temperature[0] - 300);
   EXPECT_NEAR(solver.walls()[0].heat.into_powder, gained, 1e-12 * gained);
   EXPECT_LT(solver.heat_ledger().imbalance(solver.particles()), 1e-12);
   EXPECT_EQ(solver.walls()[0].force, Vec3{}) << "a frozen contact carries no force";
@@ -163,9 +164,9 @@ TEST(Freeze, FrozenClumpHoldsStillUnderAnImpact) {
   s.skin         = 0.1 * kR;
   s.dt           = 0.1 * rayleigh_time(0.5 * kR, kRho, kE, kNu);
   ClumpTemplate t;
-  t.name   = "dumbbell";
-  t.center = {{-0.75 * kR, 0, 0}, {0.75 * kR, 0, 0}};
-  t.radius = {kR, kR};
+  t.name                 = "dumbbell";
+  t.center               = {{-0.75 * kR, 0, 0}, {0.75 * kR, 0, 0}};
+  t.radius               = {kR, kR};
   const ClumpShape shape = make_clump_shape(t);
   ParticleStore    p;
   BodyStore        bodies;
@@ -177,8 +178,8 @@ TEST(Freeze, FrozenClumpHoldsStillUnderAnImpact) {
   p.add({0.75 * kR, 0, 1.5 * kR + 1e-5}, {0, 0, -0.05}, 0.5 * kR, kRho, 0, ball);
   Solver solver(s, std::move(p), {}, std::move(bodies));
   solver.freeze_below(0.1 * kR); // the body's centre of mass is below; its sub-spheres reach above
-  const Vec3               x0 = solver.bodies().x[0];
-  const Eigen::Quaterniond q0 = solver.bodies().q[0];
+  const Vec3               x0   = solver.bodies().x[0];
+  const Eigen::Quaterniond q0   = solver.bodies().q[0];
   double                   v_up = 0;
   for (long k = 0; k < 4000; ++k) {
     solver.step();
