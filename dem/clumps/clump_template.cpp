@@ -137,6 +137,12 @@ void validate_template(const ClumpTemplate& t, const std::vector<int>* lines) {
     PULVIS_INPUT_CHECK(finite(t.center[i]),
                        "clump template '{}': sub-sphere {} has a non-finite centre ({}, {}, {})",
                        name, i, t.center[i].x, t.center[i].y, t.center[i].z);
+    // A template is in metres (a size distribution scales it afterwards): below a nanometre
+    // its volume, r^3, heads for the underflow, and the body's size and reach come out 0 or inf.
+    PULVIS_INPUT_CHECK(t.radius[i] >= 1e-9,
+                       "clump template '{}': sub-sphere {} has radius {:g} m, below 1e-9 m (a "
+                       "template is in metres; a size distribution scales it to its diameters)",
+                       name, i, t.radius[i]);
   }
   // Open balls overlap iff |c_i - c_j| < r_i + r_j; their union is connected iff the overlap
   // graph is. Touching spheres (equality) share one point and would not hold together.

@@ -645,6 +645,9 @@ class Generator:
         # clumps it must hold (a dumbbell 70 um across in a region 50 um high), and clumps
         # whose bulk volume exceeds the 60 % of the region their insertion can take.
         dumbbell = '  - {name: t, spheres: [[-1.5e-5, 0, 0, 2e-5], [1.5e-5, 0, 0, 2e-5]]}\n'
+        self.add(C, 'settle: a clump template of sub-spheres 1e-200 m', 'settle',
+                 self.settle_with_templates('  - {name: t, spheres: [[0, 0, 0, 1e-200], '
+                                            '[1e-201, 0, 0, 1e-200]]}\n'))
         self.add(C, 'settle: a clump region lower than its clumps', 'settle',
                  self.settle_with_templates(dumbbell).replace(
                      'upper: [0.6e-3, 0.6e-3, 1.1e-3]', 'upper: [0.6e-3, 0.6e-3, 0.1e-3]', 1))
