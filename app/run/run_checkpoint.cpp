@@ -10,6 +10,8 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string_view>
 
@@ -91,7 +93,35 @@ std::map<std::string, std::string> keys_of(const std::string& text) {
   return out;
 }
 
-/// "key: a there, b here" for every key that differs and may not (sorted by key).
+/// The scene's keys and, for every key that names a data file (a key `file`, or ending in
+/// `.file`: size tables, templates, body and particle files, STL walls, meshes), a key
+/// `<key>.contents` with the file's size and 64-bit FNV-1a hash: a continuation with the same
+/// names over other contents (a size table edited between the runs) is another run.
+std::vector<std::pair<std::string, std::string>> keys_with_contents(const Scene& scene) {
+  auto                        keys = scene.keys;
+  const std::filesystem::path dir  = std::filesystem::path(scene.file).parent_path();
+  for (const auto& [k, v] : scene.keys) {
+    if (!(k == "file" || k.ends_with(".file")))
+      continue;
+    const std::filesystem::path path =
+        std::filesystem::path(v).is_absolute() ? std::filesystem::path(v) : dir / v;
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+      continue; // the scene's reader names a file it cannot open
+    std::uint64_t hash = 1469598103934665603ULL, size = 0;
+    char          buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+      for (std::streamsize i = 0; i < in.gcount(); ++i)
+        hash = (hash ^ std::uint8_t(buf[i])) * 1099511628211ULL;
+      size += std::uint64_t(in.gcount());
+    }
+    keys.emplace_back(k + ".contents", fmt::format("{} bytes, FNV-1a {:016x}", size, hash));
+  }
+  return keys;
+}
+
+/// "key: a there, b here" for every key that differs and may not (sorted by key). A file's
+/// `.contents` that the checkpoint does not hold (written before they were kept) is not compared.
 std::vector<std::string> differences(const std::map<std::string, std::string>& then,
                                      const std::map<std::string, std::string>& now) {
   std::vector<std::string> out;
@@ -104,7 +134,7 @@ std::vector<std::string> differences(const std::map<std::string, std::string>& t
         out.push_back(fmt::format("{}: {} in the checkpoint's scene, {} here", k, v, it->second));
     }
   for (const auto& [k, v] : now)
-    if (!may_change(k) && !then.contains(k))
+    if (!may_change(k) && !then.contains(k) && !k.ends_with(".contents"))
       out.push_back(fmt::format("{}: not set in the checkpoint's scene, {} here", k, v));
   return out;
 }
@@ -119,7 +149,7 @@ void Run::write_checkpoint() {
   out.put_int("format_version", kFormatVersion);
   out.put("program_version", std::string(kVersion));
   out.put("scene", scene_.file);
-  out.put("scene_keys", keys_text(scene_.keys));
+  out.put("scene_keys", keys_text(keys_with_contents(scene_)));
   solver_.write_checkpoint(out, "dem");
   substrate_->write_checkpoint(out); // collective: gathers the field to the writing rank
 
@@ -190,7 +220,8 @@ void Run::resume(const std::filesystem::path& file) {
   // The physics and geometry must be the checkpoint's: every key but what a continuation may
   // change, overrides included (before the state is read, whose own checks are narrower).
   in.require(in.has("scene_keys"), "the checkpoint holds no scene keys (an older version)");
-  const auto changed = differences(keys_of(in.text("scene_keys")), keys_of(keys_text(scene_.keys)));
+  const auto changed =
+      differences(keys_of(in.text("scene_keys")), keys_of(keys_text(keys_with_contents(scene_))));
   if (!changed.empty()) {
     std::string list;
     for (const auto& c : changed)

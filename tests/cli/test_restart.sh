@@ -10,7 +10,7 @@
 # same physics (the particles dealt out afresh); coupled clumps on 2 ranks continue on 2 bit for
 # bit (halo copies of sub-spheres in the checkpoint), and on 1 and 3 ranks, as a 1-rank clump
 # checkpoint on 2, with the same physics and every body and sub-sphere kept. Refused with exit 2 and the reason: a truncated file, a
-# file that is not HDF5, a checkpoint of another scene. With --dem-only (a build without deal.II,
+# file that is not HDF5, a checkpoint of another scene, a data file edited between the runs. With --dem-only (a build without deal.II,
 # the sanitizer build) the same scenes without their substrates, and no MPI.
 #   test_restart.sh PULVIS SOURCE_DIR [MPIRUN | --dem-only]
 set -u
@@ -186,6 +186,24 @@ code=$?
 code=$?
 [ "$code" = 2 ] && grep -q "particles.0.count: .* in the checkpoint's scene, .* here" "$tmp/refuse.err" &&
   say ok "a dropped --set refused, named" || say FAIL "dropped --set: exit $code: $(tail -3 "$tmp/refuse.err")"
+
+# A data file edited between the runs (the same name, other contents): refused, naming its key.
+mkdir -p "$tmp/files"
+cp "$src/cases/heated_plate_spreading/pa12_psd.csv" "$tmp/files/psd.csv"
+sed 's|diameter: .*|diameter: {distribution: table, file: psd.csv, unit: um, basis: volume, min: 25e-6}|' \
+  "$src/tests/scenes/settle_box.yaml" >"$tmp/files/scene.yaml"
+"$pulvis" run "$tmp/files/scene.yaml" --out "$tmp/files/out" -q --no-vtk --set time.end=2e-4 \
+  >/dev/null 2>&1 || say FAIL "the size-table scene did not run"
+"$pulvis" run "$tmp/files/scene.yaml" --out "$tmp/files/out2" -q --no-vtk --set time.end=4e-4 \
+  --restart "$tmp/files/out/checkpoint.h5" >/dev/null 2>"$tmp/files/same.err" &&
+  say ok "the same size table continues" || say FAIL "same size table: $(tail -2 "$tmp/files/same.err")"
+echo "# edited" >>"$tmp/files/psd.csv"
+"$pulvis" run "$tmp/files/scene.yaml" --out "$tmp/files/out3" -q --no-vtk --set time.end=4e-4 \
+  --restart "$tmp/files/out/checkpoint.h5" 2>"$tmp/files/edited.err"
+code=$?
+[ "$code" = 2 ] && grep -q "particles.0.diameter.file.contents: .* in the checkpoint's scene, .* here" \
+  "$tmp/files/edited.err" && say ok "an edited size table refused, named" ||
+  say FAIL "edited size table: exit $code: $(tail -3 "$tmp/files/edited.err")"
 
 # final_particles.csv, the plain export: spin and temperature beside position and velocity, and
 # read back as a scene's particles with each particle's own temperature (no entry temperature).
