@@ -154,6 +154,9 @@ build:
   return_speed: 0.2                # above the powder
   dwell: 0.005
   chamber: {x: [0, 1.5e-3]}        # the build area; the table before it, the overflow after
+  # The powder more than 3 layers under the top is frozen (held at rest, conducting): the default,
+  # the smallest K whose plateau matches the unfrozen build (docs/build.md, "Frozen powder").
+  freeze_depth: 3
   part:                            # over the fused block, the full width of the strip
     lower: [0.5e-3, 0.0]
     upper: [1.0e-3, 0.75e-3]
