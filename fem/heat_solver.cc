@@ -26,6 +26,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -868,13 +869,14 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
     // be in several: a point inside the cell or on the mesh's boundary faces alone is in this
     // one only, and the search of all cells around it (a set of the cells at each nearby
     // vertex, the larger part of a deposit) is skipped. Edges and vertices lie on faces.
-    std::vector<unsigned> shared; // the faces shared with another cell that it lies on
+    std::array<unsigned, dim> shared{}; // the faces shared with another cell that it lies on
+    unsigned                  n_shared = 0;
     for (unsigned d = 0; d < dim; ++d) {
       const double r = first.second[d];
       if (r < kTolerance && !first.first->at_boundary(2 * d))
-        shared.push_back(2 * d);
+        shared[n_shared++] = 2 * d;
       if (r > 1 - kTolerance && !first.first->at_boundary(2 * d + 1))
-        shared.push_back(2 * d + 1);
+        shared[n_shared++] = 2 * d + 1;
     }
     auto best  = first;
     bool found = usable(first.first);
@@ -884,29 +886,27 @@ HeatSolver<dim>::locate(const std::vector<Point<dim>>& points) const {
     // active body's top share, those beside the part on its top's edges, and the search of all
     // cells around each point was a fifth of a coupled build's run time (cases/multilayer_build,
     // perf). Where a neighbour is refined further or coarser, the search of all cells decides.
-    bool searched = !shared.empty();
-    if (searched) {
-      std::vector<typename Triangulation<dim>::active_cell_iterator> around{first.first};
-      for (const unsigned f : shared) {
-        const std::size_t n = around.size();
-        for (std::size_t c = 0; c < n && searched; ++c) {
-          if (around[c]->at_boundary(f) || around[c]->neighbor(f)->has_children() ||
-              around[c]->neighbor(f)->level() != around[c]->level()) {
-            searched = false;
-            break;
-          }
-          around.push_back(around[c]->neighbor(f));
-        }
+    std::array<typename Triangulation<dim>::active_cell_iterator, 1u << dim> around{first.first};
+    std::size_t                                                              n_around = 1;
+    bool searched = n_shared > 0;
+    for (unsigned f = 0; f < n_shared && searched; ++f)
+      for (std::size_t c = 0, n = n_around; c < n && searched; ++c) {
+        const auto& cell = around[c];
+        searched = !cell->at_boundary(shared[f]) && !cell->neighbor(shared[f])->has_children() &&
+                   cell->neighbor(shared[f])->level() == cell->level();
+        if (searched)
+          around[n_around++] = cell->neighbor(shared[f]);
       }
-      for (std::size_t c = 1; c < around.size() && searched; ++c)
+    if (searched) {
+      for (std::size_t c = 1; c < n_around; ++c)
         if (usable(around[c]) && (!found || around[c]->id() < best.first->id())) {
           best.first = around[c];
           found      = true;
         }
-      if (searched && best.first != first.first)
+      if (best.first != first.first)
         best.second = mapping_.transform_real_to_unit_cell(best.first, points[k]);
     }
-    if (!shared.empty() && !searched) {
+    if (n_shared > 0 && !searched) {
       const auto all = GridTools::find_all_active_cells_around_point(mapping_, tria, points[k],
                                                                      kTolerance, first);
       for (const auto& c : all)

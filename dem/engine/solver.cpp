@@ -479,19 +479,15 @@ void Solver::compute_forces() {
 }
 
 void Solver::hold_frozen() {
+  // Sub-spheres too: their forces are already summed into their bodies', their velocities
+  // follow their bodies' (held below).
   auto& p = particles_;
-  for_free([&](std::size_t i) {
-    if (p.x[i].z < frozen_below_)
+  for (std::size_t i = 0; i < p.n_local; ++i)
+    if (frozen(i))
       p.force[i] = p.torque[i] = p.v[i] = p.omega[i] = Vec3{};
-  });
   for (std::size_t b = 0; b < bodies_.size(); ++b)
-    if (bodies_.x[b].z < frozen_below_) {
+    if (bodies_.x[b].z < frozen_below_)
       bodies_.force[b] = bodies_.torque[b] = bodies_.v[b] = bodies_.l[b] = bodies_.omega[b] = {};
-    }
-  if (!bodies_.empty()) // the sub-spheres' velocities follow their bodies'
-    for (std::size_t i = 0; i < p.n_local; ++i)
-      if (p.is_member(i) && bodies_.x[p.body[i]].z < frozen_below_)
-        p.v[i] = p.omega[i] = Vec3{};
 }
 
 void Solver::freeze_below(double z) {

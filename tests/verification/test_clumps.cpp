@@ -41,14 +41,6 @@ namespace {
 
 constexpr double kR = 1e-3, kRho = 2500, kG = 9.81;
 
-ClumpShape dumbbell(double r, double d) {
-  ClumpTemplate t;
-  t.name   = "dumbbell";
-  t.center = {{-d / 2, 0, 0}, {d / 2, 0, 0}};
-  t.radius = {r, r};
-  return make_clump_shape(t);
-}
-
 ClumpShape single(double r) {
   ClumpTemplate t;
   t.name   = "sphere";
@@ -148,7 +140,7 @@ Incline dumbbell_on_incline(double theta, double mu, double d_over_r) {
   s.materials          = {m};
   s.skin               = 0.1 * kR;
   s.dt                 = 0.1 * rayleigh_time(kR, kRho, 1e8, 0.3);
-  const auto     shape = dumbbell(kR, d_over_r * kR);
+  const auto     shape = dumbbell_shape(kR, d_over_r * kR);
   ParticleStore  p;
   BodyStore      bodies;
   std::uint32_t  next = 0;
@@ -267,7 +259,7 @@ TEST(Clumps, DumbbellOnIsothermalPlateRelaxesWithItsCapacityOverItsConductances)
   const double   dt    = 0.1 * rayleigh_time(kR, kRho, 1e8, 0.3);
   SolverSettings s     = heat_settings({m}, dt, 0.1 * kR);
   s.gravity            = {0, 0, -kG};
-  const auto     shape = dumbbell(kR, 1.2 * kR);
+  const auto     shape = dumbbell_shape(kR, 1.2 * kR);
   ParticleStore  p;
   BodyStore      bodies;
   std::uint32_t  next = 0;
@@ -317,7 +309,7 @@ TEST(Clumps, HeatLedgerOfAClumpBedClosesToRoundOff) {
   s.heat.convection              = true;
   s.heat.h                       = 50;
   s.heat.gas_temperature         = 350;
-  std::vector<ClumpShape> shapes = {tripod(0.5 * kR), dumbbell(0.5 * kR, 0.6 * kR)};
+  std::vector<ClumpShape> shapes = {tripod(0.5 * kR), dumbbell_shape(0.5 * kR, 0.6 * kR)};
   ParticleStore           p;
   BodyStore               bodies;
   std::uint32_t           next = 0, next_body = 0;

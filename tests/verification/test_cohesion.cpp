@@ -395,11 +395,7 @@ Hanging hang(double pull_over_weight) {
   constexpr double r = 10e-6, e = 1e7, g = 9.81;
   Material         m   = make_material(e, kRho, kNu, 0.5);
   m.damping.constant_a = 2e-7; // [s]
-  ClumpTemplate t;
-  t.name               = "dumbbell";
-  t.center             = {{-0.75 * r, 0, 0}, {0.75 * r, 0, 0}};
-  t.radius             = {r, r};
-  const auto     shape = make_clump_shape(t);
+  const auto     shape = dumbbell_shape(r, 1.5 * r);
   ParticleStore  p;
   BodyStore      bodies;
   std::uint32_t  next = 0;

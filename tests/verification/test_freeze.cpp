@@ -12,8 +12,9 @@
 //     weight, m g = (4/3) E* sqrt(R*) xi^(3/2), R* = r_1 r_2 / (r_1 + r_2), as on a fixed sphere.
 // (3) A frozen sphere overlapping an isothermal plane by xi: T - T_w decays with tau = C / H_w,
 //     H_w = 4 a k_p k_w / (k_p + k_w), a = sqrt(r xi), all the heat through the wall's account.
-// (4) A frozen clump (a dumbbell, its centre of mass below the height) is hit by a falling sphere:
-//     the body's centre and orientation stay bit for bit, the sphere bounces off it.
+// (4) A frozen clump (a dumbbell, its centre of mass below the height) is hit head-on by a falling
+//     sphere: the body's centre and orientation stay bit for bit, and the sphere rebounds at
+//     e v_in, as off a fixed partner (off the free body it would be 0.41 v_in).
 // (5) What "static" judges: the frozen particles are left out of the count of free particles.
 //
 // Tolerances: as test_heat_conduction.cpp, forward Euler with dt = tau/1000 gives a fitted tau off
@@ -21,13 +22,12 @@
 // Verlet map (after 60 damped periods the residue is below 1e-12; 1e-6 allowed).
 #include "heat_common.hpp"
 
-#include "dem/clumps/clump_shape.hpp"
-#include "dem/clumps/clump_template.hpp"
 #include "dem/contact/time_step.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 using namespace pulvis;
 using namespace pulvis::dem;
@@ -36,6 +36,19 @@ using namespace pulvis::dem::verification;
 namespace {
 
 constexpr double kR = 1e-3, kRho = 2500, kE = 1e7, kNu = 0.3;
+
+/// Hertz with restitution damping (e = 0.5) in a closed 2 m box under gravity, step dt.
+SolverSettings still_box(double dt) {
+  SolverSettings s;
+  s.domain.lower = {-1, -1, -1};
+  s.domain.upper = {1, 1, 1};
+  s.gravity      = {0, 0, -9.81};
+  s.contact      = choose<Hertz, RestitutionDamping>();
+  s.materials    = {make_material(kE, kRho, kNu, 0.5, 0, 0.5)};
+  s.skin         = 0.1 * kR;
+  s.dt           = dt;
+  return s;
+}
 
 void two_frozen_spheres(bool softening) {
   const double r1 = 1e-3, r2 = 0.6e-3, xi = 1e-6;
@@ -90,16 +103,8 @@ TEST(Freeze, TwoFrozenSpheresConductTheSameWithSoftening) {
 }
 
 TEST(Freeze, SphereRestsOnAFrozenSphereAtTheHertzOverlap) {
-  const Material m = make_material(kE, kRho, kNu, 0.5, 0, 0.5);
-  SolverSettings s;
-  s.domain.lower = {-1, -1, -1};
-  s.domain.upper = {1, 1, 1};
-  s.gravity      = {0, 0, -9.81};
-  s.contact      = choose<Hertz, RestitutionDamping>();
-  s.materials    = {m};
-  s.skin         = 0.1 * kR;
-  s.dt           = 0.1 * rayleigh_time(kR, kRho, kE, kNu);
-  ParticleStore p;
+  const SolverSettings s = still_box(0.1 * rayleigh_time(kR, kRho, kE, kNu));
+  ParticleStore        p;
   p.add({0, 0, 0}, {}, kR, kRho, 0, 0);                   // frozen: nothing holds it up
   p.add({0, 0, 2 * kR + 1e-6}, {}, 0.8 * kR, kRho, 0, 1); // falls onto it and rests
   Solver solver(s, std::move(p), {});
@@ -154,28 +159,17 @@ TEST(Freeze, FrozenSphereOnIsothermalWall) {
 }
 
 TEST(Freeze, FrozenClumpHoldsStillUnderAnImpact) {
-  const Material m = make_material(kE, kRho, kNu, 0.5, 0, 0.5);
-  SolverSettings s;
-  s.domain.lower = {-1, -1, -1};
-  s.domain.upper = {1, 1, 1};
-  s.gravity      = {0, 0, -9.81};
-  s.contact      = choose<Hertz, RestitutionDamping>();
-  s.materials    = {m};
-  s.skin         = 0.1 * kR;
-  s.dt           = 0.1 * rayleigh_time(0.5 * kR, kRho, kE, kNu);
-  ClumpTemplate t;
-  t.name                 = "dumbbell";
-  t.center               = {{-0.75 * kR, 0, 0}, {0.75 * kR, 0, 0}};
-  t.radius               = {kR, kR};
-  const ClumpShape shape = make_clump_shape(t);
-  ParticleStore    p;
-  BodyStore        bodies;
-  std::uint32_t    next = 0;
-  ClumpPlacement   where;
+  const SolverSettings s     = still_box(0.1 * rayleigh_time(0.5 * kR, kRho, kE, kNu));
+  const ClumpShape     shape = dumbbell_shape(kR, 1.5 * kR);
+  ParticleStore        p;
+  BodyStore            bodies;
+  std::uint32_t        next = 0;
+  ClumpPlacement       where;
   where.centre = {0, 0, 0};
   add_clump(p, bodies, shape, 0, where, kRho, 0, next, 0);
-  const std::uint32_t ball = next;
-  p.add({0.75 * kR, 0, 1.5 * kR + 1e-5}, {0, 0, -0.05}, 0.5 * kR, kRho, 0, ball);
+  const std::uint32_t ball = next; // head-on onto the sub-sphere at x = 0.75 r
+  const double        gap = 1e-5, v0 = 0.05;
+  p.add({0.75 * kR, 0, 1.5 * kR + gap}, {0, 0, -v0}, 0.5 * kR, kRho, 0, ball);
   Solver solver(s, std::move(p), {}, std::move(bodies));
   solver.freeze_below(0.1 * kR); // the body's centre of mass is below; its sub-spheres reach above
   const Vec3               x0   = solver.bodies().x[0];
@@ -187,22 +181,20 @@ TEST(Freeze, FrozenClumpHoldsStillUnderAnImpact) {
   }
   EXPECT_EQ(solver.bodies().x[0], x0) << "the frozen body moved";
   EXPECT_EQ(solver.bodies().q[0].coeffs(), q0.coeffs()) << "the frozen body turned";
-  EXPECT_GT(v_up, 0.01) << "the sphere bounced off the frozen clump";
+  // Off a fixed partner the rebound is e v_in (restitution damping: e = 0.5 whatever m*), less
+  // what gravity takes during the contact (g t_c ~ 1e-3 m/s: 6 % allowed). Off the body free
+  // (16 times the sphere's mass) it would be (e M - m)/(M + m) v_in = 0.41 v_in.
+  const double v_in = std::sqrt(v0 * v0 + 2 * 9.81 * gap);
+  std::printf("sphere off the frozen clump: rebound %.5f m/s = %.4f e v_in\n", v_up,
+              v_up / (0.5 * v_in));
+  EXPECT_NEAR(v_up / (0.5 * v_in), 1.0, 0.06) << "the sphere bounced as off a fixed partner";
   EXPECT_EQ(solver.n_frozen(), 2u) << "both sub-spheres of the frozen body";
 }
 
 TEST(Freeze, TheHeightOnlyRises) {
-  const Material m = make_material(kE, kRho, kNu, 0.5);
-  SolverSettings s;
-  s.domain.lower = {-1, -1, -1};
-  s.domain.upper = {1, 1, 1};
-  s.contact      = choose<Hertz, RestitutionDamping>();
-  s.materials    = {m};
-  s.skin         = 0.1 * kR;
-  s.dt           = 1e-6;
   ParticleStore p;
   p.add({0, 0, 0}, {}, kR, kRho, 0, 0);
-  Solver solver(s, std::move(p), {});
+  Solver solver(still_box(1e-6), std::move(p), {});
   EXPECT_EQ(solver.frozen_below(), -INFINITY);
   EXPECT_EQ(solver.n_frozen(), 0u);
   solver.freeze_below(0.5);

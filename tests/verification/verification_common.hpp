@@ -1,5 +1,7 @@
 #pragma once
 // Helpers shared by the verification tests (tests/verification/test_*.cpp).
+#include "dem/clumps/clump_shape.hpp"
+#include "dem/clumps/clump_template.hpp"
 #include "dem/engine/solver.hpp"
 
 #include <cmath>
@@ -42,6 +44,15 @@ inline PlaneGeometry floor_plane() {
 /// A wall of material 0 on floor_plane().
 inline Wall floor_wall(std::string name = "floor") {
   return Wall(std::move(name), floor_plane(), 0);
+}
+
+/// A dumbbell clump: two spheres of radius r whose centres lie d apart along the body's x axis.
+inline ClumpShape dumbbell_shape(double r, double d) {
+  ClumpTemplate t;
+  t.name   = "dumbbell";
+  t.center = {{-d / 2, 0, 0}, {d / 2, 0, 0}};
+  t.radius = {r, r};
+  return make_clump_shape(t);
 }
 
 inline double sphere_mass(double r, double density) {
