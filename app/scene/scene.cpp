@@ -118,9 +118,15 @@ Scene load_scene(const std::string& file, const std::vector<std::string>& overri
   }
   if (scene.has_particles) {
     auto description = dem::parse_dem_scene(root);
-    if (root.has("build"))
-      scene.build = read_build(root.child("build"), description.scene, description.sources,
-                               scene.substrate ? &*scene.substrate : nullptr);
+    if (root.has("build")) {
+#ifdef PULVIS_HAVE_DEALII
+      fem::SubstrateSettings* substrate = scene.substrate ? &*scene.substrate : nullptr;
+#else
+      fem::SubstrateSettings* substrate = nullptr; // refused above: no substrate in this build
+#endif
+      scene.build =
+          read_build(root.child("build"), description.scene, description.sources, substrate);
+    }
     scene.dem =
         insert ? dem::build_dem_scene(std::move(description)) : std::move(description.scene);
     scene.t_end = scene.dem.t_end;
