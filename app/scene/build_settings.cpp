@@ -111,12 +111,20 @@ BuildPart read_part(const SceneNode& node, dem::DemScene& scene, const BuildSett
       node.fail("wall_material", fmt::format("no material named '{}' in materials", name));
     material = std::uint16_t(it - ms.begin());
   }
-  if (substrate != nullptr) {
+#ifdef PULVIS_HAVE_DEALII
+  const bool with_substrate = substrate != nullptr;
+#else
+  (void)substrate;
+  const bool with_substrate = false; // load_scene refuses a substrate in this build
+#endif
+  if (with_substrate) {
+#ifdef PULVIS_HAVE_DEALII
     part.fusion_temperature = node.number("fusion_temperature", Range::positive());
     const auto name         = node.text("material");
     (void)substrate->material_index(name); // refuses an unknown name
     substrate->part = fem::PartGrowth{
         part.x0, part.x1, part.y0, part.y1, unsigned(b.layers), b.layer_thickness, name};
+#endif
   } else if (node.has("fusion_temperature") || node.has("material")) {
     node.fail(node.has("material") ? "material" : "fusion_temperature",
               "the part's solid (its material and fusion temperature) lives in the substrate "

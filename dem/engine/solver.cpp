@@ -208,6 +208,7 @@ void Solver::rebuild() {
       if (remove[i])
         removed.push_back(p.id[i]);
   std::vector<std::uint32_t> order;
+  neighbors_.set_rest_below(rest_below()); // frozen pairs: only those in contact are listed
   if (halo_) {
     // Histories by pair id first (they travel with the particles), then the moves, then the list
     // with this build's halo copies.

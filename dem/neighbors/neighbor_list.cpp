@@ -309,7 +309,8 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
   const std::uint32_t* body        = p.has_clumps() ? p.body.data() : nullptr;
   const std::uint32_t *owned_start = owned_start_.data(), *ghost_start = ghost_start_.data(),
                       *ghost_items = ghost_items_.data();
-  const int* expo                  = exponent_.data();
+  const int*   expo                = exponent_.data();
+  const double rest_below          = rest_below_;
   // All in one class (a distribution narrower than a factor 2, the usual powder): cells of the
   // full cut-off, i's 3 x 3 x 3 block, ghosts by id; the general search (the range and row tests
   // of every cell row) cost the dilute bed a tenth more (docs/performance.md). Its grid is a
@@ -322,9 +323,13 @@ NeighborList::build(ParticleStore& p, const Domain& domain, double skin,
     const double ri   = radius[i] + reach_ + skin;
     const auto   id_i = id[i];
     // Sub-spheres of one clump never touch each other (a ghost carries its owner's body).
-    const std::uint32_t body_i   = body ? body[i] : ParticleStore::kFree;
-    auto                consider = [&](std::uint32_t b) {
-      const double rc = ri + radius[b];
+    const std::uint32_t body_i = body ? body[i] : ParticleStore::kFree;
+    // A pair of two frozen particles (set_rest_below) is listed only within contact and reach:
+    // it keeps that distance for good.
+    const bool   rest_i   = xi.z < rest_below;
+    const double r_rest   = radius[i] + reach_;
+    auto         consider = [&](std::uint32_t b) {
+      const double rc = (rest_i && x[b].z < rest_below ? r_rest : ri) + radius[b];
       if (norm2(xi - x[b]) < rc * rc && (body_i == ParticleStore::kFree || body[b] != body_i))
         partner_.push_back(b);
     };

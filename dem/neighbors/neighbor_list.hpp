@@ -110,6 +110,12 @@ public:
   /// is unchanged.
   void                 set_reach(double reach) { reach_ = reach; }
   [[nodiscard]] double reach() const { return reach_; }
+  /// Particles whose centres lie below `z` are frozen for good (Solver::freeze_below: held at
+  /// rest from now on, and `z` only rises): a pair of two of them keeps its distance, so one that
+  /// is not within contact (plus the reach) now never will be, and it is not listed; the
+  /// skin is for pairs that move. Call before build(); -inf (the default): none.
+  void                 set_rest_below(double z) { rest_below_ = z; }
+  [[nodiscard]] double rest_below() const { return rest_below_; }
   /// Keep each pair's twist angle too (a contact law with twisting); call before build().
   void               keep_twist(bool keep) { keep_twist_ = keep; }
   [[nodiscard]] bool keeps_twist() const { return keep_twist_; }
@@ -157,6 +163,7 @@ private:
   std::vector<int>           exponent_; // each particle's size class (size_class)
   double                     skin_            = 0;
   double                     reach_           = 0;
+  double                     rest_below_      = -INFINITY;
   double                     radius_bound_    = 0;
   double                     class_reference_ = 0;
   double                     halo_width_      = 0;

@@ -34,6 +34,9 @@ set -u
 pulvis=$1
 src=$2
 mpirun=${3:-}
+# PULVIS_TEST_SHORT=1 (the sanitizer build, ~10x slower): one restart (the frozen build's) and one
+# two-rank run (the frozen build's) stand for the others, which take the same code paths.
+short=${PULVIS_TEST_SHORT:-0}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -101,9 +104,9 @@ restart_matches() {
     echo "FAIL: $scene restarted at layer 2 differs from the uninterrupted run"; fail=1
   fi
 }
-restart_matches spheres part build_layers.yaml
+[ "$short" = 1 ] || restart_matches spheres part build_layers.yaml
 run clumps build_layers_clumps.yaml && check clumps 120
-if [ -n "$mpirun" ]; then
+if [ -n "$mpirun" ] && [ "$short" != 1 ]; then
   "$mpirun" -np 2 --oversubscribe --allow-run-as-root "$pulvis" run "$src/tests/scenes/build_layers.yaml" \
     --out "$tmp/np2" -q --no-vtk >"$tmp/np2.log" 2>&1 || { echo "FAIL: two ranks"; tail -5 "$tmp/np2.log"; fail=1; }
   check np2 250
@@ -187,7 +190,7 @@ sys.exit(1 if bad else 0)
 PY
 }
 run part_dem build_part.yaml && check_part part_dem
-restart_matches part_dem part_dem2 build_part.yaml
+[ "$short" = 1 ] || restart_matches part_dem part_dem2 build_part.yaml
 # Frozen powder (build.freeze_depth 1): the same conservation, shrinkage and recurrence, and a
 # restart at the layer-2 boundary (the first freeze) bit for bit.
 run part_frozen build_part.yaml --set build.freeze_depth=1 && check_part part_frozen &&

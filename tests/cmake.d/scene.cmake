@@ -49,7 +49,10 @@ set_tests_properties(regression_dashpots PROPERTIES LABELS regression TIMEOUT 18
 add_test(NAME regression_build
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_build.sh $<TARGET_FILE:pulvis>
                  ${CMAKE_SOURCE_DIR} ${PULVIS_MPIRUN})
-set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 1800 PROCESSORS 2) # sanitizers: ~10x
+set_tests_properties(regression_build PROPERTIES LABELS regression TIMEOUT 1800 PROCESSORS 2)
+if(PULVIS_SANITIZE) # ~10x slower there (615 s in full): one restart and one two-rank run
+  set_tests_properties(regression_build PROPERTIES ENVIRONMENT PULVIS_TEST_SHORT=1)
+endif()
 # The static stop waits for rest: two spheres closing below its threshold go on to time.end.
 add_test(NAME robustness_static_rule
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_static.sh $<TARGET_FILE:pulvis> ${CMAKE_SOURCE_DIR})

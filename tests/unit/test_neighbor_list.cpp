@@ -62,11 +62,12 @@ void check_stash(std::uint32_t id_range, unsigned seed) {
   }
 }
 
-/// Pairs (lower id, higher id) within r_i + r_j + skin, by the minimum image on periodic axes.
-std::set<std::pair<std::uint32_t, std::uint32_t>> brute_force(const std::vector<Vec3>&          x,
-                                                              const std::vector<double>&        r,
-                                                              const std::vector<std::uint32_t>& ids,
-                                                              const Domain& d, double skin) {
+/// Pairs (lower id, higher id) within r_i + r_j + skin, by the minimum image on periodic axes;
+/// pairs of two particles below rest_below (frozen for good) within r_i + r_j + rest_gap.
+std::set<std::pair<std::uint32_t, std::uint32_t>>
+brute_force(const std::vector<Vec3>& x, const std::vector<double>& r,
+            const std::vector<std::uint32_t>& ids, const Domain& d, double skin,
+            double rest_below = -INFINITY, double rest_gap = 0) {
   std::set<std::pair<std::uint32_t, std::uint32_t>> out;
   const Vec3                                        len = d.length();
   for (std::size_t i = 0; i < x.size(); ++i)
@@ -75,7 +76,8 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> brute_force(const std::vector<
       for (int a = 0; a < 3; ++a)
         if (d.periodic[a])
           dx[a] -= len[a] * std::round(dx[a] / len[a]);
-      const double rc = r[i] + r[j] + skin;
+      const bool   rest = x[i].z < rest_below && x[j].z < rest_below;
+      const double rc   = r[i] + r[j] + (rest ? rest_gap : skin);
       if (norm2(dx) < rc * rc)
         out.insert({std::min(ids[i], ids[j]), std::max(ids[i], ids[j])});
     }
@@ -167,6 +169,29 @@ TEST(NeighborList, EqualsBruteForceWithSizesTwentyfoldApart) {
     p.clear_ghosts();
     for (std::size_t i = 0; i < p.n_local; ++i)
       p.x[i] += Vec3{0.2e-3 * u(rng), 0.1e-3 * u(rng), 0.05e-3 * (u(rng) - 0.5)};
+  }
+}
+
+// Frozen powder (Solver::freeze_below): a pair of two particles below the rest height keeps its
+// distance for good, so it is listed only within contact (and the law's reach); a pair with a
+// moving partner keeps the skin. Both searches: one size class, and several with a reach.
+TEST(NeighborList, ListsFrozenPairsOnlyWithinContact) {
+  for (const bool classes : {false, true}) {
+    auto [d, p]       = random_bed({1e-3, 0.8e-3, 0.6e-3}, 1500, classes ? 8e-6 : 25e-6, 45e-6, 21);
+    const double skin = 10e-6, reach = classes ? 2e-6 : 0.0, rest_below = 0.3e-3;
+    NeighborList nl;
+    nl.set_reach(reach);
+    if (classes)
+      nl.set_class_reference(45e-6);
+    nl.set_rest_below(rest_below);
+    nl.build(p, d, skin);
+    const std::vector<Vec3>          x(p.x.begin(), p.x.begin() + long(p.n_local));
+    const std::vector<double>        r(p.radius.begin(), p.radius.begin() + long(p.n_local));
+    const std::vector<std::uint32_t> ids(p.id.begin(), p.id.begin() + long(p.n_local));
+    const auto truth = brute_force(x, r, ids, d, skin + reach, rest_below, reach);
+    const auto all   = brute_force(x, r, ids, d, skin + reach);
+    EXPECT_LT(truth.size(), all.size()) << "frozen pairs beyond contact are left out";
+    EXPECT_EQ(listed(nl, p), truth) << (classes ? "size classes" : "one class");
   }
 }
 
