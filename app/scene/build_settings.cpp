@@ -51,6 +51,9 @@ const dem::Wall* plate_of(const SceneNode& node, const std::string& key,
 /// `build.chamber`: the build area [x0, x1] between two walls whose tops follow the spreader's
 /// gap, rising by t while the spreader comes down (`down`: the motion-time windows, one per layer
 /// but the last): what holds the powder bed in a machine, whose platform lowers inside them.
+/// The far wall's top may lie a drop below the gap (`overflow_drop`): over an edge flush with the
+/// blade's lower face nothing yields, and a clump's sub-sphere wedged between the two faces is
+/// squeezed without end (a sphere rolls ahead of the blade's front).
 void add_chamber(const SceneNode& node, dem::DemScene& scene, const BuildSettings& b,
                  const std::vector<std::pair<double, double>>& down) {
   const auto  x   = node.numbers("x");
@@ -61,6 +64,8 @@ void add_chamber(const SceneNode& node, dem::DemScene& scene, const BuildSetting
     node.fail("x", fmt::format("inside the domain's x extent ({:g}, {:g}) m: the walls lie "
                                "between the domain's ends and the build area's",
                                dom.lower.x, dom.upper.x));
+  const double drop =
+      node.number("overflow_drop", 0.0, Range{0.0, b.gap}); // the edge stays above the plate
   node.finish();
   const dem::Wall* plate = plate_of(node, "x", scene);
   const double     z0    = std::get<dem::PlaneGeometry>(plate->geometry()).point.z - 1e-3;
@@ -71,7 +76,8 @@ void add_chamber(const SceneNode& node, dem::DemScene& scene, const BuildSetting
   const double ly = dom.upper.y - dom.lower.y, lx = dom.upper.x - dom.lower.x;
   const Vec3   near_lo{dom.lower.x - lx, dom.lower.y - ly, z0},
       near_hi{x[0], dom.upper.y + ly, b.gap};
-  const Vec3 far_lo{x[1], dom.lower.y - ly, z0}, far_hi{dom.upper.x + lx, dom.upper.y + ly, b.gap};
+  const Vec3 far_lo{x[1], dom.lower.y - ly, z0},
+      far_hi{dom.upper.x + lx, dom.upper.y + ly, b.gap - drop};
   scene.walls.emplace_back("chamber_near", dem::BoxGeometry{near_lo, near_hi}, mat,
                            dem::WallMotion(rise));
   scene.walls.emplace_back("chamber_far", dem::BoxGeometry{far_lo, far_hi}, mat,

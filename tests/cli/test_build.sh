@@ -83,6 +83,17 @@ for bad in build.spreader=plate build.spreader=nope build.lift=5e-5 build.layers
     echo "FAIL: --set $bad: exit $rc, message: $(head -c 200 "$tmp/err")"; fail=1
   fi
 done
+# The chamber's overflow drop lies in [0, gap] (the multilayer case's chamber; a build with the
+# substrate model, which that case needs).
+if "$pulvis" check "$src/cases/multilayer_build/scene.yaml" >/dev/null 2>&1; then
+  for bad in build.chamber.overflow_drop=-1e-6 build.chamber.overflow_drop=2e-4; do
+    "$pulvis" check "$src/cases/multilayer_build/scene.yaml" --set "$bad" >/dev/null 2>"$tmp/err"
+    rc=$?
+    if [ $rc -ne 2 ] || ! grep -q "build.chamber.overflow_drop" "$tmp/err"; then
+      echo "FAIL: --set $bad: exit $rc, message: $(head -c 200 "$tmp/err")"; fail=1
+    fi
+  done
+fi
 run spheres build_layers.yaml && check spheres 250
 # pulvis plot draws the layers (where matplotlib is there).
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
