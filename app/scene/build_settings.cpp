@@ -117,13 +117,7 @@ BuildPart read_part(const SceneNode& node, dem::DemScene& scene, const BuildSett
       node.fail("wall_material", fmt::format("no material named '{}' in materials", name));
     material = std::uint16_t(it - ms.begin());
   }
-#ifdef PULVIS_HAVE_DEALII
-  const bool with_substrate = substrate != nullptr;
-#else
-  (void)substrate;
-  const bool with_substrate = false; // load_scene refuses a substrate in this build
-#endif
-  if (with_substrate) {
+  if (substrate != nullptr) { // never in a build without deal.II: load_scene refuses one there
 #ifdef PULVIS_HAVE_DEALII
     part.fusion_temperature = node.number("fusion_temperature", Range::positive());
     const auto name         = node.text("material");
